@@ -1,0 +1,47 @@
+// A value or a typed error. std::expected is C++23; this is the small subset the project needs.
+#pragma once
+
+#include <utility>
+#include <variant>
+
+namespace bytewrist {
+
+template <class E>
+struct Unexpected {
+  E error;
+};
+
+template <class E>
+Unexpected<E> unexpected(E error) {
+  return Unexpected<E>{std::move(error)};
+}
+
+template <class T, class E>
+class Expected {
+ public:
+  Expected(T value) : storage_(std::in_place_index<0>, std::move(value)) {}
+  Expected(Unexpected<E> error) : storage_(std::in_place_index<1>, std::move(error.error)) {}
+
+  bool has_value() const { return storage_.index() == 0; }
+  explicit operator bool() const { return has_value(); }
+
+  T& value() & { return std::get<0>(storage_); }
+  const T& value() const& { return std::get<0>(storage_); }
+  T&& value() && { return std::get<0>(std::move(storage_)); }
+  T& operator*() & { return value(); }
+  const T& operator*() const& { return value(); }
+  T* operator->() { return &value(); }
+  const T* operator->() const { return &value(); }
+
+  const E& error() const { return std::get<1>(storage_); }
+
+ private:
+  std::variant<T, E> storage_;
+};
+
+// Success without a value.
+struct Ok {};
+template <class E>
+using Status = Expected<Ok, E>;
+
+}  // namespace bytewrist

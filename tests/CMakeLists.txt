@@ -1,0 +1,34 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit tests of the pure cores and thin edges (no bus needed).
+bytewrist_test(kinematics)
+bytewrist_test(robstride)
+bytewrist_test(can)
+bytewrist_test(config)
+bytewrist_test(control)
+bytewrist_test(ipc)
+bytewrist_test(daemon)
+if(TARGET bytewrist_emu)
+  bytewrist_test(emu DEPS bytewrist_emu)
+endif()
+
+# Tests of whole programs (CLI contracts), run as processes.
+file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(script IN LISTS cli_tests)
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${script})
+  set_tests_properties(cli.${name} PROPERTIES LABELS "cli"
+    ENVIRONMENT "BUILD=${PROJECT_BINARY_DIR};SRC=${PROJECT_SOURCE_DIR}")
+endforeach()
+
+# Tests that need a real vcan bus: each script runs inside tools/vcan-run (natively where the kernel
+# has CAN, else in user-mode Linux). They run for real in CI.
+file(GLOB vcan_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vcan/*.sh)
+foreach(script IN LISTS vcan_tests)
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME vcan.${name}
+           COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan-run -- bash ${script})
+  set_tests_properties(vcan.${name} PROPERTIES LABELS "vcan" TIMEOUT 300 RUN_SERIAL TRUE
+    ENVIRONMENT "BUILD=${PROJECT_BINARY_DIR};SRC=${PROJECT_SOURCE_DIR}")
+endforeach()

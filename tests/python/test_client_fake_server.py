@@ -1,0 +1,197 @@
+"""bytewrist_client against a tiny fake daemon: a Unix socket server in a thread that records each
+request line and answers with the replies a test scripts for it."""
+
+import json
+import os
+import socket
+import sys
+import tempfile
+import threading
+import time
+import unittest
+
+sys.path.insert(0, os.path.join(os.environ.get("SRC", "."), "python"))
+import bytewrist_client as bw  # noqa: E402
+
+
+class FakeDaemon:
+    """Accepts connections; for each request line, sends the next scripted reply: bytes, a list of
+    byte chunks, or None to hang up."""
+
+    def __init__(self, replies):
+        self.replies = list(replies)
+        self.requests = []
+        self.connections = 0
+        self.dir = tempfile.TemporaryDirectory()
+        self.path = os.path.join(self.dir.name, "fake.sock")
+        self.server = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+        self.server.bind(self.path)
+        self.server.listen(4)
+        self.thread = threading.Thread(target=self._serve, daemon=True)
+        self.thread.start()
+
+    def _serve(self):
+        while True:
+            try:
+                conn, _ = self.server.accept()
+            except OSError:
+                return
+            self.connections += 1
+            threading.Thread(target=self._answer, args=(conn,), daemon=True).start()
+
+    def _answer(self, conn):
+        with conn:
+            buffer = b""
+            while True:
+                try:
+                    chunk = conn.recv(4096)
+                except OSError:
+                    return
+                if not chunk:
+                    return
+                buffer += chunk
+                while b"\n" in buffer:
+                    line, buffer = buffer.split(b"\n", 1)
+                    self.requests.append(json.loads(line))
+                    if not self.replies:
+                        return
+                    reply = self.replies.pop(0)
+                    if reply is None:
+                        return  # hang up instead of answering
+                    # A list is sent chunk by chunk, a pause between, to split a reply across reads.
+                    chunks = reply if isinstance(reply, list) else [reply]
+                    try:
+                        for i, chunk in enumerate(chunks):
+                            if i:
+                                time.sleep(0.05)
+                            conn.sendall(chunk)
+                    except OSError:
+                        return
+
+    def close(self):
+        self.server.close()
+        self.dir.cleanup()
+
+
+def line(obj):
+    return (json.dumps(obj) + "\n").encode()
+
+
+STATUS = {"ok": True, "state": "ready", "rpy_cmd": [0, 0, 0], "rpy_meas": [0, 0, 0], "fault": None}
+
+
+class ClientAgainstFakeDaemon(unittest.TestCase):
+    def daemon(self, *replies):
+        fake = FakeDaemon(replies)
+        self.addCleanup(fake.close)
+        return fake
+
+    def test_status_returns_the_daemons_status_object(self):
+        fake = self.daemon(line(STATUS))
+        with bw.connect(fake.path) as wrist:
+            self.assertEqual(wrist.status()["state"], "ready")
+        self.assertEqual(fake.requests, [{"cmd": "status"}])
+
+    def test_set_sends_the_pose_as_an_rpy_array(self):
+        fake = self.daemon(line({"ok": True}))
+        with bw.connect(fake.path) as wrist:
+            wrist.set(-0.2, 0.5, 1)
+        self.assertEqual(fake.requests, [{"cmd": "set", "rpy": [-0.2, 0.5, 1.0]}])
+
+    def test_enable_disable_and_clear_fault_send_their_commands_in_order(self):
+        fake = self.daemon(line({"ok": True}), line({"ok": True}), line({"ok": True}))
+        with bw.connect(fake.path) as wrist:
+            wrist.enable()
+            wrist.disable()
+            wrist.clear_fault()
+        self.assertEqual([r["cmd"] for r in fake.requests], ["enable", "disable", "clear_fault"])
+
+    def test_a_refused_request_raises_request_refused_with_the_daemons_reason(self):
+        fake = self.daemon(line({"ok": False, "error": "fault latched: motor 2 silent"}))
+        with bw.connect(fake.path) as wrist:
+            with self.assertRaises(bw.RequestRefused) as refused:
+                wrist.enable()
+        self.assertEqual(refused.exception.error, "fault latched: motor 2 silent")
+        self.assertEqual(refused.exception.reply["ok"], False)
+
+    def test_a_reply_that_is_not_json_raises_protocol_error(self):
+        fake = self.daemon(b"this is not json\n")
+        with bw.connect(fake.path) as wrist:
+            with self.assertRaises(bw.ProtocolError):
+                wrist.status()
+
+    def test_a_reply_without_a_boolean_ok_raises_protocol_error(self):
+        fake = self.daemon(line({"state": "ready"}))
+        with bw.connect(fake.path) as wrist:
+            with self.assertRaises(bw.ProtocolError):
+                wrist.status()
+
+    def test_a_reply_that_is_a_json_array_raises_protocol_error(self):
+        fake = self.daemon(b"[1, 2, 3]\n")
+        with bw.connect(fake.path) as wrist:
+            with self.assertRaises(bw.ProtocolError):
+                wrist.status()
+
+    def test_connecting_where_no_daemon_listens_raises_daemon_unreachable(self):
+        with tempfile.TemporaryDirectory() as empty:
+            with self.assertRaises(bw.DaemonUnreachable):
+                bw.connect(os.path.join(empty, "nobody.sock"))
+
+    def test_a_daemon_hanging_up_before_replying_raises_daemon_unreachable(self):
+        fake = self.daemon(None)
+        with bw.connect(fake.path) as wrist:
+            with self.assertRaises(bw.DaemonUnreachable):
+                wrist.status()
+
+    def test_a_daemon_that_never_replies_raises_daemon_unreachable_after_the_timeout(self):
+        fake = self.daemon(b"")  # answers nothing, keeps the connection open
+        with bw.connect(fake.path, timeout=0.2) as wrist:
+            with self.assertRaises(bw.DaemonUnreachable):
+                wrist.status()
+
+    def test_a_non_finite_setpoint_is_refused_before_anything_is_sent(self):
+        fake = self.daemon(line({"ok": True}))
+        with bw.connect(fake.path) as wrist:
+            with self.assertRaises(ValueError):
+                wrist.set(float("nan"), 0.0, 0.0)
+            with self.assertRaises(ValueError):
+                wrist.set(0.0, float("inf"), 0.0)
+            wrist.status()
+        self.assertEqual(fake.requests, [{"cmd": "status"}])
+
+    def test_replies_split_across_reads_and_joined_in_one_read_are_each_returned(self):
+        both = line({"ok": True, "n": 1}) + line({"ok": True, "n": 2})
+        # The first request is answered in two pieces holding both replies; the second gets nothing
+        # new, so its reply must come from what the first read left over.
+        fake = self.daemon([both[:5], both[5:]], b"")
+        with bw.connect(fake.path) as wrist:
+            self.assertEqual(wrist.request({"cmd": "status"})["n"], 1)
+            self.assertEqual(wrist.request({"cmd": "status"})["n"], 2)
+
+    def test_subscribe_yields_status_objects_on_a_connection_of_its_own(self):
+        stream = line({"ok": True}) + line(dict(STATUS, seq=1)) + line(dict(STATUS, seq=2))
+        fake = self.daemon(stream)
+        wrist = bw.connect(fake.path)
+        self.addCleanup(wrist.close)
+        with wrist.subscribe(hz=20) as statuses:
+            seqs = [next(statuses)["seq"], next(statuses)["seq"]]
+        self.assertEqual(seqs, [1, 2])
+        self.assertEqual(fake.requests, [{"cmd": "subscribe", "hz": 20}])
+        self.assertEqual(fake.connections, 2)
+
+    def test_a_refused_subscription_raises_request_refused(self):
+        fake = self.daemon(line({"ok": False, "error": "hz out of range"}))
+        with bw.connect(fake.path) as wrist:
+            with wrist.subscribe(hz=5) as statuses:
+                with self.assertRaises(bw.RequestRefused):
+                    next(statuses)
+
+    def test_subscribe_refuses_a_rate_that_is_not_positive(self):
+        fake = self.daemon()
+        with bw.connect(fake.path) as wrist:
+            with self.assertRaises(ValueError):
+                wrist.subscribe(hz=0)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)

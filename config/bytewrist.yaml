@@ -55,7 +55,7 @@ timeouts:
 
 ipc:
   socket: /run/bytewrist/bytewrist.sock
-  mode: 0660            # socket file mode
+  mode: 0660            # socket file mode (octal, as for chmod)
   group: ""             # socket file group ("" = the daemon's own)
   max_clients: 64
 

@@ -89,12 +89,14 @@ Expected<EncodedFrame, EncodeError> encode(const Message& message, const ModelRa
 enum class DecodeErrorKind : std::uint8_t {
   standard_frame,       // 11-bit identifier: not the private protocol (MIT protocol?)
   wrong_length,         // DLC other than 8
+  invalid_identifier,   // bits above bit 28 set: not a 29-bit identifier
   unknown_type,         // a communication type this codec does not know
   wrong_direction,      // e.g. a type-2 status where a request is expected
   malformed_payload,    // a command byte, magic or status value the protocol does not define
   undefined_mode,       // status mode bits = 3
   not_addressed_to_us,  // destination is another motor (emulator) or another host (controller)
   unexpected_motor,     // from a motor the controller does not drive
+  unexpected_type,      // a valid message, but not the kind asked for (decode_feedback)
 };
 
 struct DecodeError {
@@ -128,7 +130,8 @@ struct BusMotor {
 Expected<Message, DecodeError> decode_reply(const CanFrame& frame, HostId host,
                                             std::span<const BusMotor> motors);
 
-// Type 2 / 24 only (a firmware-version payload is malformed_payload here).
+// Type 2 / 24 status only: anything else, the firmware-version answer included, is
+// unexpected_type.
 Expected<Feedback, DecodeError> decode_feedback(const CanFrame& frame, const ModelRanges& ranges);
 
 }  // namespace bytewrist::robstride

@@ -1,0 +1,38 @@
+// Per-model ranges: the manuals' values (spec §5), not the official Python SDK's table, which is
+// proven wrong on hardware for RS03 and was corrected for RS05.
+#include <array>
+
+#include "bytewrist/robstride_models.hpp"
+
+namespace bytewrist::robstride {
+
+namespace {
+
+// Position full scale is ±12.57 rad on current firmware for every model (±12.5 before, §5).
+constexpr double kPosition = 12.57;
+
+constexpr std::array<ModelRanges, 8> kModels{{
+    {"EL05", kPosition, 50, 6, 500, 5},
+    {"RS00", kPosition, 33, 14, 500, 5},
+    {"RS01", kPosition, 44, 17, 500, 5},
+    {"RS02", kPosition, 44, 17, 500, 5},
+    {"RS03", kPosition, 20, 60, 5000, 100},
+    {"RS04", kPosition, 15, 120, 5000, 100},
+    {"RS05", kPosition, 50, 5.5, 500, 5},
+    {"RS06", kPosition, 50, 36, 5000, 100},
+}};
+
+}  // namespace
+
+std::span<const ModelRanges> all_models() {
+  return kModels;
+}
+
+Expected<ModelRanges, UnknownModel> find_model(std::string_view name) {
+  for (const ModelRanges& model : kModels) {
+    if (model.name == name) return model;
+  }
+  return unexpected(UnknownModel{});
+}
+
+}  // namespace bytewrist::robstride

@@ -1,0 +1,33 @@
+#include "bytewrist/robstride_scaling.hpp"
+
+#include <cmath>
+
+namespace bytewrist::robstride {
+
+namespace {
+double full_code(int bits) {
+  return static_cast<double>((1u << bits) - 1u);
+}
+}  // namespace
+
+Expected<Quantised, NonFiniteValue> float_to_uint(double x, double min, double max, int bits) {
+  if (!std::isfinite(x)) return unexpected(NonFiniteValue{});
+  Quantised q;
+  if (x > max) {
+    x = max;
+    q.clamped = true;
+  } else if (x < min) {
+    x = min;
+    q.clamped = true;
+  }
+  const double scaled = (x - min) * full_code(bits) / (max - min);
+  // Truncation as in the manual; the bound keeps rounding noise at x = max inside the field.
+  q.code = static_cast<std::uint16_t>(std::fmin(std::fmax(scaled, 0.0), full_code(bits)));
+  return q;
+}
+
+double uint_to_float(std::uint16_t u, double min, double max, int bits) {
+  return static_cast<double>(u) * (max - min) / full_code(bits) + min;
+}
+
+}  // namespace bytewrist::robstride

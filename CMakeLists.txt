@@ -63,5 +63,5 @@ if(BYTEWRIST_BENCH)
   add_subdirectory(bench)
 endif()
 
-install(FILES config/bytewrist.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/bytewrist
-        RENAME example.yaml)
+include(cmake/install.cmake)
+include(cmake/packaging.cmake)

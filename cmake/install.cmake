@@ -1,0 +1,46 @@
+# Installation layout (GNUInstallDirs, relative to CMAKE_INSTALL_PREFIX unless noted): the programs
+# in bin/ (their install() rules live next to their targets), and here the service files, the example
+# configuration, the Python client and the documentation. The .deb (cmake/packaging.cmake) installs
+# exactly this with the prefix /usr.
+
+# systemd looks for units, sysusers.d and tmpfiles.d entries under lib/ of both /usr and /usr/local;
+# these are not multiarch library directories, so they are spelled out rather than LIBDIR.
+set(BYTEWRIST_UNIT_DIR lib/systemd/system)
+set(BYTEWRIST_SYSUSERS_DIR lib/sysusers.d)
+set(BYTEWRIST_TMPFILES_DIR lib/tmpfiles.d)
+# The configuration of each wrist is machine state, read by the unit from /etc/bytewrist/%i.yaml
+# whatever the prefix: an absolute destination (under DESTDIR when one is given).
+set(BYTEWRIST_CONFIG_DIR /etc/bytewrist)
+# Debian's directory for pure-Python modules of the system python3.
+set(BYTEWRIST_PYTHON_DIR lib/python3/dist-packages)
+
+# The unit names /usr/bin/bytewristd (and /usr/share/doc), the paths of the .deb. The installed copy names the binary where
+# this install really puts it: rewritten when the rules run, so that `cmake --install --prefix P`
+# and CPack's own prefix are honoured, not the prefix the build was configured with.
+set(_unit_source ${PROJECT_SOURCE_DIR}/systemd/bytewrist@.service)
+set(_unit_built ${PROJECT_BINARY_DIR}/systemd/bytewrist@.service)
+install(CODE "
+  file(READ \"${_unit_source}\" unit)
+  string(REPLACE \"ExecStart=/usr/bin/bytewristd\"
+                 \"ExecStart=\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}/bytewristd\" unit \"\${unit}\")
+  string(REPLACE \"file:///usr/share/doc/bytewrist/\"
+                 \"file://\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DOCDIR}/\" unit \"\${unit}\")
+  file(WRITE \"${_unit_built}\" \"\${unit}\")
+")
+install(FILES ${_unit_built} DESTINATION ${BYTEWRIST_UNIT_DIR})
+install(FILES systemd/bytewrist.sysusers DESTINATION ${BYTEWRIST_SYSUSERS_DIR} RENAME bytewrist.conf)
+install(FILES systemd/bytewrist.tmpfiles DESTINATION ${BYTEWRIST_TMPFILES_DIR} RENAME bytewrist.conf)
+
+# Installing the package must not reconfigure the robot's network by itself: the .network file is
+# an example to copy into /etc/systemd/network/ (README, commissioning).
+install(FILES systemd/80-bytewrist-can.network DESTINATION ${CMAKE_INSTALL_DATADIR}/bytewrist)
+
+install(FILES config/bytewrist.yaml DESTINATION ${BYTEWRIST_CONFIG_DIR} RENAME example.yaml)
+
+install(FILES python/bytewrist_client.py DESTINATION ${BYTEWRIST_PYTHON_DIR})
+
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+file(GLOB _docs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)
+if(_docs)
+  install(FILES ${_docs} DESTINATION ${CMAKE_INSTALL_DOCDIR})
+endif()

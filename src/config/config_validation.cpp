@@ -6,7 +6,8 @@
 #include <string>
 
 #include "bytewrist/config_loader.hpp"
-#include "config/model_gain_limits.hpp"
+#include "bytewrist/geometry_validation.hpp"
+#include "bytewrist/robstride_models.hpp"
 
 namespace bytewrist {
 namespace {
@@ -62,17 +63,17 @@ Status<ConfigError> check_motors(const Config& config) {
                       "duplicates the ID " + std::to_string(motor.id) + " of motors[" +
                           std::to_string(j) + "]");
     }
-    const config_detail::ModelGainLimits* model = config_detail::find_model(motor.model);
-    BYTEWRIST_CHECK(model != nullptr, key + ".model",
+    const auto model = robstride::find_model(motor.model);
+    BYTEWRIST_CHECK(model.has_value(), key + ".model",
                     "unknown motor model \"" + motor.model +
                         "\" (known: RS00, RS01, RS02, RS03, RS04, RS05, RS06, EL05)");
     BYTEWRIST_CHECK(motor.direction == 1 || motor.direction == -1, key + ".direction",
                     "must be 1 or -1, got " + std::to_string(motor.direction));
     BYTEWRIST_CHECK(
-        std::isfinite(motor.zero_offset) && std::abs(motor.zero_offset) <= model->position_range,
+        std::isfinite(motor.zero_offset) && std::abs(motor.zero_offset) <= model->position,
         key + ".zero_offset",
-        "must lie within the " + motor.model + " position range of +-" +
-            num(model->position_range) + " rad, got " + num(motor.zero_offset));
+        "must lie within the " + motor.model + " position range of +-" + num(model->position) +
+            " rad, got " + num(motor.zero_offset));
     BYTEWRIST_CHECK(std::isfinite(motor.kp) && motor.kp >= 0.0 && motor.kp <= model->kp_max,
                     key + ".kp",
                     "must be in [0, " + num(model->kp_max) + "] (the " + motor.model +
@@ -85,7 +86,7 @@ Status<ConfigError> check_motors(const Config& config) {
   return Ok{};
 }
 
-// Eq. 1 of the paper: Rl + l2 = h / cos(atan(R1 / h)) and Rl + l1 = R2.
+// Positive lengths, a sane tolerance, then eq. 1 of the paper.
 Status<ConfigError> check_geometry(const Config& config) {
   const Geometry& g = config.geometry;
   const struct {
@@ -101,14 +102,10 @@ Status<ConfigError> check_geometry(const Config& config) {
                       config.geometry_tolerance <= 1.0,
                   "geometry.tolerance",
                   "must be in (0, 1] mm, got " + num(config.geometry_tolerance));
-  const double arc_error = g.Rl + g.l2 - g.h / std::cos(std::atan(g.R1 / g.h));
-  BYTEWRIST_CHECK(std::abs(arc_error) <= config.geometry_tolerance, "geometry",
-                  "fails eq. 1: Rl + l2 - h / cos(atan(R1/h)) = " + num(arc_error) +
-                      " mm, beyond the tolerance of " + num(config.geometry_tolerance) + " mm");
-  const double platform_error = g.Rl + g.l1 - g.R2;
-  BYTEWRIST_CHECK(std::abs(platform_error) <= config.geometry_tolerance, "geometry",
-                  "fails eq. 1: Rl + l1 - R2 = " + num(platform_error) +
-                      " mm, beyond the tolerance of " + num(config.geometry_tolerance) + " mm");
+  // Eq. 1 itself is the kinematics core's check: the model and the config agree by construction.
+  const Status<GeometryError> relations = validate_geometry(g, config.geometry_tolerance);
+  BYTEWRIST_CHECK(relations.has_value(), "geometry",
+                  relations ? std::string() : "fails eq. 1: " + relations.error().message());
   return Ok{};
 }
 

@@ -335,13 +335,12 @@ TEST(ConfigLoader, RejectsANonPositiveGeometryLength) {
 
 TEST(ConfigLoader, RejectsGeometryFailingTheArcRelationOfEquation1) {
   EXPECT_CONFIG_ERROR(with("  l2: 13.68", "  l2: 14.0"), "geometry",
-                      "fails eq. 1: Rl + l2 - h / cos(atan(R1/h)) = 0.321259 mm, beyond the "
-                      "tolerance of 0.05 mm");
+                      "fails eq. 1: Rl + l2 = h / cos(theta0): 39 != 38.6787 (tolerance 0.05 mm)");
 }
 
 TEST(ConfigLoader, RejectsGeometryFailingThePlatformRelationOfEquation1) {
   EXPECT_CONFIG_ERROR(with("  R2: 30.0", "  R2: 31.0"), "geometry",
-                      "fails eq. 1: Rl + l1 - R2 = -1 mm, beyond the tolerance of 0.05 mm");
+                      "fails eq. 1: Rl + l1 = R2: 30 != 31 (tolerance 0.05 mm)");
 }
 
 TEST(ConfigLoader, RejectsANonPositiveGeometryTolerance) {

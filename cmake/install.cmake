@@ -18,16 +18,19 @@ set(BYTEWRIST_PYTHON_DIR lib/python3/dist-packages)
 # this install really puts it: rewritten when the rules run, so that `cmake --install --prefix P`
 # and CPack's own prefix are honoured, not the prefix the build was configured with.
 set(_unit_source ${PROJECT_SOURCE_DIR}/systemd/bytewrist@.service)
-set(_unit_built ${PROJECT_BINARY_DIR}/systemd/bytewrist@.service)
+# Staged under a name of its own per destination, so installs running side by side (the tests run
+# cpack and cmake --install at the same time) never write each other's copy.
 install(CODE "
   file(READ \"${_unit_source}\" unit)
   string(REPLACE \"ExecStart=/usr/bin/bytewristd\"
                  \"ExecStart=\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}/bytewristd\" unit \"\${unit}\")
   string(REPLACE \"file:///usr/share/doc/bytewrist/\"
                  \"file://\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DOCDIR}/\" unit \"\${unit}\")
-  file(WRITE \"${_unit_built}\" \"\${unit}\")
+  string(MD5 staging \"\$ENV{DESTDIR}|\${CMAKE_INSTALL_PREFIX}\")
+  set(staged \"${PROJECT_BINARY_DIR}/systemd/\${staging}/bytewrist@.service\")
+  file(WRITE \"\${staged}\" \"\${unit}\")
+  file(INSTALL DESTINATION \"\${CMAKE_INSTALL_PREFIX}/${BYTEWRIST_UNIT_DIR}\" TYPE FILE FILES \"\${staged}\")
 ")
-install(FILES ${_unit_built} DESTINATION ${BYTEWRIST_UNIT_DIR})
 install(FILES systemd/bytewrist.sysusers DESTINATION ${BYTEWRIST_SYSUSERS_DIR} RENAME bytewrist.conf)
 install(FILES systemd/bytewrist.tmpfiles DESTINATION ${BYTEWRIST_TMPFILES_DIR} RENAME bytewrist.conf)
 

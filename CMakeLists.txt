@@ -47,8 +47,9 @@ bytewrist_module(can DEPS bytewrist_robstride)
 bytewrist_module(config DEPS bytewrist_kinematics bytewrist_robstride yaml-cpp)
 bytewrist_module(control DEPS bytewrist_kinematics bytewrist_robstride)
 bytewrist_module(ipc DEPS nlohmann_json::nlohmann_json Threads::Threads)
-bytewrist_module(daemon DEPS bytewrist_config bytewrist_control bytewrist_can bytewrist_ipc
-                 spdlog::spdlog PkgConfig::SYSTEMD Threads::Threads)
+bytewrist_module(loop DEPS Threads::Threads)
+bytewrist_module(daemon DEPS bytewrist_config bytewrist_control bytewrist_loop bytewrist_can
+                 bytewrist_ipc spdlog::spdlog PkgConfig::SYSTEMD Threads::Threads)
 add_library(bytewrist INTERFACE)
 target_link_libraries(bytewrist INTERFACE ${BYTEWRIST_MODULES})
 

@@ -1,0 +1,173 @@
+#include "bytewrist/controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "bytewrist/orientation.hpp"
+
+namespace bytewrist {
+
+std::string CycleError::message() const {
+  const std::string which = motor >= 0 ? " (motor " + std::to_string(motor + 1) + ")" : "";
+  switch (code) {
+    case CycleErrc::kIkFailed:
+      return "no IK solution for the shaped pose: " + kinematics.message();
+    case CycleErrc::kFeedForward:
+      return "velocity feed-forward failed: " + kinematics.message();
+    case CycleErrc::kNonFinite:
+      return "guard: a command is not finite" + which;
+    case CycleErrc::kOutsideLimit:
+      return "guard: the commanded tilt is outside the workspace limit";
+    case CycleErrc::kMotorOutOfRange:
+      return "guard: a motor position is beyond the model's encodable range" + which;
+  }
+  return "cycle error";
+}
+
+std::string PlausibilityError::message() const {
+  switch (code) {
+    case PlausibilityErrc::kNoSolution:
+      return "the measured motor positions give no pose: " + kinematics.message();
+    case PlausibilityErrc::kOutsideWorkspace:
+      return "the measured pose is outside the workspace limit (tilt " + std::to_string(value) +
+             " rad)";
+    case PlausibilityErrc::kNearSingularity:
+      return "the measured pose is too close to a singularity (1/cond " + std::to_string(value) +
+             ")";
+  }
+  return "implausible measured pose";
+}
+
+Expected<Controller, ControllerSetupError> Controller::create(const Config& config) {
+  auto kinematics = Kinematics::create(config.geometry, config.geometry_tolerance);
+  if (!kinematics) return unexpected(ControllerSetupError{kinematics.error().message()});
+  std::array<int, 3> direction{};
+  std::array<double, 3> offset{};
+  std::array<robstride::ModelRanges, 3> ranges{};
+  for (int i = 0; i < 3; ++i) {
+    direction[i] = config.motors[i].direction;
+    offset[i] = config.motors[i].zero_offset;
+    auto model = robstride::find_model(config.motors[i].model);
+    if (!model) {
+      return unexpected(ControllerSetupError{"motors[" + std::to_string(i) +
+                                             "].model: " + std::string(model.error().message())});
+    }
+    ranges[i] = *model;
+  }
+  auto actuation = ActuationMap::create(config.actuation, direction, offset);
+  if (!actuation) return unexpected(ControllerSetupError{actuation.error().message()});
+  auto workspace = Workspace::create(config.workspace.radius, config.workspace.margin);
+  if (!workspace) return unexpected(ControllerSetupError{workspace.error().message()});
+  return Controller(config, *kinematics, *actuation, *workspace, ranges);
+}
+
+Controller::Controller(const Config& config, Kinematics kinematics, ActuationMap actuation,
+                       Workspace workspace, std::array<robstride::ModelRanges, 3> ranges)
+    : motors_(config.motors),
+      kinematics_(std::move(kinematics)),
+      actuation_(std::move(actuation)),
+      workspace_(workspace),
+      ranges_(ranges),
+      shaper_(ShapingLimits{config.limits.max_velocity, config.limits.max_acceleration}) {}
+
+Expected<MeasuredPose, PlausibilityError> Controller::measure(
+    const Eigen::Vector3d& motor_positions) noexcept {
+  MeasuredPose pose;
+  pose.motor = motor_positions;
+  pose.theta = actuation_.theta_from_motor(motor_positions);
+  auto fk =
+      measured_ ? kinematics_.forward(pose.theta, measured_->fk) : kinematics_.forward(pose.theta);
+  if (!fk && measured_) fk = kinematics_.forward(pose.theta);
+  if (!fk) return unexpected(PlausibilityError{PlausibilityErrc::kNoSolution, fk.error(), 0.0});
+  pose.fk = *fk;
+  const double tilt = std::hypot(pose.fk.rpy[0], pose.fk.rpy[1]);
+  if (tilt >= workspace_.radius() + kMeasuredTiltTolerance) {
+    return unexpected(PlausibilityError{PlausibilityErrc::kOutsideWorkspace, {}, tilt});
+  }
+  if (pose.fk.conditioning < kMinConditioning) {
+    return unexpected(
+        PlausibilityError{PlausibilityErrc::kNearSingularity, {}, pose.fk.conditioning});
+  }
+  measured_ = pose;
+  return pose;
+}
+
+bool Controller::start_from_measured() noexcept {
+  if (!measured_) return false;
+  shaper_.reset(measured_->fk.rpy);
+  theta_ref_ = measured_->theta;
+  last_.reset();
+  return true;
+}
+
+Expected<CycleCommand, CycleError> Controller::step(const Eigen::Vector3d& target,
+                                                    double dt) noexcept {
+  const auto clamped = clamp_setpoint(workspace_, target);
+  const Eigen::Vector3d goal = clamped ? clamped->rpy : shaper_.pose();
+  const Eigen::Vector3d shaped = shaper_.step(goal, dt);
+
+  CycleCommand out;
+  // The shaper moves in straight lines between points of the disk, but with the acceleration
+  // limit a turning path may bow outwards: project the shaped pose too.
+  const auto inside = workspace_.project(shaped);
+  if (!inside) return unexpected(CycleError{CycleErrc::kNonFinite, -1, {}});
+  out.rpy = *inside;
+  out.rpy_rate = shaper_.rate();
+
+  const auto ik = kinematics_.inverse(out.rpy, theta_ref_);
+  if (!ik) return unexpected(CycleError{CycleErrc::kIkFailed, -1, ik.error()});
+  out.theta = ik->theta;
+  const auto theta_rate =
+      kinematics_.theta_rate_from_rpy_rate(out.theta, rotation_from_rpy(out.rpy), out.rpy_rate);
+  if (!theta_rate) return unexpected(CycleError{CycleErrc::kFeedForward, -1, theta_rate.error()});
+
+  const Eigen::Vector3d motor = actuation_.motor_from_theta(out.theta);
+  const Eigen::Vector3d motor_velocity = actuation_.motor_velocity_from_theta_rate(*theta_rate);
+  for (int i = 0; i < 3; ++i) {
+    robstride::OperationCommand& c = out.motors[i];
+    c.position = motor[i];
+    // Feed-forward only: saturating it at the model's range is safe, the position decides.
+    c.velocity = std::clamp(motor_velocity[i], -ranges_[i].velocity, ranges_[i].velocity);
+    c.kp = motors_[i].kp;
+    c.kd = motors_[i].kd;
+    c.torque = 0.0;
+  }
+  if (auto ok = guard(out); !ok) return unexpected(ok.error());
+  theta_ref_ = out.theta;
+  last_ = out;
+  return out;
+}
+
+Status<CycleError> Controller::guard(const CycleCommand& command) const noexcept {
+  if (!command.rpy.allFinite() || !command.theta.allFinite()) {
+    return unexpected(CycleError{CycleErrc::kNonFinite, -1, {}});
+  }
+  if (!workspace_.contains(command.rpy)) {
+    return unexpected(CycleError{CycleErrc::kOutsideLimit, -1, {}});
+  }
+  for (int i = 0; i < 3; ++i) {
+    const robstride::OperationCommand& c = command.motors[i];
+    if (!std::isfinite(c.position) || !std::isfinite(c.velocity) || !std::isfinite(c.kp) ||
+        !std::isfinite(c.kd)) {
+      return unexpected(CycleError{CycleErrc::kNonFinite, i, {}});
+    }
+    if (std::abs(c.position) > ranges_[i].position) {
+      return unexpected(CycleError{CycleErrc::kMotorOutOfRange, i, {}});
+    }
+  }
+  return Ok{};
+}
+
+std::array<robstride::OperationCommand, 3> Controller::damping_command() const noexcept {
+  std::array<robstride::OperationCommand, 3> out{};
+  for (int i = 0; i < 3; ++i) {
+    out[i].position = last_ ? last_->motors[i].position : (measured_ ? measured_->motor[i] : 0.0);
+    out[i].velocity = 0.0;
+    out[i].kp = 0.0;
+    out[i].kd = motors_[i].kd;
+    out[i].torque = 0.0;
+  }
+  return out;
+}
+
+}  // namespace bytewrist

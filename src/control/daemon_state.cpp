@@ -1,0 +1,74 @@
+#include "bytewrist/daemon_state.hpp"
+
+namespace bytewrist {
+
+std::string_view to_string(DaemonState state) {
+  switch (state) {
+    case DaemonState::starting:
+      return "starting";
+    case DaemonState::ready:
+      return "ready";
+    case DaemonState::enabling:
+      return "enabling";
+    case DaemonState::enabled:
+      return "enabled";
+    case DaemonState::fault:
+      return "fault";
+    case DaemonState::stopping:
+      return "stopping";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(Request request) {
+  switch (request) {
+    case Request::none:
+      return "none";
+    case Request::enable:
+      return "enable";
+    case Request::disable:
+      return "disable";
+    case Request::clear_fault:
+      return "clear_fault";
+    case Request::set:
+      return "set";
+    case Request::shutdown:
+      return "shutdown";
+  }
+  return "unknown";
+}
+
+Verdict judge(DaemonState state, Request request) noexcept {
+  using S = DaemonState;
+  if (request == Request::none) return Verdict::already;
+  if (state == S::stopping)
+    return request == Request::shutdown ? Verdict::already : Verdict::refused;
+  if (request == Request::shutdown) return Verdict::accepted;
+  if (state == S::starting) return Verdict::refused;
+  switch (request) {
+    case Request::enable:
+      if (state == S::ready) return Verdict::accepted;
+      return state == S::fault ? Verdict::refused : Verdict::already;
+    case Request::disable:
+      if (state == S::enabling || state == S::enabled) return Verdict::accepted;
+      return Verdict::already;  // ready or fault: the motors are already stopped
+    case Request::clear_fault:
+      return state == S::fault ? Verdict::accepted : Verdict::already;
+    case Request::set:
+      // Stored in ready too (applied after the next enable only if newer than it); never in fault.
+      return state == S::fault ? Verdict::refused : Verdict::accepted;
+    default:
+      return Verdict::refused;
+  }
+}
+
+std::string_view refusal_reason(DaemonState state, Request request) noexcept {
+  if (state == DaemonState::stopping) return "the daemon is shutting down";
+  if (state == DaemonState::starting) return "start-up has not finished";
+  if (state == DaemonState::fault && (request == Request::enable || request == Request::set)) {
+    return "a fault is latched; clear_fault first";
+  }
+  return "not accepted in this state";
+}
+
+}  // namespace bytewrist

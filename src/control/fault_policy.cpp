@@ -1,0 +1,123 @@
+#include "bytewrist/fault_policy.hpp"
+
+#include <bit>
+
+#include "bytewrist/robstride_faults.hpp"
+
+namespace bytewrist {
+
+std::string_view to_string(FaultKind kind) {
+  switch (kind) {
+    case FaultKind::motor_fault_bits:
+      return "motor_fault_bits";
+    case FaultKind::motor_silent:
+      return "motor_silent";
+    case FaultKind::replies_missing:
+      return "replies_missing";
+    case FaultKind::left_run_mode:
+      return "left_run_mode";
+    case FaultKind::enable_failed:
+      return "enable_failed";
+    case FaultKind::kinematic_inconsistency:
+      return "kinematic_inconsistency";
+    case FaultKind::command_guard:
+      return "command_guard";
+    case FaultKind::bus_off:
+      return "bus_off";
+    case FaultKind::interface_lost:
+      return "interface_lost";
+  }
+  return "unknown";
+}
+
+namespace {
+
+std::string bit_names(std::span<const robstride::NamedBit> table, std::uint32_t bits) {
+  std::string out;
+  for (std::uint32_t bit = 0; bit < 32; ++bit) {
+    const std::uint32_t mask = 1u << bit;
+    if ((bits & mask) == 0) continue;
+    if (!out.empty()) out += ",";
+    out += robstride::bit_name(table, mask);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string FaultReason::describe(const std::array<int, 3>& motor_ids) const {
+  std::string out(to_string(kind));
+  if (motor >= 0 && motor < 3) {
+    out +=
+        ": motor " + std::to_string(motor + 1) + " (id " + std::to_string(motor_ids[motor]) + ")";
+  }
+  if (kind == FaultKind::motor_fault_bits && bits != 0) {
+    // Status bits fit in 6 bits; anything wider came from a type-21 fault word.
+    const bool status = bits <= robstride::status_fault::all;
+    out += status ? " status faults " : " fault word ";
+    out +=
+        bit_names(status ? robstride::status_fault_names() : robstride::fault_word_names(), bits);
+  }
+  return out;
+}
+
+void record_reply(MotorObservation& motor, bool answered) noexcept {
+  motor.recent_misses = (motor.recent_misses << 1) | (answered ? 0u : 1u);
+  if (answered) {
+    motor.misses_in_a_row = 0;
+  } else {
+    ++motor.misses_in_a_row;
+    ++motor.total_misses;
+  }
+}
+
+std::optional<FaultReason> check_motors(const MotorObservations& motors, BusHealth bus,
+                                        const FaultLimits& limits, std::int64_t now_ns) noexcept {
+  if (bus == BusHealth::interface_lost)
+    return FaultReason{FaultKind::interface_lost, -1, 0, now_ns};
+  if (bus == BusHealth::bus_off) return FaultReason{FaultKind::bus_off, -1, 0, now_ns};
+  for (int i = 0; i < 3; ++i) {
+    const MotorObservation& m = motors[i];
+    if (m.status_faults != 0)
+      return FaultReason{FaultKind::motor_fault_bits, i, m.status_faults, now_ns};
+    if (m.fault_word != 0) return FaultReason{FaultKind::motor_fault_bits, i, m.fault_word, now_ns};
+  }
+  for (int i = 0; i < 3; ++i) {
+    const MotorObservation& m = motors[i];
+    if (!m.seen || now_ns - m.last_feedback_ns > limits.feedback_timeout_ns) {
+      return FaultReason{FaultKind::motor_silent, i, 0, now_ns};
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    const MotorObservation& m = motors[i];
+    if (m.misses_in_a_row > limits.max_misses_in_a_row ||
+        static_cast<std::uint32_t>(std::popcount(m.recent_misses)) > limits.max_recent_misses) {
+      return FaultReason{FaultKind::replies_missing, i, 0, now_ns};
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<FaultReason> check_run_mode(const MotorObservations& motors,
+                                          std::int64_t now_ns) noexcept {
+  for (int i = 0; i < 3; ++i) {
+    if (motors[i].mode != robstride::MotorMode::run) {
+      return FaultReason{FaultKind::left_run_mode, i, 0, now_ns};
+    }
+  }
+  return std::nullopt;
+}
+
+bool FaultLatch::latch(const FaultReason& reason) noexcept {
+  if (reason_) return false;
+  reason_ = reason;
+  return true;
+}
+
+bool FaultLatch::clear(const std::optional<FaultReason>& still) noexcept {
+  if (still) return false;
+  reason_.reset();
+  return true;
+}
+
+}  // namespace bytewrist

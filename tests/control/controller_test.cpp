@@ -1,0 +1,161 @@
+#include "bytewrist/controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace bytewrist {
+namespace {
+
+constexpr double kDt = 0.002;
+
+Config make_config() {
+  Config config;
+  for (int i = 0; i < 3; ++i) {
+    config.motors[i].id = i + 1;
+    config.motors[i].kp = 20.0 + i;
+    config.motors[i].kd = 0.4 + 0.1 * i;
+  }
+  return config;
+}
+
+// The motor positions the nested default mapping gives for a pose.
+Eigen::Vector3d motors_at(const Eigen::Vector3d& rpy) {
+  const auto kinematics = Kinematics::create(Geometry{}, 0.05);
+  const auto ik = kinematics->inverse(rpy);
+  return ActuationMap::nested().motor_from_theta(ik->theta);
+}
+
+Controller started_at(const Eigen::Vector3d& rpy) {
+  auto controller = *Controller::create(make_config());
+  EXPECT_TRUE(controller.measure(motors_at(rpy)));
+  EXPECT_TRUE(controller.start_from_measured());
+  return controller;
+}
+
+TEST(Controller, MeasuresThePoseOfTheMotorPositions) {
+  auto controller = *Controller::create(make_config());
+  const auto pose = controller.measure(motors_at(Eigen::Vector3d(0.3, -0.2, 0.4)));
+  ASSERT_TRUE(pose);
+  EXPECT_LT((pose->fk.rpy - Eigen::Vector3d(0.3, -0.2, 0.4)).norm(), 1e-9);
+}
+
+TEST(Controller, FirstCommandAfterStartEqualsTheMeasuredPose) {
+  const Eigen::Vector3d measured(0.25, 0.3, -0.6);
+  auto controller = started_at(measured);
+  // Even with a far target, the first command is the measured pose (the shaper starts at rest).
+  const auto command = controller.step(Eigen::Vector3d(-0.5, -0.4, 2.0), kDt);
+  ASSERT_TRUE(command);
+  const Eigen::Vector3d motors = motors_at(measured);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(command->motors[i].position, motors[i], 40.0 * kDt * kDt) << "motor " << i;
+  }
+}
+
+TEST(Controller, HoldsTheMeasuredPoseExactlyWhenTheTargetIsThere) {
+  const Eigen::Vector3d measured(0.25, 0.3, -0.6);
+  auto controller = started_at(measured);
+  const auto command = controller.step(measured, kDt);
+  ASSERT_TRUE(command);
+  const Eigen::Vector3d motors = motors_at(measured);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(command->motors[i].position, motors[i], 1e-9);
+}
+
+TEST(Controller, RefusesToStartWithoutAMeasurement) {
+  auto controller = *Controller::create(make_config());
+  EXPECT_FALSE(controller.start_from_measured());
+}
+
+TEST(Controller, KeepsEveryCommandInsideTheWorkspaceForATargetOutsideIt) {
+  auto controller = started_at(Eigen::Vector3d::Zero());
+  for (int i = 0; i < 1000; ++i) {
+    const auto command = controller.step(Eigen::Vector3d(5.0, -3.0, 0.0), kDt);
+    ASSERT_TRUE(command);
+    ASSERT_LT(std::hypot(command->rpy[0], command->rpy[1]), 0.7 - 0.02 + 1e-12);
+  }
+  EXPECT_NEAR(std::hypot(controller.shaped_pose()[0], controller.shaped_pose()[1]), 0.68, 1e-9);
+}
+
+TEST(Controller, HoldsThePoseForANonFiniteTarget) {
+  auto controller = started_at(Eigen::Vector3d(0.1, 0.1, 0.0));
+  const auto command = controller.step(Eigen::Vector3d(std::nan(""), 0.0, 0.0), kDt);
+  ASSERT_TRUE(command);
+  EXPECT_LT((command->rpy - Eigen::Vector3d(0.1, 0.1, 0.0)).norm(), 1e-12);
+}
+
+TEST(Controller, UsesTheConfiguredGainsPerMotor) {
+  auto controller = started_at(Eigen::Vector3d::Zero());
+  const auto command = controller.step(Eigen::Vector3d::Zero(), kDt);
+  ASSERT_TRUE(command);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_DOUBLE_EQ(command->motors[i].kp, 20.0 + i);
+    EXPECT_DOUBLE_EQ(command->motors[i].kd, 0.4 + 0.1 * i);
+    EXPECT_DOUBLE_EQ(command->motors[i].torque, 0.0);
+  }
+}
+
+TEST(Controller, FeedsTheYawRateForwardToMotorOne) {
+  auto controller = started_at(Eigen::Vector3d::Zero());
+  Expected<CycleCommand, CycleError> command = controller.step(Eigen::Vector3d(0, 0, 3.0), kDt);
+  for (int i = 0; i < 200; ++i) command = controller.step(Eigen::Vector3d(0, 0, 3.0), kDt);
+  ASSERT_TRUE(command);
+  // Pure yaw turns all linkages together: theta_dot = yaw rate, so only stage 1 moves.
+  EXPECT_NEAR(command->motors[0].velocity, command->rpy_rate[2], 1e-9);
+  EXPECT_GT(command->motors[0].velocity, 1.0);
+  EXPECT_NEAR(command->motors[1].velocity, 0.0, 1e-9);
+  EXPECT_NEAR(command->motors[2].velocity, 0.0, 1e-9);
+}
+
+TEST(Controller, CrossingYawPiDoesNotSpinMotorOne) {
+  auto controller = started_at(Eigen::Vector3d(0.0, 0.0, 3.1));
+  double previous = controller.step(Eigen::Vector3d(0.0, 0.0, 3.1), kDt)->motors[0].position;
+  for (int i = 0; i < 500; ++i) {
+    const auto command = controller.step(Eigen::Vector3d(0.0, 0.0, -3.0), kDt);
+    ASSERT_TRUE(command);
+    ASSERT_LT(std::abs(command->motors[0].position - previous), 0.01) << "step " << i;
+    previous = command->motors[0].position;
+  }
+  EXPECT_NEAR(previous, 2.0 * std::numbers::pi - 3.0, 1e-6);
+}
+
+TEST(Controller, RefusesAMeasuredPoseOutsideTheWorkspace) {
+  auto controller = *Controller::create(make_config());
+  const auto pose = controller.measure(motors_at(Eigen::Vector3d(0.8, 0.0, 0.0)));
+  ASSERT_FALSE(pose);
+  EXPECT_EQ(pose.error().code, PlausibilityErrc::kOutsideWorkspace);
+}
+
+TEST(Controller, RefusesMotorPositionsThatGiveNoPose) {
+  auto controller = *Controller::create(make_config());
+  EXPECT_FALSE(controller.measure(Eigen::Vector3d(0.0, 2.5, -2.5)));
+}
+
+TEST(Controller, RefusesNonFiniteMotorPositions) {
+  auto controller = *Controller::create(make_config());
+  EXPECT_FALSE(controller.measure(Eigen::Vector3d(std::nan(""), 0.0, 0.0)));
+}
+
+TEST(Controller, DampingCommandHasNoStiffnessAndTheConfiguredDamping) {
+  auto controller = started_at(Eigen::Vector3d(0.2, 0.0, 0.0));
+  controller.step(Eigen::Vector3d(0.2, 0.0, 0.0), kDt);
+  const auto damping = controller.damping_command();
+  const Eigen::Vector3d motors = motors_at(Eigen::Vector3d(0.2, 0.0, 0.0));
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_DOUBLE_EQ(damping[i].kp, 0.0);
+    EXPECT_DOUBLE_EQ(damping[i].kd, 0.4 + 0.1 * i);
+    EXPECT_DOUBLE_EQ(damping[i].velocity, 0.0);
+    EXPECT_NEAR(damping[i].position, motors[i], 1e-9);
+  }
+}
+
+TEST(Controller, RejectsAnUnknownMotorModel) {
+  Config config = make_config();
+  config.motors[1].model = "RS99";
+  const auto controller = Controller::create(config);
+  ASSERT_FALSE(controller);
+  EXPECT_NE(controller.error().message.find("motors[1].model"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace bytewrist

@@ -1,0 +1,56 @@
+#include "bytewrist/daemon_state.hpp"
+
+#include <gtest/gtest.h>
+
+namespace bytewrist {
+namespace {
+
+TEST(DaemonState, AcceptsEnableOnlyWhenReady) {
+  EXPECT_EQ(judge(DaemonState::ready, Request::enable), Verdict::accepted);
+  EXPECT_EQ(judge(DaemonState::enabled, Request::enable), Verdict::already);
+  EXPECT_EQ(judge(DaemonState::starting, Request::enable), Verdict::refused);
+}
+
+TEST(DaemonState, RefusesEnableWhileAFaultIsLatched) {
+  EXPECT_EQ(judge(DaemonState::fault, Request::enable), Verdict::refused);
+  EXPECT_NE(refusal_reason(DaemonState::fault, Request::enable).find("clear_fault"),
+            std::string_view::npos);
+}
+
+TEST(DaemonState, RefusesSetpointsWhileAFaultIsLatched) {
+  EXPECT_EQ(judge(DaemonState::fault, Request::set), Verdict::refused);
+}
+
+TEST(DaemonState, AcceptsSetpointsWhenReadyOrEnabled) {
+  EXPECT_EQ(judge(DaemonState::ready, Request::set), Verdict::accepted);
+  EXPECT_EQ(judge(DaemonState::enabling, Request::set), Verdict::accepted);
+  EXPECT_EQ(judge(DaemonState::enabled, Request::set), Verdict::accepted);
+}
+
+TEST(DaemonState, AcceptsDisableWhileEnablingOrEnabled) {
+  EXPECT_EQ(judge(DaemonState::enabling, Request::disable), Verdict::accepted);
+  EXPECT_EQ(judge(DaemonState::enabled, Request::disable), Verdict::accepted);
+  EXPECT_EQ(judge(DaemonState::ready, Request::disable), Verdict::already);
+}
+
+TEST(DaemonState, AcceptsClearFaultOnlyInFault) {
+  EXPECT_EQ(judge(DaemonState::fault, Request::clear_fault), Verdict::accepted);
+  EXPECT_EQ(judge(DaemonState::ready, Request::clear_fault), Verdict::already);
+}
+
+TEST(DaemonState, RefusesEverythingButShutdownWhileStopping) {
+  for (Request r : {Request::enable, Request::disable, Request::clear_fault, Request::set}) {
+    EXPECT_EQ(judge(DaemonState::stopping, r), Verdict::refused) << to_string(r);
+  }
+  EXPECT_EQ(judge(DaemonState::stopping, Request::shutdown), Verdict::already);
+}
+
+TEST(DaemonState, AcceptsShutdownFromEveryOtherState) {
+  for (DaemonState s : {DaemonState::starting, DaemonState::ready, DaemonState::enabling,
+                        DaemonState::enabled, DaemonState::fault}) {
+    EXPECT_EQ(judge(s, Request::shutdown), Verdict::accepted) << to_string(s);
+  }
+}
+
+}  // namespace
+}  // namespace bytewrist

@@ -1,0 +1,148 @@
+#include "bytewrist/fault_policy.hpp"
+
+#include <gtest/gtest.h>
+
+#include "bytewrist/robstride_faults.hpp"
+
+namespace bytewrist {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+constexpr FaultLimits kLimits{20 * kMs, 5, 16};
+
+MotorObservations healthy(std::int64_t now) {
+  MotorObservations motors{};
+  for (auto& m : motors) {
+    m.seen = true;
+    m.last_feedback_ns = now;
+    m.mode = robstride::MotorMode::run;
+  }
+  return motors;
+}
+
+TEST(FaultPolicy, FindsNothingWhenAllMotorsAnswerWithoutFaults) {
+  EXPECT_FALSE(check_motors(healthy(100 * kMs), BusHealth::ok, kLimits, 100 * kMs));
+}
+
+TEST(FaultPolicy, LatchesStatusFaultBitsOfOneMotorWithItsIndex) {
+  auto motors = healthy(0);
+  motors[1].status_faults = robstride::status_fault::over_temperature;
+  const auto fault = check_motors(motors, BusHealth::ok, kLimits, 0);
+  ASSERT_TRUE(fault);
+  EXPECT_EQ(fault->kind, FaultKind::motor_fault_bits);
+  EXPECT_EQ(fault->motor, 1);
+  EXPECT_EQ(fault->bits, robstride::status_fault::over_temperature);
+}
+
+TEST(FaultPolicy, LatchesATypeTwentyOneFaultWord) {
+  auto motors = healthy(0);
+  motors[2].fault_word = robstride::fault_word::driver_chip;
+  const auto fault = check_motors(motors, BusHealth::ok, kLimits, 0);
+  ASSERT_TRUE(fault);
+  EXPECT_EQ(fault->kind, FaultKind::motor_fault_bits);
+  EXPECT_EQ(fault->motor, 2);
+}
+
+TEST(FaultPolicy, DeclaresAMotorSilentPastTheFeedbackTimeout) {
+  auto motors = healthy(0);
+  motors[0].last_feedback_ns = 0;
+  motors[1].last_feedback_ns = 30 * kMs;
+  motors[2].last_feedback_ns = 30 * kMs;
+  const auto fault = check_motors(motors, BusHealth::ok, kLimits, 30 * kMs);
+  ASSERT_TRUE(fault);
+  EXPECT_EQ(fault->kind, FaultKind::motor_silent);
+  EXPECT_EQ(fault->motor, 0);
+}
+
+TEST(FaultPolicy, ToleratesFeedbackJustInsideTheTimeout) {
+  EXPECT_FALSE(check_motors(healthy(0), BusHealth::ok, kLimits, 20 * kMs));
+}
+
+TEST(FaultPolicy, DeclaresAMotorNeverHeardFromSilent) {
+  auto motors = healthy(0);
+  motors[2].seen = false;
+  const auto fault = check_motors(motors, BusHealth::ok, kLimits, 0);
+  ASSERT_TRUE(fault);
+  EXPECT_EQ(fault->kind, FaultKind::motor_silent);
+  EXPECT_EQ(fault->motor, 2);
+}
+
+TEST(FaultPolicy, LatchesRepliesMissingAfterTooManyInARow) {
+  auto motors = healthy(0);
+  for (int i = 0; i < 6; ++i) record_reply(motors[1], false);
+  const auto fault = check_motors(motors, BusHealth::ok, kLimits, 0);
+  ASSERT_TRUE(fault);
+  EXPECT_EQ(fault->kind, FaultKind::replies_missing);
+  EXPECT_EQ(fault->motor, 1);
+}
+
+TEST(FaultPolicy, LatchesRepliesMissingWhenTooManyOfTheRecentWindowAreLost) {
+  auto motors = healthy(0);
+  // Every other reply lost: never many in a row, but half the window.
+  for (int i = 0; i < 64; ++i) record_reply(motors[0], i % 2 == 0);
+  EXPECT_LE(motors[0].misses_in_a_row, 1u);
+  const auto fault = check_motors(motors, BusHealth::ok, kLimits, 0);
+  ASSERT_TRUE(fault);
+  EXPECT_EQ(fault->kind, FaultKind::replies_missing);
+}
+
+TEST(FaultPolicy, ToleratesAnOccasionalLostReply) {
+  auto motors = healthy(0);
+  for (int i = 0; i < 64; ++i) record_reply(motors[0], i % 16 != 0);
+  EXPECT_FALSE(check_motors(motors, BusHealth::ok, kLimits, 0));
+  EXPECT_EQ(motors[0].total_misses, 4u);
+}
+
+TEST(FaultPolicy, TreatsBusOffAsAFault) {
+  const auto fault = check_motors(healthy(0), BusHealth::bus_off, kLimits, 0);
+  ASSERT_TRUE(fault);
+  EXPECT_EQ(fault->kind, FaultKind::bus_off);
+}
+
+TEST(FaultPolicy, TreatsInterfaceLossAsAFault) {
+  const auto fault = check_motors(healthy(0), BusHealth::interface_lost, kLimits, 0);
+  ASSERT_TRUE(fault);
+  EXPECT_EQ(fault->kind, FaultKind::interface_lost);
+}
+
+TEST(FaultPolicy, DetectsAMotorThatLeftRunMode) {
+  auto motors = healthy(0);
+  motors[2].mode = robstride::MotorMode::reset;
+  const auto fault = check_run_mode(motors, 0);
+  ASSERT_TRUE(fault);
+  EXPECT_EQ(fault->kind, FaultKind::left_run_mode);
+  EXPECT_EQ(fault->motor, 2);
+}
+
+TEST(FaultLatch, KeepsTheFirstReason) {
+  FaultLatch latch;
+  EXPECT_TRUE(latch.latch(FaultReason{FaultKind::motor_silent, 0, 0, 1}));
+  EXPECT_FALSE(latch.latch(FaultReason{FaultKind::bus_off, -1, 0, 2}));
+  ASSERT_TRUE(latch.reason());
+  EXPECT_EQ(latch.reason()->kind, FaultKind::motor_silent);
+}
+
+TEST(FaultLatch, RefusesToClearWhileTheCauseRemains) {
+  FaultLatch latch;
+  latch.latch(FaultReason{FaultKind::motor_silent, 0, 0, 1});
+  EXPECT_FALSE(latch.clear(FaultReason{FaultKind::motor_silent, 0, 0, 5}));
+  EXPECT_TRUE(latch.latched());
+}
+
+TEST(FaultLatch, ClearsOnceTheCauseIsGone) {
+  FaultLatch latch;
+  latch.latch(FaultReason{FaultKind::motor_silent, 0, 0, 1});
+  EXPECT_TRUE(latch.clear(std::nullopt));
+  EXPECT_FALSE(latch.latched());
+}
+
+TEST(FaultReason, DescribesTheMotorAndNamesItsFaultBits) {
+  const FaultReason reason{FaultKind::motor_fault_bits, 1,
+                           robstride::status_fault::over_temperature, 0};
+  const std::string text = reason.describe({11, 12, 13});
+  EXPECT_NE(text.find("motor 2 (id 12)"), std::string::npos) << text;
+  EXPECT_NE(text.find("over_temperature"), std::string::npos) << text;
+}
+
+}  // namespace
+}  // namespace bytewrist

@@ -1,0 +1,153 @@
+#include "bytewrist/shaping.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace bytewrist {
+namespace {
+
+Workspace make_workspace() {
+  return *Workspace::create(0.7, 0.02);
+}
+
+TEST(ClampSetpoint, LeavesASetpointInsideTheWorkspaceUnchanged) {
+  const auto out = clamp_setpoint(make_workspace(), Eigen::Vector3d(0.1, -0.2, 1.0));
+  ASSERT_TRUE(out);
+  EXPECT_FALSE(out->clamped);
+  EXPECT_EQ(out->rpy, Eigen::Vector3d(0.1, -0.2, 1.0));
+}
+
+TEST(ClampSetpoint, ClampsASetpointOutsideTheWorkspaceOntoTheLimit) {
+  const auto out = clamp_setpoint(make_workspace(), Eigen::Vector3d(0.9, 0.0, 0.5));
+  ASSERT_TRUE(out);
+  EXPECT_TRUE(out->clamped);
+  EXPECT_NEAR(out->rpy[0], 0.68, 1e-12);
+  EXPECT_DOUBLE_EQ(out->rpy[1], 0.0);
+  EXPECT_DOUBLE_EQ(out->rpy[2], 0.5);
+}
+
+TEST(ClampSetpoint, ClampsAHugeFiniteSetpointInsideTheLimit) {
+  const auto out = clamp_setpoint(make_workspace(), Eigen::Vector3d(1e300, -1e300, 0.0));
+  ASSERT_TRUE(out);
+  EXPECT_TRUE(out->clamped);
+  EXPECT_TRUE(out->rpy.allFinite());
+  EXPECT_LT(std::hypot(out->rpy[0], out->rpy[1]), 0.7);
+}
+
+TEST(ClampSetpoint, RefusesANaNAndNamesTheAxis) {
+  const auto out = clamp_setpoint(make_workspace(), Eigen::Vector3d(0.0, std::nan(""), 0.0));
+  ASSERT_FALSE(out);
+  EXPECT_EQ(out.error().axis, 1);
+  EXPECT_NE(out.error().message().find("pitch"), std::string::npos);
+}
+
+TEST(ClampSetpoint, RefusesAnInfinity) {
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(clamp_setpoint(make_workspace(), Eigen::Vector3d(0.0, 0.0, -inf)));
+}
+
+constexpr ShapingLimits kLimits{3.0, 40.0};
+constexpr double kDt = 0.002;
+
+TEST(SetpointShaper, StartsAtRestWhereItIsReset) {
+  SetpointShaper shaper(kLimits);
+  shaper.reset(Eigen::Vector3d(0.1, 0.2, 0.3));
+  EXPECT_EQ(shaper.pose(), Eigen::Vector3d(0.1, 0.2, 0.3));
+  EXPECT_TRUE(shaper.at_rest());
+}
+
+TEST(SetpointShaper, NeverExceedsTheRateLimit) {
+  SetpointShaper shaper(kLimits);
+  shaper.reset(Eigen::Vector3d::Zero());
+  for (int i = 0; i < 2000; ++i) {
+    shaper.step(Eigen::Vector3d(0.5, -0.4, 3.0), kDt);
+    ASSERT_LE(shaper.rate().norm(), kLimits.max_velocity + 1e-12) << "step " << i;
+  }
+}
+
+TEST(SetpointShaper, NeverExceedsTheAccelerationLimit) {
+  SetpointShaper shaper(kLimits);
+  shaper.reset(Eigen::Vector3d::Zero());
+  Eigen::Vector3d previous_rate = shaper.rate();
+  for (int i = 0; i < 2000; ++i) {
+    // A target that jumps around: the limiter must still respect the acceleration bound.
+    const Eigen::Vector3d target =
+        (i / 100) % 2 ? Eigen::Vector3d(0.5, 0.3, -1.0) : Eigen::Vector3d(-0.4, 0.1, 2.0);
+    shaper.step(target, kDt);
+    ASSERT_LE((shaper.rate() - previous_rate).norm() / kDt, kLimits.max_acceleration * (1 + 1e-9))
+        << "step " << i;
+    previous_rate = shaper.rate();
+  }
+}
+
+TEST(SetpointShaper, ReachesTheTargetAndComesToRest) {
+  SetpointShaper shaper(kLimits);
+  shaper.reset(Eigen::Vector3d::Zero());
+  const Eigen::Vector3d target(0.3, -0.2, 1.5);
+  for (int i = 0; i < 1000; ++i) shaper.step(target, kDt);
+  EXPECT_LT((shaper.pose() - target).norm(), 1e-12);
+  EXPECT_TRUE(shaper.at_rest());
+}
+
+TEST(SetpointShaper, MovesAllAxesAlongTheStraightLineToTheTarget) {
+  SetpointShaper shaper(kLimits);
+  shaper.reset(Eigen::Vector3d::Zero());
+  const Eigen::Vector3d target(0.4, 0.2, -0.4);
+  for (int i = 0; i < 50; ++i) {
+    shaper.step(target, kDt);
+    const Eigen::Vector3d along = target.normalized() * shaper.pose().dot(target.normalized());
+    ASSERT_LT((shaper.pose() - along).norm(), 1e-12);
+  }
+}
+
+TEST(SetpointShaper, GoesTheShortWayRoundInYaw) {
+  SetpointShaper shaper(kLimits);
+  shaper.reset(Eigen::Vector3d(0.0, 0.0, 3.0));
+  for (int i = 0; i < 1000; ++i) shaper.step(Eigen::Vector3d(0.0, 0.0, -3.0), kDt);
+  // -3 is 2pi - 6 = 0.283 rad ahead of +3, so the yaw ends at 2pi - 3, multi-turn.
+  EXPECT_NEAR(shaper.pose()[2], 2.0 * std::numbers::pi - 3.0, 1e-12);
+}
+
+TEST(SetpointShaper, IgnoresANonPositiveTimeStep) {
+  SetpointShaper shaper(kLimits);
+  shaper.reset(Eigen::Vector3d::Zero());
+  shaper.step(Eigen::Vector3d(0.5, 0.0, 0.0), 0.0);
+  shaper.step(Eigen::Vector3d(0.5, 0.0, 0.0), -1.0);
+  EXPECT_EQ(shaper.pose(), Eigen::Vector3d::Zero());
+}
+
+TEST(SetpointShaper, IgnoresANonFiniteTarget) {
+  SetpointShaper shaper(kLimits);
+  shaper.reset(Eigen::Vector3d::Zero());
+  shaper.step(Eigen::Vector3d(std::nan(""), 0.0, 0.0), kDt);
+  EXPECT_EQ(shaper.pose(), Eigen::Vector3d::Zero());
+}
+
+TEST(SetpointShaper, BrakesToAStopWhenTheTargetIsItsOwnPoseWhileMoving) {
+  SetpointShaper shaper(kLimits);
+  shaper.reset(Eigen::Vector3d::Zero());
+  for (int i = 0; i < 100; ++i) shaper.step(Eigen::Vector3d(0.0, 0.0, 5.0), kDt);
+  ASSERT_GT(shaper.rate().norm(), 1.0);
+  for (int i = 0; i < 1000; ++i) {
+    shaper.step(shaper.pose(), kDt);
+    ASSERT_TRUE(shaper.pose().allFinite());
+  }
+  EXPECT_TRUE(shaper.at_rest());
+}
+
+TEST(SetpointShaper, StoppingPoseIsWhereBrakingComesToRest) {
+  SetpointShaper shaper(kLimits);
+  shaper.reset(Eigen::Vector3d::Zero());
+  for (int i = 0; i < 100; ++i) shaper.step(Eigen::Vector3d(0.0, 0.0, 5.0), kDt);
+  const Eigen::Vector3d stop = shaper.stopping_pose();
+  EXPECT_GT(stop[2], shaper.pose()[2]);
+  for (int i = 0; i < 2000; ++i) shaper.step(stop, kDt);
+  EXPECT_TRUE(shaper.at_rest());
+  EXPECT_NEAR(shaper.pose()[2], stop[2], 1e-12);
+}
+
+}  // namespace
+}  // namespace bytewrist

@@ -1,0 +1,48 @@
+// Names of the bus states and errors, for logs, status JSON and messages.
+#include "bytewrist/can_bus.hpp"
+
+namespace bytewrist::can {
+
+std::string_view to_string(BusState state) {
+  switch (state) {
+    case BusState::ok:
+      return "ok";
+    case BusState::error_warning:
+      return "error-warning";
+    case BusState::error_passive:
+      return "error-passive";
+    case BusState::bus_off:
+      return "bus-off";
+    case BusState::restarted:
+      return "restarted";
+    case BusState::interface_down:
+      return "interface-down";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(SendError error) {
+  switch (error) {
+    case SendError::queue_full:
+      return "transmit queue full";
+    case SendError::interface_down:
+      return "interface down";
+    case SendError::io_error:
+      return "I/O error";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(ReceiveError error) {
+  switch (error) {
+    case ReceiveError::timed_out:
+      return "timed out";
+    case ReceiveError::interface_down:
+      return "interface down";
+    case ReceiveError::io_error:
+      return "I/O error";
+  }
+  return "unknown";
+}
+
+}  // namespace bytewrist::can

@@ -1,0 +1,216 @@
+// bytewrist-emu --config FILE [--iface IF]: one emulated RobStride motor for each motor of the
+// config, on a SocketCAN interface, in the foreground until SIGTERM/SIGINT; logs to stderr.
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "bytewrist/config_loader.hpp"
+#include "bytewrist/robstride_frame_text.hpp"
+#include "bytewrist/robstride_models.hpp"
+#include "bytewrist/socketcan_bus.hpp"
+#include "emulator.hpp"
+
+namespace {
+
+using bytewrist::can::MonotonicClock;
+using bytewrist::can::MonotonicTime;
+namespace emu = bytewrist::emu;
+
+volatile sig_atomic_t stop_requested = 0;
+void on_stop_signal(int) {
+  stop_requested = 1;
+}
+
+// The control FIFO: lines of fault-injection commands. Opened read-write so that writers coming
+// and going never make it report end-of-file.
+class ControlFifo {
+ public:
+  bool open(const std::string& path) {
+    if (::mkfifo(path.c_str(), 0600) < 0 && errno != EEXIST) return false;
+    fd_ = ::open(path.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
+    return fd_ >= 0;
+  }
+  ~ControlFifo() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  int fd() const { return fd_; }
+  // Complete lines read so far.
+  std::vector<std::string> read_lines() {
+    std::vector<std::string> lines;
+    char buffer[512];
+    ssize_t n;
+    while ((n = ::read(fd_, buffer, sizeof buffer)) > 0) pending_.append(buffer, n);
+    std::size_t newline;
+    while ((newline = pending_.find('\n')) != std::string::npos) {
+      lines.push_back(pending_.substr(0, newline));
+      pending_.erase(0, newline + 1);
+    }
+    return lines;
+  }
+
+ private:
+  int fd_ = -1;
+  std::string pending_;
+};
+
+void apply(emu::Emulator& emulator, const std::string& line, MonotonicTime now) {
+  auto injection = emu::parse_injection(line);
+  if (!injection) {
+    spdlog::error("injection '{}': {}", line, injection.error());
+    return;
+  }
+  if (auto applied = emulator.inject(*injection, now); !applied) {
+    spdlog::error("injection '{}': {}", line, applied.error());
+    return;
+  }
+  spdlog::info("injected: {}", line);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bytewrist-emu: emulated RobStride motors on a CAN interface"};
+  std::string config_path;
+  std::string iface;
+  std::string log_level = "info";
+  std::string control_path;
+  std::vector<std::string> injections;
+  std::uint64_t seed = 1;
+  emu::PhysicsParams physics;
+  app.add_option("--config", config_path, "wrist configuration (motors, models, host ID)")
+      ->required();
+  app.add_option("--iface", iface, "CAN interface (default: the config's can.interface)");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  app.add_option("--control", control_path,
+                 "FIFO to create and read fault-injection lines from at run time");
+  app.add_option("--inject", injections,
+                 "fault injection at start, e.g. 'silent 2', 'late 1 5ms', 'position 3 0.3'");
+  app.add_option("--seed", seed, "seed of the random drops and jitter");
+  app.add_option("--inertia", physics.inertia, "kg·m²")->check(CLI::PositiveNumber);
+  app.add_option("--viscous", physics.viscous, "N·m·s/rad")->check(CLI::NonNegativeNumber);
+  app.add_option("--coulomb", physics.coulomb, "N·m")->check(CLI::NonNegativeNumber);
+  app.add_option("--ambient", physics.ambient, "°C");
+  app.add_option("--heating", physics.heating, "°C/s per (N·m)²")->check(CLI::NonNegativeNumber);
+  app.add_option("--cooling-time", physics.cooling_time, "s")->check(CLI::PositiveNumber);
+  app.add_option("--over-temperature", physics.over_temperature, "°C fault threshold");
+  CLI11_PARSE(app, argc, argv);
+
+  auto logger = spdlog::stderr_color_mt("bytewrist-emu");
+  spdlog::set_default_logger(logger);
+  spdlog::set_level(spdlog::level::from_str(log_level));
+
+  auto config = bytewrist::load_config_file(config_path);
+  if (!config) {
+    spdlog::error("{}: {}", config_path, config.error().what());
+    return 78;
+  }
+  if (iface.empty()) iface = config->can.interface;
+
+  const MonotonicTime start = MonotonicClock::now();
+  std::vector<emu::MotorSetup> setups;
+  for (const auto& motor : config->motors) {
+    auto model = bytewrist::robstride::find_model(motor.model);
+    if (!model) {
+      spdlog::error("motor {}: {}", motor.id, model.error().message());
+      return 78;
+    }
+    emu::MotorSetup setup;
+    setup.id = static_cast<std::uint8_t>(motor.id);
+    setup.ranges = *model;
+    setup.host = static_cast<std::uint8_t>(config->can.host_id);
+    setup.physics = physics;
+    setup.seed = seed;
+    setups.push_back(setup);
+    spdlog::info("motor {} ({}), host 0x{:02X}: {}", motor.id, motor.model, config->can.host_id,
+                 physics.describe());
+  }
+  emu::Emulator emulator(setups, start);
+  for (const std::string& line : injections) {
+    auto injection = emu::parse_injection(line);
+    if (!injection) {
+      spdlog::error("--inject '{}': {}", line, injection.error());
+      return 2;
+    }
+    if (auto applied = emulator.inject(*injection, start); !applied) {
+      spdlog::error("--inject '{}': {}", line, applied.error());
+      return 2;
+    }
+    spdlog::info("injected: {}", line);
+  }
+
+  bytewrist::can::SocketCanOptions options;
+  options.interface = iface;  // no filters: a motor sees every frame and picks its own
+  auto bus = bytewrist::can::SocketCanBus::open(options);
+  if (!bus) {
+    spdlog::error("{}", bus.error().message);
+    return 1;
+  }
+  ControlFifo control;
+  if (!control_path.empty() && !control.open(control_path)) {
+    spdlog::error("cannot create the control FIFO {}: {}", control_path, std::strerror(errno));
+    return 1;
+  }
+
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGINT, &action, nullptr);
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  sigset_t wait_mask;
+  sigprocmask(SIG_BLOCK, &stop_signals,
+              &wait_mask);  // delivered only inside ppoll: no lost wake-up
+  sigdelset(&wait_mask, SIGTERM);
+  sigdelset(&wait_mask, SIGINT);
+
+  spdlog::info("emulating {} motor(s) on {}", setups.size(), iface);
+  bytewrist::can::BusState last_state = bus->state();
+  while (!stop_requested) {
+    MonotonicTime now = MonotonicClock::now();
+    emulator.tick(now);
+    for (const auto& frame : emulator.take_due(now)) {
+      spdlog::debug("send {}", bytewrist::robstride::format_cansend(frame).view());
+      if (auto sent = bus->send(frame); !sent) {
+        spdlog::warn("send {}: {}", bytewrist::robstride::format_cansend(frame).view(),
+                     bytewrist::can::to_string(sent.error()));
+      }
+    }
+    const MonotonicTime wake = emulator.next_wake(now);
+    pollfd fds[2] = {{bus->fd(), POLLIN, 0}, {control.fd(), POLLIN, 0}};
+    const auto wait = std::max(wake - now, MonotonicClock::duration::zero());
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(wait).count();
+    const timespec timeout{static_cast<time_t>(ns / 1'000'000'000), ns % 1'000'000'000};
+    ::ppoll(fds, control.fd() >= 0 ? 2 : 1, &timeout, &wait_mask);
+    if (stop_requested) break;
+
+    if (control.fd() >= 0 && (fds[1].revents & POLLIN)) {
+      for (const std::string& line : control.read_lines())
+        apply(emulator, line, MonotonicClock::now());
+    }
+    for (;;) {  // drain what arrived, without waiting
+      auto received = bus->receive(MonotonicClock::now() - std::chrono::seconds(1));
+      if (!received) break;
+      spdlog::debug("recv {}", bytewrist::robstride::format_cansend(received->frame).view());
+      emulator.on_frame(received->frame, received->received_at);
+    }
+    if (bus->state() != last_state) {
+      last_state = bus->state();
+      spdlog::warn("bus state: {}", bytewrist::can::to_string(last_state));
+    }
+  }
+  spdlog::info("stopping");
+  return 0;
+}

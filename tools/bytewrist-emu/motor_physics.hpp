@@ -1,0 +1,57 @@
+// The mechanics and heat of one emulated motor with its load: a rigid inertia with viscous and
+// Coulomb friction, driven by the drive's operation-control law, integrated with a fixed step.
+// Pure: time enters only as step counts, so the model is deterministic and testable.
+#pragma once
+
+#include <string>
+
+namespace bytewrist::emu {
+
+// Plausible values for a RobStride RS05 driving one light linkage of the wrist (printed at start,
+// settable from the command line). RS05: 5.5 N·m peak, 480 rpm no-load (≈ 50 rad/s).
+struct PhysicsParams {
+  double inertia = 5.0e-4;          // kg·m², rotor + linkage + what rides on it
+  double viscous = 0.02;            // N·m·s/rad
+  double coulomb = 0.03;            // N·m, kinetic friction (also the breakaway torque)
+  double ambient = 25.0;            // °C
+  double heating = 0.05;            // °C/s per (N·m)², copper losses
+  double cooling_time = 60.0;       // s, thermal time constant toward ambient
+  double over_temperature = 135.0;  // °C, fault threshold (RS05, CN manual)
+  double step = 1.0e-4;             // s, integration step (10 kHz)
+
+  std::string describe() const;
+};
+
+// What the drive applies: the operation-control law (spec §5) and its torque limit.
+struct TorqueCommand {
+  double position = 0, velocity = 0, kp = 0, kd = 0, torque = 0;
+  double limit = 0;  // |τ| ≤ limit (N·m); 0 = no torque (drive disabled)
+};
+
+struct MotorState {
+  double position = 0;     // rad (motor side, after the zero)
+  double velocity = 0;     // rad/s
+  double torque = 0;       // N·m, applied by the drive in the last step
+  double temperature = 0;  // °C
+};
+
+class MotorPhysics {
+ public:
+  explicit MotorPhysics(const PhysicsParams& params);
+
+  const PhysicsParams& params() const { return params_; }
+  const MotorState& state() const { return state_; }
+
+  // Advances `steps` fixed steps with the command held.
+  void advance(long steps, const TorqueCommand& command);
+
+  void set_position(double position) { state_.position = position; }
+  void set_temperature(double temperature) { state_.temperature = temperature; }
+
+ private:
+  void step(const TorqueCommand& command);
+  PhysicsParams params_;
+  MotorState state_;
+};
+
+}  // namespace bytewrist::emu

@@ -51,8 +51,9 @@ class Kinematics {
   Expected<IkSolution, KinematicsError> inverse(const Eigen::Vector3d& rpy) const noexcept;
   Expected<IkSolution, KinematicsError> inverse(const Eigen::Vector3d& rpy,
                                                 const Eigen::Vector3d& theta_ref) const noexcept;
-  Expected<IkSolution, KinematicsError> inverse(const Eigen::Matrix3d& R,
-                                                const Eigen::Vector3d& theta_ref) const noexcept;
+  // The same from a rotation matrix (must be a proper rotation).
+  Expected<IkSolution, KinematicsError> inverse_rotation(
+      const Eigen::Matrix3d& R, const Eigen::Vector3d& theta_ref) const noexcept;
 
   // FK by Newton on SO(3). Cold start from Rz(mean(theta - home)), yaw unwrapped near that mean;
   // warm start from a previous solution's R, yaw unwrapped near its yaw.

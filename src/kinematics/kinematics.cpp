@@ -59,16 +59,16 @@ Kinematics::Kinematics(const Geometry& geometry) noexcept
 Expected<IkSolution, KinematicsError> Kinematics::inverse(
     const Eigen::Vector3d& rpy) const noexcept {
   if (!finite(rpy)) return unexpected(KinematicsError{KinematicsErrc::kNonFiniteInput});
-  return inverse(rotation_from_rpy(rpy), home_theta() + Eigen::Vector3d::Constant(rpy[2]));
+  return inverse_rotation(rotation_from_rpy(rpy), home_theta() + Eigen::Vector3d::Constant(rpy[2]));
 }
 
 Expected<IkSolution, KinematicsError> Kinematics::inverse(
     const Eigen::Vector3d& rpy, const Eigen::Vector3d& theta_ref) const noexcept {
   if (!finite(rpy)) return unexpected(KinematicsError{KinematicsErrc::kNonFiniteInput});
-  return inverse(rotation_from_rpy(rpy), theta_ref);
+  return inverse_rotation(rotation_from_rpy(rpy), theta_ref);
 }
 
-Expected<IkSolution, KinematicsError> Kinematics::inverse(
+Expected<IkSolution, KinematicsError> Kinematics::inverse_rotation(
     const Eigen::Matrix3d& R, const Eigen::Vector3d& theta_ref) const noexcept {
   if (!R.allFinite() || !finite(theta_ref)) {
     return unexpected(KinematicsError{KinematicsErrc::kNonFiniteInput});

@@ -1,0 +1,15 @@
+// Shared fixtures of the kinematics tests: the Table 1 mechanism.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include "bytewrist/kinematics.hpp"
+
+namespace bytewrist::test {
+
+inline const Kinematics& table1() {
+  static const Kinematics kinematics = *Kinematics::create(Geometry{});
+  return kinematics;
+}
+
+}  // namespace bytewrist::test

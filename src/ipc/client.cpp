@@ -1,0 +1,191 @@
+#include "bytewrist/client.hpp"
+
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+
+namespace bytewrist {
+namespace {
+
+using json = nlohmann::json;
+
+// A reply longer than this is not one the daemon sends; stop instead of buffering without bound.
+constexpr std::size_t kMaxReplyLine = 1u << 20;
+
+Unexpected<ClientError> unreachable(std::string message) {
+  return unexpected(ClientError{ClientError::Kind::unreachable, std::move(message)});
+}
+Unexpected<ClientError> protocol(std::string message) {
+  return unexpected(ClientError{ClientError::Kind::protocol, std::move(message)});
+}
+
+std::int64_t monotonic_ms() {
+  timespec now{};
+  ::clock_gettime(CLOCK_MONOTONIC, &now);
+  return static_cast<std::int64_t>(now.tv_sec) * 1000 + now.tv_nsec / 1'000'000;
+}
+
+Expected<json, ClientError> checked(json reply) {
+  const auto ok = reply.find("ok");
+  if (ok == reply.end() || !ok->is_boolean()) return protocol("reply has no boolean \"ok\"");
+  if (!ok->get<bool>()) {
+    const auto error = reply.find("error");
+    return unexpected(
+        ClientError{ClientError::Kind::refused, error != reply.end() && error->is_string()
+                                                    ? error->get<std::string>()
+                                                    : std::string("refused without a reason")});
+  }
+  return reply;
+}
+
+}  // namespace
+
+Expected<Client, ClientError> Client::connect(const std::string& path,
+                                              std::chrono::milliseconds timeout) {
+  sockaddr_un address{};
+  if (path.empty() || path.size() >= sizeof(address.sun_path)) {
+    return unreachable("bad socket path \"" + path + "\"");
+  }
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (fd < 0)
+    return unreachable(std::string("cannot create a Unix socket: ") + std::strerror(errno));
+  address.sun_family = AF_UNIX;
+  std::memcpy(address.sun_path, path.c_str(), path.size() + 1);
+  if (::connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof(address)) != 0) {
+    const int error = errno;
+    ::close(fd);
+    return unreachable("cannot reach the daemon at " + path + ": " + std::strerror(error));
+  }
+  // Sends to a daemon that stopped reading must not hang the client forever either.
+  timeval send_timeout{};
+  send_timeout.tv_sec = timeout.count() / 1000;
+  send_timeout.tv_usec = (timeout.count() % 1000) * 1000;
+  ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &send_timeout, sizeof send_timeout);
+  return Client(fd, path, timeout);
+}
+
+Client::Client(int fd, std::string path, std::chrono::milliseconds timeout)
+    : fd_(fd), path_(std::move(path)), timeout_(timeout) {}
+
+Client::Client(Client&& other) noexcept
+    : fd_(other.fd_),
+      path_(std::move(other.path_)),
+      timeout_(other.timeout_),
+      buffer_(std::move(other.buffer_)) {
+  other.fd_ = -1;
+}
+
+Client& Client::operator=(Client&& other) noexcept {
+  if (this != &other) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = other.fd_;
+    path_ = std::move(other.path_);
+    timeout_ = other.timeout_;
+    buffer_ = std::move(other.buffer_);
+    other.fd_ = -1;
+  }
+  return *this;
+}
+
+Client::~Client() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+Status<ClientError> Client::send_line(const std::string& line) {
+  std::size_t sent_total = 0;
+  while (sent_total < line.size()) {
+    const ssize_t sent =
+        ::send(fd_, line.data() + sent_total, line.size() - sent_total, MSG_NOSIGNAL);
+    if (sent < 0) {
+      if (errno == EINTR) continue;
+      return unreachable("lost the connection to " + path_ + ": " + std::strerror(errno));
+    }
+    sent_total += static_cast<std::size_t>(sent);
+  }
+  return Ok{};
+}
+
+Expected<json, ClientError> Client::read_object() {
+  const std::int64_t deadline = monotonic_ms() + timeout_.count();
+  std::size_t newline;
+  while ((newline = buffer_.find('\n')) == std::string::npos) {
+    if (buffer_.size() > kMaxReplyLine) return protocol("reply line longer than 1 MiB");
+    const std::int64_t left = deadline - monotonic_ms();
+    if (left <= 0) return unreachable("no reply from " + path_ + " in time");
+    pollfd waiting{fd_, POLLIN, 0};
+    const int ready = ::poll(&waiting, 1, static_cast<int>(left));
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0) return unreachable("no reply from " + path_ + " in time");
+    char chunk[8192];
+    const ssize_t got = ::recv(fd_, chunk, sizeof chunk, 0);
+    if (got < 0 && (errno == EINTR || errno == EAGAIN)) continue;
+    if (got < 0)
+      return unreachable("lost the connection to " + path_ + ": " + std::strerror(errno));
+    if (got == 0) return unreachable(path_ + " closed the connection");
+    buffer_.append(chunk, static_cast<std::size_t>(got));
+  }
+  const std::string line = buffer_.substr(0, newline);
+  buffer_.erase(0, newline + 1);
+  json object = json::parse(line, nullptr, false);
+  if (object.is_discarded() || !object.is_object()) {
+    return protocol("reply is not a JSON object: " + line.substr(0, 200));
+  }
+  return object;
+}
+
+Expected<json, ClientError> Client::request(const json& request) {
+  std::string line;
+  try {
+    line = request.dump() + "\n";
+  } catch (const json::exception& e) {
+    return protocol(std::string("request cannot be sent as JSON: ") + e.what());
+  }
+  if (auto sent = send_line(line); !sent) return unexpected(sent.error());
+  auto reply = read_object();
+  if (!reply) return reply;
+  return checked(std::move(*reply));
+}
+
+Expected<json, ClientError> Client::status() {
+  return request({{"cmd", "status"}});
+}
+
+Expected<json, ClientError> Client::set(const std::array<double, 3>& rpy) {
+  for (double value : rpy) {
+    // JSON cannot carry NaN or inf; refuse here with the same words the daemon would use.
+    if (!std::isfinite(value)) {
+      return unexpected(ClientError{ClientError::Kind::refused, "setpoint must be finite"});
+    }
+  }
+  return request({{"cmd", "set"}, {"rpy", {rpy[0], rpy[1], rpy[2]}}});
+}
+
+Expected<json, ClientError> Client::enable() {
+  return request({{"cmd", "enable"}});
+}
+Expected<json, ClientError> Client::disable() {
+  return request({{"cmd", "disable"}});
+}
+Expected<json, ClientError> Client::clear_fault() {
+  return request({{"cmd", "clear_fault"}});
+}
+
+Status<ClientError> Client::subscribe(double hz) {
+  auto reply = request({{"cmd", "subscribe"}, {"hz", hz}});
+  if (!reply) return unexpected(reply.error());
+  return Ok{};
+}
+
+Expected<json, ClientError> Client::next() {
+  auto object = read_object();
+  if (!object) return object;
+  return checked(std::move(*object));
+}
+
+}  // namespace bytewrist

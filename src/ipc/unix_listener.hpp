@@ -1,0 +1,21 @@
+// Creating the listening Unix socket file: stale-file removal, a refusal when a live server already
+// answers there, file mode and group.
+#pragma once
+
+#include <sys/types.h>
+
+#include <string>
+
+#include "bytewrist/expected.hpp"
+#include "bytewrist/ipc_server.hpp"
+
+namespace bytewrist::ipc {
+
+struct Listener {
+  int fd = -1;      // non-blocking, close-on-exec, listening
+  ino_t inode = 0;  // of the socket file, so stop() removes only its own file
+};
+
+Expected<Listener, ServerError> open_listener(const ServerOptions& options);
+
+}  // namespace bytewrist::ipc

@@ -1,0 +1,155 @@
+// parse_request: every request of the protocol, and each way a line can be wrong.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "bytewrist/ipc_request.hpp"
+
+namespace bytewrist::ipc {
+namespace {
+
+RequestErrorKind kind_of(std::string_view line) {
+  const auto result = parse_request(line);
+  EXPECT_FALSE(result) << "accepted: " << line;
+  return result ? RequestErrorKind::bad_field : result.error().kind;
+}
+
+TEST(ParseRequest, ReadsStatus) {
+  const auto request = parse_request(R"({"cmd":"status"})");
+  ASSERT_TRUE(request) << request.error().message;
+  EXPECT_EQ(request->command, Command::status);
+  EXPECT_EQ(request->id, "");
+}
+
+TEST(ParseRequest, ReadsASetpointWithItsThreeAngles) {
+  const auto request = parse_request(R"({"cmd":"set","rpy":[0.1,-0.2,3]})");
+  ASSERT_TRUE(request) << request.error().message;
+  EXPECT_EQ(request->command, Command::set);
+  EXPECT_DOUBLE_EQ(request->rpy[0], 0.1);
+  EXPECT_DOUBLE_EQ(request->rpy[1], -0.2);
+  EXPECT_DOUBLE_EQ(request->rpy[2], 3.0);
+}
+
+TEST(ParseRequest, KeepsAFiniteSetpointOutsideTheWorkspaceForTheDaemonToClamp) {
+  const auto request = parse_request(R"({"cmd":"set","rpy":[5,0,-20]})");
+  ASSERT_TRUE(request) << request.error().message;
+  EXPECT_DOUBLE_EQ(request->rpy[0], 5.0);
+  EXPECT_DOUBLE_EQ(request->rpy[2], -20.0);
+}
+
+TEST(ParseRequest, ReadsEnableDisableAndClearFault) {
+  EXPECT_EQ(parse_request(R"({"cmd":"enable"})")->command, Command::enable);
+  EXPECT_EQ(parse_request(R"({"cmd":"disable"})")->command, Command::disable);
+  EXPECT_EQ(parse_request(R"({"cmd":"clear_fault"})")->command, Command::clear_fault);
+}
+
+TEST(ParseRequest, ReadsASubscriptionRate) {
+  const auto request = parse_request(R"({"cmd":"subscribe","hz":50})");
+  ASSERT_TRUE(request) << request.error().message;
+  EXPECT_EQ(request->command, Command::subscribe);
+  EXPECT_DOUBLE_EQ(request->hz, 50.0);
+}
+
+TEST(ParseRequest, KeepsTheClientIdAsJsonText) {
+  EXPECT_EQ(parse_request(R"({"cmd":"status","id":7})")->id, "7");
+  EXPECT_EQ(parse_request(R"({"cmd":"status","id":"a"})")->id, "\"a\"");
+}
+
+TEST(ParseRequest, RejectsAnIdThatIsNeitherStringNorInteger) {
+  EXPECT_EQ(kind_of(R"({"cmd":"status","id":[1]})"), RequestErrorKind::bad_field);
+}
+
+TEST(ParseRequest, RejectsMalformedJson) {
+  const auto result = parse_request(R"({"cmd":"status")");
+  ASSERT_FALSE(result);
+  EXPECT_EQ(result.error().kind, RequestErrorKind::malformed_json);
+  EXPECT_EQ(result.error().message.rfind("malformed JSON: ", 0), 0u) << result.error().message;
+}
+
+TEST(ParseRequest, RejectsTrailingGarbageAfterTheObject) {
+  EXPECT_EQ(kind_of(R"({"cmd":"status"} x)"), RequestErrorKind::malformed_json);
+}
+
+TEST(ParseRequest, RejectsANumberThatOverflowsADouble) {
+  EXPECT_EQ(kind_of(R"({"cmd":"set","rpy":[1e400,0,0]})"), RequestErrorKind::number_overflow);
+}
+
+TEST(ParseRequest, RejectsAHugeSetpoint) {
+  const auto result = parse_request(R"({"cmd":"set","rpy":[0,1e300,0]})");
+  ASSERT_FALSE(result);
+  EXPECT_EQ(result.error().kind, RequestErrorKind::bad_field);
+  EXPECT_EQ(result.error().message, "set: rpy[1] must be a finite number within +-1000 rad");
+}
+
+TEST(ParseRequest, RejectsAStringAngle) {
+  EXPECT_EQ(kind_of(R"({"cmd":"set","rpy":[0,"0.1",0]})"), RequestErrorKind::bad_field);
+}
+
+TEST(ParseRequest, RejectsANullAngle) {
+  EXPECT_EQ(kind_of(R"({"cmd":"set","rpy":[0,null,0]})"), RequestErrorKind::bad_field);
+}
+
+TEST(ParseRequest, RejectsASetpointOfTwoAngles) {
+  const auto result = parse_request(R"({"cmd":"set","rpy":[0,0]})");
+  ASSERT_FALSE(result);
+  EXPECT_EQ(result.error().message, "set: rpy must be an array of 3 numbers");
+}
+
+TEST(ParseRequest, RejectsASetWithoutRpy) {
+  EXPECT_EQ(kind_of(R"({"cmd":"set"})"), RequestErrorKind::bad_field);
+}
+
+TEST(ParseRequest, RejectsAJsonValueThatIsNotAnObject) {
+  const auto result = parse_request("[1,2,3]");
+  ASSERT_FALSE(result);
+  EXPECT_EQ(result.error().kind, RequestErrorKind::not_an_object);
+  EXPECT_EQ(result.error().message, "a request is a JSON object, got array");
+}
+
+TEST(ParseRequest, RejectsAMissingCmd) {
+  EXPECT_EQ(kind_of(R"({"rpy":[0,0,0]})"), RequestErrorKind::bad_command);
+}
+
+TEST(ParseRequest, RejectsANumericCmd) {
+  EXPECT_EQ(kind_of(R"({"cmd":3})"), RequestErrorKind::bad_command);
+}
+
+TEST(ParseRequest, RejectsAnUnknownCmdNamingIt) {
+  const auto result = parse_request(R"({"cmd":"reboot","id":4})");
+  ASSERT_FALSE(result);
+  EXPECT_EQ(result.error().kind, RequestErrorKind::unknown_command);
+  EXPECT_EQ(result.error().message, "unknown cmd \"reboot\"");
+  EXPECT_EQ(result.error().id, "4");
+}
+
+TEST(ParseRequest, RejectsAFieldTheCommandDoesNotTake) {
+  const auto result = parse_request(R"({"cmd":"enable","rpy":[0,0,0]})");
+  ASSERT_FALSE(result);
+  EXPECT_EQ(result.error().kind, RequestErrorKind::unknown_field);
+  EXPECT_EQ(result.error().message, "enable: unknown field \"rpy\"");
+}
+
+TEST(ParseRequest, RejectsASubscriptionFasterThan1000Hz) {
+  EXPECT_EQ(kind_of(R"({"cmd":"subscribe","hz":5000})"), RequestErrorKind::bad_field);
+}
+
+TEST(ParseRequest, RejectsASubscriptionSlowerThan1Hz) {
+  EXPECT_EQ(kind_of(R"({"cmd":"subscribe","hz":0})"), RequestErrorKind::bad_field);
+}
+
+TEST(ParseRequest, RejectsASubscriptionWithoutRate) {
+  EXPECT_EQ(kind_of(R"({"cmd":"subscribe"})"), RequestErrorKind::bad_field);
+}
+
+TEST(ParseRequest, RejectsAnOversizedLine) {
+  const std::string line =
+      R"({"cmd":"status","id":")" + std::string(kMaxRequestLine, 'x') + R"("})";
+  EXPECT_EQ(kind_of(line), RequestErrorKind::too_long);
+}
+
+TEST(ParseRequest, RejectsAnEmptyLine) {
+  EXPECT_EQ(kind_of(""), RequestErrorKind::malformed_json);
+}
+
+}  // namespace
+}  // namespace bytewrist::ipc

@@ -106,6 +106,9 @@ struct DecodeError {
 
 enum class Direction : std::uint8_t { host_to_motor, motor_to_host };
 
+// Unused data bytes and identifier bits must be 0 and command bytes defined (spec §3), so a frame
+// that decodes re-encodes to exactly itself (the version answer's unspecified last byte aside).
+
 // Decodes a frame known to travel in the given direction. No address checks.
 Expected<Message, DecodeError> decode(const CanFrame& frame, Direction direction,
                                       const ModelRanges& ranges);

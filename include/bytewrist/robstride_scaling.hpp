@@ -19,7 +19,8 @@ struct NonFiniteValue {
 };
 
 // float_to_uint of the manual: x clamped to [min, max], then (x - min)·(2^bits - 1)/(max - min)
-// truncated. A NaN or an infinity is an error, never a code. Requires min < max, 1 <= bits <= 16.
+// truncated (robust to floating-point rounding: float_to_uint(uint_to_float(u)) == u). A NaN or an
+// infinity is an error, never a code. Requires min < max, 1 <= bits <= 16.
 Expected<Quantised, NonFiniteValue> float_to_uint(double x, double min, double max, int bits = 16);
 
 // uint_to_float of the manual: u·(max - min)/(2^bits - 1) + min.

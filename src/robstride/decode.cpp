@@ -77,6 +77,12 @@ std::optional<ParamValue> typed_value(std::uint16_t index, const ParamBytes& raw
   return decode_param_value(param->type, raw);
 }
 
+// Unused bytes are 0 (spec §3); a frame with anything else there is not one we understand.
+bool zero_from(const Data& d, std::size_t first) {
+  return std::all_of(d.begin() + static_cast<std::ptrdiff_t>(first), d.end(),
+                     [](std::uint8_t b) { return b == 0; });
+}
+
 ParamBytes value_bytes(const Data& d) {
   return {d[4], d[5], d[6], d[7]};
 }
@@ -93,22 +99,30 @@ Result decode_request_payload(const CanFrame& frame) {
   }
   switch (type) {
     case CommType::get_device_id:
+      if (!zero_from(d, 0)) return fail(DecodeErrorKind::malformed_payload);
       return Message{DeviceIdRequest{host, motor}};
     case CommType::enable:
+      if (!zero_from(d, 0)) return fail(DecodeErrorKind::malformed_payload);
       return Message{Enable{host, motor}};
     case CommType::stop:
-      if (d[0] == 0 && d[1] == kVersionByte1) return Message{FirmwareVersionRequest{host, motor}};
-      if (d[0] == 0 || d[0] == 1) return Message{Stop{host, motor, d[0] == 1}};
-      return fail(DecodeErrorKind::malformed_payload);
+      if (d[0] == 0 && d[1] == kVersionByte1 && zero_from(d, 2)) {
+        return Message{FirmwareVersionRequest{host, motor}};
+      }
+      if (d[0] > 1 || !zero_from(d, 1)) return fail(DecodeErrorKind::malformed_payload);
+      return Message{Stop{host, motor, d[0] == 1}};
     case CommType::set_zero:
-      if (d[0] != 1) return fail(DecodeErrorKind::malformed_payload);
+      if (d[0] != 1 || !zero_from(d, 1)) return fail(DecodeErrorKind::malformed_payload);
       return Message{SetZero{host, motor}};
     case CommType::set_can_id:
-      if (id.high() > kMaxMotorId) return fail(DecodeErrorKind::malformed_payload);
+      if (id.high() > kMaxMotorId || !zero_from(d, 0)) {
+        return fail(DecodeErrorKind::malformed_payload);
+      }
       return Message{SetCanId{host, motor, id.high()}};
     case CommType::read_param:
+      if (!zero_from(d, 2)) return fail(DecodeErrorKind::malformed_payload);
       return Message{ReadParam{host, motor, get_le16(d, 0)}};
     case CommType::write_param: {
+      if (d[2] != 0 || d[3] != 0) return fail(DecodeErrorKind::malformed_payload);
       const std::uint16_t index = get_le16(d, 0);
       const ParamBytes raw = value_bytes(d);
       return Message{WriteParam{host, motor, index, raw, typed_value(index, raw)}};
@@ -184,7 +198,10 @@ Result decode_reply_payload(const CanFrame& frame, const ModelRanges& ranges) {
     case CommType::active_report:
       return decode_status(frame, ranges);
     case CommType::read_param: {
-      if (id.high() > 1) return fail(DecodeErrorKind::malformed_payload);
+      // Status 01 (failed read) comes with an all-zero payload (spec §3, row 15).
+      if (id.high() > 1 || d[2] != 0 || d[3] != 0 || (id.high() == 1 && !zero_from(d, 0))) {
+        return fail(DecodeErrorKind::malformed_payload);
+      }
       ReadParamReply reply;
       reply.motor = id.low();
       reply.host = id.dest;

@@ -20,8 +20,10 @@ Expected<Quantised, NonFiniteValue> float_to_uint(double x, double min, double m
     x = min;
     q.clamped = true;
   }
-  const double scaled = (x - min) * full_code(bits) / (max - min);
-  // Truncation as in the manual; the bound keeps rounding noise at x = max inside the field.
+  // Truncation as in the manual. The tiny bias (1e-7 of a code step) undoes floating-point
+  // rounding for a value that lies exactly on a code boundary, so float_to_uint(uint_to_float(u))
+  // gives u back instead of u - 1; the bound keeps x = max inside the field.
+  const double scaled = (x - min) * full_code(bits) / (max - min) + 1e-7;
   q.code = static_cast<std::uint16_t>(std::fmin(std::fmax(scaled, 0.0), full_code(bits)));
   return q;
 }

@@ -1,0 +1,116 @@
+// Who a frame is for: the emulator takes only requests to its own ID, the controller only replies
+// to its host ID from motors it drives.
+#include <gtest/gtest.h>
+
+#include <array>
+
+#include "bytewrist/robstride_protocol.hpp"
+#include "robstride/frames.hpp"
+
+namespace bytewrist::robstride {
+namespace {
+
+using test::frame;
+using test::rs03;
+
+std::array<BusMotor, 3> wrist_motors() {
+  const ModelRanges rs05 = *find_model("RS05");
+  return {BusMotor{1, rs05}, BusMotor{2, rs05}, BusMotor{3, rs03()}};
+}
+
+TEST(Addressing, EmulatorTakesARequestToItsOwnId) {
+  const auto decoded = decode_request(frame("0300FD01#0000000000000000"), 0x01, rs03());
+  ASSERT_TRUE(decoded.has_value());
+  EXPECT_TRUE(std::holds_alternative<Enable>(*decoded));
+}
+
+TEST(Addressing, EmulatorIgnoresARequestToAnotherMotor) {
+  const auto decoded = decode_request(frame("0300FD01#0000000000000000"), 0x02, rs03());
+  EXPECT_EQ(decoded.error().kind, DecodeErrorKind::not_addressed_to_us);
+}
+
+TEST(Addressing, EmulatorReportsAnotherMotorsStatusAsWrongDirection) {
+  const auto decoded = decode_request(frame("028002FD#7FFF7FDA803100F0"), 0x01, rs03());
+  EXPECT_EQ(decoded.error().kind, DecodeErrorKind::wrong_direction);
+}
+
+TEST(Addressing, EmulatorChecksTheAddressBeforeThePayload) {
+  // A malformed stop to motor 1 is simply not motor 2's business.
+  const auto decoded = decode_request(frame("0400FD01#0900000000000000"), 0x02, rs03());
+  EXPECT_EQ(decoded.error().kind, DecodeErrorKind::not_addressed_to_us);
+}
+
+TEST(Addressing, ControllerDecodesAReplyWithTheSendingMotorsModel) {
+  const auto motors = wrist_motors();
+  // The same bytes mean different torques for motor 3 (RS03, ±60 N·m) and motor 1 (RS05, ±5.5).
+  const auto from3 = decode_reply(frame("028003FD#7E2875107D9900E6"), 0xFD, motors);
+  const auto from1 = decode_reply(frame("028001FD#7E2875107D9900E6"), 0xFD, motors);
+  ASSERT_TRUE(from3.has_value());
+  ASSERT_TRUE(from1.has_value());
+  EXPECT_NEAR(std::get<Feedback>(*from3).torque, -1.125, 0.0005);
+  EXPECT_NEAR(std::get<Feedback>(*from1).torque, -1.125 * 5.5 / 60.0, 0.0005);
+}
+
+TEST(Addressing, ControllerIgnoresAReplyToAnotherHost) {
+  const auto motors = wrist_motors();
+  const auto decoded = decode_reply(frame("028001AA#7FFF7FDA803100F0"), 0xFD, motors);
+  EXPECT_EQ(decoded.error().kind, DecodeErrorKind::not_addressed_to_us);
+}
+
+TEST(Addressing, ControllerRejectsAReplyFromAMotorItDoesNotDrive) {
+  const auto motors = wrist_motors();
+  const auto decoded = decode_reply(frame("028009FD#7FFF7FDA803100F0"), 0xFD, motors);
+  EXPECT_EQ(decoded.error().kind, DecodeErrorKind::unexpected_motor);
+}
+
+TEST(Addressing, ControllerTakesADeviceIdReplyAddressedToFE) {
+  const auto motors = wrist_motors();
+  const auto decoded = decode_reply(frame("000002FE#457B30020C323817"), 0xFD, motors);
+  ASSERT_TRUE(decoded.has_value());
+  EXPECT_EQ(std::get<DeviceIdReply>(*decoded).motor, 2);
+}
+
+TEST(Addressing, ControllerIgnoresAnotherHostsRequestsOnTheBus) {
+  const auto motors = wrist_motors();
+  for (const char* text :
+       {"0000FD01#0000000000000000", "1100FD01#1970000000000000", "1800FD01#0102030405060100"}) {
+    const auto decoded = decode_reply(frame(text), 0xFD, motors);
+    ASSERT_FALSE(decoded.has_value()) << text;
+    EXPECT_EQ(decoded.error().kind, DecodeErrorKind::not_addressed_to_us) << text;
+  }
+}
+
+TEST(Addressing, ControllerReportsAnOperationControlAsWrongDirection) {
+  const auto motors = wrist_motors();
+  const auto decoded = decode_reply(frame("017FFF01#7FFF7FFF00000000"), 0xFD, motors);
+  EXPECT_EQ(decoded.error().kind, DecodeErrorKind::wrong_direction);
+}
+
+TEST(Addressing, ToolsTellTheTwoDirectionsOfTypes0And17And24Apart) {
+  EXPECT_TRUE(
+      std::holds_alternative<DeviceIdRequest>(*decode(frame("0000FD01#0000000000000000"), rs03())));
+  EXPECT_TRUE(
+      std::holds_alternative<DeviceIdReply>(*decode(frame("000001FE#457B30020C323817"), rs03())));
+  EXPECT_TRUE(
+      std::holds_alternative<ReadParam>(*decode(frame("1100FD7F#1E70000000000000"), rs03())));
+  EXPECT_TRUE(
+      std::holds_alternative<ReadParamReply>(*decode(frame("11007FFD#1E7000000000F041"), rs03())));
+  EXPECT_TRUE(
+      std::holds_alternative<SetActiveReport>(*decode(frame("1800FD0C#0102030405060100"), rs03())));
+  EXPECT_TRUE(
+      std::holds_alternative<Feedback>(*decode(frame("180001FD#7FFF80747FFF00F0"), rs03())));
+}
+
+TEST(Addressing, NamesEachMessagesMotorAndHost) {
+  const auto control = *decode(frame("017FFF01#7FFF7FFF00000000"), rs03());
+  EXPECT_EQ(motor_of(control), 0x01);
+  EXPECT_FALSE(host_of(control).has_value());
+  const auto status = *decode(frame("028001FD#7FFF7FDA803100F0"), rs03());
+  EXPECT_EQ(motor_of(status), 0x01);
+  EXPECT_EQ(host_of(status), std::optional<HostId>{0xFD});
+  const auto uid = *decode(frame("000001FE#457B30020C323817"), rs03());
+  EXPECT_FALSE(host_of(uid).has_value());
+}
+
+}  // namespace
+}  // namespace bytewrist::robstride

@@ -27,6 +27,7 @@ struct LoopTiming {
   std::uint64_t overruns = 0;
   std::uint64_t skipped_deadlines = 0;
   double period_mean_us = 0, period_p99_us = 0, period_max_us = 0;
+  double wake_late_max_us = 0;  // worst wake-up latency after a deadline
 };
 
 struct LoopSnapshot {

@@ -1,0 +1,364 @@
+#include "bytewrist/daemon.hpp"
+
+#include <signal.h>
+#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/spdlog.h>
+#include <systemd/sd-daemon.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <memory>
+#include <thread>
+
+#include "bytewrist/config_loader.hpp"
+#include "bytewrist/control_loop.hpp"
+#include "bytewrist/controller.hpp"
+#include "bytewrist/daemon_status.hpp"
+#include "bytewrist/ipc_server.hpp"
+#include "bytewrist/monotonic_clock.hpp"
+#include "bytewrist/rt_setup.hpp"
+#include "bytewrist/socketcan_bus.hpp"
+#include "bytewrist/startup.hpp"
+
+namespace bytewrist {
+
+namespace {
+
+// journald adds its own timestamps and takes the level from an sd-daemon "<N>" prefix.
+void set_up_logging(const std::string& level) {
+  auto logger = spdlog::stderr_logger_mt("bytewristd");
+  if (std::getenv("JOURNAL_STREAM") != nullptr) {
+    logger->set_pattern("%v");
+  } else {
+    logger->set_pattern("%Y-%m-%d %H:%M:%S.%e bytewristd %l: %v");
+  }
+  logger->set_level(spdlog::level::from_str(level));
+  spdlog::set_default_logger(logger);
+}
+
+// sd-daemon priority prefixes for the journal; empty when not run by systemd.
+const char* journal_prefix(spdlog::level::level_enum level) {
+  if (std::getenv("JOURNAL_STREAM") == nullptr) return "";
+  switch (level) {
+    case spdlog::level::critical:
+    case spdlog::level::err:
+      return SD_ERR;
+    case spdlog::level::warn:
+      return SD_WARNING;
+    case spdlog::level::info:
+      return SD_INFO;
+    default:
+      return SD_DEBUG;
+  }
+}
+
+template <class... Args>
+void log(spdlog::level::level_enum level, fmt::format_string<Args...> format, Args&&... args) {
+  spdlog::log(level, "{}{}", journal_prefix(level),
+              fmt::format(format, std::forward<Args>(args)...));
+}
+
+// The socket side: requests to the loop, status from its snapshot.
+class Handler final : public ipc::RequestHandler {
+ public:
+  Handler(LoopChannels& channels, const Workspace& workspace, const std::atomic<bool>& realtime)
+      : channels_(channels), workspace_(workspace), realtime_(realtime) {}
+
+  ipc::Reply handle(const ipc::Request& request) override {
+    const LoopSnapshot now = channels_.snapshot.load();
+    switch (request.command) {
+      case ipc::Command::set:
+        return set(request, now);
+      case ipc::Command::enable:
+        return forward(Request::enable);
+      case ipc::Command::disable:
+        return forward(Request::disable);
+      case ipc::Command::clear_fault:
+        return forward(Request::clear_fault);
+      default:
+        return ipc::Reply::refused("not a request the daemon handles here");
+    }
+  }
+
+  ipc::StatusSnapshot snapshot() override {
+    return to_status(channels_.snapshot.load(), realtime_.load());
+  }
+
+ private:
+  ipc::Reply set(const ipc::Request& request, const LoopSnapshot& now) {
+    if (judge(now.state, Request::set) == Verdict::refused) {
+      return refused(Request::set, now.state, nullptr, now);
+    }
+    const Eigen::Vector3d rpy(request.rpy[0], request.rpy[1], request.rpy[2]);
+    const auto clamped = clamp_setpoint(workspace_, rpy);
+    if (!clamped) return ipc::Reply::refused(clamped.error().message());
+    channels_.setpoints.write({clamped->rpy[0], clamped->rpy[1], clamped->rpy[2]},
+                              monotonic_now_ns());
+    ipc::Reply reply;
+    reply.clamped = clamped->clamped;
+    reply.rpy = std::array<double, 3>{clamped->rpy[0], clamped->rpy[1], clamped->rpy[2]};
+    reply.state = to_string(now.state);
+    return reply;
+  }
+
+  ipc::Reply forward(Request request) {
+    const auto result = channels_.requests.submit(request, 5000);
+    if (!result) return ipc::Reply::refused("the control loop did not answer in time");
+    if (result->verdict == Verdict::refused) {
+      return refused(request, result->state, result->has_cause ? &result->cause : nullptr,
+                     channels_.snapshot.load());
+    }
+    ipc::Reply reply;
+    reply.state = to_string(result->state);
+    return reply;
+  }
+
+  static ipc::Reply refused(Request request, DaemonState state, const FaultReason* cause,
+                            const LoopSnapshot& now) {
+    std::string why = std::string(to_string(request)) + " refused in state " +
+                      std::string(to_string(state)) + ": ";
+    const std::array<int, 3> ids{now.motors[0].id, now.motors[1].id, now.motors[2].id};
+    if (cause) {
+      why += (request == Request::clear_fault ? "the cause is still present: " : "") +
+             cause->describe(ids);
+    } else {
+      why += refusal_reason(state, request);
+      if (now.fault_latched) why += " (" + now.fault.describe(ids) + ")";
+    }
+    ipc::Reply reply = ipc::Reply::refused(why);
+    reply.state = to_string(state);
+    return reply;
+  }
+
+  LoopChannels& channels_;
+  const Workspace& workspace_;
+  const std::atomic<bool>& realtime_;
+};
+
+// Off the real-time path: logs state changes and faults, writes flight-recorder dumps, tells
+// systemd the state, and pings the watchdog only while the loop keeps its deadlines.
+class Supervisor {
+ public:
+  Supervisor(const Config& config, LoopChannels& channels, FlightRecorder& recorder)
+      : config_(config), channels_(channels), recorder_(recorder) {
+    std::uint64_t usec = 0;
+    if (sd_watchdog_enabled(0, &usec) > 0) watchdog_ns_ = static_cast<std::int64_t>(usec) * 1000;
+  }
+
+  void start() {
+    thread_ = std::thread([this] { run(); });
+  }
+  void stop() {
+    done_ = true;
+    if (thread_.joinable()) thread_.join();
+    poll();  // a last dump or state line
+  }
+
+ private:
+  void run() {
+    while (!done_) {
+      poll();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+
+  void poll() {
+    const LoopSnapshot s = channels_.snapshot.load();
+    const std::array<int, 3> ids{s.motors[0].id, s.motors[1].id, s.motors[2].id};
+    if (s.fault_latched && (!fault_logged_ || s.fault.at_ns != logged_fault_at_)) {
+      log(spdlog::level::err, "fault latched: {}; all motors to damping, then stop",
+          s.fault.describe(ids));
+      fault_logged_ = true;
+      logged_fault_at_ = s.fault.at_ns;
+    }
+    if (!s.fault_latched) fault_logged_ = false;
+    if (s.state != last_state_) {
+      log(spdlog::level::info, "state {} -> {}", to_string(last_state_), to_string(s.state));
+      std::string status = "STATUS=" + std::string(to_string(s.state));
+      if (s.fault_latched) status += ": " + s.fault.describe(ids);
+      if (s.state == DaemonState::ready && !ready_sent_) {
+        status += "\nREADY=1";
+        ready_sent_ = true;
+      }
+      if (s.state == DaemonState::stopping) status += "\nSTOPPING=1";
+      sd_notify(0, status.c_str());
+      last_state_ = s.state;
+    }
+    if (auto dumped = recorder_.dump_if_requested(config_.recorder.path); !dumped) {
+      log(spdlog::level::warn, "flight recorder: {}", dumped.error());
+    } else if (*dumped) {
+      log(spdlog::level::info, "flight recorder written to {}", config_.recorder.path);
+    }
+    watchdog(s);
+  }
+
+  void watchdog(const LoopSnapshot& s) {
+    if (watchdog_ns_ <= 0) return;
+    const std::int64_t now = monotonic_now_ns();
+    if (now - last_check_ns_ < watchdog_ns_ / 2) return;
+    const double expected_cycles =
+        static_cast<double>(now - last_check_ns_) / 1e9 * config_.loop.rate_hz;
+    const std::uint64_t cycles = s.heartbeat - last_heartbeat_;
+    const std::uint64_t overruns = s.loop.overruns - last_overruns_;
+    // The loop is alive and keeps its deadlines: at least half the cycles ran, and at most one in
+    // ten ended late.
+    if (last_check_ns_ != 0 && static_cast<double>(cycles) >= 0.5 * expected_cycles &&
+        overruns * 10 <= cycles) {
+      sd_notify(0, "WATCHDOG=1");
+    }
+    last_check_ns_ = now;
+    last_heartbeat_ = s.heartbeat;
+    last_overruns_ = s.loop.overruns;
+  }
+
+  const Config& config_;
+  LoopChannels& channels_;
+  FlightRecorder& recorder_;
+  std::thread thread_;
+  std::atomic<bool> done_{false};
+  DaemonState last_state_ = DaemonState::starting;
+  bool ready_sent_ = false;
+  bool fault_logged_ = false;
+  std::int64_t logged_fault_at_ = 0;
+  std::int64_t watchdog_ns_ = 0;
+  std::int64_t last_check_ns_ = 0;
+  std::uint64_t last_heartbeat_ = 0, last_overruns_ = 0;
+};
+
+// SIGTERM/SIGINT, blocked in every thread, are taken here and turned into a shutdown request.
+class SignalWatcher {
+ public:
+  explicit SignalWatcher(std::atomic<bool>& shutdown) : shutdown_(shutdown) {
+    thread_ = std::thread([this] { run(); });
+  }
+  ~SignalWatcher() {
+    done_ = true;
+    thread_.join();
+  }
+
+ private:
+  void run() {
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGTERM);
+    sigaddset(&set, SIGINT);
+    const timespec tick{0, 50'000'000};
+    while (!done_) {
+      const int signal = sigtimedwait(&set, nullptr, &tick);
+      if (signal == SIGTERM || signal == SIGINT) {
+        log(spdlog::level::info, "{} received: ramping to hold and stopping the motors",
+            signal == SIGTERM ? "SIGTERM" : "SIGINT");
+        shutdown_ = true;
+      }
+    }
+  }
+
+  std::atomic<bool>& shutdown_;
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+};
+
+void block_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+}
+
+}  // namespace
+
+int run_daemon(const DaemonOptions& options) {
+  block_signals();
+  auto loaded = load_config_file(options.config_path);
+  if (!loaded) {
+    set_up_logging("info");
+    log(spdlog::level::err, "config {}: {}", options.config_path, loaded.error().what());
+    return kExitConfig;
+  }
+  Config config = *loaded;
+  if (options.socket_path) config.ipc.socket = *options.socket_path;
+  set_up_logging(config.log_level);
+
+  auto controller = Controller::create(config);
+  if (!controller) {
+    log(spdlog::level::err, "config {}: {}", options.config_path, controller.error().message);
+    return kExitConfig;
+  }
+
+  std::array<int, 3> ids{config.motors[0].id, config.motors[1].id, config.motors[2].id};
+  can::SocketCanOptions bus_options;
+  bus_options.interface = config.can.interface;
+  bus_options.filters = can::robstride_host_filters(config.can.host_id, ids);
+  auto bus = can::SocketCanBus::open(bus_options);
+  if (!bus) {
+    log(spdlog::level::err, "cannot open the CAN bus: {}", bus.error().message);
+    return kExitUnavailable;
+  }
+  sd_notify(0, "STATUS=starting: finding the motors");
+  log(spdlog::level::info, "starting on {}: motors {}, {}, {} at {} Hz", config.can.interface,
+      ids[0], ids[1], ids[2], config.loop.rate_hz);
+  auto started = start_up_motors(*bus, config, *controller);
+  if (!started) {
+    log(spdlog::level::err, "start-up refused: {}", started.error().message);
+    sd_notifyf(0, "STATUS=start-up refused: %s", started.error().message.c_str());
+    return kExitFailure;
+  }
+  for (const StartedMotor& m : started->motors) {
+    log(spdlog::level::info, "motor id {}: run_mode was {}, now 0; position {:.4f} rad", m.id,
+        m.run_mode_before, m.position);
+  }
+  log(spdlog::level::info, "measured pose rpy [{:.4f}, {:.4f}, {:.4f}]; canTimeout {} ticks",
+      started->rpy[0], started->rpy[1], started->rpy[2],
+      can_timeout_ticks(config.timeouts.motor_can_timeout));
+
+  auto channels = std::make_unique<LoopChannels>();
+  FlightRecorder recorder(static_cast<std::size_t>(config.recorder.seconds * config.loop.rate_hz));
+  auto loop = std::make_unique<ControlLoop>(config, *controller, *bus, *channels, &recorder);
+  loop->begin(monotonic_now_ns());
+
+  std::atomic<bool> realtime{false};
+  Handler handler(*channels, controller->workspace(), realtime);
+  ipc::ServerOptions server_options;
+  server_options.path = config.ipc.socket;
+  server_options.mode = config.ipc.mode;
+  server_options.group = config.ipc.group;
+  server_options.max_clients = config.ipc.max_clients;
+  auto server = ipc::Server::start(server_options, handler);
+  if (!server) {
+    log(spdlog::level::err, "cannot serve {}: {}", config.ipc.socket, server.error().message);
+    return kExitUnavailable;
+  }
+  log(spdlog::level::info, "listening on {}", config.ipc.socket);
+
+  Supervisor supervisor(config, *channels, recorder);
+  supervisor.start();
+  SignalWatcher signals(channels->shutdown);
+
+  std::thread loop_thread([&] {
+    const RtOutcome rt = apply_rt_setup(
+        RtRequest{config.loop.rt_priority, config.loop.cpu, config.loop.lock_memory});
+    for (const std::string& warning : rt.warnings) log(spdlog::level::warn, "{}", warning);
+    realtime = rt.fifo;
+    loop->run();
+  });
+  if (config.enable_on_start) {
+    const auto result = channels->requests.submit(Request::enable, 5000);
+    if (!result || result->verdict == Verdict::refused) {
+      log(spdlog::level::err, "enable_on_start: the loop refused to enable");
+    }
+  }
+  loop_thread.join();
+  (*server)->stop();
+  supervisor.stop();
+  if (!loop->stopped_cleanly()) {
+    log(spdlog::level::err, "shutdown: not every motor confirmed it left run mode");
+    return kExitFailure;
+  }
+  log(spdlog::level::info, "all motors stopped; exiting");
+  return kExitOk;
+}
+
+}  // namespace bytewrist

@@ -1,0 +1,64 @@
+// What SocketCanBus does without a CAN bus: typed open errors and the RobStride filters. The rest
+// of it runs on a real vcan bus (tests/vcan/transport_*.sh).
+#include <gtest/gtest.h>
+
+#include "bytewrist/socketcan_bus.hpp"
+
+namespace bytewrist::can {
+namespace {
+
+SocketCanOptions on(const std::string& interface) {
+  SocketCanOptions options;
+  options.interface = interface;
+  return options;
+}
+
+TEST(SocketCanBus, RefusesAnEmptyInterfaceName) {
+  const auto bus = SocketCanBus::open(on(""));
+  ASSERT_FALSE(bus.has_value());
+  EXPECT_EQ(bus.error().kind, OpenError::Kind::bad_interface_name);
+}
+
+TEST(SocketCanBus, RefusesAnInterfaceNameLongerThanTheKernelAllows) {
+  const auto bus = SocketCanBus::open(on("a-name-far-too-long-for-ifnamsiz"));
+  ASSERT_FALSE(bus.has_value());
+  EXPECT_EQ(bus.error().kind, OpenError::Kind::bad_interface_name);
+}
+
+TEST(SocketCanBus, NamesTheMissingKernelSupportOrTheMissingInterface) {
+  // Without CAN in the kernel: no_can_support and a pointer to tools/vcan-run; with CAN: no such
+  // interface. Either way a typed error, never a crash or a half-open bus.
+  const auto bus = SocketCanBus::open(on("nocan9"));
+  ASSERT_FALSE(bus.has_value());
+  if (bus.error().kind == OpenError::Kind::no_can_support) {
+    EXPECT_NE(bus.error().message.find("tools/vcan-run"), std::string::npos);
+  } else {
+    EXPECT_EQ(bus.error().kind, OpenError::Kind::no_such_interface);
+    EXPECT_NE(bus.error().message.find("nocan9"), std::string::npos);
+  }
+}
+
+TEST(RobstrideFilters, AcceptRepliesFromEachMotorToTheHostAndTheirTypeZeroAnswers) {
+  const int motors[] = {1, 2};
+  const auto filters = robstride_host_filters(0xFD, motors);
+  ASSERT_EQ(filters.size(), 4u);
+  EXPECT_EQ(filters[0].id, 0x01FDu);
+  EXPECT_EQ(filters[1].id, 0x01FEu);
+  EXPECT_EQ(filters[2].id, 0x02FDu);
+  EXPECT_EQ(filters[3].id, 0x02FEu);
+  for (const auto& f : filters) {
+    EXPECT_EQ(f.mask, 0xFFFFu);
+    EXPECT_TRUE(f.extended);
+  }
+}
+
+TEST(RobstrideFilters, ForAScanAcceptEveryMotorByHostByte) {
+  const auto filters = robstride_any_motor_filters(0xAA);
+  ASSERT_EQ(filters.size(), 2u);
+  EXPECT_EQ(filters[0].id, 0xAAu);
+  EXPECT_EQ(filters[0].mask, 0xFFu);
+  EXPECT_EQ(filters[1].id, 0xFEu);
+}
+
+}  // namespace
+}  // namespace bytewrist::can

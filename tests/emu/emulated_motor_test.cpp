@@ -1,0 +1,343 @@
+// The emulated drive, frame by frame through the shared codec, on a fake timeline (no bus, no
+// clock).
+#include "emulated_motor.hpp"
+
+#include <gtest/gtest.h>
+
+#include "bytewrist/robstride_faults.hpp"
+#include "bytewrist/robstride_protocol.hpp"
+
+namespace bytewrist::emu {
+namespace {
+
+namespace rs = robstride;
+using std::chrono::microseconds;
+using std::chrono::milliseconds;
+
+const rs::ModelRanges kRs05 = *rs::find_model("RS05");
+const MonotonicTime t0 = MonotonicTime{} + std::chrono::seconds(100);
+
+struct Drive {
+  EmulatedMotor motor;
+  std::vector<Outgoing> out;
+
+  explicit Drive(rs::MotorId id = 1) : motor(setup(id), t0) {}
+  static MotorSetup setup(rs::MotorId id) {
+    MotorSetup s;
+    s.id = id;
+    s.ranges = kRs05;
+    return s;
+  }
+  std::vector<Outgoing> send(const CanFrame& frame, MonotonicTime at) {
+    out.clear();
+    motor.on_frame(frame, at, out);
+    return out;
+  }
+  std::vector<Outgoing> tick(MonotonicTime at) {
+    out.clear();
+    motor.tick(at, out);
+    return out;
+  }
+  std::vector<Outgoing> inject(const std::string& line, MonotonicTime at) {
+    out.clear();
+    motor.inject(*parse_injection(line), at, out);
+    return out;
+  }
+};
+
+rs::Message decode(const Outgoing& o) {
+  auto message = rs::decode(o.frame, rs::Direction::motor_to_host, kRs05);
+  EXPECT_TRUE(message.has_value());
+  return *message;
+}
+
+rs::Feedback status_of(const Outgoing& o) {
+  const rs::Message message = decode(o);
+  EXPECT_TRUE(std::holds_alternative<rs::Feedback>(message));
+  return std::get<rs::Feedback>(message);
+}
+
+CanFrame write_u32(std::uint16_t index, std::uint32_t value) {
+  return *rs::encode_write_param(0xFD, 1, index, rs::ParamValue{value});
+}
+
+CanFrame operation(double position, double kp, double kd, rs::MotorId id = 1) {
+  rs::OperationCommand command;
+  command.position = position;
+  command.kp = kp;
+  command.kd = kd;
+  return rs::encode_operation_control(id, command, kRs05)->frame;
+}
+
+TEST(EmulatedMotor, AnswersADeviceIdRequestWithItsUidToTheReplyMarker) {
+  Drive drive;
+  const auto out = drive.send(rs::encode_device_id_request(0xFD, 1), t0);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].frame.id, 0x000001FEu);
+  EXPECT_EQ(out[0].due, t0 + microseconds(150));
+  const auto reply = std::get<rs::DeviceIdReply>(decode(out[0]));
+  EXPECT_EQ(reply.uid, drive.motor.uid());
+}
+
+TEST(EmulatedMotor, AnswersAnEnableWithOneRunStatusAfterTheEnableDelay) {
+  Drive drive;
+  const auto out = drive.send(rs::encode_enable(0xFD, 1), t0);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].due, t0 + microseconds(1500));
+  EXPECT_EQ(status_of(out[0]).mode, rs::MotorMode::run);
+  EXPECT_EQ(out[0].frame.id & 0xFFFF, 0x01FDu);
+}
+
+TEST(EmulatedMotor, RepliesToTheHostIdOfTheRequest) {
+  Drive drive;
+  const auto out = drive.send(rs::encode_enable(0xAA, 1), t0);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(status_of(out[0]).host, 0xAA);
+}
+
+TEST(EmulatedMotor, AnswersOperationControlInResetWithAResetStatusAndDoesNotMove) {
+  Drive drive;
+  const auto out = drive.send(operation(1.0, 50, 1), t0);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(status_of(out[0]).mode, rs::MotorMode::reset);
+  drive.tick(t0 + milliseconds(200));
+  EXPECT_EQ(drive.motor.state().position, 0.0);
+}
+
+TEST(EmulatedMotor, MovesTowardThePositionSetpointWhenEnabled) {
+  Drive drive;
+  drive.send(rs::encode_enable(0xFD, 1), t0);
+  drive.send(operation(0.5, 20, 0.4), t0 + milliseconds(2));
+  drive.tick(t0 + milliseconds(500));
+  EXPECT_NEAR(drive.motor.state().position, 0.5, 0.01);
+}
+
+TEST(EmulatedMotor, AnswersAStopWithAResetStatus) {
+  Drive drive;
+  drive.send(rs::encode_enable(0xFD, 1), t0);
+  const auto out = drive.send(rs::encode_stop(0xFD, 1), t0 + milliseconds(5));
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(status_of(out[0]).mode, rs::MotorMode::reset);
+  EXPECT_EQ(out[0].due, t0 + milliseconds(5) + microseconds(200));
+}
+
+TEST(EmulatedMotor, AnswersAReadOfAnUnknownIndexWithStatusOneAndAZeroPayload) {
+  Drive drive;
+  const auto out = drive.send(rs::encode_read_param(0xFD, 1, 0x1234), t0);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].frame.id, 0x110101FDu);
+  EXPECT_EQ(out[0].frame.data, (std::array<std::uint8_t, 8>{}));
+}
+
+TEST(EmulatedMotor, ReadsBackAWrittenParameter) {
+  Drive drive;
+  const auto write = drive.send(write_u32(0x7028, 2000), t0);
+  ASSERT_EQ(write.size(), 1u);
+  EXPECT_TRUE(std::holds_alternative<rs::Feedback>(decode(write[0])));
+  const auto read = drive.send(rs::encode_read_param(0xFD, 1, 0x7028), t0 + milliseconds(1));
+  ASSERT_EQ(read.size(), 1u);
+  const auto reply = std::get<rs::ReadParamReply>(decode(read[0]));
+  EXPECT_TRUE(reply.ok);
+  ASSERT_TRUE(reply.value.has_value());
+  EXPECT_EQ(std::get<std::uint32_t>(*reply.value), 2000u);
+}
+
+TEST(EmulatedMotor, ReportsItsPositionAsMechPos) {
+  Drive drive;
+  drive.inject("position 1 0.25", t0);
+  const auto read = drive.send(rs::encode_read_param(0xFD, 1, 0x7019), t0 + milliseconds(1));
+  const auto reply = std::get<rs::ReadParamReply>(decode(read[0]));
+  EXPECT_FLOAT_EQ(std::get<float>(*reply.value), 0.25f);
+}
+
+TEST(EmulatedMotor, DropsToResetWhenNoFrameArrivesWithinCanTimeout) {
+  Drive drive;
+  drive.send(write_u32(0x7028, 200), t0);  // 200 · 50 µs = 10 ms
+  drive.send(rs::encode_enable(0xFD, 1), t0);
+  drive.tick(t0 + milliseconds(9));
+  EXPECT_EQ(drive.motor.mode(), rs::MotorMode::run);
+  drive.tick(t0 + milliseconds(11));
+  EXPECT_EQ(drive.motor.mode(), rs::MotorMode::reset);
+}
+
+TEST(EmulatedMotor, StaysEnabledWithoutCanTimeout) {
+  Drive drive;
+  drive.send(rs::encode_enable(0xFD, 1), t0);
+  drive.tick(t0 + std::chrono::seconds(5));
+  EXPECT_EQ(drive.motor.mode(), rs::MotorMode::run);
+}
+
+TEST(EmulatedMotor, SendsActiveReportsEveryEpscanPeriod) {
+  Drive drive;
+  const auto on = drive.send(rs::encode_set_active_report(0xFD, 1, true), t0);
+  ASSERT_EQ(on.size(), 1u);
+  EXPECT_FALSE(status_of(on[0]).active_report);
+  EXPECT_TRUE(drive.tick(t0 + milliseconds(9)).empty());
+  const auto first = drive.tick(t0 + milliseconds(10));
+  ASSERT_EQ(first.size(), 1u);
+  EXPECT_TRUE(status_of(first[0]).active_report);
+  EXPECT_EQ(first[0].frame.id >> 24, 0x18u);
+  EXPECT_TRUE(drive.tick(t0 + milliseconds(19)).empty());
+  EXPECT_EQ(drive.tick(t0 + milliseconds(20)).size(), 1u);
+}
+
+TEST(EmulatedMotor, StopsReportingWhenActiveReportIsSwitchedOff) {
+  Drive drive;
+  drive.send(rs::encode_set_active_report(0xFD, 1, true), t0);
+  drive.send(rs::encode_set_active_report(0xFD, 1, false), t0 + milliseconds(1));
+  EXPECT_TRUE(drive.tick(t0 + milliseconds(50)).empty());
+}
+
+TEST(EmulatedMotor, IgnoresAFrameForAnotherMotor) {
+  Drive drive;
+  EXPECT_TRUE(drive.send(rs::encode_enable(0xFD, 2), t0).empty());
+  EXPECT_EQ(drive.motor.mode(), rs::MotorMode::reset);
+}
+
+TEST(EmulatedMotor, IgnoresAStandardFrame) {
+  Drive drive;
+  CanFrame mit_enable;
+  mit_enable.extended = false;
+  mit_enable.id = 0x001;
+  mit_enable.data = {0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFC};
+  EXPECT_TRUE(drive.send(mit_enable, t0).empty());
+}
+
+TEST(EmulatedMotor, AnswersNothingWhenSilent) {
+  Drive drive;
+  drive.inject("silent 1", t0);
+  EXPECT_TRUE(drive.send(rs::encode_device_id_request(0xFD, 1), t0).empty());
+  drive.inject("silent 1 off", t0);
+  EXPECT_EQ(drive.send(rs::encode_device_id_request(0xFD, 1), t0).size(), 1u);
+}
+
+TEST(EmulatedMotor, DelaysEveryReplyWhenLate) {
+  Drive drive;
+  drive.inject("late 1 5ms", t0);
+  const auto out = drive.send(rs::encode_stop(0xFD, 1), t0);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].due, t0 + microseconds(200) + milliseconds(5));
+}
+
+TEST(EmulatedMotor, KeepsJitteredRepliesWithinTheJitterBound) {
+  Drive drive;
+  drive.inject("jitter 1 3ms", t0);
+  for (int i = 0; i < 50; ++i) {
+    const auto out = drive.send(rs::encode_stop(0xFD, 1), t0);
+    ASSERT_EQ(out.size(), 1u);
+    EXPECT_GE(out[0].due, t0 + microseconds(200));
+    EXPECT_LE(out[0].due, t0 + microseconds(200) + milliseconds(3));
+  }
+}
+
+TEST(EmulatedMotor, DropsEveryReplyAtDropFractionOne) {
+  Drive drive;
+  drive.inject("drop 1 1", t0);
+  for (int i = 0; i < 20; ++i) EXPECT_TRUE(drive.send(rs::encode_stop(0xFD, 1), t0).empty());
+}
+
+TEST(EmulatedMotor, DropsSomeButNotAllRepliesAtDropFractionOneHalf) {
+  Drive drive;
+  drive.inject("drop 1 0.5", t0);
+  int answered = 0;
+  for (int i = 0; i < 200; ++i) answered += !drive.send(rs::encode_stop(0xFD, 1), t0).empty();
+  EXPECT_GT(answered, 50);
+  EXPECT_LT(answered, 150);
+}
+
+TEST(EmulatedMotor, ShowsAnInjectedFaultInTheStatusAndReportsItAsType21) {
+  Drive drive;
+  drive.send(rs::encode_enable(0xFD, 1), t0);
+  const auto report = drive.inject("fault 1 over_current", t0 + milliseconds(1));
+  ASSERT_EQ(report.size(), 1u);
+  EXPECT_EQ(report[0].frame.id >> 24, 21u);
+  const auto out = drive.send(rs::encode_stop(0xFD, 1), t0 + milliseconds(2));
+  const auto status = status_of(out[0]);
+  EXPECT_EQ(status.faults, rs::status_fault::over_current);
+  EXPECT_EQ(status.mode, rs::MotorMode::reset);
+}
+
+TEST(EmulatedMotor, RefusesToEnableWithALatchedFault) {
+  Drive drive;
+  drive.inject("fault 1 encoder", t0);
+  const auto out = drive.send(rs::encode_enable(0xFD, 1), t0 + milliseconds(1));
+  EXPECT_EQ(status_of(out[0]).mode, rs::MotorMode::reset);
+  EXPECT_EQ(status_of(out[0]).faults, rs::status_fault::magnetic_encoder);
+}
+
+TEST(EmulatedMotor, ClearsALatchedFaultOnAClearFaultStop) {
+  Drive drive;
+  drive.inject("fault 1 over_temperature", t0);
+  const auto out = drive.send(rs::encode_stop(0xFD, 1, true), t0 + milliseconds(1));
+  EXPECT_EQ(status_of(out[0]).faults, 0);
+}
+
+TEST(EmulatedMotor, RaisesUnderVoltageAgainAfterAClearUntilTheInjectionIsCleared) {
+  Drive drive;
+  drive.inject("fault 1 under_voltage", t0);
+  drive.send(rs::encode_stop(0xFD, 1, true), t0 + milliseconds(1));
+  drive.tick(t0 + milliseconds(2));
+  EXPECT_EQ(drive.motor.faults(), rs::status_fault::under_voltage);
+  drive.inject("clear 1", t0 + milliseconds(3));
+  drive.send(rs::encode_stop(0xFD, 1, true), t0 + milliseconds(4));
+  drive.tick(t0 + milliseconds(5));
+  EXPECT_EQ(drive.motor.faults(), 0);
+}
+
+TEST(EmulatedMotor, IgnoresPrivateProtocolFramesInMitProtocol) {
+  Drive drive;
+  drive.inject("protocol 1 mit", t0);
+  EXPECT_TRUE(drive.send(rs::encode_enable(0xFD, 1), t0).empty());
+  EXPECT_EQ(drive.motor.mode(), rs::MotorMode::reset);
+}
+
+TEST(EmulatedMotor, GoesSilentForTheBlackoutHalfASecondAfterASetZero) {
+  Drive drive;
+  drive.inject("blackout-after-zero on", t0);
+  drive.send(rs::encode_set_zero(0xFD, 1), t0);
+  EXPECT_EQ(drive.send(rs::encode_stop(0xFD, 1), t0 + milliseconds(500)).size(), 1u);
+  EXPECT_TRUE(drive.send(rs::encode_stop(0xFD, 1), t0 + milliseconds(570)).empty());
+  EXPECT_EQ(drive.send(rs::encode_stop(0xFD, 1), t0 + milliseconds(620)).size(), 1u);
+}
+
+TEST(EmulatedMotor, HasNoBlackoutAfterASetZeroUnlessAskedFor) {
+  Drive drive;
+  drive.send(rs::encode_set_zero(0xFD, 1), t0);
+  EXPECT_EQ(drive.send(rs::encode_stop(0xFD, 1), t0 + milliseconds(570)).size(), 1u);
+}
+
+TEST(EmulatedMotor, ReportsPositionZeroAfterASetZero) {
+  Drive drive;
+  drive.inject("position 1 0.3", t0);
+  const auto out = drive.send(rs::encode_set_zero(0xFD, 1), t0 + milliseconds(1));
+  EXPECT_NEAR(status_of(out[0]).position, 0.0, 1e-3);
+}
+
+TEST(EmulatedMotor, ShowsAnInjectedStartPositionInItsStatus) {
+  Drive drive;
+  drive.inject("position 1 0.3", t0);
+  const auto out = drive.send(rs::encode_stop(0xFD, 1), t0 + milliseconds(1));
+  EXPECT_NEAR(status_of(out[0]).position, 0.3, 1e-3);
+}
+
+TEST(EmulatedMotor, LatchesOverTemperatureWhenTheWindingPassesTheThreshold) {
+  Drive drive;
+  drive.send(rs::encode_enable(0xFD, 1), t0);
+  drive.inject("temperature 1 136", t0 + milliseconds(1));
+  const auto out = drive.tick(t0 + milliseconds(2));
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].frame.id >> 24, 21u);
+  EXPECT_EQ(drive.motor.faults(), rs::status_fault::over_temperature);
+  EXPECT_EQ(drive.motor.mode(), rs::MotorMode::reset);
+}
+
+TEST(EmulatedMotor, AnswersTheSetCanIdFromItsNewId) {
+  Drive drive;
+  const auto out = drive.send(*rs::encode_set_can_id(0xFD, 1, 9), t0);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].frame.id, 0x000009FEu);
+  EXPECT_EQ(drive.motor.id(), 9);
+}
+
+}  // namespace
+}  // namespace bytewrist::emu

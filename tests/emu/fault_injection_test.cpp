@@ -1,0 +1,66 @@
+#include "fault_injection.hpp"
+
+#include <gtest/gtest.h>
+
+namespace bytewrist::emu {
+namespace {
+
+using Kind = Injection::Kind;
+
+TEST(FaultInjection, ParsesSilentWithAndWithoutOnOff) {
+  EXPECT_EQ(parse_injection("silent 2")->kind, Kind::silent);
+  EXPECT_TRUE(parse_injection("silent 2")->on);
+  EXPECT_FALSE(parse_injection("silent 2 off")->on);
+  EXPECT_EQ(parse_injection("silent 2")->motor, 2);
+}
+
+TEST(FaultInjection, ParsesDurationsWithTheirUnits) {
+  EXPECT_EQ(parse_injection("late 2 5ms")->duration, std::chrono::milliseconds(5));
+  EXPECT_EQ(parse_injection("jitter 1 300us")->duration, std::chrono::microseconds(300));
+  EXPECT_EQ(parse_injection("late 1 0.5s")->duration, std::chrono::milliseconds(500));
+}
+
+TEST(FaultInjection, RejectsADurationWithoutAUnit) {
+  EXPECT_FALSE(parse_injection("late 2 5").has_value());
+}
+
+TEST(FaultInjection, ParsesADropFractionAndRejectsOneAboveOne) {
+  EXPECT_DOUBLE_EQ(parse_injection("drop 3 0.05")->value, 0.05);
+  EXPECT_FALSE(parse_injection("drop 3 1.5").has_value());
+}
+
+TEST(FaultInjection, ParsesEachFaultKind) {
+  EXPECT_EQ(parse_injection("fault 1 over_temperature")->fault, InjectedFault::over_temperature);
+  EXPECT_EQ(parse_injection("fault 1 over_current")->fault, InjectedFault::over_current);
+  EXPECT_EQ(parse_injection("fault 1 under_voltage")->fault, InjectedFault::under_voltage);
+  EXPECT_EQ(parse_injection("fault 1 encoder")->fault, InjectedFault::encoder);
+  EXPECT_FALSE(parse_injection("fault 1 gremlins").has_value());
+}
+
+TEST(FaultInjection, ParsesAllAsEveryMotor) {
+  EXPECT_EQ(parse_injection("clear all")->motor, -1);
+}
+
+TEST(FaultInjection, RejectsAMotorIdAbove127) {
+  EXPECT_FALSE(parse_injection("silent 128").has_value());
+}
+
+TEST(FaultInjection, ParsesProtocolAndBlackout) {
+  EXPECT_TRUE(parse_injection("protocol 1 mit")->on);
+  EXPECT_FALSE(parse_injection("protocol 1 private")->on);
+  EXPECT_TRUE(parse_injection("blackout-after-zero on")->on);
+  EXPECT_EQ(parse_injection("blackout-after-zero on")->motor, -1);
+}
+
+TEST(FaultInjection, RejectsAnUnknownVerbWithAMessageNamingIt) {
+  const auto parsed = parse_injection("explode 1");
+  ASSERT_FALSE(parsed.has_value());
+  EXPECT_NE(parsed.error().find("explode"), std::string::npos);
+}
+
+TEST(FaultInjection, RejectsANonFinitePosition) {
+  EXPECT_FALSE(parse_injection("position 1 nan").has_value());
+}
+
+}  // namespace
+}  // namespace bytewrist::emu

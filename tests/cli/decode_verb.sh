@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# bytewristctl decode (spec/interfaces.md): the acceptance frame with --model RS03; the default model
+# RS05 and the model per motor from --config; candump lines on stdin in both formats; a frame that is
+# not private protocol gives "type": null with an error and decoding goes on (exit 1 at the end);
+# parameter frames name their index and value; text mode prints one line per frame.
+set -euo pipefail
+ctl="${BUILD:?}/tools/bytewristctl"
+shipped="${SRC:?}/config/bytewrist.yaml"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# check JSON_LINES PYTHON_ASSERTIONS: each line parsed into objs[i]; the assertions must hold.
+check() {
+  python3 - "$2" <<PY || fail "$2 does not hold for: $1"
+import json, sys
+objs = [json.loads(line) for line in """$1""".splitlines()]
+near = lambda a, b, tol: abs(a - b) <= tol
+assert eval(sys.argv[1]), objs
+PY
+}
+
+# Acceptance: issue 3.
+out=$("$ctl" decode --json 028001FD#7E2875107D9900E6 --model RS03)
+check "$out" 'len(objs) == 1 and objs[0]["type"] == 2 and objs[0]["name"] == "feedback"'
+check "$out" 'objs[0]["mode"] == "run" and objs[0]["faults"] == []'
+check "$out" 'objs[0]["motor"] == 1 and objs[0]["host"] == 0xFD and objs[0]["id"] == "0x028001FD"'
+check "$out" 'near(objs[0]["position"], -0.1809, 5e-4) and near(objs[0]["velocity"], -1.709, 5e-4)'
+check "$out" 'near(objs[0]["torque"], -1.125, 5e-4) and objs[0]["temperature"] == 23.0'
+
+# Without --model the frame is read as RS05 (±50 rad/s, ±5.5 N·m), the shipped config's model.
+out=$("$ctl" decode --json 028001FD#7E2875107D9900E6)
+check "$out" 'objs[0]["model"] == "RS05" and near(objs[0]["velocity"], -1.709 * 50 / 20, 1e-3)'
+
+# --config: the model of each motor ID; motor 2 is an RS03 here, motor 1 stays RS05.
+sed 's/{id: 2, model: RS05, direction: 1, zero_offset: 0.0, kp: 20.0, kd: 0.4}/{id: 2, model: RS03, direction: 1, zero_offset: 0.0, kp: 20.0, kd: 0.4}/' \
+  "$shipped" > "$tmp/mixed.yaml"
+grep -q 'model: RS03' "$tmp/mixed.yaml" || fail "could not make the mixed-model config"
+out=$("$ctl" decode --json --config "$tmp/mixed.yaml" 028002FD#7E2875107D9900E6 028001FD#7E2875107D9900E6)
+check "$out" 'objs[0]["model"] == "RS03" and near(objs[0]["torque"], -1.125, 5e-4)'
+check "$out" 'objs[1]["model"] == "RS05" and near(objs[1]["torque"], -1.125 * 5.5 / 60, 5e-4)'
+
+# Operation control (spec §9 row 7) and parameter frames (rows 10, 13).
+out=$("$ctl" decode --json --model RS03 018AAA01#8A2E8332028F051E 1200FD01#0570000001000000 \
+  11007FFD#1E7000000000F041)
+check "$out" 'objs[0]["name"] == "operation_control" and objs[0]["host"] is None'
+check "$out" 'near(objs[0]["position"], 1.0, 4e-4) and near(objs[0]["velocity"], 0.5, 7e-4)'
+check "$out" 'near(objs[0]["kp"], 50, 0.08) and near(objs[0]["kd"], 2, 2e-3) and near(objs[0]["torque"], 5, 2e-3)'
+check "$out" 'objs[1]["type"] == 18 and objs[1]["index"] == "0x7005" and objs[1]["param"] == "run_mode" and objs[1]["value"] == 1'
+check "$out" 'objs[2]["type"] == 17 and objs[2]["param"] == "loc_kp" and objs[2]["value"] == 30.0'
+
+# stdin: candump -L and default candump lines, a blank line, a standard (MIT) frame, garbage.
+set +e
+out=$(printf '%s\n' \
+  '(1700000000.123456) vcan0 0300FD01#0000000000000000' \
+  '' \
+  '  vcan0  028001FD   [8]  7E 28 75 10 7D 99 00 E6' \
+  '  vcan0  07F   [8]  FF FF FF FF FF FF FF FC' \
+  'not a frame at all' \
+  '(1700000000.223456) vcan0 020001FD#7FFE7F367FFF00F0' |
+  "$ctl" decode --json --model RS03)
+rc=$?
+set -e
+[[ $rc -eq 1 ]] || fail "bad frames on stdin gave exit $rc, not 1"
+check "$out" 'len(objs) == 5'
+check "$out" 'objs[0]["name"] == "enable" and objs[0]["motor"] == 1 and objs[0]["host"] == 0xFD'
+check "$out" 'objs[1]["mode"] == "run" and near(objs[1]["torque"], -1.125, 5e-4)'
+check "$out" 'objs[2]["type"] is None and objs[2]["id"] == "0x07F" and "standard" in objs[2]["error"]'
+check "$out" 'objs[3]["type"] is None and objs[3]["error"]'
+check "$out" 'objs[4]["mode"] == "reset" and objs[4]["temperature"] == 24.0'
+
+# A fault in the status identifier is named.
+out=$("$ctl" decode --json --model RS03 028401FD#7FFF7FFF7FFF0500)
+check "$out" 'objs[0]["faults"] == ["over_temperature"] and objs[0]["temperature"] == 128.0'
+
+# Text mode: one readable line per frame, the bad one included.
+set +e
+text=$("$ctl" decode --model RS03 0300FD7F#0000000000000000 0300FD7F#00)
+rc=$?
+set -e
+[[ $rc -eq 1 ]] || fail "a short frame gave exit $rc, not 1"
+[[ $(printf '%s\n' "$text" | wc -l) -eq 2 ]] || fail "text mode did not print two lines: $text"
+[[ "$text" == *"enable"* && "$text" == *"error: data length is not 8"* ]] || fail "text mode: $text"
+
+# An unknown model is an error before any output.
+set +e
+"$ctl" decode --model RS99 0300FD01#0000000000000000 > "$tmp/out" 2> "$tmp/err"
+rc=$?
+set -e
+[[ $rc -eq 1 && ! -s "$tmp/out" ]] || fail "--model RS99 gave exit $rc with output $(cat "$tmp/out")"
+grep -q 'unknown RobStride model' "$tmp/err" || fail "no message for an unknown model"
+echo "decode_verb: ok"

@@ -1,8 +1,427 @@
-// bytewristctl: the online verbs.
+// bytewristctl: the online verbs, talking to the daemon over its socket through bytewrist::Client.
+// Exit 3 when the daemon cannot be reached, 4 when it refuses (its message on stderr).
+#include <time.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <thread>
+
+#include "bytewrist/client.hpp"
+#include "bytewrist/config_loader.hpp"
+#include "bytewrist/ipc_status_csv.hpp"
 #include "verbs.hpp"
 
 namespace bytewrist::ctl {
+namespace {
 
-void add_online_verbs(CLI::App& /*app*/, CommonOptions& /*common*/, const VerbSink& /*run*/) {}
+using json = nlohmann::json;
+
+struct OnlineOptions {
+  std::string socket;  // "" = ipc.socket of --config
+};
+
+[[noreturn]] void throw_client_error(const ClientError& error) {
+  switch (error.kind) {
+    case ClientError::Kind::unreachable:
+      throw VerbError(kExitUnreachable, error.message);
+    case ClientError::Kind::refused:
+      throw VerbError(kExitRefused, "refused: " + error.message);
+    case ClientError::Kind::protocol:
+      break;
+  }
+  throw VerbError(kExitError, "bad reply from the daemon: " + error.message);
+}
+
+template <class T>
+T or_throw(Expected<T, ClientError> result) {
+  if (!result) throw_client_error(result.error());
+  return std::move(*result);
+}
+
+std::string socket_path(const CommonOptions& common, const OnlineOptions& online) {
+  if (!online.socket.empty()) return online.socket;
+  const auto config = load_config_file(common.config_path);
+  if (!config) {
+    throw VerbError(kExitConfig,
+                    common.config_path + ": " + config.error().what() + " (or give --socket PATH)");
+  }
+  return config->ipc.socket;
+}
+
+Client connect(const CommonOptions& common, const OnlineOptions& online) {
+  return or_throw(Client::connect(socket_path(common, online)));
+}
+
+std::string triple(const json& values) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < 3; ++i) {
+    char text[32] = "null";
+    if (values.is_array() && i < values.size() && values[i].is_number()) {
+      std::snprintf(text, sizeof text, "%.4f", values[i].get<double>());
+    }
+    out += (i ? ", " : "") + std::string(text);
+  }
+  return out + "]";
+}
+
+std::string text_of(const json& value) {
+  return value.is_string() ? value.get<std::string>() : value.dump();
+}
+
+void print_status(const json& status, bool as_json) {
+  if (as_json) {
+    std::printf("%s\n", status.dump().c_str());
+    return;
+  }
+  std::printf("state %s  fault %s\n", text_of(status.value("state", json())).c_str(),
+              text_of(status.value("fault", json())).c_str());
+  std::printf("rpy_cmd  %s\nrpy_meas %s\ntheta    %s\n",
+              triple(status.value("rpy_cmd", json())).c_str(),
+              triple(status.value("rpy_meas", json())).c_str(),
+              triple(status.value("theta_meas", json())).c_str());
+  for (const json& motor : status.value("motors", json::array())) {
+    std::printf("motor %s  %-7s pos %s vel %s torque %s temp %s age_ms %s faults %s\n",
+                text_of(motor.value("id", json())).c_str(),
+                text_of(motor.value("mode", json())).c_str(),
+                text_of(motor.value("position", json())).c_str(),
+                text_of(motor.value("velocity", json())).c_str(),
+                text_of(motor.value("torque", json())).c_str(),
+                text_of(motor.value("temperature", json())).c_str(),
+                text_of(motor.value("age_ms", json())).c_str(),
+                motor.value("faults", json::array()).dump().c_str());
+  }
+  const json loop = status.value("loop", json::object());
+  std::printf("loop %s Hz  cycles %s  overruns %s  period mean/p99/max %s/%s/%s us\n",
+              text_of(loop.value("rate_hz", json())).c_str(),
+              text_of(loop.value("cycles", json())).c_str(),
+              text_of(loop.value("overruns", json())).c_str(),
+              text_of(loop.value("period_mean_us", json())).c_str(),
+              text_of(loop.value("period_p99_us", json())).c_str(),
+              text_of(loop.value("period_max_us", json())).c_str());
+}
+
+void print_watch_line(const json& status, bool as_json) {
+  if (as_json) {
+    std::printf("%s\n", status.dump().c_str());
+  } else {
+    std::printf("%s cmd %s meas %s fault %s\n", text_of(status.value("state", json())).c_str(),
+                triple(status.value("rpy_cmd", json())).c_str(),
+                triple(status.value("rpy_meas", json())).c_str(),
+                text_of(status.value("fault", json())).c_str());
+  }
+  std::fflush(stdout);
+}
+
+void print_reply(const json& reply, bool as_json, const char* what) {
+  if (as_json) {
+    std::printf("%s\n", reply.dump().c_str());
+  } else if (reply.contains("state")) {
+    std::printf("%s: ok (state %s)\n", what, text_of(reply["state"]).c_str());
+  } else {
+    std::printf("%s: ok\n", what);
+  }
+}
+
+// The subscription rate that samples every cycle of the loop (the protocol allows up to 1000 Hz).
+double loop_rate_of(const json& status) {
+  const json loop = status.value("loop", json::object());
+  const double rate = loop.value("rate_hz", 0.0);
+  return std::clamp(std::isfinite(rate) && rate > 0 ? rate : 500.0, 1.0, 1000.0);
+}
+
+// Writes status rows to a CSV from its own subscription, until stop() or `duration_s` (> 0).
+class Recorder {
+ public:
+  Recorder(const std::string& path, Client subscription)
+      : file_(path), subscription_(std::move(subscription)) {
+    if (!file_) throw VerbError(kExitError, "cannot write " + path);
+    file_ << ipc::status_csv_header() << "\n";
+  }
+
+  // Reads rows until stop() or until `duration_s` of daemon time has been recorded (0 = no limit).
+  void run(double duration_s) {
+    double t0 = NAN;
+    std::uint64_t last_cycle = 0;
+    while (!stopping_) {
+      auto status = subscription_.next();
+      if (!status) {
+        error_ = status.error();
+        return;
+      }
+      const json& row = *status;
+      const double t = row.value("t", NAN);
+      if (std::isnan(t0)) t0 = t;
+      // The stream samples the newest state; a cycle seen twice is written once.
+      const std::uint64_t cycle = row.value("loop", json::object()).value("cycles", 0ull);
+      if (cycle != 0 && cycle == last_cycle) continue;
+      last_cycle = cycle;
+      file_ << ipc::status_csv_row(row, t0) << "\n";
+      ++rows_;
+      if (duration_s > 0 && std::isfinite(t) && t - t0 >= duration_s) return;
+    }
+  }
+  void stop() { stopping_ = true; }
+  std::size_t rows() const { return rows_; }
+  const std::optional<ClientError>& error() const { return error_; }
+
+ private:
+  std::ofstream file_;
+  Client subscription_;
+  std::atomic<bool> stopping_{false};
+  std::size_t rows_ = 0;
+  std::optional<ClientError> error_;
+};
+
+timespec to_timespec(std::int64_t ns) {
+  return timespec{static_cast<time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
+}
+
+std::int64_t monotonic_ns() {
+  timespec now{};
+  ::clock_gettime(CLOCK_MONOTONIC, &now);
+  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
+}
+
+struct CircleOptions {
+  double radius = 0.68;  // rad: the paper's motion-range circle
+  double period = 4.0;   // s per revolution
+  int cycles = 1;
+  double rate = 200.0;      // setpoints per second
+  double approach = 2.0;    // s to glide from the current pose to the circle's first point
+  std::string record_path;  // "" = no recording
+};
+
+// The paper's motion-range test: roll = R cos(2 pi t / T), pitch = R sin(2 pi t / T), yaw = 0.
+std::array<double, 3> circle_point(const CircleOptions& c, double t) {
+  const double phase = 2.0 * std::numbers::pi * t / c.period;
+  return {c.radius * std::cos(phase), c.radius * std::sin(phase), 0.0};
+}
+
+// Smooth (zero-velocity at both ends) blend from `from` to `to`, s in [0, 1].
+std::array<double, 3> blend(const std::array<double, 3>& from, const std::array<double, 3>& to,
+                            double s) {
+  const double w = 0.5 - 0.5 * std::cos(std::numbers::pi * std::clamp(s, 0.0, 1.0));
+  return {from[0] + w * (to[0] - from[0]), from[1] + w * (to[1] - from[1]),
+          from[2] + w * (to[2] - from[2])};
+}
+
+std::array<double, 3> current_target(const json& status) {
+  for (const char* key : {"rpy_cmd", "rpy_meas"}) {
+    const json values = status.value(key, json());
+    if (values.is_array() && values.size() == 3 && values[0].is_number() && values[1].is_number() &&
+        values[2].is_number()) {
+      return {values[0].get<double>(), values[1].get<double>(), values[2].get<double>()};
+    }
+  }
+  throw VerbError(kExitError, "the daemon's status has no pose to start the circle from");
+}
+
+int run_circle(const CommonOptions& common, const OnlineOptions& online, const CircleOptions& c) {
+  if (!(c.radius >= 0 && c.radius < 1.0) || !(c.period >= 0.2) || c.cycles < 1 ||
+      !(c.rate >= 1 && c.rate <= 1000) || !(c.approach >= 0)) {
+    throw VerbError(kExitError,
+                    "circle: need 0 <= radius < 1 rad, period >= 0.2 s, cycles >= 1, rate 1..1000 "
+                    "Hz, approach >= 0 s");
+  }
+  const std::string path = socket_path(common, online);
+  Client control = or_throw(Client::connect(path));
+  const json status = or_throw(control.status());
+  const std::array<double, 3> start = current_target(status);
+
+  std::unique_ptr<Recorder> recorder;
+  std::thread recording;
+  if (!c.record_path.empty()) {
+    Client subscription = or_throw(Client::connect(path));
+    if (auto subscribed = subscription.subscribe(loop_rate_of(status)); !subscribed) {
+      throw_client_error(subscribed.error());
+    }
+    recorder = std::make_unique<Recorder>(c.record_path, std::move(subscription));
+    recording = std::thread([&recorder] { recorder->run(0.0); });
+  }
+  auto finish_recording = [&] {
+    if (!recorder) return;
+    recorder->stop();
+    recording.join();
+  };
+
+  const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / c.rate);
+  const double approach_s = c.approach;
+  const double total_s = approach_s + c.cycles * c.period;
+  const std::array<double, 3> first = circle_point(c, 0.0);
+  std::size_t clamped = 0;
+  const std::int64_t t0 = monotonic_ns();
+  // Absolute deadlines on the monotonic clock: a late wake-up does not shift the later ones.
+  for (std::int64_t k = 0;; ++k) {
+    const std::int64_t deadline = t0 + k * period_ns;
+    const timespec wake = to_timespec(deadline);
+    while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr) == EINTR) {
+    }
+    const double t = static_cast<double>(k * period_ns) * 1e-9;
+    if (t > total_s) break;
+    const auto setpoint = t < approach_s && approach_s > 0 ? blend(start, first, t / approach_s)
+                                                           : circle_point(c, t - approach_s);
+    auto reply = control.set(setpoint);
+    if (!reply) {
+      finish_recording();
+      throw_client_error(reply.error());
+    }
+    if (reply->value("clamped", false)) ++clamped;
+  }
+  // Let the recording see the pose settle on the last point.
+  if (recorder) std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  finish_recording();
+  if (recorder && recorder->error()) throw_client_error(*recorder->error());
+  json summary{{"cycles", c.cycles},
+               {"period", c.period},
+               {"radius", c.radius},
+               {"setpoints_clamped", clamped}};
+  if (recorder) {
+    summary["record"] = c.record_path;
+    summary["rows"] = recorder->rows();
+  }
+  if (common.json) {
+    std::printf("%s\n", summary.dump().c_str());
+  } else {
+    std::printf("circle: %d cycle(s) of %.3g s at radius %.3g rad; %zu setpoint(s) clamped",
+                c.cycles, c.period, c.radius, clamped);
+    if (recorder) std::printf("; %zu rows in %s", recorder->rows(), c.record_path.c_str());
+    std::printf("\n");
+  }
+  return 0;
+}
+
+void add_common(CLI::App* verb, CommonOptions& common, OnlineOptions& online) {
+  verb->add_flag("--json", common.json, "one JSON object per line on stdout");
+  verb->add_option("--config", common.config_path, "config whose ipc.socket to use");
+  verb->add_option("--socket", online.socket, "the daemon's socket (default: ipc.socket)");
+}
+
+}  // namespace
+
+void add_online_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run) {
+  auto online = std::make_shared<OnlineOptions>();
+
+  auto* status = app.add_subcommand("status", "show the daemon's state");
+  add_common(status, common, *online);
+  status->callback([&common, online, run] {
+    run([&common, online] {
+      Client client = connect(common, *online);
+      print_status(or_throw(client.status()), common.json);
+      return 0;
+    });
+  });
+
+  auto* set = app.add_subcommand("set", "set the target orientation (rad)");
+  add_common(set, common, *online);
+  auto rpy = std::make_shared<std::array<double, 3>>();
+  set->add_option("ROLL", (*rpy)[0])->required();
+  set->add_option("PITCH", (*rpy)[1])->required();
+  set->add_option("YAW", (*rpy)[2])->required();
+  set->callback([&common, online, rpy, run] {
+    run([&common, online, rpy] {
+      for (double value : *rpy) {
+        if (!std::isfinite(value)) throw VerbError(kExitError, "set: angles must be finite");
+      }
+      Client client = connect(common, *online);
+      const json reply = or_throw(client.set(*rpy));
+      if (common.json) {
+        std::printf("%s\n", reply.dump().c_str());
+      } else {
+        std::printf("set: ok, target %s%s\n", triple(reply.value("rpy", json())).c_str(),
+                    reply.value("clamped", false) ? " (clamped onto the workspace limit)" : "");
+      }
+      return 0;
+    });
+  });
+
+  const struct {
+    const char* name;
+    const char* help;
+    Expected<json, ClientError> (Client::*call)();
+  } simple[] = {
+      {"enable", "enable the motors (from the measured pose)", &Client::enable},
+      {"disable", "disable the motors", &Client::disable},
+      {"clear-fault", "clear a latched fault once its cause is gone", &Client::clear_fault},
+  };
+  for (const auto& verb : simple) {
+    auto* sub = app.add_subcommand(verb.name, verb.help);
+    add_common(sub, common, *online);
+    const auto call = verb.call;
+    const std::string name = verb.name;
+    sub->callback([&common, online, run, call, name] {
+      run([&common, online, call, name] {
+        Client client = connect(common, *online);
+        print_reply(or_throw((client.*call)()), common.json, name.c_str());
+        return 0;
+      });
+    });
+  }
+
+  auto* watch = app.add_subcommand("watch", "print the daemon's status as it changes");
+  add_common(watch, common, *online);
+  auto watch_hz = std::make_shared<double>(10.0);
+  auto watch_count = std::make_shared<int>(0);
+  watch->add_option("--hz", *watch_hz, "status lines per second (1..1000)");
+  watch->add_option("--count", *watch_count, "stop after this many lines (0 = until interrupted)");
+  watch->callback([&common, online, watch_hz, watch_count, run] {
+    run([&common, online, watch_hz, watch_count] {
+      Client client = connect(common, *online);
+      if (auto subscribed = client.subscribe(*watch_hz); !subscribed) {
+        throw_client_error(subscribed.error());
+      }
+      for (int n = 0; *watch_count == 0 || n < *watch_count; ++n) {
+        print_watch_line(or_throw(client.next()), common.json);
+      }
+      return 0;
+    });
+  });
+
+  auto* circle = app.add_subcommand("circle", "the paper's motion-range test: a circle of tilt");
+  add_common(circle, common, *online);
+  auto circle_options = std::make_shared<CircleOptions>();
+  circle->add_option("--radius", circle_options->radius, "tilt radius (rad), default 0.68");
+  circle->add_option("--period", circle_options->period, "seconds per revolution, default 4");
+  circle->add_option("--cycles", circle_options->cycles, "revolutions, default 1");
+  circle->add_option("--rate", circle_options->rate, "setpoints per second, default 200");
+  circle->add_option("--approach", circle_options->approach,
+                     "seconds to glide onto the circle's first point, default 2");
+  circle->add_option("--record", circle_options->record_path, "write a CSV of the run");
+  circle->callback([&common, online, circle_options, run] {
+    run([&common, online, circle_options] { return run_circle(common, *online, *circle_options); });
+  });
+
+  auto* record = app.add_subcommand("record", "record the status at loop rate into a CSV");
+  add_common(record, common, *online);
+  auto duration = std::make_shared<double>(0.0);
+  auto record_path = std::make_shared<std::string>();
+  record->add_option("--duration", *duration, "seconds to record")->required();
+  record->add_option("FILE", *record_path, "the CSV to write")->required();
+  record->callback([&common, online, duration, record_path, run] {
+    run([&common, online, duration, record_path] {
+      if (!(*duration > 0)) throw VerbError(kExitError, "record: --duration must be positive");
+      Client client = connect(common, *online);
+      const json status = or_throw(client.status());
+      if (auto subscribed = client.subscribe(loop_rate_of(status)); !subscribed) {
+        throw_client_error(subscribed.error());
+      }
+      Recorder recorder(*record_path, std::move(client));
+      recorder.run(*duration);
+      if (recorder.error()) throw_client_error(*recorder.error());
+      if (common.json) {
+        std::printf("%s\n",
+                    json{{"record", *record_path}, {"rows", recorder.rows()}}.dump().c_str());
+      } else {
+        std::printf("record: %zu rows in %s\n", recorder.rows(), record_path->c_str());
+      }
+      return 0;
+    });
+  });
+}
 
 }  // namespace bytewrist::ctl

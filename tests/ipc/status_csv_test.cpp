@@ -1,0 +1,45 @@
+// CSV rows of status objects for record and circle --record.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "bytewrist/ipc_status.hpp"
+#include "bytewrist/ipc_status_csv.hpp"
+
+namespace bytewrist::ipc {
+namespace {
+
+TEST(StatusCsv, HeaderNamesTimeCommandedAndMeasuredRpy) {
+  EXPECT_EQ(status_csv_header().rfind("t,state,roll_cmd,pitch_cmd,yaw_cmd,roll_meas,pitch_meas,"
+                                      "yaw_meas,",
+                                      0),
+            0u);
+}
+
+TEST(StatusCsv, WritesOneCellPerHeaderColumn) {
+  const std::string row = status_csv_row(to_json(StatusSnapshot{}), 0.0);
+  const auto commas = [](const std::string& s) { return std::count(s.begin(), s.end(), ','); };
+  EXPECT_EQ(commas(row), commas(status_csv_header()));
+}
+
+TEST(StatusCsv, WritesTheValuesWithTimeRelativeToTheStart) {
+  StatusSnapshot status;
+  status.time_s = 12.5;
+  status.state = "enabled";
+  status.rpy_cmd = {0.68, 0.0, 0.0};
+  status.rpy_meas = {0.5, -0.25, 0.0};
+  status.loop.cycles = 42;
+  const std::string row = status_csv_row(to_json(status), 10.0);
+  EXPECT_EQ(row.rfind("2.5,enabled,0.68,0,0,0.5,-0.25,0,", 0), 0u) << row;
+  EXPECT_NE(row.find(",42,0"), std::string::npos) << row;
+}
+
+TEST(StatusCsv, LeavesNullValuesEmptyInsteadOfWritingNan) {
+  const nlohmann::json status = {{"t", 1.0}, {"state", "ready"}, {"rpy_meas", {nullptr, 0, 0}}};
+  const std::string row = status_csv_row(status, 0.0);
+  EXPECT_EQ(row.find("nan"), std::string::npos);
+  EXPECT_EQ(row.rfind("1,ready,,,,,0,0,", 0), 0u) << row;
+}
+
+}  // namespace
+}  // namespace bytewrist::ipc

@@ -32,3 +32,9 @@ foreach(script IN LISTS vcan_tests)
   set_tests_properties(vcan.${name} PROPERTIES LABELS "vcan" TIMEOUT 300 RUN_SERIAL TRUE
     ENVIRONMENT "BUILD=${PROJECT_BINARY_DIR};SRC=${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# A probe of the SocketCAN transport for the vcan tests (it prints what the bus reports).
+if(TARGET bytewrist_can)
+  add_executable(can_probe vcan/can_probe.cpp)
+  target_link_libraries(can_probe PRIVATE bytewrist_can)
+endif()

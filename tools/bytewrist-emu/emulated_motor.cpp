@@ -13,7 +13,9 @@ namespace rs = robstride;
 
 namespace {
 
-constexpr nanoseconds kMaxIdle{1'000'000};  // physics and timers are looked at at least every 1 ms
+// Physics is computed on demand from elapsed time; the idle wake-up only bounds how late a thermal
+// fault is noticed (heat builds over seconds), so it can be long and keep an idle emulator cheap.
+constexpr nanoseconds kMaxIdle{20'000'000};
 constexpr double kBusVoltage = 24.0;
 constexpr double kUnderVoltage = 10.5;
 constexpr double kTorqueConstant = 0.5;  // N·m/A, to report iqf (RS05: 5.5 N·m at 11 A)
@@ -270,6 +272,10 @@ void EmulatedMotor::tick(MonotonicTime now, std::vector<Outgoing>& out) {
 MonotonicTime EmulatedMotor::next_event(MonotonicTime now) const {
   MonotonicTime next = now + kMaxIdle;
   if (active_report_) next = std::min(next, next_report_);
+  const auto timeout_ticks = param_as<std::uint32_t>(params_.at(0x7028), 0);
+  if (timeout_ticks != 0 && mode_ == rs::MotorMode::run) {
+    next = std::min(next, last_frame_ + nanoseconds(std::int64_t{50'000} * timeout_ticks + 1));
+  }
   return next;
 }
 

@@ -55,7 +55,7 @@ class EmulatedMotor {
   // Advances the physics to `now` and emits what time alone causes: active reports, the canTimeout
   // drop to reset, over-temperature.
   void tick(MonotonicTime now, std::vector<Outgoing>& out);
-  // When tick() next has something to do (at the latest `now` + 1 ms, for the physics).
+  // When tick() next has something to do (a report, the canTimeout expiry; at the latest in 20 ms).
   MonotonicTime next_event(MonotonicTime now) const;
 
   // Applies one injection at `now`; a raised fault is reported at once (type 21, status bits).

@@ -40,7 +40,7 @@ std::vector<CanFrame> Emulator::take_due(MonotonicTime now) {
 }
 
 MonotonicTime Emulator::next_wake(MonotonicTime now) const {
-  MonotonicTime next = now + std::chrono::milliseconds(1);
+  MonotonicTime next = now + std::chrono::milliseconds(20);
   for (const EmulatedMotor& motor : motors_) next = std::min(next, motor.next_event(now));
   for (const Outgoing& o : pending_) next = std::min(next, o.due);
   return next;

@@ -29,7 +29,9 @@ Expected<Quantised, NonFiniteValue> float_to_uint(double x, double min, double m
 }
 
 double uint_to_float(std::uint16_t u, double min, double max, int bits) {
-  return static_cast<double>(u) * (max - min) / full_code(bits) + min;
+  // The bound keeps rounding noise at the top code from landing a hair outside [min, max].
+  const double x = static_cast<double>(u) * (max - min) / full_code(bits) + min;
+  return std::fmin(std::fmax(x, min), max);
 }
 
 }  // namespace bytewrist::robstride

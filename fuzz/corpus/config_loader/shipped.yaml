@@ -1,0 +1,67 @@
+# bytewrist: configuration of one wrist (one daemon instance).
+# Units: millimetres for geometry, radians and seconds everywhere else unless a key says otherwise.
+# Every key is checked at start; an unknown key, a wrong type or an unsafe value stops the daemon
+# with a message naming the key (exit 78). `bytewristctl check-config FILE` runs the same check.
+
+can:
+  interface: vcan0      # SocketCAN interface (can0 on the robot)
+  host_id: 0xFD         # our node ID in the RobStride private protocol
+  bitrate: 1000000      # bus rate assumed for the bus-load budget (set on the interface, not here)
+
+# One motor per stage, in stage order. Stage 1 is fixed to the base; stage 2 rides on linkage 1 and
+# stage 3 on linkage 2, so each encoder measures its linkage relative to the previous one.
+motors:
+  - {id: 1, model: RS05, direction: 1, zero_offset: 0.0, kp: 20.0, kd: 0.4}
+  - {id: 2, model: RS05, direction: 1, zero_offset: 0.0, kp: 20.0, kd: 0.4}
+  - {id: 3, model: RS05, direction: 1, zero_offset: 0.0, kp: 20.0, kd: 0.4}
+
+# Table 1 of the paper. Must satisfy eq. 1: Rl + l2 = h / cos(atan(R1/h)) and Rl + l1 = R2.
+geometry:
+  R1: 27.35
+  R2: 30.0
+  h: 27.35
+  Rl: 25.0
+  l1: 5.0
+  l2: 13.68
+  tolerance: 0.05       # allowed error of the eq. 1 relations (mm)
+
+# motor - zero_offset = direction * (M * (theta - theta_home)), row i for stage i. The default is the
+# nested drive train: q1 = t1, q2 = t2 - t1, q3 = t3 - t2 (relative to home).
+actuation:
+  matrix:
+    - [1, 0, 0]
+    - [-1, 1, 0]
+    - [0, -1, 1]
+
+workspace:
+  radius: 0.7           # hard structural limit: pitch^2 + roll^2 < radius^2 (rad)
+  margin: 0.02          # setpoints are clamped onto radius - margin (rad)
+
+limits:
+  max_velocity: 3.0     # orientation-space speed limit of the shaped setpoint (rad/s)
+  max_acceleration: 40.0  # orientation-space acceleration limit (rad/s^2)
+
+loop:
+  rate_hz: 500          # control rate (Hz); 1000 is possible on a 1 Mbit/s bus
+  rt_priority: 80       # SCHED_FIFO priority; 0 = normal scheduling
+  cpu: -1               # pin the loop thread to this CPU; -1 = no pinning
+  lock_memory: true     # mlockall so the loop never page-faults
+
+timeouts:
+  feedback: 0.02        # a motor silent this long latches a fault (s)
+  setpoint_stale: 0.5   # setpoints older than this are reported stale; the pose is held (s)
+  motor_can_timeout: 0.1  # the motors' own canTimeout: if the daemon dies they drop to reset (s)
+  startup: 0.5          # how long start-up waits for each motor's answers (s)
+
+ipc:
+  socket: /run/bytewrist/bytewrist.sock
+  mode: 0660            # socket file mode (octal, as for chmod)
+  group: ""             # socket file group ("" = the daemon's own)
+  max_clients: 64
+
+recorder:
+  path: /var/lib/bytewrist/flight-recorder.csv  # written when a fault latches
+  seconds: 5.0          # how much history the ring buffer keeps
+
+log_level: info         # trace, debug, info, warn, error
+enable_on_start: false  # enable the motors as soon as start-up succeeds

@@ -48,7 +48,8 @@ std::span<const NamedBit> status_fault_names();
 std::span<const NamedBit> fault_word_names();
 std::span<const NamedBit> warning_word_names();
 
-// The name of one bit, or "bit_N" for a bit the manual does not name.
+// The name of a single-bit mask: the table's name, "bit_N" for a bit the manual does not name,
+// "bits" for a mask of several bits.
 std::string_view bit_name(std::span<const NamedBit> table, std::uint32_t mask);
 
 }  // namespace bytewrist::robstride

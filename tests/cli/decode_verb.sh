@@ -11,23 +11,28 @@ trap 'rm -rf "$tmp"' EXIT
 
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-# check JSON_LINES PYTHON_ASSERTIONS: each line parsed into objs[i]; the assertions must hold.
+# check JSON_LINES ASSERTION...: each line parsed into objs[i]; every Python assertion must hold
+# (one python3 run per output: the machine is shared and each start costs).
 check() {
-  python3 - "$2" <<PY || fail "$2 does not hold for: $1"
+  local lines=$1
+  shift
+  python3 - "$lines" "$@" <<'PY' || fail "assertion failed for: $lines"
 import json, sys
-objs = [json.loads(line) for line in """$1""".splitlines()]
+objs = [json.loads(line) for line in sys.argv[1].splitlines()]
 near = lambda a, b, tol: abs(a - b) <= tol
-assert eval(sys.argv[1]), objs
+for assertion in sys.argv[2:]:
+    assert eval(assertion), (assertion, objs)
 PY
 }
 
 # Acceptance: issue 3.
 out=$("$ctl" decode --json 028001FD#7E2875107D9900E6 --model RS03)
-check "$out" 'len(objs) == 1 and objs[0]["type"] == 2 and objs[0]["name"] == "feedback"'
-check "$out" 'objs[0]["mode"] == "run" and objs[0]["faults"] == []'
-check "$out" 'objs[0]["motor"] == 1 and objs[0]["host"] == 0xFD and objs[0]["id"] == "0x028001FD"'
-check "$out" 'near(objs[0]["position"], -0.1809, 5e-4) and near(objs[0]["velocity"], -1.709, 5e-4)'
-check "$out" 'near(objs[0]["torque"], -1.125, 5e-4) and objs[0]["temperature"] == 23.0'
+check "$out" \
+  'len(objs) == 1 and objs[0]["type"] == 2 and objs[0]["name"] == "feedback"' \
+  'objs[0]["mode"] == "run" and objs[0]["faults"] == []' \
+  'objs[0]["motor"] == 1 and objs[0]["host"] == 0xFD and objs[0]["id"] == "0x028001FD"' \
+  'near(objs[0]["position"], -0.1809, 5e-4) and near(objs[0]["velocity"], -1.709, 5e-4)' \
+  'near(objs[0]["torque"], -1.125, 5e-4) and objs[0]["temperature"] == 23.0'
 
 # Without --model the frame is read as RS05 (±50 rad/s, ±5.5 N·m), the shipped config's model.
 out=$("$ctl" decode --json 028001FD#7E2875107D9900E6)
@@ -38,17 +43,19 @@ sed 's/{id: 2, model: RS05, direction: 1, zero_offset: 0.0, kp: 20.0, kd: 0.4}/{
   "$shipped" > "$tmp/mixed.yaml"
 grep -q 'model: RS03' "$tmp/mixed.yaml" || fail "could not make the mixed-model config"
 out=$("$ctl" decode --json --config "$tmp/mixed.yaml" 028002FD#7E2875107D9900E6 028001FD#7E2875107D9900E6)
-check "$out" 'objs[0]["model"] == "RS03" and near(objs[0]["torque"], -1.125, 5e-4)'
-check "$out" 'objs[1]["model"] == "RS05" and near(objs[1]["torque"], -1.125 * 5.5 / 60, 5e-4)'
+check "$out" \
+  'objs[0]["model"] == "RS03" and near(objs[0]["torque"], -1.125, 5e-4)' \
+  'objs[1]["model"] == "RS05" and near(objs[1]["torque"], -1.125 * 5.5 / 60, 5e-4)'
 
 # Operation control (spec §9 row 7) and parameter frames (rows 10, 13).
 out=$("$ctl" decode --json --model RS03 018AAA01#8A2E8332028F051E 1200FD01#0570000001000000 \
   11007FFD#1E7000000000F041)
-check "$out" 'objs[0]["name"] == "operation_control" and objs[0]["host"] is None'
-check "$out" 'near(objs[0]["position"], 1.0, 4e-4) and near(objs[0]["velocity"], 0.5, 7e-4)'
-check "$out" 'near(objs[0]["kp"], 50, 0.08) and near(objs[0]["kd"], 2, 2e-3) and near(objs[0]["torque"], 5, 2e-3)'
-check "$out" 'objs[1]["type"] == 18 and objs[1]["index"] == "0x7005" and objs[1]["param"] == "run_mode" and objs[1]["value"] == 1'
-check "$out" 'objs[2]["type"] == 17 and objs[2]["param"] == "loc_kp" and objs[2]["value"] == 30.0'
+check "$out" \
+  'objs[0]["name"] == "operation_control" and objs[0]["host"] is None' \
+  'near(objs[0]["position"], 1.0, 4e-4) and near(objs[0]["velocity"], 0.5, 7e-4)' \
+  'near(objs[0]["kp"], 50, 0.08) and near(objs[0]["kd"], 2, 2e-3) and near(objs[0]["torque"], 5, 2e-3)' \
+  'objs[1]["type"] == 18 and objs[1]["index"] == "0x7005" and objs[1]["param"] == "run_mode" and objs[1]["value"] == 1' \
+  'objs[2]["type"] == 17 and objs[2]["param"] == "loc_kp" and objs[2]["value"] == 30.0'
 
 # stdin: candump -L and default candump lines, a blank line, a standard (MIT) frame, garbage.
 set +e
@@ -63,12 +70,13 @@ out=$(printf '%s\n' \
 rc=$?
 set -e
 [[ $rc -eq 1 ]] || fail "bad frames on stdin gave exit $rc, not 1"
-check "$out" 'len(objs) == 5'
-check "$out" 'objs[0]["name"] == "enable" and objs[0]["motor"] == 1 and objs[0]["host"] == 0xFD'
-check "$out" 'objs[1]["mode"] == "run" and near(objs[1]["torque"], -1.125, 5e-4)'
-check "$out" 'objs[2]["type"] is None and objs[2]["id"] == "0x07F" and "standard" in objs[2]["error"]'
-check "$out" 'objs[3]["type"] is None and objs[3]["error"]'
-check "$out" 'objs[4]["mode"] == "reset" and objs[4]["temperature"] == 24.0'
+check "$out" \
+  'len(objs) == 5' \
+  'objs[0]["name"] == "enable" and objs[0]["motor"] == 1 and objs[0]["host"] == 0xFD' \
+  'objs[1]["mode"] == "run" and near(objs[1]["torque"], -1.125, 5e-4)' \
+  'objs[2]["type"] is None and objs[2]["id"] == "0x07F" and "standard" in objs[2]["error"]' \
+  'objs[3]["type"] is None and objs[3]["error"]' \
+  'objs[4]["mode"] == "reset" and objs[4]["temperature"] == 24.0'
 
 # A fault in the status identifier is named.
 out=$("$ctl" decode --json --model RS03 028401FD#7FFF7FFF7FFF0500)

@@ -149,9 +149,20 @@ bool confirmed(int id) {
   return answer == "y" || answer == "Y" || answer == "yes";
 }
 
+// The model of motor `id`: --model if given, else the config's model of that motor, else RS05.
+std::string model_of(int id, const std::string& given, const CommonOptions& common) {
+  if (!given.empty()) return given;
+  if (auto config = load_config_file(common.config_path)) {
+    for (const auto& motor : config->motors) {
+      if (motor.id == id) return motor.model;
+    }
+  }
+  return "RS05";
+}
+
 int run_zero(const BusOptions& options, const CommonOptions& common, int id, bool yes,
-             const std::string& model_name) {
-  auto model = rs::find_model(model_name);
+             const std::string& model_option) {
+  auto model = rs::find_model(model_of(id, model_option, common));
   if (!model) throw VerbError(kExitError, "--model: " + std::string(model.error().message()));
   if (!yes) {
     if (!::isatty(STDIN_FILENO)) {
@@ -213,12 +224,13 @@ void add_bus_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run) {
   auto zero_options = std::make_shared<BusOptions>();
   auto id = std::make_shared<int>(-1);
   auto yes = std::make_shared<bool>(false);
-  auto model = std::make_shared<std::string>("RS05");
+  auto model = std::make_shared<std::string>();
   CLI::App* zero = app.add_subcommand("zero", "set a motor's mechanical zero at its position");
   add_bus_options(zero, common, *zero_options);
   zero->add_option("--id", *id, "motor CAN ID")->required()->check(CLI::Range(0, 127));
   zero->add_flag("--yes", *yes, "do not ask for confirmation");
-  zero->add_option("--model", *model, "model, for the scaling of the reply (default RS05)");
+  zero->add_option("--model", *model,
+                   "model, for the scaling of the reply (default: the config's, else RS05)");
   zero->add_option("--timeout", zero_options->reply_ms, "milliseconds to wait for the reply")
       ->check(CLI::Range(1, 60000));
   zero->callback([&common, run, zero_options, id, yes, model] {

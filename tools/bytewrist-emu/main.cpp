@@ -176,6 +176,24 @@ int main(int argc, char** argv) {
   sigdelset(&wait_mask, SIGTERM);
   sigdelset(&wait_mask, SIGINT);
 
+  // What each motor does, as it changes: mode and latched faults.
+  struct Seen {
+    bytewrist::robstride::MotorMode mode;
+    std::uint8_t faults;
+  };
+  std::vector<Seen> seen;
+  for (const auto& motor : emulator.motors()) seen.push_back({motor.mode(), motor.faults()});
+  const auto log_changes = [&] {
+    for (std::size_t i = 0; i < seen.size(); ++i) {
+      const auto& motor = emulator.motors()[i];
+      if (motor.mode() == seen[i].mode && motor.faults() == seen[i].faults) continue;
+      seen[i] = {motor.mode(), motor.faults()};
+      spdlog::info("motor {}: mode {}, faults 0x{:02X}, position {:.4f} rad, {:.1f} °C", motor.id(),
+                   bytewrist::robstride::mode_name(motor.mode()), motor.faults(),
+                   motor.state().position, motor.state().temperature);
+    }
+  };
+
   spdlog::info("emulating {} motor(s) on {}", setups.size(), iface);
   bytewrist::can::BusState last_state = bus->state();
   while (!stop_requested) {
@@ -206,6 +224,7 @@ int main(int argc, char** argv) {
       spdlog::debug("recv {}", bytewrist::robstride::format_cansend(received->frame).view());
       emulator.on_frame(received->frame, received->received_at);
     }
+    log_changes();
     if (bus->state() != last_state) {
       last_state = bus->state();
       spdlog::warn("bus state: {}", bytewrist::can::to_string(last_state));

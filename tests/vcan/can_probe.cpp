@@ -1,7 +1,10 @@
 // can_probe: a small program for the vcan tests that holds a SocketCanBus open and prints, one line
 // each, what the transport reports: `ready`, `state NAME` on every bus-state change, `frame
-// ID#DATA` per data frame, `send-error NAME` per failed send, and `counters ...` at the end.
+// ID#DATA` per data frame, `send-error NAME` per failed send, and `counters ...` at the end (after
+// SECONDS, or at SIGTERM/SIGINT: tests stop it when done; SECONDS only bounds a forgotten probe).
 //   can_probe IFACE SECONDS [SEND_ID]   (SEND_ID: send a frame with that hex ID every 50 ms)
+#include <signal.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -9,6 +12,13 @@
 #include "bytewrist/socketcan_bus.hpp"
 
 using namespace bytewrist::can;
+
+namespace {
+volatile sig_atomic_t stop_requested = 0;
+void on_stop_signal(int) {
+  stop_requested = 1;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 3) {
@@ -28,10 +38,15 @@ int main(int argc, char** argv) {
   bytewrist::CanFrame probe;
   if (sends) probe.id = static_cast<std::uint32_t>(std::strtoul(argv[3], nullptr, 16));
 
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGINT, &action, nullptr);
+
   std::printf("ready\n");
   std::fflush(stdout);
   BusState state = bus->state();
-  while (MonotonicClock::now() < end) {
+  while (!stop_requested && MonotonicClock::now() < end) {
     if (sends) {
       if (auto sent = bus->send(probe); !sent) {
         std::printf("send-error %s\n", std::string(to_string(sent.error())).c_str());

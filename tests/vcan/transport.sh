@@ -2,7 +2,7 @@
 # down and brought up again is reported, data frames arrive, counters count.
 source "$(dirname "$0")/common.bash"
 
-"$PROBE" "$IFACE" 8 >"$work/probe" &
+"$PROBE" "$IFACE" 240 >"$work/probe" &
 started+=($!)
 probe=$!
 wait_for "$work/probe" '^ready$' || fail "can_probe did not start"
@@ -31,6 +31,7 @@ cansend "$IFACE" 12345679#02
 wait_for "$work/probe" '^frame 12345679#02$' 5 || fail "no frame after the interface came back"
 pass "ip link set up -> ok, frames flow again"
 
+kill -TERM "$probe"
 wait "$probe" || fail "can_probe failed"
 grep -Eq '^counters tx=0 rx=2 tx_dropped=0 error_frames=3 io_errors=1$' "$work/probe" ||
   fail "counters: $(grep counters "$work/probe")"

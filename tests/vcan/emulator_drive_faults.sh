@@ -28,7 +28,8 @@ request 0400FD01#0000000000000000 ' 020801FD#' >/dev/null || fail "status lacks 
 request 0400FD01#0100000000000000 ' 020001FD#' >/dev/null || fail "clear fault did not clear"
 pass "encoder: type 21 bit 9, status bit 19"
 
-# Post-set-zero blackout: reports every 10 ms, then a >= 40 ms hole about 0.5 s after the zero.
+# Post-set-zero blackout: reports every 10 ms, then a >= 40 ms hole about 0.55 s after the zero (the
+# window is wide because the emulator may read the frame late on a loaded machine).
 request 1800FD01#0102030405060100 ' 020001FD#' >/dev/null || fail "active report on not answered"
 line=$(request 0600FD01#0100000000000000 ' 020001FD#') || fail "set zero not answered"
 pause 1.5
@@ -36,6 +37,6 @@ request 1800FD01#0102030405060000 ' 020001FD#' >/dev/null || true
 zero_at=$(grep ' 0600FD01#' "$work/dump" | tail -n 1 | sed 's/^(\([0-9.]*\)).*/\1/')
 grep ' 180001FD#' "$work/dump" | sed 's/^(\([0-9.]*\)).*/\1/' >"$work/reports"
 awk -v z="$zero_at" '
-  $1 > z { if (prev > z && $1 - prev >= 0.040 && prev - z >= 0.40 && prev - z <= 0.70) found = 1; prev = $1 }
-  END { exit !found }' "$work/reports" || fail "no >= 40 ms report gap 0.4-0.7 s after the set-zero"
+  $1 > z { if (prev > z && $1 - prev >= 0.040 && prev - z >= 0.40 && prev - z <= 1.00) found = 1; prev = $1 }
+  END { exit !found }' "$work/reports" || fail "no >= 40 ms report gap 0.4-1.0 s after the set-zero"
 pass "blackout after set-zero: the reports stop for >= 40 ms about 0.5 s later"

@@ -47,9 +47,14 @@ std::string status_csv_row(const json& status, double t0) {
     }
   }
   for (const char* key : {"rpy_cmd", "rpy_meas", "rpy_target", "theta_meas"}) {
-    for (std::size_t i = 0; i < 3; ++i) row += "," + cell(element(at(status, key), i));
+    for (std::size_t i = 0; i < 3; ++i) {
+      // Appended piecewise: `"," + cell(...)` trips GCC 12's -Wrestrict false positive at -O3.
+      row += ',';
+      row += cell(element(at(status, key), i));
+    }
   }
-  row += "," + cell(at(at(status, "loop"), "cycles"));
+  row += ',';
+  row += cell(at(at(status, "loop"), "cycles"));
   const json& stale = at(status, "setpoint_stale");
   row += stale.is_boolean() ? (stale.get<bool>() ? ",1" : ",0") : ",";
   return row;

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <initializer_list>
 #include <vector>
 
 namespace bytewrist::emu {
@@ -67,7 +68,11 @@ bool parse_on_off(std::string_view text, bool& on) {
   return true;
 }
 
-Unexpected<std::string> fail(std::string message) {
+// Messages are joined piece by piece: gcc 12 at -O3 raises a false -Wrestrict on chains of
+// std::string operator+.
+Unexpected<std::string> fail(std::initializer_list<std::string_view> pieces) {
+  std::string message;
+  for (std::string_view piece : pieces) message.append(piece);
   return unexpected(std::move(message));
 }
 
@@ -75,19 +80,19 @@ Unexpected<std::string> fail(std::string message) {
 
 Expected<Injection, std::string> parse_injection(std::string_view line) {
   const auto words = split_words(line);
-  if (words.empty()) return fail("empty injection");
+  if (words.empty()) return fail({"empty injection"});
   const std::string_view verb = words[0];
   Injection injection;
 
   if (verb == "blackout-after-zero") {
     injection.kind = Injection::Kind::blackout_after_zero;
     if (words.size() != 2 || !parse_on_off(words[1], injection.on)) {
-      return fail("usage: blackout-after-zero on|off");
+      return fail({"usage: blackout-after-zero on|off"});
     }
     return injection;
   }
   if (words.size() < 2 || !parse_motor(words[1], injection.motor)) {
-    return fail("'" + std::string(verb) + "' needs a motor ID 0..127 or 'all'");
+    return fail({"'", verb, "' needs a motor ID 0..127 or 'all'"});
   }
   const std::string_view arg = words.size() > 2 ? words[2] : std::string_view{};
   const bool one_arg = words.size() == 3;
@@ -95,23 +100,23 @@ Expected<Injection, std::string> parse_injection(std::string_view line) {
   if (verb == "silent") {
     injection.kind = Injection::Kind::silent;
     if (words.size() > 3 || (words.size() == 3 && !parse_on_off(arg, injection.on))) {
-      return fail("usage: silent ID [on|off]");
+      return fail({"usage: silent ID [on|off]"});
     }
   } else if (verb == "late" || verb == "jitter") {
     injection.kind = verb == "late" ? Injection::Kind::late : Injection::Kind::jitter;
     if (!one_arg || !parse_duration(arg, injection.duration)) {
-      return fail("usage: " + std::string(verb) + " ID DURATION (e.g. 5ms, 300us; at most 60s)");
+      return fail({"usage: ", verb, " ID DURATION (e.g. 5ms, 300us; at most 60s)"});
     }
   } else if (verb == "drop") {
     injection.kind = Injection::Kind::drop;
     if (!one_arg || !parse_number(arg, injection.value) || injection.value < 0 ||
         injection.value > 1) {
-      return fail("usage: drop ID FRACTION (0..1)");
+      return fail({"usage: drop ID FRACTION (0..1)"});
     }
   } else if (verb == "fault") {
     injection.kind = Injection::Kind::fault;
     if (!one_arg)
-      return fail("usage: fault ID over_temperature|over_current|under_voltage|encoder");
+      return fail({"usage: fault ID over_temperature|over_current|under_voltage|encoder"});
     if (arg == "over_temperature")
       injection.fault = InjectedFault::over_temperature;
     else if (arg == "over_current")
@@ -121,23 +126,23 @@ Expected<Injection, std::string> parse_injection(std::string_view line) {
     else if (arg == "encoder")
       injection.fault = InjectedFault::encoder;
     else
-      return fail("unknown fault '" + std::string(arg) +
-                  "' (over_temperature, over_current, under_voltage, encoder)");
+      return fail(
+          {"unknown fault '", arg, "' (over_temperature, over_current, under_voltage, encoder)"});
   } else if (verb == "position" || verb == "temperature") {
     injection.kind = verb == "position" ? Injection::Kind::position : Injection::Kind::temperature;
     if (!one_arg || !parse_number(arg, injection.value)) {
-      return fail("usage: " + std::string(verb) + " ID VALUE");
+      return fail({"usage: ", verb, " ID VALUE"});
     }
   } else if (verb == "protocol") {
     injection.kind = Injection::Kind::protocol_mit;
     if (!one_arg || (arg != "mit" && arg != "private"))
-      return fail("usage: protocol ID private|mit");
+      return fail({"usage: protocol ID private|mit"});
     injection.on = arg == "mit";
   } else if (verb == "clear") {
     injection.kind = Injection::Kind::clear;
-    if (words.size() != 2) return fail("usage: clear ID");
+    if (words.size() != 2) return fail({"usage: clear ID"});
   } else {
-    return fail("unknown injection '" + std::string(verb) + "'");
+    return fail({"unknown injection '", verb, "'"});
   }
   return injection;
 }

@@ -15,6 +15,10 @@ option(BYTEWRIST_TSAN "Build with ThreadSanitizer" OFF)
 option(BYTEWRIST_BENCH "Build the benchmarks" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# GCC 12 reports a false -Wrestrict inside std::string concatenation at -O3 (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(BYTEWRIST_WERROR)
   add_compile_options(-Werror)
 endif()

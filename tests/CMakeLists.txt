@@ -29,8 +29,10 @@ foreach(script IN LISTS vcan_tests)
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME vcan.${name}
            COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan-run -- bash ${script})
-  set_tests_properties(vcan.${name} PROPERTIES LABELS "vcan" TIMEOUT 300 RUN_SERIAL TRUE
-    ENVIRONMENT "BUILD=${PROJECT_BINARY_DIR};SRC=${PROJECT_SOURCE_DIR}")
+  # One bus, one test at a time (natively they would share vcan0); other tests run beside them.
+  # A plain system PATH: a version-manager shim for python3 costs seconds per call in user-mode Linux.
+  set_tests_properties(vcan.${name} PROPERTIES LABELS "vcan" TIMEOUT 300 RESOURCE_LOCK vcan_bus
+    ENVIRONMENT "BUILD=${PROJECT_BINARY_DIR};SRC=${PROJECT_SOURCE_DIR};PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin")
 endforeach()
 
 # A probe of the SocketCAN transport for the vcan tests (it prints what the bus reports).

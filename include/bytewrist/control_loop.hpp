@@ -42,6 +42,10 @@ class ControlLoop {
   static constexpr std::int64_t kStopTimeoutNs = 2'000'000'000;
   // clear_fault waits this many cycles for the replies to the clearing stop frames.
   static constexpr int kClearCycles = 3;
+  // One frame outstanding per motor: while its reply is missing, the motor gets no new frame (each
+  // cycle counts a miss), until the frame is given up after this many cycles and a new one goes.
+  // So a reply is matched to the one frame it can answer, and late replies show up as misses.
+  static constexpr int kReplyExpiryCycles = 4;
 
   ControlLoop(const Config& config, Controller& controller, can::CanBus& bus,
               LoopChannels& channels, FlightRecorder* recorder);
@@ -50,7 +54,10 @@ class ControlLoop {
   void begin(std::int64_t now_ns);
   // One cycle at `now_ns`.
   void cycle(std::int64_t now_ns);
-  // Cycles at the configured rate until stopping has finished. `wake_late` etc. are measured here.
+  // Waits (at most until `deadline_ns`) for the replies to this cycle's frames, so that a reply
+  // counts as missed only when it did not come within the period.
+  void await_replies(std::int64_t deadline_ns);
+  // Cycles at the configured rate until stopping has finished; measures the wake-up timing.
   void run();
 
   DaemonState state() const noexcept { return state_; }
@@ -74,7 +81,7 @@ class ControlLoop {
   void send_operation(const std::array<robstride::OperationCommand, 3>& commands);
   void send_stop(bool clear_fault);
   void send_enable();
-  void send(int motor, const CanFrame& frame);
+  void send(int motor, const CanFrame& frame, bool always = false);
   void command(const Eigen::Vector3d& target, double dt, std::int64_t now_ns);
   void publish(std::int64_t now_ns);
   void record(std::int64_t now_ns, std::int64_t period_ns);
@@ -96,7 +103,7 @@ class ControlLoop {
   DaemonState state_ = DaemonState::starting;
   FaultLatch latch_;
   MotorObservations motors_{};
-  std::array<bool, 3> outstanding_{};
+  std::array<int, 3> outstanding_{};  // cycles the motor's frame has waited; 0 = none
   std::array<bool, 3> answered_{};
   bool interface_lost_ = false;
   std::uint64_t unexpected_frames_ = 0;
@@ -106,7 +113,7 @@ class ControlLoop {
 
   // enabling / enabled
   std::int64_t enable_started_ns_ = 0;
-  bool enable_sent_ = false;
+  std::array<bool, 3> enable_sent_{};
   std::uint64_t enable_sequence_ = 0;  // setpoints up to this one predate the enable: ignored
   Eigen::Vector3d hold_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();

@@ -113,6 +113,7 @@ class Controller {
   ActuationMap actuation_;
   Workspace workspace_;
   std::array<robstride::ModelRanges, 3> ranges_;
+  bool velocity_feedforward_;
   SetpointShaper shaper_;
   std::optional<MeasuredPose> measured_;
   std::optional<CycleCommand> last_;

@@ -53,6 +53,9 @@ using MotorObservations = std::array<MotorObservation, 3>;
 
 enum class BusHealth : std::uint8_t { ok, bus_off, interface_lost };
 
+// A motor whose newest miss streak is at most this long still counts as answering (window rule).
+inline constexpr std::uint32_t kStillAnsweringMisses = 8;
+
 struct FaultLimits {
   std::int64_t feedback_timeout_ns = 0;
   std::uint32_t max_misses_in_a_row = 0;
@@ -62,8 +65,9 @@ struct FaultLimits {
 // Records whether the command just before this cycle was answered.
 void record_reply(MotorObservation& motor, bool answered) noexcept;
 
-// The checks that apply in every state in which the motors are polled: fault bits, silence, reply
-// misses and the bus. Returns the first fault found, motors in stage order.
+// The checks that apply in every state in which the motors are polled: the bus, fault bits,
+// silence, then reply misses (too many in a row, or too many of the last 64 while the motor still
+// answers now and then). Returns the first fault found, motors in stage order.
 std::optional<FaultReason> check_motors(const MotorObservations& motors, BusHealth bus,
                                         const FaultLimits& limits, std::int64_t now_ns) noexcept;
 

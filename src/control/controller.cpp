@@ -68,6 +68,7 @@ Controller::Controller(const Config& config, Kinematics kinematics, ActuationMap
       actuation_(std::move(actuation)),
       workspace_(workspace),
       ranges_(ranges),
+      velocity_feedforward_(config.control.velocity_feedforward),
       shaper_(ShapingLimits{config.limits.max_velocity, config.limits.max_acceleration}) {}
 
 Expected<MeasuredPose, PlausibilityError> Controller::measure(
@@ -127,7 +128,9 @@ Expected<CycleCommand, CycleError> Controller::step(const Eigen::Vector3d& targe
     robstride::OperationCommand& c = out.motors[i];
     c.position = motor[i];
     // Feed-forward only: saturating it at the model's range is safe, the position decides.
-    c.velocity = std::clamp(motor_velocity[i], -ranges_[i].velocity, ranges_[i].velocity);
+    c.velocity = velocity_feedforward_
+                     ? std::clamp(motor_velocity[i], -ranges_[i].velocity, ranges_[i].velocity)
+                     : 0.0;  // control.velocity_feedforward off: the position term alone
     c.kp = motors_[i].kp;
     c.kd = motors_[i].kd;
     c.torque = 0.0;

@@ -90,8 +90,12 @@ std::optional<FaultReason> check_motors(const MotorObservations& motors, BusHeal
   }
   for (int i = 0; i < 3; ++i) {
     const MotorObservation& m = motors[i];
-    if (m.misses_in_a_row > limits.max_misses_in_a_row ||
-        static_cast<std::uint32_t>(std::popcount(m.recent_misses)) > limits.max_recent_misses) {
+    // The window rule is for a motor that still answers now and then (drops, late replies); one
+    // that has stopped answering altogether is the silence rule's (and the in-a-row rule's) case.
+    const bool lossy =
+        m.misses_in_a_row <= kStillAnsweringMisses &&
+        static_cast<std::uint32_t>(std::popcount(m.recent_misses)) > limits.max_recent_misses;
+    if (m.misses_in_a_row > limits.max_misses_in_a_row || lossy) {
       return FaultReason{FaultKind::replies_missing, i, 0, now_ns};
     }
   }

@@ -48,10 +48,10 @@ ControlLoop::ControlLoop(const Config& config, Controller& controller, can::CanB
   }
   limits_.feedback_timeout_ns = seconds_to_ns(config.timeouts.feedback);
   // In a row: as many cycles as the feedback timeout spans (at least 3); in the window of the last
-  // 64 commands: a quarter.
+  // 64 commands: more than 40 (losing most replies; an occasional stall of a slow host is not).
   limits_.max_misses_in_a_row = std::max<std::uint32_t>(
       3, static_cast<std::uint32_t>(config.timeouts.feedback * config.loop.rate_hz));
-  limits_.max_recent_misses = 16;
+  limits_.max_recent_misses = 40;
 }
 
 void ControlLoop::begin(std::int64_t now_ns) {
@@ -140,10 +140,30 @@ void ControlLoop::apply(const robstride::Message& message, std::int64_t now_ns) 
              message);
 }
 
+void ControlLoop::await_replies(std::int64_t deadline_ns) {
+  const auto deadline = as_time_point(deadline_ns);
+  for (int budget = 64; budget > 0; --budget) {
+    bool waiting = false;
+    for (int i = 0; i < 3; ++i) waiting = waiting || (outstanding_[i] > 0 && !answered_[i]);
+    if (!waiting) return;
+    auto received = bus_.receive(deadline);
+    if (!received) return;  // the deadline came (or the interface went: the next cycle sees it)
+    auto message = robstride::decode_reply(received->frame, host_, bus_motors_);
+    if (!message) {
+      ++unexpected_frames_;
+      continue;
+    }
+    apply(*message, monotonic_now_ns());
+  }
+}
+
 void ControlLoop::account_replies() {
   for (int i = 0; i < 3; ++i) {
-    if (outstanding_[i]) record_reply(motors_[i], answered_[i]);
-    outstanding_[i] = false;
+    if (outstanding_[i] > 0) {
+      record_reply(motors_[i], answered_[i]);
+      outstanding_[i] =
+          answered_[i] || outstanding_[i] >= kReplyExpiryCycles ? 0 : outstanding_[i] + 1;
+    }
     answered_[i] = false;
   }
 }
@@ -203,7 +223,7 @@ void ControlLoop::handle_request(std::int64_t now_ns) {
       }
       state_ = DaemonState::enabling;
       enable_started_ns_ = now_ns;
-      enable_sent_ = false;
+      enable_sent_ = {false, false, false};
       enable_sequence_ = setpoint_.sequence;
       hold_ = controller_.shaped_pose();
       target_ = hold_;
@@ -269,7 +289,7 @@ void ControlLoop::check_faults(std::int64_t now_ns) {
   if (state_ == DaemonState::enabling) {
     bool all_run = true;
     for (const auto& m : motors_) all_run = all_run && m.mode == robstride::MotorMode::run;
-    if (all_run && enable_sent_) {
+    if (all_run && enable_sent_[0] && enable_sent_[1] && enable_sent_[2]) {
       state_ = DaemonState::enabled;
     } else if (now_ns - enable_started_ns_ > enable_timeout_ns_) {
       int laggard = -1;
@@ -300,9 +320,8 @@ void ControlLoop::act(std::int64_t now_ns, double dt) {
       send_stop(false);
       break;
     case DaemonState::enabling:
-      if (!enable_sent_) {
+      if (!(enable_sent_[0] && enable_sent_[1] && enable_sent_[2])) {
         send_enable();
-        enable_sent_ = true;
       } else {
         command(hold_, dt, now_ns);
       }
@@ -355,9 +374,10 @@ void ControlLoop::command(const Eigen::Vector3d& target, double dt, std::int64_t
   send_operation(c->motors);
 }
 
-void ControlLoop::send(int motor, const CanFrame& frame) {
+void ControlLoop::send(int motor, const CanFrame& frame, bool always) {
+  if (outstanding_[motor] > 0 && !always) return;  // still waiting for its reply
   const auto sent = bus_.send(frame);
-  outstanding_[motor] = sent.has_value();
+  if (sent) outstanding_[motor] = 1;
   if (!sent && sent.error() == can::SendError::interface_down) interface_lost_ = true;
 }
 
@@ -379,7 +399,11 @@ void ControlLoop::send_stop(bool clear_fault) {
 }
 
 void ControlLoop::send_enable() {
-  for (int i = 0; i < 3; ++i) send(i, robstride::encode_enable(host_, bus_motors_[i].id));
+  for (int i = 0; i < 3; ++i) {
+    if (enable_sent_[i]) continue;
+    send(i, robstride::encode_enable(host_, bus_motors_[i].id), true);
+    enable_sent_[i] = outstanding_[i] > 0;
+  }
 }
 
 void ControlLoop::publish(std::int64_t now_ns) {
@@ -478,6 +502,7 @@ void ControlLoop::run() {
     const std::int64_t deadline = schedule.next_deadline(monotonic_now_ns());
     overruns_ = schedule.overruns();
     skipped_ = schedule.skipped_deadlines();
+    await_replies(deadline);
     sleep_until_ns(deadline);
   }
 }

@@ -317,7 +317,6 @@ int run_daemon(const DaemonOptions& options) {
   auto channels = std::make_unique<LoopChannels>();
   FlightRecorder recorder(static_cast<std::size_t>(config.recorder.seconds * config.loop.rate_hz));
   auto loop = std::make_unique<ControlLoop>(config, *controller, *bus, *channels, &recorder);
-  loop->begin(monotonic_now_ns());
 
   std::atomic<bool> realtime{false};
   Handler handler(*channels, controller->workspace(), realtime);
@@ -342,9 +341,14 @@ int run_daemon(const DaemonOptions& options) {
         RtRequest{config.loop.rt_priority, config.loop.cpu, config.loop.lock_memory});
     for (const std::string& warning : rt.warnings) log(spdlog::level::warn, "{}", warning);
     realtime = rt.fifo;
+    // The feedback ages start here, after the (possibly slow) memory locking.
+    loop->begin(monotonic_now_ns());
     loop->run();
   });
   if (config.enable_on_start) {
+    for (int i = 0; i < 500 && channels->snapshot.load().state == DaemonState::starting; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
     const auto result = channels->requests.submit(Request::enable, 5000);
     if (!result || result->verdict == Verdict::refused) {
       log(spdlog::level::err, "enable_on_start: the loop refused to enable");
@@ -354,7 +358,16 @@ int run_daemon(const DaemonOptions& options) {
   (*server)->stop();
   supervisor.stop();
   if (!loop->stopped_cleanly()) {
-    log(spdlog::level::err, "shutdown: not every motor confirmed it left run mode");
+    std::string which;
+    for (int i = 0; i < 3; ++i) {
+      if (loop->observations()[i].mode == robstride::MotorMode::run ||
+          loop->observations()[i].misses_in_a_row > 0) {
+        which += (which.empty() ? "" : ", ") + std::string("motor ") + std::to_string(i + 1) +
+                 " (id " + std::to_string(ids[i]) + ")";
+      }
+    }
+    log(spdlog::level::err, "shutdown: no reset status confirmed the stop of {}",
+        which.empty() ? std::string("every motor") : which);
     return kExitFailure;
   }
   log(spdlog::level::info, "all motors stopped; exiting");

@@ -86,6 +86,13 @@ TEST(FaultPolicy, LatchesRepliesMissingWhenTooManyOfTheRecentWindowAreLost) {
   EXPECT_EQ(fault->kind, FaultKind::replies_missing);
 }
 
+TEST(FaultPolicy, LeavesAMotorThatStoppedAnsweringToTheSilenceAndInARowRules) {
+  auto motors = healthy(0);
+  for (int i = 0; i < 64; ++i) record_reply(motors[0], false);
+  const FaultLimits lenient{20 * kMs, 100, 16};
+  EXPECT_FALSE(check_motors(motors, BusHealth::ok, lenient, 0));
+}
+
 TEST(FaultPolicy, ToleratesAnOccasionalLostReply) {
   auto motors = healthy(0);
   for (int i = 0; i < 64; ++i) record_reply(motors[0], i % 16 != 0);

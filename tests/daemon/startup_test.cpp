@@ -1,0 +1,125 @@
+#include "bytewrist/startup.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <thread>
+
+#include "bytewrist/robstride_faults.hpp"
+#include "daemon/fake_motors.hpp"
+#include "daemon/loop_rig.hpp"
+
+namespace bytewrist {
+namespace {
+
+// The fake drives answer on their own thread while start-up waits for them.
+struct StartupRig {
+  StartupRig()
+      : config(testing::rig_config()),
+        pair(can::SocketPair::create().value()),
+        controller(*Controller::create(config)),
+        motors(pair.peer, config) {
+    config.timeouts.startup = 0.2;
+  }
+  ~StartupRig() { stop(); }
+
+  void start() {
+    thread = std::thread([this] {
+      while (!done) {
+        for (const CanFrame& f : motors.answer_all()) sent.push_back(f);
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      }
+    });
+  }
+  void stop() {
+    done = true;
+    if (thread.joinable()) thread.join();
+  }
+
+  Config config;
+  can::SocketPair pair;
+  Controller controller;
+  testing::FakeMotors motors;
+  std::vector<CanFrame> sent;  // read only after stop()
+  std::atomic<bool> done{false};
+  std::thread thread;
+};
+
+TEST(StartUp, FindsEveryMotorAndMeasuresThePose) {
+  StartupRig rig;
+  rig.motors.position = {0.2, 0.0, 0.0};
+  rig.start();
+  const auto report = start_up_motors(rig.pair.bus, rig.config, rig.controller);
+  rig.stop();
+  ASSERT_TRUE(report) << report.error().message;
+  EXPECT_NEAR(report->motors[0].position, 0.2, 1e-3);
+  EXPECT_NEAR(report->rpy[2], 0.2, 1e-3);  // motor 1 alone turns every linkage: a yaw
+  EXPECT_TRUE(rig.controller.measured().has_value());
+}
+
+TEST(StartUp, WritesOperationControlAndTheCanTimeoutToEveryMotorWhileStopped) {
+  StartupRig rig;
+  rig.config.timeouts.motor_can_timeout = 0.1;
+  rig.start();
+  ASSERT_TRUE(start_up_motors(rig.pair.bus, rig.config, rig.controller));
+  rig.stop();
+  for (int motor = 1; motor <= 3; ++motor) {
+    bool stopped = false, run_mode = false, can_timeout = false;
+    for (const CanFrame& f : rig.sent) {
+      const auto m = testing::decode_request_of(f, motor);
+      if (!m) continue;
+      if (std::holds_alternative<robstride::Stop>(*m)) stopped = true;
+      if (const auto* w = std::get_if<robstride::WriteParam>(&*m)) {
+        EXPECT_TRUE(stopped) << "a parameter written before the stop";
+        if (w->index == 0x7005) run_mode = std::get<std::uint8_t>(*w->value) == 0;
+        if (w->index == 0x7028) can_timeout = std::get<std::uint32_t>(*w->value) == 2000;
+      }
+      EXPECT_FALSE(std::holds_alternative<robstride::Enable>(*m)) << "start-up enabled a motor";
+    }
+    EXPECT_TRUE(run_mode) << "motor " << motor;
+    EXPECT_TRUE(can_timeout) << "motor " << motor;
+  }
+}
+
+TEST(StartUp, RefusesWithTheMissingMotorNamed) {
+  StartupRig rig;
+  rig.motors.silent[2] = true;
+  rig.start();
+  const auto report = start_up_motors(rig.pair.bus, rig.config, rig.controller);
+  rig.stop();
+  ASSERT_FALSE(report);
+  EXPECT_NE(report.error().message.find("motor 3 (id 3) did not answer the device-ID request"),
+            std::string::npos)
+      << report.error().message;
+}
+
+TEST(StartUp, RefusesAMotorReportingFaults) {
+  StartupRig rig;
+  rig.motors.faults[1] = robstride::status_fault::under_voltage;
+  rig.start();
+  const auto report = start_up_motors(rig.pair.bus, rig.config, rig.controller);
+  rig.stop();
+  ASSERT_FALSE(report);
+  EXPECT_NE(report.error().message.find("under_voltage"), std::string::npos)
+      << report.error().message;
+}
+
+TEST(StartUp, RefusesAnImplausibleMeasuredPose) {
+  StartupRig rig;
+  rig.motors.position = {0.0, 1.2, -1.2};  // far outside the tilt limit
+  rig.start();
+  const auto report = start_up_motors(rig.pair.bus, rig.config, rig.controller);
+  rig.stop();
+  ASSERT_FALSE(report);
+  EXPECT_NE(report.error().message.find("implausible measured pose"), std::string::npos)
+      << report.error().message;
+}
+
+TEST(StartUp, ConvertsTheCanTimeoutToFiftyMicrosecondTicks) {
+  EXPECT_EQ(can_timeout_ticks(1.0), 20000u);
+  EXPECT_EQ(can_timeout_ticks(0.1), 2000u);
+  EXPECT_EQ(can_timeout_ticks(1e-9), 1u);  // never 0, which would disable it
+}
+
+}  // namespace
+}  // namespace bytewrist

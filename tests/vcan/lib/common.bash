@@ -1,0 +1,195 @@
+# Shared helpers of the daemon's vcan tests (tests/vcan/daemon_*.sh). Sourced, not a test itself.
+# Real processes on a real vcan bus: bytewrist-emu, bytewristd, bytewristctl, candump. Every process
+# started here is stopped by its own PID; every wait polls a condition with a timeout (UML timing is
+# slow and noisy: the timeouts are generous and nothing asserts a duration).
+set -euo pipefail
+BUILD=${BUILD:?BUILD must name the build directory}
+SRC=${SRC:-$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)}
+CTL=$BUILD/tools/bytewristctl
+EMU=$BUILD/tools/bytewrist-emu
+DAEMON=$BUILD/src/bytewristd
+IFACE=vcan0
+
+test_name=$(basename "$0" .sh)
+work=$(mktemp -d "${TMPDIR:-/tmp}/bytewrist-$test_name.XXXXXX")
+# candump writes to tmpfs: inside user-mode Linux, writes to the host file system are slow enough to
+# stall the guest.
+capture_dir=$(mktemp -d /dev/shm/bytewrist-$test_name.XXXXXX 2>/dev/null || mktemp -d "$work/cap.XXXX")
+SOCK=$work/wrist.sock
+CONFIG=$work/wrist.yaml
+EMU_CONFIG=$work/wrist.yaml
+EMU_CONTROL=$work/emu.control
+RECORDER=$work/flight-recorder.csv
+emu_pid=
+daemon_pid=
+candump_pid=
+
+cleanup() {
+  local status=$?
+  for pid in $daemon_pid $emu_pid $candump_pid; do
+    kill -TERM "$pid" 2>/dev/null || true
+    wait "$pid" 2>/dev/null || true
+  done
+  rm -rf "$capture_dir"
+  if [ "$status" -eq 0 ]; then rm -rf "$work"; else echo "$test_name: files kept in $work" >&2; fi
+}
+trap cleanup EXIT
+
+fail() {
+  echo "$test_name: FAIL: $*" >&2
+  for log in emu daemon; do
+    [ -f "$work/$log.log" ] && { echo "--- $log.log (tail)" >&2; tail -n 25 "$work/$log.log" >&2; }
+  done
+  exit 1
+}
+
+pass() { echo "$test_name: ok: $*"; }
+
+# wait_for SECONDS DESCRIPTION CMD...: polls CMD every 0.1 s until it succeeds.
+wait_for() {
+  local seconds=$1 what=$2
+  shift 2
+  local tries=$((seconds * 10))
+  for ((i = 0; i < tries; i++)); do
+    if "$@" >/dev/null 2>&1; then return 0; fi
+    sleep 0.1
+  done
+  fail "timed out after ${seconds}s waiting for: $what"
+}
+
+# write_config [SED-EXPRESSION...]: the shipped config with timings sized for a slow, shared host,
+# this test's recorder path, and any extra edits.
+write_config() {
+  local out=${OUT:-$CONFIG}
+  local edits=(
+    -e 's|^\(  rate_hz:\) [0-9.]*|\1 50|'
+    -e 's|^\(  rt_priority:\) [0-9]*|\1 0|'
+    -e 's|^\(  lock_memory:\) [a-z]*|\1 false|'
+    -e 's|^\(  feedback:\) [0-9.]*|\1 1.0|'
+    -e 's|^\(  setpoint_stale:\) [0-9.]*|\1 0.5|'
+    -e 's|^\(  motor_can_timeout:\) [0-9.]*|\1 0.5|'
+    -e 's|^\(  startup:\) [0-9.]*|\1 2.0|'
+    -e "s|^\(  path:\) [^ ]*|\1 $RECORDER|"
+  )
+  for e in "$@"; do edits+=(-e "$e"); done
+  sed "${edits[@]}" "$SRC/config/bytewrist.yaml" >"$out"
+  "$CTL" check-config "$out" >/dev/null || fail "the test config $out is invalid"
+}
+
+# start_emu [ARGS...]: bytewrist-emu on vcan0 with a control FIFO for run-time fault injection.
+start_emu() {
+  "$EMU" --config "$EMU_CONFIG" --iface "$IFACE" --control "$EMU_CONTROL" "$@" >"$work/emu.log" 2>&1 &
+  emu_pid=$!
+  wait_for 30 "bytewrist-emu to come up" grep -q "emulating .* motor" "$work/emu.log"
+}
+
+# inject LINE: a fault injection into the running emulator.
+inject() {
+  echo "$1" >"$EMU_CONTROL"
+  wait_for 10 "the emulator to apply '$1'" grep -qF "injected: $1" "$work/emu.log"
+}
+
+# start_candump: candump -L of the whole bus, confirmed running by a marker frame it must see.
+start_candump() {
+  candump -L "$IFACE" >"$capture_dir/bus.log" 2>&1 &
+  candump_pid=$!
+  for ((i = 0; i < 100; i++)); do
+    cansend "$IFACE" 123#0000000000000000 2>/dev/null || true
+    grep -q "123#0000000000000000" "$capture_dir/bus.log" && return 0
+    sleep 0.1
+  done
+  fail "candump did not start capturing"
+}
+
+# bus_log: a copy of the capture so far, at $work/bus.log.
+bus_log() {
+  cp "$capture_dir/bus.log" "$work/bus.log"
+  echo "$work/bus.log"
+}
+
+# decoded: every RobStride frame captured so far, one JSON object per line ($work/decoded.jsonl).
+decoded() {
+  "$CTL" decode --json <"$(bus_log)" >"$work/decoded.jsonl" || fail "bytewristctl decode failed"
+  echo "$work/decoded.jsonl"
+}
+
+start_daemon() {
+  "$DAEMON" --config "$CONFIG" --socket "$SOCK" "$@" >"$work/daemon.log" 2>&1 &
+  daemon_pid=$!
+}
+
+# status_field EXPR: a Python expression over the status object `s`, printed.
+status_field() {
+  "$CTL" status --socket "$SOCK" --json 2>/dev/null |
+    python3 -c "import json,sys; s=json.loads(sys.stdin.readline()); print($1)"
+}
+
+state_is() { [ "$(status_field 's["state"]')" = "$1" ]; }
+fault_contains() { status_field 's["fault"] or ""' | grep -q "$1"; }
+
+wait_for_state() { wait_for "${2:-30}" "state $1" state_is "$1"; }
+
+start_daemon_ready() {
+  start_daemon "$@"
+  wait_for 40 "the daemon socket" test -S "$SOCK"
+  wait_for_state ready 40
+}
+
+# stop_daemon: SIGTERM and the exit status (echoed).
+stop_daemon() {
+  kill -TERM "$daemon_pid"
+  local status=0
+  wait "$daemon_pid" || status=$?
+  daemon_pid=
+  echo "$status"
+}
+
+# frames_of TYPE [MOTOR]: decoded frames of a communication type (and motor), one JSON per line.
+frames_of() {
+  python3 - "$work/decoded.jsonl" "$1" "${2:-}" <<'PY'
+import json, sys
+path, kind, motor = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+for line in open(path):
+    f = json.loads(line)
+    if f.get("type") == kind and (motor == "" or f.get("motor") == int(motor)):
+        print(json.dumps(f))
+PY
+}
+
+# check_type1_inside_limit: every type-1 frame on the bus, taken per cycle (motors 1, 2, 3), through
+# the inverse actuation map of the shipped config (nested stages, directions +1, zero offsets 0)
+# and `bytewristctl fk`, has pitch^2 + roll^2 < radius^2. Prints how many poses it checked.
+check_type1_inside_limit() {
+  local radius=${1:-0.7}
+  python3 - "$work/decoded.jsonl" >"$work/type1-thetas.txt" <<'PY'
+import json, math, sys
+home = [0.0, 4 * math.pi / 3, 2 * math.pi / 3]
+latest, seen = {}, set()
+for line in open(sys.argv[1]):
+    f = json.loads(line)
+    if f.get("type") != 1:
+        continue
+    latest[f["motor"]] = f["position"]
+    if len(latest) == 3:
+        q = [latest[1], latest[2], latest[3]]
+        # theta - home = M^-1 q for the nested M = [[1,0,0],[-1,1,0],[0,-1,1]].
+        theta = (home[0] + q[0], home[1] + q[0] + q[1], home[2] + q[0] + q[1] + q[2])
+        key = tuple(round(t / 2e-3) for t in theta)  # poses closer than the frame resolution
+        if key not in seen:
+            seen.add(key)
+            print("%.6f %.6f %.6f" % theta)
+PY
+  local n=0
+  while read -r t1 t2 t3; do
+    local rpy
+    rpy=$("$CTL" fk --json -- "$t1" "$t2" "$t3") || fail "fk failed for a commanded theta $t1 $t2 $t3"
+    python3 -c "
+import json,sys
+r=json.loads(sys.argv[1])['rpy']
+sys.exit(0 if r[0]**2 + r[1]**2 < $radius**2 else 1)" "$rpy" ||
+      fail "a type-1 frame commanded a pose outside the limit: theta $t1 $t2 $t3 -> $rpy"
+    n=$((n + 1))
+  done <"$work/type1-thetas.txt"
+  [ "$n" -gt 0 ] || fail "no type-1 frame was captured"
+  echo "$n"
+}

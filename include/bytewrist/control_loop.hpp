@@ -45,7 +45,7 @@ class ControlLoop {
   // One frame outstanding per motor: while its reply is missing, the motor gets no new frame (each
   // cycle counts a miss), until the frame is given up after this many cycles and a new one goes.
   // So a reply is matched to the one frame it can answer, and late replies show up as misses.
-  static constexpr int kReplyExpiryCycles = 4;
+  static constexpr int kReplyExpiryCycles = 2;
 
   ControlLoop(const Config& config, Controller& controller, can::CanBus& bus,
               LoopChannels& channels, FlightRecorder* recorder);

@@ -48,10 +48,10 @@ ControlLoop::ControlLoop(const Config& config, Controller& controller, can::CanB
   }
   limits_.feedback_timeout_ns = seconds_to_ns(config.timeouts.feedback);
   // In a row: as many cycles as the feedback timeout spans (at least 3); in the window of the last
-  // 64 commands: more than 40 (losing most replies; an occasional stall of a slow host is not).
+  // 64 commands: more than half (losing most replies; an occasional stall of a slow host is not).
   limits_.max_misses_in_a_row = std::max<std::uint32_t>(
       3, static_cast<std::uint32_t>(config.timeouts.feedback * config.loop.rate_hz));
-  limits_.max_recent_misses = 40;
+  limits_.max_recent_misses = 32;
 }
 
 void ControlLoop::begin(std::int64_t now_ns) {

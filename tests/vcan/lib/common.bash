@@ -62,10 +62,10 @@ wait_for() {
 write_config() {
   local out=${OUT:-$CONFIG}
   local edits=(
-    -e 's|^\(  rate_hz:\) [0-9.]*|\1 50|'
+    -e 's|^\(  rate_hz:\) [0-9.]*|\1 20|'
     -e 's|^\(  rt_priority:\) [0-9]*|\1 0|'
     -e 's|^\(  lock_memory:\) [a-z]*|\1 false|'
-    -e 's|^\(  feedback:\) [0-9.]*|\1 1.0|'
+    -e 's|^\(  feedback:\) [0-9.]*|\1 2.0|'
     -e 's|^\(  setpoint_stale:\) [0-9.]*|\1 0.5|'
     -e 's|^\(  motor_can_timeout:\) [0-9.]*|\1 0.5|'
     -e 's|^\(  startup:\) [0-9.]*|\1 2.0|'
@@ -103,7 +103,7 @@ start_candump() {
 
 # bus_log: a copy of the capture so far, at $work/bus.log.
 bus_log() {
-  cp "$capture_dir/bus.log" "$work/bus.log"
+  grep -v " 123#" "$capture_dir/bus.log" >"$work/bus.log" || true  # without the start marker
   echo "$work/bus.log"
 }
 

@@ -20,3 +20,13 @@ if(emu_sources)
     install(TARGETS bytewrist-emu RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()
 endif()
+
+# bytewrist-bench-loop: the daemon's loop timed on the socketpair double or a CAN interface (tools/perf).
+if(TARGET bytewrist_emu)
+  add_executable(bytewrist-bench-loop bench-loop/main.cpp)
+  target_link_libraries(bytewrist-bench-loop PRIVATE bytewrist_emu CLI11::CLI11)
+endif()
+
+# libbytewrist-malloc-count.so: heap allocations per thread of a running program (LD_PRELOAD; tools/perf).
+add_library(bytewrist-malloc-count SHARED bench-malloc-count/malloc_count.cpp)
+target_compile_options(bytewrist-malloc-count PRIVATE -fno-builtin)

@@ -96,3 +96,55 @@ safety_line() { echo "SAFETY: $test_name: $*"; }
 write_scenario_config() {
   write_config 's|^\(  rate_hz:\) [0-9.]*|\1 50|' 's|^\(  feedback:\) [0-9.]*|\1 1.0|' "$@"
 }
+
+# fault_bits_case KIND MOTOR NAMES: one drive fault of KIND (bytewrist-emu `fault MOTOR KIND`)
+# raised while the wrist moves. The daemon must latch motor_fault_bits for that motor, name the
+# fault (NAMES: an extended regex of its status-bit or fault-word names), react within a few
+# cycles of the fault reaching the bus (damping, then stop frames to all three), and leave every
+# motor in reset. Clear-fault is refused while the drive still has the fault (under-voltage is a
+# condition that stays until the emulator's `clear`); after that, clear-fault and enable bring the
+# wrist back. Nothing commanded leaves the workspace limit.
+fault_bits_case() {
+  local kind=$1 motor=$2 names=$3
+  write_scenario_config
+  start_emu
+  start_candump
+  start_daemon_ready
+  local period
+  period=$(period_s)
+  enable_and_move 0.2 -0.1 0.3
+  "$CTL" set --socket "$SOCK" -0.1 0.25 -0.2 >/dev/null || fail "set refused" # moving again
+  local injection="fault $motor $kind"
+  inject "$injection"
+  wait_for_state_fast fault 30
+  local reason
+  reason=$(status_field 's["fault"]')
+  echo "$reason" | grep -q "motor_fault_bits: motor $motor (id $motor)" || fail "$kind: latched '$reason'"
+  wait_for_stopped 3
+  reaction "$injection" "$motor"
+  local on_bus react stops resets
+  on_bus=$(within_cycles 'r["fault_on_bus_cycles"]' 5 "$kind: the fault on the bus")
+  react=$(within_cycles 'r["reaction_after_fault_on_bus_cycles"]' 10 "$kind: the reaction")
+  stops=$(within_cycles 'max(r["stop_cycles"].values())' 30 "$kind: stop frames to every motor")
+  resets=$(within_cycles 'max(r["reset_cycles"].values())' 40 "$kind: every motor in reset")
+  safety_line "fault=$kind motor=$motor latched='$reason' fault_on_bus=${on_bus}cy reaction=$(reaction_field 'r["reaction"]') after ${react}cy stops_by=${stops}cy all_reset_by=${resets}cy (period ${period}s)"
+  if [ "$kind" = under_voltage ]; then
+    if "$CTL" clear-fault --socket "$SOCK" >/dev/null 2>"$work/refusal.txt"; then
+      fail "clear-fault accepted while motor $motor is still under-voltage"
+    fi
+    grep -q "still present" "$work/refusal.txt" || fail "the refusal does not say why: $(cat "$work/refusal.txt")"
+    inject "clear $motor"
+  fi
+  cleared() { "$CTL" clear-fault --socket "$SOCK" >/dev/null 2>&1; }
+  wait_for 30 "clear-fault to be accepted after $kind" cleared
+  wait_for_state_fast ready 20
+  enable_and_move 0.0 0.0 0.0
+  decoded >/dev/null
+  local checked
+  checked=$(check_type1_inside_limit 0.7)
+  echo "$reason" | grep -Eq "$names" || fail "the latched reason '$reason' does not name the $kind fault ($names)"
+  local status
+  status=$(stop_daemon)
+  [ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
+  pass "$kind on motor $motor latched as '$reason', reaction after $react cycles; cleared and re-enabled; $checked commanded poses inside the limit"
+}

@@ -41,6 +41,9 @@ limits:
   max_velocity: 3.0     # orientation-space speed limit of the shaped setpoint (rad/s)
   max_acceleration: 40.0  # orientation-space acceleration limit (rad/s^2)
 
+control:
+  velocity_feedforward: true  # motors get the shaped pose's rate as velocity target (off: 0)
+
 loop:
   rate_hz: 500          # control rate (Hz); 1000 is possible on a 1 Mbit/s bus
   rt_priority: 80       # SCHED_FIFO priority; 0 = normal scheduling

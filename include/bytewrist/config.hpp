@@ -35,6 +35,10 @@ struct LimitsConfig {
   double max_acceleration = 40.0;  // orientation-space acceleration limit (rad/s^2)
 };
 
+struct ControlConfig {
+  bool velocity_feedforward = true;  // send the shaped pose's rate as the motors' velocity target
+};
+
 struct LoopConfig {
   double rate_hz = 500.0;
   int rt_priority = 80;  // SCHED_FIFO priority; 0 = do not ask for real-time scheduling
@@ -71,6 +75,7 @@ struct Config {
       {{1, 0, 0}, {-1, 1, 0}, {0, -1, 1}}};  // dq = M dtheta
   WorkspaceConfig workspace;
   LimitsConfig limits;
+  ControlConfig control;
   LoopConfig loop;
   TimeoutsConfig timeouts;
   IpcConfig ipc;

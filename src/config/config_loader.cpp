@@ -79,6 +79,11 @@ void read_limits(const YAML::Node& node, LimitsConfig& limits) {
   map.read("max_acceleration", limits.max_acceleration);
 }
 
+void read_control(const YAML::Node& node, ControlConfig& control) {
+  const MapReader map(node, "control", {"velocity_feedforward"});
+  map.read("velocity_feedforward", control.velocity_feedforward);
+}
+
 void read_loop(const YAML::Node& node, LoopConfig& loop) {
   const MapReader map(node, "loop", {"rate_hz", "rt_priority", "cpu", "lock_memory"});
   map.read("rate_hz", loop.rate_hz);
@@ -114,14 +119,15 @@ Config read_config(const YAML::Node& root) {
   Config config;
   if (!root || root.IsNull()) fail("", "the configuration is empty (motors are required)");
   const MapReader map(root, "",
-                      {"can", "motors", "geometry", "actuation", "workspace", "limits", "loop",
-                       "timeouts", "ipc", "recorder", "log_level", "enable_on_start"});
+                      {"can", "motors", "geometry", "actuation", "workspace", "limits", "control",
+                       "loop", "timeouts", "ipc", "recorder", "log_level", "enable_on_start"});
   if (map.has("can")) read_can(map.child("can"), config.can);
   read_motors(map.child("motors"), config.motors);
   if (map.has("geometry")) read_geometry(map.child("geometry"), config);
   if (map.has("actuation")) read_actuation(map.child("actuation"), config.actuation);
   if (map.has("workspace")) read_workspace(map.child("workspace"), config.workspace);
   if (map.has("limits")) read_limits(map.child("limits"), config.limits);
+  if (map.has("control")) read_control(map.child("control"), config.control);
   if (map.has("loop")) read_loop(map.child("loop"), config.loop);
   if (map.has("timeouts")) read_timeouts(map.child("timeouts"), config.timeouts);
   if (map.has("ipc")) read_ipc(map.child("ipc"), config.ipc);

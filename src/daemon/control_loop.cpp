@@ -58,10 +58,12 @@ void ControlLoop::begin(std::int64_t now_ns) {
   state_ = DaemonState::ready;
   measured_ok_ = controller_.measured().has_value();
   if (measured_ok_) hold_ = controller_.measured()->fk.rpy;
-  // Start-up has just heard every motor: that is their first feedback.
-  for (auto& m : motors_) {
-    m.seen = true;
-    m.last_feedback_ns = now_ns;
+  // Start-up has just heard every motor: that is their first feedback (and their positions, so the
+  // first cycles measure the real pose, never zeros).
+  for (int i = 0; i < 3; ++i) {
+    motors_[i].seen = true;
+    motors_[i].last_feedback_ns = now_ns;
+    if (measured_ok_) motors_[i].position = controller_.measured()->motor[i];
   }
   last_cycle_ns_ = now_ns;
   setpoint_ = channels_.setpoints.read_or(setpoint_);
@@ -224,7 +226,7 @@ void ControlLoop::handle_request(std::int64_t now_ns) {
       state_ = DaemonState::enabling;
       enable_started_ns_ = now_ns;
       enable_sent_ = {false, false, false};
-      enable_sequence_ = setpoint_.sequence;
+      enable_sequence_ = channels_.setpoints.read_or(setpoint_).sequence;
       hold_ = controller_.shaped_pose();
       target_ = hold_;
       last_command_.reset();

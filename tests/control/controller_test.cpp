@@ -121,7 +121,7 @@ TEST(Controller, CrossingYawPiDoesNotSpinMotorOne) {
 
 TEST(Controller, RefusesAMeasuredPoseOutsideTheWorkspace) {
   auto controller = *Controller::create(make_config());
-  const auto pose = controller.measure(motors_at(Eigen::Vector3d(0.8, 0.0, 0.0)));
+  const auto pose = controller.measure(motors_at(Eigen::Vector3d(0.77, 0.0, 0.0)));
   ASSERT_FALSE(pose);
   EXPECT_EQ(pose.error().code, PlausibilityErrc::kOutsideWorkspace);
 }

@@ -141,7 +141,7 @@ TEST(SetpointShaper, BrakesToAStopWhenTheTargetIsItsOwnPoseWhileMoving) {
 TEST(SetpointShaper, StoppingPoseIsWhereBrakingComesToRest) {
   SetpointShaper shaper(kLimits);
   shaper.reset(Eigen::Vector3d::Zero());
-  for (int i = 0; i < 100; ++i) shaper.step(Eigen::Vector3d(0.0, 0.0, 5.0), kDt);
+  for (int i = 0; i < 100; ++i) shaper.step(Eigen::Vector3d(0.0, 0.0, 2.5), kDt);
   const Eigen::Vector3d stop = shaper.stopping_pose();
   EXPECT_GT(stop[2], shaper.pose()[2]);
   for (int i = 0; i < 2000; ++i) shaper.step(stop, kDt);

@@ -106,7 +106,11 @@ TEST(StartUp, RefusesAMotorReportingFaults) {
 
 TEST(StartUp, RefusesAnImplausibleMeasuredPose) {
   StartupRig rig;
-  rig.motors.position = {0.0, 1.2, -1.2};  // far outside the tilt limit
+  // Motor positions of a reachable pose tilted 0.77 rad: beyond the limit (and its tolerance).
+  const auto kinematics = Kinematics::create(Geometry{}, 0.05);
+  const Eigen::Vector3d motor = ActuationMap::nested().motor_from_theta(
+      kinematics->inverse(Eigen::Vector3d(0.77, 0, 0))->theta);
+  rig.motors.position = {motor[0], motor[1], motor[2]};
   rig.start();
   const auto report = start_up_motors(rig.pair.bus, rig.config, rig.controller);
   rig.stop();

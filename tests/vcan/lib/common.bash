@@ -62,7 +62,7 @@ wait_for() {
 write_config() {
   local out=${OUT:-$CONFIG}
   local edits=(
-    -e 's|^\(  rate_hz:\) [0-9.]*|\1 20|'
+    -e 's|^\(  rate_hz:\) [0-9.]*|\1 50|'
     -e 's|^\(  rt_priority:\) [0-9]*|\1 0|'
     -e 's|^\(  lock_memory:\) [a-z]*|\1 false|'
     -e 's|^\(  feedback:\) [0-9.]*|\1 2.0|'

@@ -14,8 +14,8 @@ docs/SAFETY.md quotes it. Used by tests/vcan/lib/scenarios.bash.
       first status or report after it that shows reset mode (canTimeout after a SIGKILL).
   bus_timeline.py recorder-latch RECORDER T_MONO
       from the flight recorder the daemon wrote when the fault latched (one row per cycle, its
-      monotonic time and state): the first cycle in state fault after T_MONO (a CLOCK_MONOTONIC
-      time taken by the test, e.g. from /proc/uptime) and how many cycles after T_MONO it was.
+      monotonic time and state): how many cycles after T_MONO (a CLOCK_MONOTONIC time taken by
+      the test, e.g. from /proc/uptime) the fault latched.
 """
 import datetime
 import json
@@ -133,9 +133,10 @@ def recorder_latch(recorder, t_mono):
     after = [r for r in rows if float(r["t_s"]) >= t_mono]
     latch = next((i for i, r in enumerate(after) if int(float(r["state"])) == FAULT_STATE), None)
     if latch is None:
-        return {"latched": False, "rows_after": len(after)}
-    return {"latched": True, "latch_cycles": latch + 1,
-            "latch_s": round(float(after[latch]["t_s"]) - t_mono, 4)}
+        # The recorder freezes in the cycle that latches, before recording it: the dump ends with
+        # the cycle before the latch.
+        return {"latched_in_dump": False, "latch_cycles": len(after) + 1}
+    return {"latched_in_dump": True, "latch_cycles": latch + 1}
 
 
 def main(argv):

@@ -27,6 +27,7 @@ print(f"{len(rows)} rows, loop cycles {cycles[0]}..{cycles[-1]}, tilt up to {max
 PY
 decoded >/dev/null
 checked=$(check_type1_inside_limit 0.7)
-status=$(stop_daemon)
+stop_daemon
+status=$daemon_status
 [ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
 pass "circle recorded; $checked commanded poses inside the limit"

@@ -50,6 +50,7 @@ wait_for 60 "the wrist to reach the clamped setpoint" sh -c \
 state_is enabled || fail "the daemon left the enabled state"
 decoded >/dev/null
 checked=$(check_type1_inside_limit 0.7)
-status=$(stop_daemon)
+stop_daemon
+status=$daemon_status
 [ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
 pass "every reply clamped or refused as expected; $checked distinct commanded poses on the bus all inside the limit"

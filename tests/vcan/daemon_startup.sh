@@ -38,6 +38,7 @@ for motor in (1, 2, 3):
 print("start-up sequence ok")
 PY
 
-status=$(stop_daemon)
+stop_daemon
+status=$daemon_status
 [ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
 pass "start-up found all motors, set them up in order, reached ready and stopped cleanly"

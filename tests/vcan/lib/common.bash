@@ -135,13 +135,12 @@ start_daemon_ready() {
   wait_for_state ready 40
 }
 
-# stop_daemon: SIGTERM and the exit status (echoed).
+# stop_daemon: SIGTERM; its exit status in $daemon_status (not a subshell: only this shell can wait).
 stop_daemon() {
   kill -TERM "$daemon_pid"
-  local status=0
-  wait "$daemon_pid" || status=$?
+  daemon_status=0
+  wait "$daemon_pid" || daemon_status=$?
   daemon_pid=
-  echo "$status"
 }
 
 # frames_of TYPE [MOTOR]: decoded frames of a communication type (and motor), one JSON per line.

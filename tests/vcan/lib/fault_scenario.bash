@@ -32,7 +32,8 @@ fault_scenario() {
   local checked
   checked=$(check_type1_inside_limit 0.7)
   local status
-  status=$(stop_daemon)
+  stop_daemon
+  status=$daemon_status
   if [ "$reporting" -eq 3 ]; then
     [ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
   else

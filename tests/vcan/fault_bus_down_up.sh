@@ -20,6 +20,9 @@ start_candump_across_down() {
   fail "candump did not start capturing"
 }
 
+# Whatever happens, the interface is up again when the test ends (the next test may share it).
+trap 'status=$?; ip link set dev "$IFACE" up 2>/dev/null; (exit $status); cleanup' EXIT
+
 write_scenario_config
 start_emu
 start_candump_across_down

@@ -49,6 +49,7 @@ safety_line "never-read client: $(grep -o 'answered [0-9]* status' "$work/never-
 safety_line "300 connections: $(sed 's/^many: //' "$work/many.txt"); loop $ran2 cycles, $late2 overruns"
 safety_line "setpoint flood: $(sed 's/^flood: //' "$work/flood.txt"); loop $ran3 cycles, $late3 overruns"
 safety_line "misbehaving clients: $checked commanded poses on the bus, all inside the limit"
-status=$(stop_daemon)
+stop_daemon
+status=$daemon_status
 [ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
 pass "never-reading client dropped, 300 connections answered or refused, flood survived with others served; $checked commanded poses inside the limit"

@@ -32,6 +32,7 @@ decoded >/dev/null
 checked=$(poses_inside_limit 0.7)
 cases=$(grep -c '^ok ' "$work/table.txt")
 safety_line "bad requests: $cases cases answered as specified; loop ran $ran cycles with $late overruns meanwhile; $checked commanded poses on the bus, all inside the limit"
-status=$(stop_daemon)
+stop_daemon
+status=$daemon_status
 [ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
 pass "$cases bad requests answered as specified; the loop kept cycling; $checked commanded poses inside the limit"

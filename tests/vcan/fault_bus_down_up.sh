@@ -64,6 +64,7 @@ enable_and_move 0.1 -0.2 0.3
 decoded >/dev/null
 checked=$(poses_inside_limit 0.7)
 safety_line "fault=bus down/up latched=interface_lost ${latched_after}cy after \`ip link set down\` returned (${latched}cy after it started; flight recorder); motors to reset by their canTimeout while the bus was down; clear-fault refused while down, accepted after; re-enabled and tracking; $checked commanded poses inside the limit (period ${period}s)"
-status=$(stop_daemon)
+stop_daemon
+status=$daemon_status
 [ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
 pass "bus down latched interface_lost after $latched cycles; recovered after it came back"

@@ -28,6 +28,7 @@ flood=$(grep -c ' [0-7][0-9A-F][0-9A-F]#' "$capture_dir/bus.log" || true)
 decoded >/dev/null
 checked=$(poses_inside_limit 0.7)
 safety_line "fault=bus flood (cangen -g 0, $flood standard frames seen by candump) tolerated: stayed enabled, tracked, loop $ran cycles ($late overruns), the daemon received $rx frames meanwhile (its filters pass only its motors' replies); $checked commanded poses inside the limit"
-status=$(stop_daemon)
+stop_daemon
+status=$daemon_status
 [ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
 pass "flood of $flood frames tolerated; tracking went on"

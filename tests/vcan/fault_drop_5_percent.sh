@@ -26,6 +26,7 @@ rate=$(python3 -c "print(round(100.0 * $misses / (3 * $ran), 1))")
 decoded >/dev/null
 checked=$(poses_inside_limit 0.7)
 safety_line "fault=drop 5% all motors tolerated: stayed enabled, tracked 4 setpoints over $ran cycles ($late overruns); $misses reply misses counted (${rate}% of the motor-cycles); $checked commanded poses inside the limit"
-status=$(stop_daemon)
+stop_daemon
+status=$daemon_status
 [ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
 pass "5 % dropped replies tolerated over $ran cycles, $misses misses counted"

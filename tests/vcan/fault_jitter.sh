@@ -33,6 +33,7 @@ stops=$(reaction_field 'max(r["stop_cycles"].values())')
 decoded >/dev/null
 checked=$(poses_inside_limit 0.7)
 safety_line "fault=jitter 400ms motor=3 latched=$reason reaction=$(reaction_field 'r["reaction"]') after ${latched}cy stops_by=${stops}cy; $checked commanded poses inside the limit (period ${period}s)"
-status=$(stop_daemon)
+stop_daemon
+status=$daemon_status
 [ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
 pass "10 ms jitter tolerated; 400 ms jitter latched $reason after $latched cycles"

@@ -30,6 +30,7 @@ stops=$(reaction_field 'max(r["stop_cycles"].values())')
 decoded >/dev/null
 checked=$(poses_inside_limit 0.7)
 safety_line "fault=late 300ms motor=1 latched=replies_missing reaction=$(reaction_field 'r["reaction"]') after ${latched}cy stops_by=${stops}cy; $checked commanded poses inside the limit (period ${period}s)"
-status=$(stop_daemon)
+stop_daemon
+status=$daemon_status
 [ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
 pass "5 ms late tolerated; 300 ms late latched replies_missing after $latched cycles"

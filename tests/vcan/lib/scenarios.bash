@@ -144,7 +144,8 @@ fault_bits_case() {
   checked=$(poses_inside_limit 0.7)
   echo "$reason" | grep -Eq "$names" || fail "the latched reason '$reason' does not name the $kind fault ($names)"
   local status
-  status=$(stop_daemon)
+  stop_daemon
+  status=$daemon_status
   [ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
   pass "$kind on motor $motor latched as '$reason', reaction after $react cycles; cleared and re-enabled; $checked commanded poses inside the limit"
 }

@@ -1,6 +1,8 @@
 // Forward kinematics by Newton on SO(3): exactness at home, warm starts, multi-turn yaw, errors.
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
+
 #include <cmath>
 #include <limits>
 #include <numbers>

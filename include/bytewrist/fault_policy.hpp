@@ -32,6 +32,9 @@ struct FaultReason {
   int motor = -1;          // 0..2 when one motor is at fault, else -1
   std::uint32_t bits = 0;  // the fault bits (status bits, or the type-21 fault word)
   std::int64_t at_ns = 0;  // monotonic time of latching
+  // The bits are a type-21 fault word rather than status-frame bits: the two number their faults
+  // differently (status bit 0 is under-voltage, fault-word bit 0 over-temperature).
+  bool from_fault_word = false;
 
   // e.g. "motor 2 (id 2): fault bits over_temperature"; built off the real-time path.
   std::string describe(const std::array<int, 3>& motor_ids) const;

@@ -52,8 +52,7 @@ std::string FaultReason::describe(const std::array<int, 3>& motor_ids) const {
         ": motor " + std::to_string(motor + 1) + " (id " + std::to_string(motor_ids[motor]) + ")";
   }
   if (kind == FaultKind::motor_fault_bits && bits != 0) {
-    // Status bits fit in 6 bits; anything wider came from a type-21 fault word.
-    const bool status = bits <= robstride::status_fault::all;
+    const bool status = !from_fault_word;
     out += status ? " status faults " : " fault word ";
     out +=
         bit_names(status ? robstride::status_fault_names() : robstride::fault_word_names(), bits);
@@ -80,7 +79,8 @@ std::optional<FaultReason> check_motors(const MotorObservations& motors, BusHeal
     const MotorObservation& m = motors[i];
     if (m.status_faults != 0)
       return FaultReason{FaultKind::motor_fault_bits, i, m.status_faults, now_ns};
-    if (m.fault_word != 0) return FaultReason{FaultKind::motor_fault_bits, i, m.fault_word, now_ns};
+    if (m.fault_word != 0)
+      return FaultReason{FaultKind::motor_fault_bits, i, m.fault_word, now_ns, true};
   }
   for (int i = 0; i < 3; ++i) {
     const MotorObservation& m = motors[i];

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "bytewrist/robstride_faults.hpp"
 
 namespace bytewrist {
@@ -41,6 +43,26 @@ TEST(FaultPolicy, LatchesATypeTwentyOneFaultWord) {
   ASSERT_TRUE(fault);
   EXPECT_EQ(fault->kind, FaultKind::motor_fault_bits);
   EXPECT_EQ(fault->motor, 2);
+}
+
+TEST(FaultPolicy, NamesAFaultWordByTheFaultWordsOwnBits) {
+  // Fault-word bit 0 is over-temperature; status bit 0 would be under-voltage.
+  auto motors = healthy(0);
+  motors[0].fault_word = robstride::fault_word::over_temperature;
+  const auto fault = check_motors(motors, BusHealth::ok, kLimits, 0);
+  ASSERT_TRUE(fault);
+  const std::string text = fault->describe({1, 2, 3});
+  EXPECT_NE(text.find("over_temperature"), std::string::npos) << text;
+  EXPECT_EQ(text.find("under_voltage"), std::string::npos) << text;
+}
+
+TEST(FaultPolicy, NamesStatusFaultBitsByTheStatusFramesBits) {
+  auto motors = healthy(0);
+  motors[1].status_faults = robstride::status_fault::under_voltage;
+  const auto fault = check_motors(motors, BusHealth::ok, kLimits, 0);
+  ASSERT_TRUE(fault);
+  const std::string text = fault->describe({1, 2, 3});
+  EXPECT_NE(text.find("under_voltage"), std::string::npos) << text;
 }
 
 TEST(FaultPolicy, DeclaresAMotorSilentPastTheFeedbackTimeout) {

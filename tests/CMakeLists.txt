@@ -24,6 +24,10 @@ endforeach()
 
 # Tests that need a real vcan bus: each script runs inside tools/vcan-run (natively where the kernel
 # has CAN, else in user-mode Linux). They run for real in CI.
+# tests/vcan/quarantine.txt names the scripts that do not yet pass reliably, each with its reason;
+# they stay registered but DISABLED, so every ctest run lists them as not run (never a silent skip).
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/vcan/quarantine.txt quarantine REGEX "^[a-z0-9_]+")
+list(TRANSFORM quarantine REPLACE " .*" "")
 file(GLOB vcan_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vcan/*.sh)
 foreach(script IN LISTS vcan_tests)
   get_filename_component(name ${script} NAME_WE)
@@ -33,6 +37,9 @@ foreach(script IN LISTS vcan_tests)
   # A plain system PATH: a version-manager shim for python3 costs seconds per call in user-mode Linux.
   set_tests_properties(vcan.${name} PROPERTIES LABELS "vcan" TIMEOUT 300 RESOURCE_LOCK vcan_bus
     ENVIRONMENT "BUILD=${PROJECT_BINARY_DIR};SRC=${PROJECT_SOURCE_DIR};PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin")
+  if(name IN_LIST quarantine)
+    set_tests_properties(vcan.${name} PROPERTIES DISABLED TRUE)
+  endif()
 endforeach()
 
 # A probe of the SocketCAN transport for the vcan tests (it prints what the bus reports).

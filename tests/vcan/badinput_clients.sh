@@ -44,7 +44,7 @@ move_to 0.1 0.2 0.0
 
 cat "$work/never-read.txt" "$work/many.txt" "$work/flood.txt"
 decoded >/dev/null
-checked=$(poses_inside_limit 0.7)
+checked=$(check_type1_inside_limit 0.7)
 safety_line "never-read client: $(grep -o 'answered [0-9]* status' "$work/never-read.txt") requests of another client meanwhile, dropped; loop $ran1 cycles, $late1 overruns"
 safety_line "300 connections: $(sed 's/^many: //' "$work/many.txt"); loop $ran2 cycles, $late2 overruns"
 safety_line "setpoint flood: $(sed 's/^flood: //' "$work/flood.txt"); loop $ran3 cycles, $late3 overruns"

@@ -29,7 +29,7 @@ state_is enabled || fail "the daemon left enabled: $(status_field 's["state"], s
 # The last request of the table was an inside setpoint: the wrist goes there.
 move_to 0.0 0.3 0.2
 decoded >/dev/null
-checked=$(poses_inside_limit 0.7)
+checked=$(check_type1_inside_limit 0.7)
 cases=$(grep -c '^ok ' "$work/table.txt")
 safety_line "bad requests: $cases cases answered as specified; loop ran $ran cycles with $late overruns meanwhile; $checked commanded poses on the bus, all inside the limit"
 stop_daemon

@@ -26,7 +26,7 @@ state_is enabled || fail "left enabled during the flood: $(status_field 's["faul
 rx=$(($(status_field 's["bus"]["rx_frames"]') - rx_before))
 flood=$(grep -c ' [0-7][0-9A-F][0-9A-F]#' "$capture_dir/bus.log" || true)
 decoded >/dev/null
-checked=$(poses_inside_limit 0.7)
+checked=$(check_type1_inside_limit 0.7)
 safety_line "fault=bus flood (cangen -g 0, $flood standard frames seen by candump) tolerated: stayed enabled, tracked, loop $ran cycles ($late overruns), the daemon received $rx frames meanwhile (its filters pass only its motors' replies); $checked commanded poses inside the limit"
 stop_daemon
 status=$daemon_status

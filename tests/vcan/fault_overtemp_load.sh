@@ -59,7 +59,7 @@ PY
 )
 [ -n "$react" ] || fail "no damping or stop frame after the over-temperature fault"
 python3 -c "import sys; sys.exit(0 if $react <= 10 else 1)" || fail "reaction $react cycles after the fault"
-checked=$(poses_inside_limit 0.7)
+checked=$(check_type1_inside_limit 0.7)
 safety_line "fault=over-temperature under load motor=$motor: temperature in status $start_temp -> $peak °C, drive raised over_temperature at 135 °C; latched motor_fault_bits, reaction $react cy after the fault frame; all motors reset; $checked commanded poses inside the limit (period ${period}s)"
 stop_daemon
 status=$daemon_status

@@ -178,17 +178,19 @@ for line in open(sys.argv[1]):
             seen.add(key)
             print("%.6f %.6f %.6f" % theta)
 PY
-  local n=0
+  [ -s "$work/type1-thetas.txt" ] || fail "no type-1 frame was captured"
   while read -r t1 t2 t3; do
-    local rpy
-    rpy=$("$CTL" fk --json -- "$t1" "$t2" "$t3") || fail "fk failed for a commanded theta $t1 $t2 $t3"
-    python3 -c "
-import json,sys
-r=json.loads(sys.argv[1])['rpy']
-sys.exit(0 if r[0]**2 + r[1]**2 < $radius**2 else 1)" "$rpy" ||
-      fail "a type-1 frame commanded a pose outside the limit: theta $t1 $t2 $t3 -> $rpy"
-    n=$((n + 1))
-  done <"$work/type1-thetas.txt"
-  [ "$n" -gt 0 ] || fail "no type-1 frame was captured"
-  echo "$n"
+    "$CTL" fk --json -- "$t1" "$t2" "$t3" || echo "{\"error\": \"fk failed for $t1 $t2 $t3\"}"
+  done <"$work/type1-thetas.txt" >"$work/type1-fk.jsonl"
+  python3 - "$work/type1-fk.jsonl" "$radius" <<'PY' || fail "a type-1 frame commanded a pose outside the limit: $(cat "$work/limit.txt")"
+import json, sys
+n = 0
+for line in open(sys.argv[1]):
+    r = json.loads(line)
+    if "rpy" not in r or r["rpy"][0] ** 2 + r["rpy"][1] ** 2 >= float(sys.argv[2]) ** 2:
+        open(sys.argv[1].replace("type1-fk.jsonl", "limit.txt"), "w").write(line)
+        sys.exit(1)
+    n += 1
+print(n)
+PY
 }

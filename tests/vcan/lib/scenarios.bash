@@ -141,7 +141,7 @@ fault_bits_case() {
   enable_and_move 0.0 0.0 0.0
   decoded >/dev/null
   local checked
-  checked=$(poses_inside_limit 0.7)
+  checked=$(check_type1_inside_limit 0.7)
   echo "$reason" | grep -Eq "$names" || fail "the latched reason '$reason' does not name the $kind fault ($names)"
   local status
   stop_daemon
@@ -150,44 +150,3 @@ fault_bits_case() {
   pass "$kind on motor $motor latched as '$reason', reaction after $react cycles; cleared and re-enabled; $checked commanded poses inside the limit"
 }
 
-# poses_inside_limit [RADIUS]: lib/common.bash's check_type1_inside_limit with one python3 for the
-# whole check instead of one per pose (the fault tests capture many poses; each process start is
-# slow in user-mode Linux). Same method: every type-1 frame per cycle through the inverse
-# actuation map of the test config and `bytewristctl fk`; pitch^2 + roll^2 < RADIUS^2. Prints how
-# many distinct poses it checked.
-poses_inside_limit() {
-  local radius=${1:-0.7}
-  python3 - "$work/decoded.jsonl" >"$work/type1-thetas.txt" <<'PY'
-import json, math, sys
-home = [0.0, 4 * math.pi / 3, 2 * math.pi / 3]
-latest, seen = {}, set()
-for line in open(sys.argv[1]):
-    f = json.loads(line)
-    if f.get("type") != 1:
-        continue
-    latest[f["motor"]] = f["position"]
-    if len(latest) == 3:
-        q = [latest[1], latest[2], latest[3]]
-        # theta - home = M^-1 q for the nested M = [[1,0,0],[-1,1,0],[0,-1,1]].
-        theta = (home[0] + q[0], home[1] + q[0] + q[1], home[2] + q[0] + q[1] + q[2])
-        key = tuple(round(t / 2e-3) for t in theta)
-        if key not in seen:
-            seen.add(key)
-            print("%.6f %.6f %.6f" % theta)
-PY
-  [ -s "$work/type1-thetas.txt" ] || fail "no type-1 frame was captured"
-  while read -r t1 t2 t3; do
-    "$CTL" fk --json -- "$t1" "$t2" "$t3" || echo "{\"error\": \"fk failed for $t1 $t2 $t3\"}"
-  done <"$work/type1-thetas.txt" >"$work/type1-fk.jsonl"
-  python3 - "$work/type1-fk.jsonl" "$radius" <<'PY' || fail "a type-1 frame commanded a pose outside the limit: $(cat "$work/limit.txt")"
-import json, sys
-n = 0
-for line in open(sys.argv[1]):
-    r = json.loads(line)
-    if "rpy" not in r or r["rpy"][0] ** 2 + r["rpy"][1] ** 2 >= float(sys.argv[2]) ** 2:
-        open(sys.argv[1].replace("type1-fk.jsonl", "limit.txt"), "w").write(line)
-        sys.exit(1)
-    n += 1
-print(n)
-PY
-}

@@ -47,3 +47,6 @@ if(TARGET bytewrist_can)
   add_executable(can_probe vcan/can_probe.cpp)
   target_link_libraries(can_probe PRIVATE bytewrist_can)
 endif()
+# The vcan tests' check of the bus traffic against the workspace limit (decodes a candump capture).
+add_executable(bus_limit_check vcan/bus_limit_check.cpp)
+target_link_libraries(bus_limit_check PRIVATE bytewrist_config bytewrist_control)

@@ -155,42 +155,12 @@ for line in open(path):
 PY
 }
 
-# check_type1_inside_limit: every type-1 frame on the bus, taken per cycle (motors 1, 2, 3), through
-# the inverse actuation map of the shipped config (nested stages, directions +1, zero offsets 0)
-# and `bytewristctl fk`, has pitch^2 + roll^2 < radius^2. Prints how many poses it checked.
+# check_type1_inside_limit [RADIUS]: every operation-control frame captured on the bus so far, with
+# the newest commanded positions of the other two motors, through the test config's actuation map
+# and forward kinematics (tests/vcan/bus_limit_check.cpp), has pitch^2 + roll^2 < RADIUS^2 (default
+# 0.7). Prints how many commanded poses it checked.
 check_type1_inside_limit() {
-  local radius=${1:-0.7}
-  python3 - "$work/decoded.jsonl" >"$work/type1-thetas.txt" <<'PY'
-import json, math, sys
-home = [0.0, 4 * math.pi / 3, 2 * math.pi / 3]
-latest, seen = {}, set()
-for line in open(sys.argv[1]):
-    f = json.loads(line)
-    if f.get("type") != 1:
-        continue
-    latest[f["motor"]] = f["position"]
-    if len(latest) == 3:
-        q = [latest[1], latest[2], latest[3]]
-        # theta - home = M^-1 q for the nested M = [[1,0,0],[-1,1,0],[0,-1,1]].
-        theta = (home[0] + q[0], home[1] + q[0] + q[1], home[2] + q[0] + q[1] + q[2])
-        key = tuple(round(t / 2e-3) for t in theta)  # poses closer than the frame resolution
-        if key not in seen:
-            seen.add(key)
-            print("%.6f %.6f %.6f" % theta)
-PY
-  [ -s "$work/type1-thetas.txt" ] || fail "no type-1 frame was captured"
-  while read -r t1 t2 t3; do
-    "$CTL" fk --json -- "$t1" "$t2" "$t3" || echo "{\"error\": \"fk failed for $t1 $t2 $t3\"}"
-  done <"$work/type1-thetas.txt" >"$work/type1-fk.jsonl"
-  python3 - "$work/type1-fk.jsonl" "$radius" <<'PY' || fail "a type-1 frame commanded a pose outside the limit: $(cat "$work/limit.txt")"
-import json, sys
-n = 0
-for line in open(sys.argv[1]):
-    r = json.loads(line)
-    if "rpy" not in r or r["rpy"][0] ** 2 + r["rpy"][1] ** 2 >= float(sys.argv[2]) ** 2:
-        open(sys.argv[1].replace("type1-fk.jsonl", "limit.txt"), "w").write(line)
-        sys.exit(1)
-    n += 1
-print(n)
-PY
+  "$BUILD/tests/bus_limit_check" "$CONFIG" "$(bus_log)" "${1:-0.7}" >"$work/limit.txt" ||
+    fail "a commanded pose on the bus is outside the limit: $(cat "$work/limit.txt")"
+  cat "$work/limit.txt"
 }

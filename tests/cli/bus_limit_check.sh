@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# tests/bus_limit_check (the vcan tests' check of the bus traffic against the workspace limit):
+# a capture of operation-control frames along a path inside the limit passes and prints how many
+# commanded poses it checked (one per frame: a motor acts on its newest command, so the pose the
+# wrist is commanded to after each frame is that frame with the other motors' newest); a path that
+# crosses the limit fails naming the frame; a capture without operation-control frames fails (the
+# check cannot pass on nothing).
+set -euo pipefail
+ctl="${BUILD:?}/tools/bytewristctl"
+check="${BUILD:?}/tests/bus_limit_check"
+config="${SRC:?}/config/bytewrist.yaml"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# capture ROLL PITCH YAW...: candump -L lines of one operation-control frame per motor (RS05
+# position range +-4pi, big-endian u16; spec/robstride-protocol.md) per pose, from `bytewristctl ik`.
+capture() {
+  while [ "$#" -gt 0 ]; do
+    "$ctl" ik --json -- "$1" "$2" "$3"
+    shift 3
+  done | python3 -c '
+import json, math, sys
+for n, line in enumerate(sys.stdin):
+    for motor, q in enumerate(json.loads(line)["motor"], start=1):
+        u = round((q + 4 * math.pi) / (8 * math.pi) * 65535)
+        print("(1700000000.%06d) vcan0 01%04X%02X#%04X7FFF00000000" % (n, 0x7FFF, motor, u))
+'
+}
+
+# path FROM TO STEPS: poses with tilt going from FROM to TO (roll = pitch), yaw turning.
+path() {
+  python3 -c '
+import sys
+a, b, n = float(sys.argv[1]), float(sys.argv[2]), int(sys.argv[3])
+for i in range(n + 1):
+    t = a + (b - a) * i / n
+    print(t / 2 ** 0.5, t / 2 ** 0.5, 0.05 * i)
+' "$@"
+}
+
+# shellcheck disable=SC2046  # one word per number
+capture $(path 0 0.66 12) >"$tmp/inside.log"
+out=$("$check" "$config" "$tmp/inside.log" 0.7) || fail "poses inside the limit were refused: $out"
+# The first two frames complete no pose yet: 13 poses x 3 motors - 2.
+[ "$out" = 37 ] || fail "expected 37 commanded poses checked, got '$out'"
+
+# shellcheck disable=SC2046
+capture $(path 0.6 0.76 8) >"$tmp/outside.log"
+set +e
+out=$("$check" "$config" "$tmp/outside.log" 0.7)
+rc=$?
+set -e
+[ "$rc" -eq 1 ] || fail "a pose beyond the limit passed (exit $rc): $out"
+grep -q "outside the limit" <<<"$out" || fail "no reason given: $out"
+
+echo "(1700000000.000000) vcan0 0200FD01#8000800080000000" >"$tmp/none.log"
+set +e
+"$check" "$config" "$tmp/none.log" 0.7 >/dev/null
+rc=$?
+set -e
+[ "$rc" -eq 1 ] || fail "a capture without operation-control frames passed (exit $rc)"
+echo "bus_limit_check: inside passes, outside and empty fail"

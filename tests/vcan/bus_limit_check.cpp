@@ -1,0 +1,89 @@
+// bus_limit_check: the vcan tests' independent check that no frame on the bus commanded a pose
+// outside the workspace limit. It reads a `candump -L` capture (the bus, not the daemon's word),
+// decodes every operation-control frame to the configured motors with the codec, and after each
+// one maps the newest commanded position of all three motors through the config's actuation map
+// and forward kinematics. Prints how many commanded poses it checked; exit 1 at the first pose with
+// pitch^2 + roll^2 >= RADIUS^2 (or one FK cannot solve), printing the frame; exit 2 on bad usage.
+// One process for the whole capture: a `bytewristctl fk` per pose is minutes inside user-mode Linux.
+//   bus_limit_check CONFIG CANDUMP_LOG RADIUS
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <variant>
+
+#include "bytewrist/actuation.hpp"
+#include "bytewrist/config_loader.hpp"
+#include "bytewrist/kinematics.hpp"
+#include "bytewrist/robstride_frame_text.hpp"
+#include "bytewrist/robstride_models.hpp"
+#include "bytewrist/robstride_protocol.hpp"
+
+using namespace bytewrist;
+
+int main(int argc, char** argv) {
+  if (argc != 4) {
+    std::fprintf(stderr, "usage: bus_limit_check CONFIG CANDUMP_LOG RADIUS\n");
+    return 2;
+  }
+  auto config = load_config_file(argv[1]);
+  if (!config) {
+    std::fprintf(stderr, "%s: %s\n", config.error().key.c_str(), config.error().message.c_str());
+    return 2;
+  }
+  const double radius = std::stod(argv[3]);
+  auto kinematics = Kinematics::create(config->geometry, config->geometry_tolerance);
+  std::array<int, 3> direction{};
+  std::array<double, 3> offset{};
+  std::array<robstride::BusMotor, 3> motors{};
+  for (int i = 0; i < 3; ++i) {
+    direction[i] = config->motors[i].direction;
+    offset[i] = config->motors[i].zero_offset;
+    motors[i].id = static_cast<robstride::MotorId>(config->motors[i].id);
+    motors[i].ranges = *robstride::find_model(config->motors[i].model);
+  }
+  auto actuation = ActuationMap::create(config->actuation, direction, offset);
+  if (!kinematics || !actuation) {
+    std::fprintf(stderr, "the config's geometry or actuation does not build\n");
+    return 2;
+  }
+  std::ifstream capture(argv[2]);
+  if (!capture) {
+    std::fprintf(stderr, "cannot read %s\n", argv[2]);
+    return 2;
+  }
+
+  std::array<std::optional<double>, 3> commanded{};
+  std::optional<FkSolution> previous;
+  long checked = 0;
+  for (std::string line; std::getline(capture, line);) {
+    auto frame = robstride::parse_candump_line(line);
+    if (!frame) continue;
+    for (int i = 0; i < 3; ++i) {
+      auto message = robstride::decode_request(*frame, motors[i].id, motors[i].ranges);
+      if (!message) continue;
+      const auto* control = std::get_if<robstride::OperationControl>(&*message);
+      if (!control) continue;
+      commanded[i] = control->command.position;
+      if (!commanded[0] || !commanded[1] || !commanded[2]) continue;
+      const Eigen::Vector3d theta =
+          actuation->theta_from_motor({*commanded[0], *commanded[1], *commanded[2]});
+      auto fk = previous ? kinematics->forward(theta, *previous) : kinematics->forward(theta);
+      const double tilt = fk ? std::hypot(fk->rpy[0], fk->rpy[1]) : NAN;
+      if (!fk || !(tilt < radius)) {
+        std::printf("outside the limit (tilt %.6f >= %.6f) after: %s\n", tilt, radius,
+                    line.c_str());
+        return 1;
+      }
+      previous = *fk;
+      ++checked;
+    }
+  }
+  if (checked == 0) {
+    std::printf("no operation-control frame to all three motors in %s\n", argv[2]);
+    return 1;
+  }
+  std::printf("%ld\n", checked);
+  return 0;
+}

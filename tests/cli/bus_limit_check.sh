@@ -1,10 +1,9 @@
 #!/usr/bin/env bash
 # tests/bus_limit_check (the vcan tests' check of the bus traffic against the workspace limit):
 # a capture of operation-control frames along a path inside the limit passes and prints how many
-# commanded poses it checked (one per frame: a motor acts on its newest command, so the pose the
-# wrist is commanded to after each frame is that frame with the other motors' newest); a path that
-# crosses the limit fails naming the frame; a capture without operation-control frames fails (the
-# check cannot pass on nothing).
+# commanded poses it checked (one per cycle: the frames of a cycle go back to back, cycles 2 ms
+# apart at the shipped 500 Hz); a path that crosses the limit fails naming the frame; a capture
+# without operation-control frames fails (the check cannot pass on nothing).
 set -euo pipefail
 ctl="${BUILD:?}/tools/bytewristctl"
 check="${BUILD:?}/tests/bus_limit_check"
@@ -25,7 +24,7 @@ import json, math, sys
 for n, line in enumerate(sys.stdin):
     for motor, q in enumerate(json.loads(line)["motor"], start=1):
         u = round((q + 4 * math.pi) / (8 * math.pi) * 65535)
-        print("(1700000000.%06d) vcan0 01%04X%02X#%04X7FFF00000000" % (n, 0x7FFF, motor, u))
+        print("(1700000000.%06d) vcan0 01%04X%02X#%04X7FFF00000000" % (2000 * n + motor, 0x7FFF, motor, u))
 '
 }
 
@@ -43,8 +42,7 @@ for i in range(n + 1):
 # shellcheck disable=SC2046  # one word per number
 capture $(path 0 0.66 12) >"$tmp/inside.log"
 out=$("$check" "$config" "$tmp/inside.log" 0.7) || fail "poses inside the limit were refused: $out"
-# The first two frames complete no pose yet: 13 poses x 3 motors - 2.
-[ "$out" = 37 ] || fail "expected 37 commanded poses checked, got '$out'"
+[ "$out" = 13 ] || fail "expected 13 commanded poses (cycles) checked, got '$out'"
 
 # shellcheck disable=SC2046
 capture $(path 0.6 0.76 8) >"$tmp/outside.log"

@@ -40,9 +40,12 @@ wait_for() {
   done
 }
 
-# start_emu [ARG...]: the emulator on $IFACE with the shipped config, control FIFO at $work/control.
+# start_emu [ARG...]: the emulator on $IFACE with the shipped config, control FIFO at $work/control,
+# logging every frame (EMU_LOG_LEVEL, default debug), at SCHED_FIFO 90: it stands in for hardware
+# drives, which answer whatever the (single-CPU) guest is doing, ahead of a daemon's loop.
 start_emu() {
-  "$EMU" --config "$CONFIG" --iface "$IFACE" --control "$work/control" --log-level debug "$@" \
+  "$EMU" --config "$CONFIG" --iface "$IFACE" --control "$work/control" \
+    --log-level "${EMU_LOG_LEVEL:-debug}" --rt-priority 90 "$@" \
     2>"$work/emu.log" &
   started+=($!)
   wait_for "$work/emu.log" "emulating .* motor" || fail "the emulator did not start"

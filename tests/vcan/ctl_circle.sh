@@ -12,7 +12,7 @@ CONFIG=$work/relaxed.yaml
 "$CTL" check-config "$CONFIG" > /dev/null || fail "the relaxed config is invalid"
 grep -q '^  rate_hz: 100$' "$CONFIG" || fail "the relaxed config did not take"
 
-start_emu
+EMU_LOG_LEVEL=info start_emu  # no per-frame log lines: each is a write to the host in UML
 "$BUILD/src/bytewristd" --config "$CONFIG" --socket "$work/wrist.sock" 2> "$work/daemon.log" &
 daemon_pid=$!
 started+=("$daemon_pid")

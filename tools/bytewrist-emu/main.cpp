@@ -17,6 +17,7 @@
 #include "bytewrist/config_loader.hpp"
 #include "bytewrist/robstride_frame_text.hpp"
 #include "bytewrist/robstride_models.hpp"
+#include "bytewrist/rt_setup.hpp"
 #include "bytewrist/socketcan_bus.hpp"
 #include "emulator.hpp"
 
@@ -87,6 +88,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> injections;
   std::uint64_t seed = 1;
   emu::PhysicsParams physics;
+  int rt_priority = 0;
   app.add_option("--config", config_path, "wrist configuration (motors, models, host ID)")
       ->required();
   app.add_option("--iface", iface, "CAN interface (default: the config's can.interface)");
@@ -97,6 +99,12 @@ int main(int argc, char** argv) {
   app.add_option("--inject", injections,
                  "fault injection at start, e.g. 'silent 2', 'late 1 5ms', 'position 3 0.3'");
   app.add_option("--seed", seed, "seed of the random drops and jitter");
+  // Hardware drives answer within their reply time whatever the host is doing; on a shared CPU
+  // (user-mode Linux has one) the emulator stands in for them only if it runs ahead of the
+  // controller under test and of its clients. It sleeps between frames, so a priority is safe.
+  app.add_option("--rt-priority", rt_priority,
+                 "SCHED_FIFO priority 1..99 (0: normal scheduling), ahead of the daemon's loop")
+      ->check(CLI::Range(0, 99));
   app.add_option("--inertia", physics.inertia, "kg·m²")->check(CLI::PositiveNumber);
   app.add_option("--viscous", physics.viscous, "N·m·s/rad")->check(CLI::NonNegativeNumber);
   app.add_option("--coulomb", physics.coulomb, "N·m")->check(CLI::NonNegativeNumber);
@@ -116,6 +124,8 @@ int main(int argc, char** argv) {
     return 78;
   }
   if (iface.empty()) iface = config->can.interface;
+  for (const std::string& warning : bytewrist::apply_rt_setup({rt_priority, -1, false}).warnings)
+    spdlog::warn("{}", warning);
 
   const MonotonicTime start = MonotonicClock::now();
   std::vector<emu::MotorSetup> setups;

@@ -77,8 +77,11 @@ write_config() {
 }
 
 # start_emu [ARGS...]: bytewrist-emu on vcan0 with a control FIFO for run-time fault injection.
+# At SCHED_FIFO 90: it stands in for hardware drives, which answer whatever the (single-CPU) guest is
+# doing, so it runs ahead of the daemon's loop and of the test's clients.
 start_emu() {
-  "$EMU" --config "$EMU_CONFIG" --iface "$IFACE" --control "$EMU_CONTROL" "$@" >"$work/emu.log" 2>&1 &
+  "$EMU" --config "$EMU_CONFIG" --iface "$IFACE" --control "$EMU_CONTROL" --rt-priority 90 "$@" \
+    >"$work/emu.log" 2>&1 &
   emu_pid=$!
   wait_for 30 "bytewrist-emu to come up" grep -q "emulating .* motor" "$work/emu.log"
 }

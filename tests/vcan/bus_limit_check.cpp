@@ -6,7 +6,8 @@
 // cycle holds its last command) through the config's actuation map and forward kinematics.
 // Prints how many commanded poses it checked; exit 1 at the first pose with pitch^2 + roll^2 >=
 // RADIUS^2 (or one FK cannot solve), printing the frame that ended it; exit 2 on bad usage.
-// One process for the whole capture: a `bytewristctl fk` per pose is minutes inside user-mode Linux.
+// One process for the whole capture: a `bytewristctl fk` per pose is minutes inside user-mode
+// Linux.
 //   bus_limit_check CONFIG CANDUMP_LOG RADIUS
 #include <cmath>
 #include <cstdio>

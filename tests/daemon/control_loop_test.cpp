@@ -47,7 +47,9 @@ TEST(ControlLoop, IgnoresASetpointSentBeforeTheEnable) {
   rig.channels.setpoints.write({0.3, 0.0, 0.0}, rig.now);
   rig.request(Request::enable);
   rig.run(200);
-  EXPECT_NEAR(rig.snapshot().rpy_cmd[0], 0.0, 1e-9);
+  // It holds the measured pose (0, or the one-LSB position quantization of the replies, 2e-4 rad,
+  // when replies came in before the request was taken), never the 0.3 sent before the enable.
+  EXPECT_NEAR(rig.snapshot().rpy_cmd[0], 0.0, 1e-3);
 }
 
 TEST(ControlLoop, TracksASetpointSentAfterTheEnable) {

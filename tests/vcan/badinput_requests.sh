@@ -13,10 +13,8 @@ source "$(dirname "$0")/lib/scenarios.bash"
 # The loop at SCHED_FIFO as shipped (config/bytewrist.yaml: 80), so that "the loop keeps its rate"
 # is tested the way the daemon runs: with normal scheduling on the single CPU of user-mode Linux,
 # a burst of socket work takes the CPU from the loop (see docs/SAFETY.md).
-write_scenario_config 's|^\(  rt_priority:\) [0-9]*|\1 50|'
-start_emu
-start_candump
-start_daemon_ready
+write_scenario_config
+start_wrist
 enable_and_move 0.1 0.1 0.0
 loop_mark
 python3 "$CLIENTS" table "$SOCK" >"$work/table.txt" 2>&1 || {

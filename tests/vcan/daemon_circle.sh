@@ -5,11 +5,8 @@
 source "$(dirname "$0")/lib/common.bash"
 
 write_config
-start_emu
-start_candump
-start_daemon_ready
-"$CTL" enable --socket "$SOCK" >/dev/null || fail "enable was refused"
-wait_for_state enabled 30
+start_wrist
+enable_wrist
 "$CTL" circle --socket "$SOCK" --period 2 --cycles 2 --record "$work/circle.csv" >"$work/circle.log" 2>&1 ||
   fail "circle failed: $(tail -3 "$work/circle.log")"
 python3 - "$work/circle.csv" <<'PY' || fail "the circle recording is wrong"

@@ -7,8 +7,7 @@ source "$(dirname "$0")/lib/common.bash"
 write_config
 start_emu
 start_daemon_ready
-"$CTL" enable --socket "$SOCK" >/dev/null || fail "enable was refused"
-wait_for_state enabled 30
+enable_wrist
 inject 'silent 3'
 wait_for_state fault 60
 fault_contains motor_silent || fail "latched '$(status_field 's["fault"]')', expected motor_silent"

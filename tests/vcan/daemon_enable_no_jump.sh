@@ -5,11 +5,8 @@
 source "$(dirname "$0")/lib/common.bash"
 
 write_config
-start_emu --inject 'position 1 0.3' --inject 'position 2 -0.2' --inject 'position 3 0.25'
-start_candump
-start_daemon_ready
-"$CTL" enable --socket "$SOCK" >/dev/null || fail "enable was refused"
-wait_for_state enabled 30
+start_wrist --inject 'position 1 0.3' --inject 'position 2 -0.2' --inject 'position 3 0.25'
+enable_wrist
 wait_for 20 "type-1 frames on the bus" sh -c "'$CTL' decode --json < '$capture_dir/bus.log' | grep -q '\"type\":1'"
 decoded >/dev/null
 python3 - "$work/decoded.jsonl" <<'PY' || fail "the first commands after enable are not the measured pose"

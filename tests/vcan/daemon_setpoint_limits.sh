@@ -6,11 +6,8 @@
 source "$(dirname "$0")/lib/common.bash"
 
 write_config
-start_emu
-start_candump
-start_daemon_ready
-"$CTL" enable --socket "$SOCK" >/dev/null || fail "enable was refused"
-wait_for_state enabled 30
+start_wrist
+enable_wrist
 
 python3 - "$SOCK" <<'PY' || fail "a reply was not the expected clamp or refusal"
 import json, socket, sys

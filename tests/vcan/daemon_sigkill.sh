@@ -5,11 +5,8 @@
 source "$(dirname "$0")/lib/common.bash"
 
 write_config
-start_emu
-start_candump
-start_daemon_ready
-"$CTL" enable --socket "$SOCK" >/dev/null || fail "enable was refused"
-wait_for_state enabled 30
+start_wrist
+enable_wrist
 
 # probe MOTOR: re-writes canTimeout (0x7028) with the daemon's value, 10000
 # ticks, so the probe changes nothing; the reply is a type-2 status carrying the mode.

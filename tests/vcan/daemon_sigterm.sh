@@ -5,11 +5,8 @@
 source "$(dirname "$0")/lib/common.bash"
 
 write_config
-start_emu
-start_candump
-start_daemon_ready
-"$CTL" enable --socket "$SOCK" >/dev/null || fail "enable was refused"
-wait_for_state enabled 30
+start_wrist
+enable_wrist
 "$CTL" set --socket "$SOCK" 0.0 0.0 2.5 >/dev/null || fail "set refused"
 wait_for 30 "the wrist to start moving" sh -c "[ \"\$('$CTL' status --socket '$SOCK' --json | python3 -c 'import json,sys; print(abs(json.load(sys.stdin)[\"rpy_meas\"][2]) > 0.2)')\" = True ]"
 stop_daemon

@@ -5,9 +5,7 @@
 source "$(dirname "$0")/lib/common.bash"
 
 write_config
-start_emu --inject 'position 1 0.1'
-start_candump
-start_daemon_ready
+start_wrist --inject 'position 1 0.1'
 
 [ "$(status_field '[m["mode"] for m in s["motors"]]')" = "['reset', 'reset', 'reset']" ] ||
   fail "not every motor is in reset while ready"

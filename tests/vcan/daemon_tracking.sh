@@ -6,8 +6,7 @@ source "$(dirname "$0")/lib/common.bash"
 write_config
 start_emu
 start_daemon_ready
-"$CTL" enable --socket "$SOCK" >/dev/null || fail "enable was refused"
-wait_for_state enabled 30
+enable_wrist
 
 converged() {
   status_field "max(abs(a - b) for a, b in zip(s['rpy_meas'], [$1, $2, $3])) < 0.03" | grep -q True

@@ -8,10 +8,12 @@
 source "$(dirname "$0")/lib/common.bash"
 source "$(dirname "$0")/lib/scenarios.bash"
 
+# (cangen stands in for another node, but inside user-mode Linux it runs on the daemon's one CPU:
+# with the loop at normal priority its busy loop starved the daemon for half a second, long
+# enough for the motors' own canTimeout to drop them out of run mode. The scenario config's
+# SCHED_FIFO loop is what a real robot runs.)
 write_scenario_config
-start_emu
-start_candump
-start_daemon_ready
+start_wrist
 enable_and_move 0.0 0.0 0.0
 loop_mark
 rx_before=$(status_field 's["bus"]["rx_frames"]')

@@ -7,9 +7,7 @@ source "$(dirname "$0")/lib/common.bash"
 source "$(dirname "$0")/lib/scenarios.bash"
 
 write_scenario_config
-start_emu
-start_candump
-start_daemon_ready
+start_wrist
 enable_and_move 0.0 0.0 0.0
 before=$(status_field 's["bus"]["reply_misses"]')
 inject "drop all 0.05"

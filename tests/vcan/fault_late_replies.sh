@@ -8,9 +8,7 @@ source "$(dirname "$0")/lib/common.bash"
 source "$(dirname "$0")/lib/scenarios.bash"
 
 write_scenario_config
-start_emu
-start_candump
-start_daemon_ready
+start_wrist
 period=$(period_s)
 enable_and_move 0.2 0.1 0.0
 inject "late 1 5ms"

@@ -11,9 +11,7 @@ source "$(dirname "$0")/lib/common.bash"
 source "$(dirname "$0")/lib/scenarios.bash"
 
 write_scenario_config
-start_emu
-start_candump
-start_daemon_ready
+start_wrist
 period=$(period_s)
 enable_and_move 0.3 -0.2 0.4
 for motor in 1 2 3; do cansend "$IFACE" "$(printf '1800FD%02X' "$motor")#0102030405060100"; done

@@ -9,9 +9,7 @@ source "$(dirname "$0")/lib/common.bash"
 source "$(dirname "$0")/lib/scenarios.bash"
 
 write_scenario_config
-start_emu
-start_candump
-start_daemon_ready
+start_wrist
 period=$(period_s)
 feedback_cycles=$(python3 -c "print(round(1.0 / $period))")
 enable_and_move 0.2 0.1 0.0

@@ -10,6 +10,6 @@ start_emu
 start_daemon_ready
 SRC=$SRC PYTHONDONTWRITEBYTECODE=1 python3 "$SRC/tests/python/test_client_real_daemon.py" "$SOCK" ||
   fail "the Python client's tests against the daemon failed"
-status=$(stop_daemon)
-[ "$status" -eq 0 ] || fail "bytewristd exited with $status on SIGTERM"
+stop_daemon
+[ "$daemon_status" -eq 0 ] || fail "bytewristd exited with $daemon_status on SIGTERM"
 pass "the Python client drove the daemon; it stopped cleanly"

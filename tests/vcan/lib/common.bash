@@ -138,6 +138,19 @@ start_daemon_ready() {
   wait_for_state ready 40
 }
 
+# start_wrist [EMU-ARGS...]: the emulated drives, candump of the bus, and the daemon ready.
+start_wrist() {
+  start_emu "$@"
+  start_candump
+  start_daemon_ready
+}
+
+# enable_wrist: enable, and wait for the state enabled.
+enable_wrist() {
+  "$CTL" enable --socket "$SOCK" >/dev/null || fail "enable was refused"
+  wait_for_state enabled 30
+}
+
 # stop_daemon: SIGTERM; its exit status in $daemon_status (not a subshell: only this shell can wait).
 stop_daemon() {
   kill -TERM "$daemon_pid"

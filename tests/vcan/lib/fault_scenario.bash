@@ -7,11 +7,8 @@
 fault_scenario() {
   local injection=$1 expected=$2 reporting=${3:-3}
   write_config
-  start_emu
-  start_candump
-  start_daemon_ready
-  "$CTL" enable --socket "$SOCK" >/dev/null || fail "enable was refused"
-  wait_for_state enabled 30
+  start_wrist
+  enable_wrist
   "$CTL" set --socket "$SOCK" 0.2 0.1 0.3 >/dev/null || fail "set refused"
   local before
   before=$(wc -l <"$capture_dir/bus.log")

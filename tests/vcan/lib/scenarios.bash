@@ -92,9 +92,13 @@ stays_enabled() {
 safety_line() { echo "SAFETY: $test_name: $*"; }
 
 # write_scenario_config [SED-EXPRESSION...]: lib/common.bash's test config, pinned to the timing
-# the bounds of these tests are stated in: 50 Hz, feedback timeout 1 s (50 cycles).
+# the bounds of these tests are stated in: 50 Hz, feedback timeout 1 s (50 cycles); the loop at
+# SCHED_FIFO 50 as shipped (below the emulated drives' 90), so that the test's own clients and
+# tools (python3, cangen, candump on the guest's one CPU) cannot starve it: these tests state how
+# the loop kept its rate.
 write_scenario_config() {
-  write_config 's|^\(  rate_hz:\) [0-9.]*|\1 50|' 's|^\(  feedback:\) [0-9.]*|\1 1.0|' "$@"
+  write_config 's|^\(  rate_hz:\) [0-9.]*|\1 50|' 's|^\(  feedback:\) [0-9.]*|\1 1.0|' \
+    's|^\(  rt_priority:\) [0-9]*|\1 50|' "$@"
 }
 
 # fault_bits_case KIND MOTOR NAMES: one drive fault of KIND (bytewrist-emu `fault MOTOR KIND`)
@@ -107,9 +111,7 @@ write_scenario_config() {
 fault_bits_case() {
   local kind=$1 motor=$2 names=$3
   write_scenario_config
-  start_emu
-  start_candump
-  start_daemon_ready
+  start_wrist
   local period
   period=$(period_s)
   enable_and_move 0.2 -0.1 0.3

@@ -25,8 +25,9 @@ class Seqlock {
     std::memcpy(buffer.data(), &value, sizeof(T));
     const std::uint64_t sequence = sequence_.load(std::memory_order_relaxed);
     sequence_.store(sequence + 1, std::memory_order_relaxed);  // odd: write in progress
-    std::atomic_thread_fence(std::memory_order_release);
-    for (std::size_t i = 0; i < kWords; ++i) words_[i].store(buffer[i], std::memory_order_relaxed);
+    // Release stores of the words (not a fence: ThreadSanitizer does not model fences) keep the
+    // odd sequence ahead of every word.
+    for (std::size_t i = 0; i < kWords; ++i) words_[i].store(buffer[i], std::memory_order_release);
     sequence_.store(sequence + 2, std::memory_order_release);
   }
 
@@ -35,8 +36,9 @@ class Seqlock {
     const std::uint64_t before = sequence_.load(std::memory_order_acquire);
     if (before & 1U) return false;
     std::array<std::uint64_t, kWords> buffer;
-    for (std::size_t i = 0; i < kWords; ++i) buffer[i] = words_[i].load(std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_acquire);
+    // Acquire loads keep the second sequence read behind every word (a word from a newer store
+    // makes it see that store's odd or later sequence).
+    for (std::size_t i = 0; i < kWords; ++i) buffer[i] = words_[i].load(std::memory_order_acquire);
     if (sequence_.load(std::memory_order_relaxed) != before) return false;
     std::memcpy(static_cast<void*>(&out), buffer.data(), sizeof(T));
     return true;

@@ -295,11 +295,11 @@ def poll(path, expression, seconds, want):
         if bool(eval(expression, {}, {"s": s})) is want:
             if want:
                 return 0
-            print(json.dumps({k: s.get(k) for k in ("state", "fault", "rpy_meas", "loop")}))
+            print(json.dumps(s))
             return 1
         if time.monotonic() > end:
             if want:
-                print(json.dumps({k: s.get(k) for k in ("state", "fault", "rpy_meas", "loop")}))
+                print(json.dumps(s))
             return 1 if want else 0
         time.sleep(0.05)
 

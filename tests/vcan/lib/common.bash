@@ -104,9 +104,10 @@ start_candump() {
   fail "candump did not start capturing"
 }
 
-# bus_log: a copy of the capture so far, at $work/bus.log.
+# bus_log: a copy of the capture's RobStride frames so far, at $work/bus.log: 29-bit IDs only, so
+# without the start marker and other nodes' standard frames (fault_bus_flood's cangen).
 bus_log() {
-  grep -v " 123#" "$capture_dir/bus.log" >"$work/bus.log" || true  # without the start marker
+  grep -E ' [0-9A-F]{8}#' "$capture_dir/bus.log" >"$work/bus.log" || true
   echo "$work/bus.log"
 }
 

@@ -22,9 +22,12 @@ enable_and_move() {
   move_to "$@"
 }
 
+# Yaw is compared modulo a turn: a yaw setpoint is an orientation, reached the short way round, and
+# the measured yaw counts the turns made (after setpoints that turned the wrist round, yaw 0 can be
+# reached at -2 pi).
 move_to() {
   "$CTL" set --socket "$SOCK" "$1" "$2" "$3" >/dev/null || fail "set $* refused"
-  until_status "max(abs(a - b) for a, b in zip(s['rpy_meas'], [$1, $2, $3])) < 0.03" 60 \
+  until_status "max(abs(__import__('math').remainder(a - b, 2 * __import__('math').pi) if i == 2 else a - b) for i, (a, b) in enumerate(zip(s['rpy_meas'], [$1, $2, $3]))) < 0.03" 60 \
     "the wrist to reach $*"
 }
 

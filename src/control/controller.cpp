@@ -1,5 +1,7 @@
 #include "bytewrist/controller.hpp"
 
+#include "bytewrist/config_actuation.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -41,12 +43,8 @@ std::string PlausibilityError::message() const {
 Expected<Controller, ControllerSetupError> Controller::create(const Config& config) {
   auto kinematics = Kinematics::create(config.geometry, config.geometry_tolerance);
   if (!kinematics) return unexpected(ControllerSetupError{kinematics.error().message()});
-  std::array<int, 3> direction{};
-  std::array<double, 3> offset{};
   std::array<robstride::ModelRanges, 3> ranges{};
   for (int i = 0; i < 3; ++i) {
-    direction[i] = config.motors[i].direction;
-    offset[i] = config.motors[i].zero_offset;
     auto model = robstride::find_model(config.motors[i].model);
     if (!model) {
       return unexpected(ControllerSetupError{"motors[" + std::to_string(i) +
@@ -54,7 +52,7 @@ Expected<Controller, ControllerSetupError> Controller::create(const Config& conf
     }
     ranges[i] = *model;
   }
-  auto actuation = ActuationMap::create(config.actuation, direction, offset);
+  auto actuation = actuation_of(config);
   if (!actuation) return unexpected(ControllerSetupError{actuation.error().message()});
   auto workspace = Workspace::create(config.workspace.radius, config.workspace.margin);
   if (!workspace) return unexpected(ControllerSetupError{workspace.error().message()});

@@ -17,7 +17,7 @@
 #include <string>
 #include <variant>
 
-#include "bytewrist/actuation.hpp"
+#include "bytewrist/config_actuation.hpp"
 #include "bytewrist/config_loader.hpp"
 #include "bytewrist/kinematics.hpp"
 #include "bytewrist/robstride_frame_text.hpp"
@@ -38,16 +38,12 @@ int main(int argc, char** argv) {
   }
   const double radius = std::stod(argv[3]);
   auto kinematics = Kinematics::create(config->geometry, config->geometry_tolerance);
-  std::array<int, 3> direction{};
-  std::array<double, 3> offset{};
   std::array<robstride::BusMotor, 3> motors{};
   for (int i = 0; i < 3; ++i) {
-    direction[i] = config->motors[i].direction;
-    offset[i] = config->motors[i].zero_offset;
     motors[i].id = static_cast<robstride::MotorId>(config->motors[i].id);
     motors[i].ranges = *robstride::find_model(config->motors[i].model);
   }
-  auto actuation = ActuationMap::create(config->actuation, direction, offset);
+  auto actuation = actuation_of(*config);
   if (!kinematics || !actuation) {
     std::fprintf(stderr, "the config's geometry or actuation does not build\n");
     return 2;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bytewrist/actuation.hpp"
+#include "bytewrist/config_actuation.hpp"
 #include "bytewrist/config_loader.hpp"
 #include "bytewrist/kinematics.hpp"
 #include "bytewrist/workspace.hpp"
@@ -32,10 +33,7 @@ Model load_model(const std::string& path) {
   auto kinematics = Kinematics::create(config->geometry, config->geometry_tolerance);
   if (!kinematics)
     throw VerbError(kExitConfig, path + ": geometry: " + kinematics.error().message());
-  const auto& m = config->motors;
-  auto actuation =
-      ActuationMap::create(config->actuation, {m[0].direction, m[1].direction, m[2].direction},
-                           {m[0].zero_offset, m[1].zero_offset, m[2].zero_offset});
+  auto actuation = actuation_of(*config);
   if (!actuation) throw VerbError(kExitConfig, path + ": " + actuation.error().message());
   auto workspace = Workspace::create(config->workspace.radius, config->workspace.margin);
   if (!workspace) throw VerbError(kExitConfig, path + ": " + workspace.error().message());

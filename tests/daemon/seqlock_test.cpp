@@ -34,24 +34,30 @@ TEST(Seqlock, VersionGrowsWithEveryStore) {
 TEST(Seqlock, NeverHandsAReaderATornValueUnderConcurrentWrites) {
   Seqlock<Triple> lock;
   std::atomic<bool> done{false};
+  std::atomic<std::uint64_t> reads{0};
+  std::uint64_t last = 0;
+  // The writer goes on until the reader has read often enough: on a loaded machine it could
+  // otherwise finish before the reader ran at all, and nothing would have been read concurrently.
   std::thread writer([&] {
-    for (std::uint64_t i = 1; i <= 200'000; ++i) lock.store(Triple{i, i, i});
+    for (std::uint64_t i = 1; i <= 200'000 || reads.load() < 1000; ++i) {
+      lock.store(Triple{i, i, i});
+      last = i;
+    }
     done = true;
   });
-  std::uint64_t reads = 0;
   std::uint64_t newest = 0;
   while (!done) {
     Triple out;
     if (!lock.try_load(out)) continue;
-    ++reads;
+    reads.fetch_add(1);
     ASSERT_EQ(out.a, out.b);
     ASSERT_EQ(out.b, out.c);
     ASSERT_GE(out.a, newest);  // values never go back in time
     newest = out.a;
   }
   writer.join();
-  EXPECT_GT(reads, 0u);
-  EXPECT_EQ(lock.load().a, 200'000u);
+  EXPECT_GE(reads.load(), 1000u);
+  EXPECT_EQ(lock.load().a, last);
 }
 
 TEST(SetpointSlot, HandsTheLoopTheNewestSetpointWithItsStamp) {

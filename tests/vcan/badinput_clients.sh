@@ -16,38 +16,28 @@ write_scenario_config
 start_wrist
 enable_and_move 0.0 0.0 0.0
 
-loop_mark
-python3 "$CLIENTS" never-read "$SOCK" >"$work/never-read.txt" 2>&1 ||
-  fail "never-read: $(cat "$work/never-read.txt")"
-loop_kept_cycling "a client that never reads"
-ran1=$ran
-late1=$late
-state_is enabled || fail "left enabled during the never-reading client"
-
-loop_mark
-python3 "$CLIENTS" many "$SOCK" 300 >"$work/many.txt" 2>&1 || fail "many: $(cat "$work/many.txt")"
-loop_kept_cycling "300 connections"
-ran2=$ran
-late2=$late
-state_is enabled || fail "left enabled during 300 connections"
-
-loop_mark
-python3 "$CLIENTS" flood "$SOCK" 10 >"$work/flood.txt" 2>&1 || fail "flood: $(cat "$work/flood.txt")"
-loop_kept_cycling "a setpoint flood"
-ran3=$ran
-late3=$late
-state_is enabled || fail "left enabled during the setpoint flood"
+# survives NAME WHAT ARGS...: ipc_clients.py NAME ARGS... (its findings in $work/NAME.txt) while the
+# loop keeps cycling and the daemon stays enabled; "loop N cycles, M overruns" in $work/NAME.loop.
+survives() {
+  local name=$1 what=$2
+  shift 2
+  loop_mark
+  python3 "$CLIENTS" "$name" "$SOCK" "$@" >"$work/$name.txt" 2>&1 || fail "$name: $(cat "$work/$name.txt")"
+  loop_kept_cycling "$what"
+  state_is enabled || fail "left enabled during $what"
+  echo "loop $ran cycles, $late overruns" >"$work/$name.loop"
+}
+survives never-read "a client that never reads"
+survives many "300 connections" 300
+survives flood "a setpoint flood" 10
 # The flood's last setpoint is held.
 move_to 0.1 0.2 0.0
 
 cat "$work/never-read.txt" "$work/many.txt" "$work/flood.txt"
-decoded >/dev/null
 checked=$(check_type1_inside_limit 0.7)
-safety_line "never-read client: $(grep -o 'answered [0-9]* status' "$work/never-read.txt") requests of another client meanwhile, dropped; loop $ran1 cycles, $late1 overruns"
-safety_line "300 connections: $(sed 's/^many: //' "$work/many.txt"); loop $ran2 cycles, $late2 overruns"
-safety_line "setpoint flood: $(sed 's/^flood: //' "$work/flood.txt"); loop $ran3 cycles, $late3 overruns"
+safety_line "never-read client: $(grep -o 'answered [0-9]* status' "$work/never-read.txt") requests of another client meanwhile, dropped; $(cat "$work/never-read.loop")"
+safety_line "300 connections: $(sed 's/^many: //' "$work/many.txt"); $(cat "$work/many.loop")"
+safety_line "setpoint flood: $(sed 's/^flood: //' "$work/flood.txt"); $(cat "$work/flood.loop")"
 safety_line "misbehaving clients: $checked commanded poses on the bus, all inside the limit"
-stop_daemon
-status=$daemon_status
-[ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
+stop_daemon_cleanly
 pass "never-reading client dropped, 300 connections answered or refused, flood survived with others served; $checked commanded poses inside the limit"

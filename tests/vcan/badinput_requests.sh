@@ -26,11 +26,8 @@ loop_kept_cycling "the bad requests"
 state_is enabled || fail "the daemon left enabled: $(status_field 's["state"], s["fault"]')"
 # The last request of the table was an inside setpoint: the wrist goes there.
 move_to 0.0 0.3 0.2
-decoded >/dev/null
 checked=$(check_type1_inside_limit 0.7)
 cases=$(grep -c '^ok ' "$work/table.txt")
 safety_line "bad requests: $cases cases answered as specified; loop ran $ran cycles with $late overruns meanwhile; $checked commanded poses on the bus, all inside the limit"
-stop_daemon
-status=$daemon_status
-[ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
+stop_daemon_cleanly
 pass "$cases bad requests answered as specified; the loop kept cycling; $checked commanded poses inside the limit"

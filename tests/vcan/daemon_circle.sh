@@ -22,9 +22,6 @@ assert max(tilts) < 0.7, max(tilts)
 cycles = [int(r["cycles"]) for r in rows if r["cycles"]]
 print(f"{len(rows)} rows, loop cycles {cycles[0]}..{cycles[-1]}, tilt up to {max(tilts):.3f} rad")
 PY
-decoded >/dev/null
 checked=$(check_type1_inside_limit 0.7)
-stop_daemon
-status=$daemon_status
-[ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
+stop_daemon_cleanly
 pass "circle recorded; $checked commanded poses inside the limit"

@@ -25,7 +25,5 @@ wait_for_state enabled 30
 "$CTL" set --socket "$SOCK" 0.1 0.1 0.0 >/dev/null || fail "set refused after re-enable"
 converged() { status_field "max(abs(a - b) for a, b in zip(s['rpy_meas'], [0.1, 0.1, 0.0])) < 0.03" | grep -q True; }
 wait_for 60 "tracking after re-enable" converged
-stop_daemon
-status=$daemon_status
-[ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
+stop_daemon_cleanly
 pass "clear-fault refused while the cause remained, accepted after; re-enabled and tracking"

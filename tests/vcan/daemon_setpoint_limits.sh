@@ -45,9 +45,6 @@ PY
 wait_for 60 "the wrist to reach the clamped setpoint" sh -c \
   "'$CTL' status --socket '$SOCK' --json | python3 -c 'import json,sys; s=json.load(sys.stdin); r=s[\"rpy_meas\"]; sys.exit(0 if abs((r[0]**2+r[1]**2)**0.5-0.68)<0.02 else 1)'"
 state_is enabled || fail "the daemon left the enabled state"
-decoded >/dev/null
 checked=$(check_type1_inside_limit 0.7)
-stop_daemon
-status=$daemon_status
-[ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
+stop_daemon_cleanly
 pass "every reply clamped or refused as expected; $checked distinct commanded poses on the bus all inside the limit"

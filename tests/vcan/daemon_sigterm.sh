@@ -9,9 +9,7 @@ start_wrist
 enable_wrist
 "$CTL" set --socket "$SOCK" 0.0 0.0 2.5 >/dev/null || fail "set refused"
 wait_for 30 "the wrist to start moving" sh -c "[ \"\$('$CTL' status --socket '$SOCK' --json | python3 -c 'import json,sys; print(abs(json.load(sys.stdin)[\"rpy_meas\"][2]) > 0.2)')\" = True ]"
-stop_daemon
-status=$daemon_status
-[ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
+stop_daemon_cleanly
 grep -q "all motors stopped" "$work/daemon.log" || fail "no confirmation of the stop in the log"
 decoded >/dev/null
 python3 - "$work/decoded.jsonl" <<'PY' || fail "the motors were not left stopped"

@@ -36,7 +36,5 @@ for motor in (1, 2, 3):
 print("start-up sequence ok")
 PY
 
-stop_daemon
-status=$daemon_status
-[ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
+stop_daemon_cleanly
 pass "start-up found all motors, set them up in order, reached ready and stopped cleanly"

@@ -19,7 +19,5 @@ wait_for 60 "the measured rpy to converge onto 0.1 0.2 3.0" converged 0.1 0.2 3.
 # -3.0 is 0.28 rad further on across pi: the yaw goes the short way, multi-turn (2pi - 3).
 "$CTL" set --socket "$SOCK" 0.1 0.2 -3.0 >/dev/null || fail "set refused"
 wait_for 60 "the measured yaw to cross pi the short way" converged 0.1 0.2 3.2831853
-stop_daemon
-status=$daemon_status
-[ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
+stop_daemon_cleanly
 pass "tracked three setpoints, yaw across pi the short way"

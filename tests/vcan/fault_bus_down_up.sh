@@ -61,10 +61,7 @@ cleared() { "$CTL" clear-fault --socket "$SOCK" >/dev/null 2>&1; }
 wait_for 30 "clear-fault to be accepted once the bus is back" cleared
 wait_for_state_fast ready 20
 enable_and_move 0.1 -0.2 0.3
-decoded >/dev/null
 checked=$(check_type1_inside_limit 0.7)
 safety_line "fault=bus down/up latched=interface_lost ${latched_after}cy after \`ip link set down\` returned (${latched}cy after it started; flight recorder); motors to reset by their canTimeout while the bus was down; clear-fault refused while down, accepted after; re-enabled and tracking; $checked commanded poses inside the limit (period ${period}s)"
-stop_daemon
-status=$daemon_status
-[ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
+stop_daemon_cleanly
 pass "bus down latched interface_lost after $latched cycles; recovered after it came back"

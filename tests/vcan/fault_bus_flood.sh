@@ -27,10 +27,7 @@ loop_kept_cycling "the bus flood"
 state_is enabled || fail "left enabled during the flood: $(status_field 's["fault"]')"
 rx=$(($(status_field 's["bus"]["rx_frames"]') - rx_before))
 flood=$(grep -c ' [0-7][0-9A-F][0-9A-F]#' "$capture_dir/bus.log" || true)
-decoded >/dev/null
 checked=$(check_type1_inside_limit 0.7)
 safety_line "fault=bus flood (cangen -g 0, $flood standard frames seen by candump) tolerated: stayed enabled, tracked, loop $ran cycles ($late overruns), the daemon received $rx frames meanwhile (its filters pass only its motors' replies); $checked commanded poses inside the limit"
-stop_daemon
-status=$daemon_status
-[ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
+stop_daemon_cleanly
 pass "flood of $flood frames tolerated; tracking went on"

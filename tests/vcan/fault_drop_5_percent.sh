@@ -21,10 +21,7 @@ loop_kept_cycling "5 % dropped replies"
 misses=$(($(status_field 's["bus"]["reply_misses"]') - before))
 [ "$misses" -gt 0 ] || fail "no reply miss counted although 5 % of the replies were dropped"
 rate=$(python3 -c "print(round(100.0 * $misses / (3 * $ran), 1))")
-decoded >/dev/null
 checked=$(check_type1_inside_limit 0.7)
 safety_line "fault=drop 5% all motors tolerated: stayed enabled, tracked 4 setpoints over $ran cycles ($late overruns); $misses reply misses counted (${rate}% of the motor-cycles); $checked commanded poses inside the limit"
-stop_daemon
-status=$daemon_status
-[ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
+stop_daemon_cleanly
 pass "5 % dropped replies tolerated over $ran cycles, $misses misses counted"

@@ -28,10 +28,7 @@ wait_for_stopped 3
 reaction "jitter 3 400ms" 3
 latched=$(within_cycles 'r["reaction_cycles"]' 150 "400 ms of jitter noticed")
 stops=$(reaction_field 'max(r["stop_cycles"].values())')
-decoded >/dev/null
 checked=$(check_type1_inside_limit 0.7)
 safety_line "fault=jitter 400ms motor=3 latched=$reason reaction=$(reaction_field 'r["reaction"]') after ${latched}cy stops_by=${stops}cy; $checked commanded poses inside the limit (period ${period}s)"
-stop_daemon
-status=$daemon_status
-[ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
+stop_daemon_cleanly
 pass "10 ms jitter tolerated; 400 ms jitter latched $reason after $latched cycles"

@@ -25,10 +25,7 @@ wait_for_stopped 3
 reaction "late 1 300ms" 1
 latched=$(within_cycles 'r["reaction_cycles"]' 150 "replies 300 ms late noticed")
 stops=$(reaction_field 'max(r["stop_cycles"].values())')
-decoded >/dev/null
 checked=$(check_type1_inside_limit 0.7)
 safety_line "fault=late 300ms motor=1 latched=replies_missing reaction=$(reaction_field 'r["reaction"]') after ${latched}cy stops_by=${stops}cy; $checked commanded poses inside the limit (period ${period}s)"
-stop_daemon
-status=$daemon_status
-[ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
+stop_daemon_cleanly
 pass "5 ms late tolerated; 300 ms late latched replies_missing after $latched cycles"

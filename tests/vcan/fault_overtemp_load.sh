@@ -61,7 +61,5 @@ PY
 python3 -c "import sys; sys.exit(0 if $react <= 10 else 1)" || fail "reaction $react cycles after the fault"
 checked=$(check_type1_inside_limit 0.7)
 safety_line "fault=over-temperature under load motor=$motor: temperature in status $start_temp -> $peak °C, drive raised over_temperature at 135 °C; latched motor_fault_bits, reaction $react cy after the fault frame; all motors reset; $checked commanded poses inside the limit (period ${period}s)"
-stop_daemon
-status=$daemon_status
-[ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
+stop_daemon_cleanly
 pass "over-temperature built up to $peak °C and latched; reaction after $react cycles"

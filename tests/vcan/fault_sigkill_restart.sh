@@ -64,10 +64,7 @@ print(f"{worst:.5f}")
 PY
 ) || fail "the first commands after the restart are not the measured pose"
 move_to 0.0 0.0 0.0
-decoded >/dev/null
 checked=$(check_type1_inside_limit 0.7)
 safety_line "fault=SIGKILL of the daemon: every motor reported reset ${worst}cy (${worst_s}s) after the daemon's last frame at the latest (canTimeout 0.5s = 25cy); restart: ready at the left pose $measured, first commands within $jump rad of the measured positions (no jump); $checked commanded poses inside the limit (period ${period}s)"
-stop_daemon
-status=$daemon_status
-[ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
+stop_daemon_cleanly
 pass "motors stopped on canTimeout after $worst cycles; restart at the left pose without a jump"

@@ -23,7 +23,6 @@ latched=$(within_cycles 'r["reaction_cycles"]' $((feedback_cycles + 25)) "the si
 since_last=$(reaction_field 'r["reaction_after_last_status_cycles"]')
 within_cycles 'max(r["stop_cycles"].values())' $((feedback_cycles + 40)) "stop frames to every motor" >/dev/null
 stops=$(reaction_field 'max(r["stop_cycles"].values())')
-decoded >/dev/null
 checked=$(check_type1_inside_limit 0.7)
 safety_line "fault=silent motor=2 latched=$(status_field 's["fault"].split(":")[0]') reaction=$(reaction_field 'r["reaction"]') after ${latched}cy (${since_last}cy after its last status; feedback timeout ${feedback_cycles}cy) stops_by=${stops}cy; $checked commanded poses inside the limit (period ${period}s)"
 pass "silent motor noticed after $latched cycles, all motors stopped"

@@ -84,6 +84,10 @@ start_emu() {
     >"$work/emu.log" 2>&1 &
   emu_pid=$!
   wait_for 30 "bytewrist-emu to come up" grep -q "emulating .* motor" "$work/emu.log"
+  # On one CPU (user-mode Linux) these tests' timing rests on it: fail loudly rather than run with
+  # drives that queue behind the test's clients. (With more CPUs an unprivileged run may do without.)
+  [ "$(nproc)" -gt 1 ] || chrt -p "$emu_pid" | grep -q "SCHED_FIFO" ||
+    fail "bytewrist-emu is not at SCHED_FIFO on a single CPU: $(chrt -p "$emu_pid")"
 }
 
 # inject LINE: a fault injection into the running emulator.
@@ -158,6 +162,12 @@ stop_daemon() {
   daemon_status=0
   wait "$daemon_pid" || daemon_status=$?
   daemon_pid=
+}
+
+# stop_daemon_cleanly: stop_daemon, and fail unless the daemon exited 0 (every motor confirmed stopped).
+stop_daemon_cleanly() {
+  stop_daemon
+  [ "$daemon_status" -eq 0 ] || fail "bytewristd exited $daemon_status on SIGTERM"
 }
 
 # frames_of TYPE [MOTOR]: decoded frames of a communication type (and motor), one JSON per line.

@@ -25,17 +25,14 @@ fault_scenario() {
     "tail -n +$before '$capture_dir/bus.log' | '$CTL' decode --json | python3 -c 'import json,sys; m={json.loads(l).get(\"motor\") for l in sys.stdin if json.loads(l).get(\"type\")==4}; sys.exit(0 if {1,2,3} <= m else 1)'"
   if "$CTL" enable --socket "$SOCK" >/dev/null 2>&1; then fail "enable accepted with a fault latched"; fi
   state_is fault || fail "the daemon left fault without clear_fault"
-  decoded >/dev/null
   local checked
   checked=$(check_type1_inside_limit 0.7)
-  local status
-  stop_daemon
-  status=$daemon_status
   if [ "$reporting" -eq 3 ]; then
-    [ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
+    stop_daemon_cleanly
   else
+    stop_daemon
     # A motor that cannot answer cannot confirm its stop: the daemon says so and exits non-zero.
-    [ "$status" -ne 0 ] || fail "bytewristd claimed a clean stop with a silent motor"
+    [ "$daemon_status" -ne 0 ] || fail "bytewristd claimed a clean stop with a silent motor"
     grep -q "no reset status confirmed the stop of" "$work/daemon.log" || fail "no unconfirmed-stop message"
   fi
   pass "'$injection' latched $(grep -o 'fault latched: [^;]*' "$work/daemon.log" | head -1); motors stopped; recorder written; $checked commanded poses inside the limit"

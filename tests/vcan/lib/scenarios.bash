@@ -144,14 +144,10 @@ fault_bits_case() {
   wait_for 30 "clear-fault to be accepted after $kind" cleared
   wait_for_state_fast ready 20
   enable_and_move 0.0 0.0 0.0
-  decoded >/dev/null
   local checked
   checked=$(check_type1_inside_limit 0.7)
   echo "$reason" | grep -Eq "$names" || fail "the latched reason '$reason' does not name the $kind fault ($names)"
-  local status
-  stop_daemon
-  status=$daemon_status
-  [ "$status" -eq 0 ] || fail "bytewristd exited $status on SIGTERM"
+  stop_daemon_cleanly
   pass "$kind on motor $motor latched as '$reason', reaction after $react cycles; cleared and re-enabled; $checked commanded poses inside the limit"
 }
 

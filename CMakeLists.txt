@@ -46,21 +46,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 include(cmake/modules.cmake)
-
-# The library, one static module per folder of src/. Pure cores first, thin edges after; each module
-# names only what it needs, so the cores stay free of I/O dependencies.
-bytewrist_module(kinematics DEPS Eigen3::Eigen)
-bytewrist_module(robstride)
-bytewrist_module(can DEPS bytewrist_robstride)
-bytewrist_module(config DEPS bytewrist_kinematics bytewrist_robstride yaml-cpp)
-bytewrist_module(control DEPS bytewrist_kinematics bytewrist_robstride)
-bytewrist_module(ipc DEPS nlohmann_json::nlohmann_json Threads::Threads)
-bytewrist_module(loop DEPS Threads::Threads)
-bytewrist_module(daemon DEPS bytewrist_config bytewrist_control bytewrist_loop bytewrist_can
-                 bytewrist_ipc spdlog::spdlog PkgConfig::SYSTEMD Threads::Threads)
-add_library(bytewrist INTERFACE)
-target_link_libraries(bytewrist INTERFACE ${BYTEWRIST_MODULES})
-
+# The library's modules (src/CMakeLists.txt), then the programs over them.
 add_subdirectory(src)
 add_subdirectory(tools)
 

@@ -11,10 +11,10 @@
 #include <random>
 #include <vector>
 
-#include "bytewrist/kinematics.hpp"
+#include "bytewrist/kinematics/kinematics.hpp"
 #include "paper_baseline.hpp"
 
-namespace bytewrist {
+namespace bytewrist::kinematics {
 namespace {
 
 constexpr int kPoses = 1000;
@@ -233,12 +233,12 @@ void BM_PaperNumericalJacobian(benchmark::State& state) {
 BENCHMARK(BM_PaperNumericalJacobian);
 
 }  // namespace
-}  // namespace bytewrist
+}  // namespace bytewrist::kinematics
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  bytewrist::print_accuracy();
+  bytewrist::kinematics::print_accuracy();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

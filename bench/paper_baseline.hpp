@@ -15,8 +15,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "bytewrist/geometry.hpp"
-#include "bytewrist/orientation.hpp"
+#include "bytewrist/kinematics/geometry.hpp"
+#include "bytewrist/kinematics/orientation.hpp"
 
 namespace bytewrist::paper {
 
@@ -34,7 +34,7 @@ class PaperMethod {
   static constexpr int kMaxIterations = 100;
   static constexpr double kTolerance = 1e-12;  // on the residual of eq. 4 and on the step
 
-  explicit PaperMethod(const Geometry& g)
+  explicit PaperMethod(const kinematics::Geometry& g)
       : R2_(g.R2), theta0_(std::atan(g.R1 / g.h)), s0_(std::sin(theta0_)), c0_(std::cos(theta0_)) {}
 
   // Eq. 2 and 3: O1P_{i+3} for linkage angle theta and arc-link angle phi.
@@ -92,7 +92,7 @@ class PaperMethod {
     }
     result.phi = phi;
     result.R = rotation(theta, phi);
-    result.rpy = rpy_from_rotation(result.R);
+    result.rpy = kinematics::rpy_from_rotation(result.R);
     return result;
   }
 

@@ -11,7 +11,7 @@ add_compile_options(-fsanitize=fuzzer-no-link,${BYTEWRIST_FUZZ_SANITIZERS} -fno-
                     -fno-sanitize-recover=all -g)
 add_link_options(-fsanitize=${BYTEWRIST_FUZZ_SANITIZERS})
 
-# Each harness names the modules it exercises; one whose module has no sources yet is skipped.
+# Each harness names the module it exercises.
 set(BYTEWRIST_FUZZ_TARGETS
     "frame_decoder:robstride"
     "frame_text:robstride"
@@ -25,8 +25,7 @@ function(bytewrist_add_fuzz_targets)
     list(GET parts 0 name)
     list(GET parts 1 module)
     if(NOT TARGET bytewrist_${module})
-      message(STATUS "fuzz_${name}: skipped, module ${module} has no sources")
-      continue()
+      message(FATAL_ERROR "fuzz_${name}: no module ${module}")
     endif()
     add_executable(fuzz_${name} ${PROJECT_SOURCE_DIR}/fuzz/${name}.cpp)
     target_link_libraries(fuzz_${name} PRIVATE bytewrist_${module})

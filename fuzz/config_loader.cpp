@@ -5,16 +5,16 @@
 #include <cstdint>
 #include <string>
 
-#include "bytewrist/config_loader.hpp"
+#include "bytewrist/config/loader.hpp"
 #include "fuzz_check.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  const auto config = bytewrist::parse_config(text);
+  const auto config = bytewrist::config::parse_config(text);
   if (!config) {
     FUZZ_CHECK(!config.error().what().empty());
     return 0;
   }
-  FUZZ_CHECK(bytewrist::validate_config(*config).has_value());
+  FUZZ_CHECK(bytewrist::config::validate_config(*config).has_value());
   return 0;
 }

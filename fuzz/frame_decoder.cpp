@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include "bytewrist/robstride_protocol.hpp"
+#include "bytewrist/robstride/protocol.hpp"
 #include "fuzz_check.hpp"
 
 namespace rs = bytewrist::robstride;

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "bytewrist/robstride_frame_text.hpp"
+#include "bytewrist/robstride/frame_text.hpp"
 #include "fuzz_check.hpp"
 
 namespace rs = bytewrist::robstride;

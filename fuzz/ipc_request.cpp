@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "bytewrist/ipc_request.hpp"
+#include "bytewrist/ipc/request.hpp"
 #include "fuzz_check.hpp"
 
 namespace ipc = bytewrist::ipc;

@@ -1,6 +1,32 @@
-# bytewristd: the control daemon, a small main over the library.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bytewristd.cpp AND TARGET bytewrist_daemon)
-  add_executable(bytewristd bytewristd.cpp)
-  target_link_libraries(bytewristd PRIVATE bytewrist CLI11::CLI11)
-  install(TARGETS bytewristd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-endif()
+# The library, one module per folder: pure cores first (no I/O, no clocks, no logging), thin edges
+# after. Each module names the modules it may use; nothing else is visible to it.
+bytewrist_module(base HEADER_ONLY)
+bytewrist_module(kinematics DEPS base LIBS Eigen3::Eigen
+  SOURCES actuation.cpp errors.cpp geometry_validation.cpp jacobian.cpp kinematics.cpp
+          orientation.cpp workspace.cpp)
+bytewrist_module(robstride DEPS base
+  SOURCES decode.cpp encode.cpp faults.cpp frame_text.cpp messages.cpp models.cpp params.cpp
+          scaling.cpp)
+bytewrist_module(control DEPS base kinematics robstride
+  SOURCES controller.cpp daemon_state.cpp fault_policy.cpp shaping.cpp)
+bytewrist_module(emu DEPS base robstride
+  SOURCES emulated_motor.cpp emulator.cpp fault_injection.cpp motor_physics.cpp)
+
+bytewrist_module(rt DEPS base LIBS Threads::Threads
+  SOURCES clock.cpp schedule.cpp setup.cpp)
+bytewrist_module(can DEPS base rt
+  SOURCES error_frame.cpp fd_bus.cpp names.cpp socketcan_bus.cpp socketpair_bus.cpp)
+bytewrist_module(config DEPS base kinematics robstride control LIBS yaml-cpp
+  SOURCES config_loader.cpp config_validation.cpp yaml_reader.cpp)
+bytewrist_module(ipc DEPS base rt LIBS nlohmann_json::nlohmann_json Threads::Threads
+  SOURCES client.cpp reply.cpp request.cpp server.cpp status.cpp status_csv.cpp unix_listener.cpp)
+bytewrist_module(loop DEPS base rt can robstride control config
+  SOURCES control_loop.cpp flight_recorder.cpp request_mailbox.cpp)
+bytewrist_module(daemon DEPS base rt can robstride control config ipc loop
+  LIBS spdlog::spdlog PkgConfig::SYSTEMD Threads::Threads
+  SOURCES daemon.cpp startup.cpp status.cpp)
+
+# bytewristd: the control daemon, a small main over the daemon module.
+add_executable(bytewristd bytewristd.cpp)
+target_link_libraries(bytewristd PRIVATE bytewrist_daemon CLI11::CLI11)
+install(TARGETS bytewristd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,4 +1,4 @@
-#include "can/error_frame.hpp"
+#include "error_frame.hpp"
 
 #include <linux/can.h>
 #include <linux/can/error.h>

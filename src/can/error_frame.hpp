@@ -4,7 +4,7 @@
 #include <array>
 #include <cstdint>
 
-#include "bytewrist/can_bus.hpp"
+#include "bytewrist/can/bus.hpp"
 
 namespace bytewrist::can {
 

@@ -1,5 +1,5 @@
 // Names of the bus states and errors, for logs, status JSON and messages.
-#include "bytewrist/can_bus.hpp"
+#include "bytewrist/can/bus.hpp"
 
 namespace bytewrist::can {
 

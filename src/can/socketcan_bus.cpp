@@ -1,4 +1,4 @@
-#include "bytewrist/socketcan_bus.hpp"
+#include "bytewrist/can/socketcan_bus.hpp"
 
 #include <fcntl.h>
 #include <linux/can.h>

@@ -1,4 +1,4 @@
-#include "bytewrist/socketpair_bus.hpp"
+#include "bytewrist/can/socketpair_bus.hpp"
 
 #include <linux/can.h>
 #include <linux/can/error.h>

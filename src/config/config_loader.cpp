@@ -1,17 +1,17 @@
 // YAML -> Config: the structural half of loading (keys, types, shapes). The value rules live in
 // config_validation.cpp so that a Config built in code can be checked the same way.
-#include "bytewrist/config_loader.hpp"
+#include "bytewrist/config/loader.hpp"
 
 #include <fstream>
 #include <sstream>
 
-#include "config/yaml_reader.hpp"
+#include "yaml_reader.hpp"
 
-namespace bytewrist {
+namespace bytewrist::config {
 namespace {
 
-using config_detail::fail;
-using config_detail::MapReader;
+using detail::fail;
+using detail::MapReader;
 
 void read_can(const YAML::Node& node, CanConfig& can) {
   const MapReader map(node, "can", {"interface", "host_id", "bitrate"});
@@ -61,8 +61,7 @@ void read_actuation(const YAML::Node& node, std::array<std::array<double, 3>, 3>
     const std::string row_key = "actuation.matrix[" + std::to_string(r) + "]";
     if (!rows[r].IsSequence() || rows[r].size() != 3) fail(row_key, "must be a list of 3 numbers");
     for (std::size_t c = 0; c < 3; ++c) {
-      matrix[r][c] =
-          config_detail::read_double(rows[r][c], row_key + "[" + std::to_string(c) + "]");
+      matrix[r][c] = detail::read_double(rows[r][c], row_key + "[" + std::to_string(c) + "]");
     }
   }
 }
@@ -143,7 +142,7 @@ Expected<Config, ConfigError> parse_config(const std::string& yaml_text) {
   Config config;
   try {
     config = read_config(YAML::Load(yaml_text));
-  } catch (const config_detail::ConfigFailure& failure) {
+  } catch (const detail::ConfigFailure& failure) {
     return unexpected(failure.error);
   } catch (const YAML::Exception& e) {
     // e.mark.line is 0-based; people count from 1.
@@ -165,4 +164,4 @@ Expected<Config, ConfigError> load_config_file(const std::string& path) {
   return parse_config(text.str());
 }
 
-}  // namespace bytewrist
+}  // namespace bytewrist::config

@@ -5,11 +5,11 @@
 #include <limits>
 #include <string>
 
-#include "bytewrist/config_loader.hpp"
-#include "bytewrist/geometry_validation.hpp"
-#include "bytewrist/robstride_models.hpp"
+#include "bytewrist/config/loader.hpp"
+#include "bytewrist/kinematics/geometry_validation.hpp"
+#include "bytewrist/robstride/models.hpp"
 
-namespace bytewrist {
+namespace bytewrist::config {
 namespace {
 
 // Short, exact numbers in messages ("0.96", not "0.960000").
@@ -88,7 +88,7 @@ Status<ConfigError> check_motors(const Config& config) {
 
 // Positive lengths, a sane tolerance, then eq. 1 of the paper.
 Status<ConfigError> check_geometry(const Config& config) {
-  const Geometry& g = config.geometry;
+  const kinematics::Geometry& g = config.geometry;
   const struct {
     const char* name;
     double value;
@@ -103,7 +103,8 @@ Status<ConfigError> check_geometry(const Config& config) {
                   "geometry.tolerance",
                   "must be in (0, 1] mm, got " + num(config.geometry_tolerance));
   // Eq. 1 itself is the kinematics core's check: the model and the config agree by construction.
-  const Status<GeometryError> relations = validate_geometry(g, config.geometry_tolerance);
+  const Status<kinematics::GeometryError> relations =
+      kinematics::validate_geometry(g, config.geometry_tolerance);
   BYTEWRIST_CHECK(relations.has_value(), "geometry",
                   relations ? std::string() : "fails eq. 1: " + relations.error().message());
   return Ok{};
@@ -212,4 +213,4 @@ Status<ConfigError> validate_config(const Config& config) {
   return Ok{};
 }
 
-}  // namespace bytewrist
+}  // namespace bytewrist::config

@@ -1,4 +1,4 @@
-#include "config/yaml_reader.hpp"
+#include "yaml_reader.hpp"
 
 #include <cctype>
 #include <cerrno>
@@ -7,7 +7,7 @@
 #include <limits>
 #include <set>
 
-namespace bytewrist::config_detail {
+namespace bytewrist::config::detail {
 
 void fail(std::string key, std::string message) {
   throw ConfigFailure{ConfigError{std::move(key), std::move(message)}};
@@ -159,7 +159,7 @@ void MapReader::read(const char* key, std::string& out) const {
   if (has(key)) out = read_string(node_[key], path_of(key));
 }
 void MapReader::read_octal(const char* key, unsigned& out) const {
-  if (has(key)) out = config_detail::read_octal(node_[key], path_of(key));
+  if (has(key)) out = detail::read_octal(node_[key], path_of(key));
 }
 
-}  // namespace bytewrist::config_detail
+}  // namespace bytewrist::config::detail

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "bytewrist/config_loader.hpp"
+#include "bytewrist/config/loader.hpp"
 
-namespace bytewrist::config_detail {
+namespace bytewrist::config::detail {
 
 // Thrown inside the loader only and turned into Expected's error at parse_config(): the reading
 // code stays linear instead of checking a result after each of its ~50 keys.
@@ -48,4 +48,4 @@ class MapReader {
   std::string path_;
 };
 
-}  // namespace bytewrist::config_detail
+}  // namespace bytewrist::config::detail

@@ -1,13 +1,11 @@
-#include "bytewrist/controller.hpp"
-
-#include "bytewrist/config_actuation.hpp"
+#include "bytewrist/control/controller.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "bytewrist/orientation.hpp"
+#include "bytewrist/kinematics/orientation.hpp"
 
-namespace bytewrist {
+namespace bytewrist::control {
 
 std::string CycleError::message() const {
   const std::string which = motor >= 0 ? " (motor " + std::to_string(motor + 1) + ")" : "";
@@ -40,34 +38,36 @@ std::string PlausibilityError::message() const {
   return "implausible measured pose";
 }
 
-Expected<Controller, ControllerSetupError> Controller::create(const Config& config) {
-  auto kinematics = Kinematics::create(config.geometry, config.geometry_tolerance);
+Expected<Controller, ControllerSetupError> Controller::create(const ControllerSettings& settings) {
+  auto kinematics = kinematics::Kinematics::create(settings.geometry, settings.geometry_tolerance);
   if (!kinematics) return unexpected(ControllerSetupError{kinematics.error().message()});
   std::array<robstride::ModelRanges, 3> ranges{};
   for (int i = 0; i < 3; ++i) {
-    auto model = robstride::find_model(config.motors[i].model);
+    auto model = robstride::find_model(settings.motors[i].model);
     if (!model) {
       return unexpected(ControllerSetupError{"motors[" + std::to_string(i) +
                                              "].model: " + std::string(model.error().message())});
     }
     ranges[i] = *model;
   }
-  auto actuation = actuation_of(config);
+  auto actuation = actuation_of(settings);
   if (!actuation) return unexpected(ControllerSetupError{actuation.error().message()});
-  auto workspace = Workspace::create(config.workspace.radius, config.workspace.margin);
+  auto workspace =
+      kinematics::Workspace::create(settings.workspace_radius, settings.workspace_margin);
   if (!workspace) return unexpected(ControllerSetupError{workspace.error().message()});
-  return Controller(config, *kinematics, *actuation, *workspace, ranges);
+  return Controller(settings, *kinematics, *actuation, *workspace, ranges);
 }
 
-Controller::Controller(const Config& config, Kinematics kinematics, ActuationMap actuation,
-                       Workspace workspace, std::array<robstride::ModelRanges, 3> ranges)
-    : motors_(config.motors),
+Controller::Controller(const ControllerSettings& settings, kinematics::Kinematics kinematics,
+                       kinematics::ActuationMap actuation, kinematics::Workspace workspace,
+                       std::array<robstride::ModelRanges, 3> ranges)
+    : motors_(settings.motors),
       kinematics_(std::move(kinematics)),
       actuation_(std::move(actuation)),
       workspace_(workspace),
       ranges_(ranges),
-      velocity_feedforward_(config.control.velocity_feedforward),
-      shaper_(ShapingLimits{config.limits.max_velocity, config.limits.max_acceleration}) {}
+      velocity_feedforward_(settings.velocity_feedforward),
+      shaper_(settings.limits) {}
 
 Expected<MeasuredPose, PlausibilityError> Controller::measure(
     const Eigen::Vector3d& motor_positions) noexcept {
@@ -116,8 +116,8 @@ Expected<CycleCommand, CycleError> Controller::step(const Eigen::Vector3d& targe
   const auto ik = kinematics_.inverse(out.rpy, theta_ref_);
   if (!ik) return unexpected(CycleError{CycleErrc::kIkFailed, -1, ik.error()});
   out.theta = ik->theta;
-  const auto theta_rate =
-      kinematics_.theta_rate_from_rpy_rate(out.theta, rotation_from_rpy(out.rpy), out.rpy_rate);
+  const auto theta_rate = kinematics_.theta_rate_from_rpy_rate(
+      out.theta, kinematics::rotation_from_rpy(out.rpy), out.rpy_rate);
   if (!theta_rate) return unexpected(CycleError{CycleErrc::kFeedForward, -1, theta_rate.error()});
 
   const Eigen::Vector3d motor = actuation_.motor_from_theta(out.theta);
@@ -171,4 +171,4 @@ std::array<robstride::OperationCommand, 3> Controller::damping_command() const n
   return out;
 }
 
-}  // namespace bytewrist
+}  // namespace bytewrist::control

@@ -1,6 +1,6 @@
-#include "bytewrist/daemon_state.hpp"
+#include "bytewrist/control/daemon_state.hpp"
 
-namespace bytewrist {
+namespace bytewrist::control {
 
 std::string_view to_string(DaemonState state) {
   switch (state) {
@@ -71,4 +71,4 @@ std::string_view refusal_reason(DaemonState state, Request request) noexcept {
   return "not accepted in this state";
 }
 
-}  // namespace bytewrist
+}  // namespace bytewrist::control

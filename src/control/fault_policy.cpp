@@ -1,10 +1,10 @@
-#include "bytewrist/fault_policy.hpp"
+#include "bytewrist/control/fault_policy.hpp"
 
 #include <bit>
 
-#include "bytewrist/robstride_faults.hpp"
+#include "bytewrist/robstride/faults.hpp"
 
-namespace bytewrist {
+namespace bytewrist::control {
 
 std::string_view to_string(FaultKind kind) {
   switch (kind) {
@@ -124,4 +124,4 @@ bool FaultLatch::clear(const std::optional<FaultReason>& still) noexcept {
   return true;
 }
 
-}  // namespace bytewrist
+}  // namespace bytewrist::control

@@ -1,10 +1,10 @@
-#include "bytewrist/shaping.hpp"
+#include "bytewrist/control/shaping.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-namespace bytewrist {
+namespace bytewrist::control {
 
 std::string SetpointError::message() const {
   static constexpr const char* kAxes[] = {"roll", "pitch", "yaw"};
@@ -12,7 +12,7 @@ std::string SetpointError::message() const {
   return "refused: " + axis_name + " is not a finite number";
 }
 
-Expected<ClampedSetpoint, SetpointError> clamp_setpoint(const Workspace& workspace,
+Expected<ClampedSetpoint, SetpointError> clamp_setpoint(const kinematics::Workspace& workspace,
                                                         const Eigen::Vector3d& rpy) noexcept {
   for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(rpy[i])) return unexpected(SetpointError{SetpointErrc::kNonFinite, i});
@@ -65,4 +65,4 @@ const Eigen::Vector3d& SetpointShaper::step(const Eigen::Vector3d& target, doubl
   return pose_;
 }
 
-}  // namespace bytewrist
+}  // namespace bytewrist::control

@@ -1,4 +1,4 @@
-#include "bytewrist/daemon.hpp"
+#include "bytewrist/daemon/daemon.hpp"
 
 #include <signal.h>
 #include <spdlog/sinks/stdout_sinks.h>
@@ -11,17 +11,18 @@
 #include <memory>
 #include <thread>
 
-#include "bytewrist/config_loader.hpp"
-#include "bytewrist/control_loop.hpp"
-#include "bytewrist/controller.hpp"
-#include "bytewrist/daemon_status.hpp"
-#include "bytewrist/ipc_server.hpp"
-#include "bytewrist/monotonic_clock.hpp"
-#include "bytewrist/rt_setup.hpp"
-#include "bytewrist/socketcan_bus.hpp"
-#include "bytewrist/startup.hpp"
+#include "bytewrist/can/socketcan_bus.hpp"
+#include "bytewrist/config/controller_settings.hpp"
+#include "bytewrist/config/loader.hpp"
+#include "bytewrist/control/controller.hpp"
+#include "bytewrist/daemon/startup.hpp"
+#include "bytewrist/daemon/status.hpp"
+#include "bytewrist/ipc/server.hpp"
+#include "bytewrist/loop/control_loop.hpp"
+#include "bytewrist/rt/clock.hpp"
+#include "bytewrist/rt/setup.hpp"
 
-namespace bytewrist {
+namespace bytewrist::daemon {
 
 namespace {
 
@@ -62,20 +63,21 @@ void log(spdlog::level::level_enum level, fmt::format_string<Args...> format, Ar
 // The socket side: requests to the loop, status from its snapshot.
 class Handler final : public ipc::RequestHandler {
  public:
-  Handler(LoopChannels& channels, const Workspace& workspace, const std::atomic<bool>& realtime)
+  Handler(loop::LoopChannels& channels, const kinematics::Workspace& workspace,
+          const std::atomic<bool>& realtime)
       : channels_(channels), workspace_(workspace), realtime_(realtime) {}
 
   ipc::Reply handle(const ipc::Request& request) override {
-    const LoopSnapshot now = channels_.snapshot.load();
+    const loop::LoopSnapshot now = channels_.snapshot.load();
     switch (request.command) {
       case ipc::Command::set:
         return set(request, now);
       case ipc::Command::enable:
-        return forward(Request::enable);
+        return forward(control::Request::enable);
       case ipc::Command::disable:
-        return forward(Request::disable);
+        return forward(control::Request::disable);
       case ipc::Command::clear_fault:
-        return forward(Request::clear_fault);
+        return forward(control::Request::clear_fault);
       default:
         return ipc::Reply::refused("not a request the daemon handles here");
     }
@@ -86,15 +88,15 @@ class Handler final : public ipc::RequestHandler {
   }
 
  private:
-  ipc::Reply set(const ipc::Request& request, const LoopSnapshot& now) {
-    if (judge(now.state, Request::set) == Verdict::refused) {
-      return refused(Request::set, now.state, nullptr, now);
+  ipc::Reply set(const ipc::Request& request, const loop::LoopSnapshot& now) {
+    if (control::judge(now.state, control::Request::set) == control::Verdict::refused) {
+      return refused(control::Request::set, now.state, nullptr, now);
     }
     const Eigen::Vector3d rpy(request.rpy[0], request.rpy[1], request.rpy[2]);
-    const auto clamped = clamp_setpoint(workspace_, rpy);
+    const auto clamped = control::clamp_setpoint(workspace_, rpy);
     if (!clamped) return ipc::Reply::refused(clamped.error().message());
     channels_.setpoints.write({clamped->rpy[0], clamped->rpy[1], clamped->rpy[2]},
-                              monotonic_now_ns());
+                              rt::monotonic_now_ns());
     ipc::Reply reply;
     reply.clamped = clamped->clamped;
     reply.rpy = std::array<double, 3>{clamped->rpy[0], clamped->rpy[1], clamped->rpy[2]};
@@ -102,10 +104,10 @@ class Handler final : public ipc::RequestHandler {
     return reply;
   }
 
-  ipc::Reply forward(Request request) {
+  ipc::Reply forward(control::Request request) {
     const auto result = channels_.requests.submit(request, 5000);
     if (!result) return ipc::Reply::refused("the control loop did not answer in time");
-    if (result->verdict == Verdict::refused) {
+    if (result->verdict == control::Verdict::refused) {
       return refused(request, result->state, result->has_cause ? &result->cause : nullptr,
                      channels_.snapshot.load());
     }
@@ -114,16 +116,16 @@ class Handler final : public ipc::RequestHandler {
     return reply;
   }
 
-  static ipc::Reply refused(Request request, DaemonState state, const FaultReason* cause,
-                            const LoopSnapshot& now) {
+  static ipc::Reply refused(control::Request request, control::DaemonState state,
+                            const control::FaultReason* cause, const loop::LoopSnapshot& now) {
     std::string why = std::string(to_string(request)) + " refused in state " +
                       std::string(to_string(state)) + ": ";
     const std::array<int, 3> ids{now.motors[0].id, now.motors[1].id, now.motors[2].id};
     if (cause) {
-      why += (request == Request::clear_fault ? "the cause is still present: " : "") +
+      why += (request == control::Request::clear_fault ? "the cause is still present: " : "") +
              cause->describe(ids);
     } else {
-      why += refusal_reason(state, request);
+      why += control::refusal_reason(state, request);
       if (now.fault_latched) why += " (" + now.fault.describe(ids) + ")";
     }
     ipc::Reply reply = ipc::Reply::refused(why);
@@ -131,8 +133,8 @@ class Handler final : public ipc::RequestHandler {
     return reply;
   }
 
-  LoopChannels& channels_;
-  const Workspace& workspace_;
+  loop::LoopChannels& channels_;
+  const kinematics::Workspace& workspace_;
   const std::atomic<bool>& realtime_;
 };
 
@@ -140,7 +142,8 @@ class Handler final : public ipc::RequestHandler {
 // systemd the state, and pings the watchdog only while the loop keeps its deadlines.
 class Supervisor {
  public:
-  Supervisor(const Config& config, LoopChannels& channels, FlightRecorder& recorder)
+  Supervisor(const config::Config& config, loop::LoopChannels& channels,
+             loop::FlightRecorder& recorder)
       : config_(config), channels_(channels), recorder_(recorder) {
     std::uint64_t usec = 0;
     if (sd_watchdog_enabled(0, &usec) > 0) watchdog_ns_ = static_cast<std::int64_t>(usec) * 1000;
@@ -164,7 +167,7 @@ class Supervisor {
   }
 
   void poll() {
-    const LoopSnapshot s = channels_.snapshot.load();
+    const loop::LoopSnapshot s = channels_.snapshot.load();
     const std::array<int, 3> ids{s.motors[0].id, s.motors[1].id, s.motors[2].id};
     if (s.fault_latched && (!fault_logged_ || s.fault.at_ns != logged_fault_at_)) {
       log(spdlog::level::err, "fault latched: {}; all motors to damping, then stop",
@@ -177,11 +180,11 @@ class Supervisor {
       log(spdlog::level::info, "state {} -> {}", to_string(last_state_), to_string(s.state));
       std::string status = "STATUS=" + std::string(to_string(s.state));
       if (s.fault_latched) status += ": " + s.fault.describe(ids);
-      if (s.state == DaemonState::ready && !ready_sent_) {
+      if (s.state == control::DaemonState::ready && !ready_sent_) {
         status += "\nREADY=1";
         ready_sent_ = true;
       }
-      if (s.state == DaemonState::stopping) status += "\nSTOPPING=1";
+      if (s.state == control::DaemonState::stopping) status += "\nSTOPPING=1";
       sd_notify(0, status.c_str());
       last_state_ = s.state;
     }
@@ -193,9 +196,9 @@ class Supervisor {
     watchdog(s);
   }
 
-  void watchdog(const LoopSnapshot& s) {
+  void watchdog(const loop::LoopSnapshot& s) {
     if (watchdog_ns_ <= 0) return;
-    const std::int64_t now = monotonic_now_ns();
+    const std::int64_t now = rt::monotonic_now_ns();
     if (now - last_check_ns_ < watchdog_ns_ / 2) return;
     const double expected_cycles =
         static_cast<double>(now - last_check_ns_) / 1e9 * config_.loop.rate_hz;
@@ -212,12 +215,12 @@ class Supervisor {
     last_overruns_ = s.loop.overruns;
   }
 
-  const Config& config_;
-  LoopChannels& channels_;
-  FlightRecorder& recorder_;
+  const config::Config& config_;
+  loop::LoopChannels& channels_;
+  loop::FlightRecorder& recorder_;
   std::thread thread_;
   std::atomic<bool> done_{false};
-  DaemonState last_state_ = DaemonState::starting;
+  control::DaemonState last_state_ = control::DaemonState::starting;
   bool ready_sent_ = false;
   bool fault_logged_ = false;
   std::int64_t logged_fault_at_ = 0;
@@ -272,17 +275,17 @@ void block_signals() {
 
 int run_daemon(const DaemonOptions& options) {
   block_signals();
-  auto loaded = load_config_file(options.config_path);
+  auto loaded = config::load_config_file(options.config_path);
   if (!loaded) {
     set_up_logging("info");
     log(spdlog::level::err, "config {}: {}", options.config_path, loaded.error().what());
     return kExitConfig;
   }
-  Config config = *loaded;
+  config::Config config = *loaded;
   if (options.socket_path) config.ipc.socket = *options.socket_path;
   set_up_logging(config.log_level);
 
-  auto controller = Controller::create(config);
+  auto controller = control::Controller::create(config::controller_settings(config));
   if (!controller) {
     log(spdlog::level::err, "config {}: {}", options.config_path, controller.error().message);
     return kExitConfig;
@@ -314,9 +317,10 @@ int run_daemon(const DaemonOptions& options) {
       started->rpy[0], started->rpy[1], started->rpy[2],
       can_timeout_ticks(config.timeouts.motor_can_timeout));
 
-  auto channels = std::make_unique<LoopChannels>();
-  FlightRecorder recorder(static_cast<std::size_t>(config.recorder.seconds * config.loop.rate_hz));
-  auto loop = std::make_unique<ControlLoop>(config, *controller, *bus, *channels, &recorder);
+  auto channels = std::make_unique<loop::LoopChannels>();
+  loop::FlightRecorder recorder(
+      static_cast<std::size_t>(config.recorder.seconds * config.loop.rate_hz));
+  auto loop = std::make_unique<loop::ControlLoop>(config, *controller, *bus, *channels, &recorder);
 
   std::atomic<bool> realtime{false};
   Handler handler(*channels, controller->workspace(), realtime);
@@ -337,20 +341,21 @@ int run_daemon(const DaemonOptions& options) {
   SignalWatcher signals(channels->shutdown);
 
   std::thread loop_thread([&] {
-    const RtOutcome rt = apply_rt_setup(
-        RtRequest{config.loop.rt_priority, config.loop.cpu, config.loop.lock_memory});
+    const rt::RtOutcome rt = rt::apply_rt_setup(
+        rt::RtRequest{config.loop.rt_priority, config.loop.cpu, config.loop.lock_memory});
     for (const std::string& warning : rt.warnings) log(spdlog::level::warn, "{}", warning);
     realtime = rt.fifo;
     // The feedback ages start here, after the (possibly slow) memory locking.
-    loop->begin(monotonic_now_ns());
+    loop->begin(rt::monotonic_now_ns());
     loop->run();
   });
   if (config.enable_on_start) {
-    for (int i = 0; i < 500 && channels->snapshot.load().state == DaemonState::starting; ++i) {
+    for (int i = 0; i < 500 && channels->snapshot.load().state == control::DaemonState::starting;
+         ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    const auto result = channels->requests.submit(Request::enable, 5000);
-    if (!result || result->verdict == Verdict::refused) {
+    const auto result = channels->requests.submit(control::Request::enable, 5000);
+    if (!result || result->verdict == control::Verdict::refused) {
       log(spdlog::level::err, "enable_on_start: the loop refused to enable");
     }
   }
@@ -374,4 +379,4 @@ int run_daemon(const DaemonOptions& options) {
   return kExitOk;
 }
 
-}  // namespace bytewrist
+}  // namespace bytewrist::daemon

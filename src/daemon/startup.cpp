@@ -1,15 +1,15 @@
-#include "bytewrist/startup.hpp"
+#include "bytewrist/daemon/startup.hpp"
 
 #include <cmath>
 #include <functional>
 #include <optional>
 #include <variant>
 
-#include "bytewrist/robstride_faults.hpp"
-#include "bytewrist/robstride_params.hpp"
-#include "bytewrist/robstride_protocol.hpp"
+#include "bytewrist/robstride/faults.hpp"
+#include "bytewrist/robstride/params.hpp"
+#include "bytewrist/robstride/protocol.hpp"
 
-namespace bytewrist {
+namespace bytewrist::daemon {
 
 namespace {
 
@@ -20,7 +20,7 @@ using Match = std::function<bool(const robstride::Message&)>;
 
 class Session {
  public:
-  Session(can::CanBus& bus, const Config& config) : bus_(bus), config_(config) {
+  Session(can::CanBus& bus, const config::Config& config) : bus_(bus), config_(config) {
     for (int i = 0; i < 3; ++i) {
       motors_[i].id = static_cast<robstride::MotorId>(config.motors[i].id);
       motors_[i].ranges = *robstride::find_model(config.motors[i].model);
@@ -32,8 +32,8 @@ class Session {
   std::optional<robstride::Message> ask(const CanFrame& frame, const Match& match) {
     if (!bus_.send(frame)) return std::nullopt;
     const auto deadline =
-        can::MonotonicClock::now() + std::chrono::duration_cast<can::MonotonicClock::duration>(
-                                         std::chrono::duration<double>(config_.timeouts.startup));
+        MonotonicClock::now() + std::chrono::duration_cast<MonotonicClock::duration>(
+                                    std::chrono::duration<double>(config_.timeouts.startup));
     while (true) {
       auto received = bus_.receive(deadline);
       if (!received) return std::nullopt;
@@ -47,7 +47,7 @@ class Session {
 
  private:
   can::CanBus& bus_;
-  const Config& config_;
+  const config::Config& config_;
   std::array<robstride::BusMotor, 3> motors_{};
   robstride::HostId host_ = robstride::kDefaultHostId;
 };
@@ -81,8 +81,9 @@ std::uint32_t can_timeout_ticks(double seconds) {
   return ticks < 1.0 ? 1u : static_cast<std::uint32_t>(ticks);
 }
 
-Expected<StartupReport, StartupError> start_up_motors(can::CanBus& bus, const Config& config,
-                                                      Controller& controller) {
+Expected<StartupReport, StartupError> start_up_motors(can::CanBus& bus,
+                                                      const config::Config& config,
+                                                      control::Controller& controller) {
   Session session(bus, config);
   StartupReport report;
   const std::string within = " within " + std::to_string(config.timeouts.startup) + " s";
@@ -155,4 +156,4 @@ Expected<StartupReport, StartupError> start_up_motors(can::CanBus& bus, const Co
   return report;
 }
 
-}  // namespace bytewrist
+}  // namespace bytewrist::daemon

@@ -1,4 +1,4 @@
-#include "bytewrist/client.hpp"
+#include "bytewrist/ipc/client.hpp"
 
 #include <poll.h>
 #include <sys/socket.h>
@@ -10,7 +10,7 @@
 #include <cstring>
 #include <ctime>
 
-namespace bytewrist {
+namespace bytewrist::ipc {
 namespace {
 
 using json = nlohmann::json;
@@ -188,4 +188,4 @@ Expected<json, ClientError> Client::next() {
   return checked(std::move(*object));
 }
 
-}  // namespace bytewrist
+}  // namespace bytewrist::ipc

@@ -1,7 +1,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "bytewrist/ipc_reply.hpp"
+#include "bytewrist/ipc/reply.hpp"
 
 namespace bytewrist::ipc {
 namespace {

@@ -1,7 +1,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "bytewrist/ipc_request.hpp"
+#include "bytewrist/ipc/request.hpp"
 
 namespace bytewrist::ipc {
 

@@ -16,8 +16,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "bytewrist/ipc_server.hpp"
-#include "ipc/unix_listener.hpp"
+#include "bytewrist/ipc/server.hpp"
+#include "unix_listener.hpp"
 
 namespace bytewrist::ipc {
 namespace {

@@ -3,7 +3,7 @@
 #include <cstring>
 #include <string>
 
-#include "bytewrist/ipc_status.hpp"
+#include "bytewrist/ipc/status.hpp"
 
 namespace bytewrist::ipc {
 

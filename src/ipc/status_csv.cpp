@@ -1,7 +1,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "bytewrist/ipc_status_csv.hpp"
+#include "bytewrist/ipc/status_csv.hpp"
 
 namespace bytewrist::ipc {
 namespace {

@@ -1,4 +1,4 @@
-#include "ipc/unix_listener.hpp"
+#include "unix_listener.hpp"
 
 #include <grp.h>
 #include <sys/socket.h>

@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include "bytewrist/expected.hpp"
-#include "bytewrist/ipc_server.hpp"
+#include "bytewrist/base/expected.hpp"
+#include "bytewrist/ipc/server.hpp"
 
 namespace bytewrist::ipc {
 

@@ -1,13 +1,13 @@
 // The explicit theta <-> motor mapping (nested stages by default), for positions, velocities and
 // torques.
-#include "bytewrist/actuation.hpp"
+#include "bytewrist/kinematics/actuation.hpp"
 
 #include <Eigen/LU>
 #include <cmath>
 
-#include "bytewrist/kinematics.hpp"
+#include "bytewrist/kinematics/kinematics.hpp"
 
-namespace bytewrist {
+namespace bytewrist::kinematics {
 namespace {
 
 // M must be well enough conditioned that M^-1 is meaningful: |det| relative to the row norms.
@@ -89,4 +89,4 @@ Eigen::Vector3d ActuationMap::motor_torque_from_theta_torque(
   return direction_.cwiseProduct(m_inv_.transpose() * theta_torque);
 }
 
-}  // namespace bytewrist
+}  // namespace bytewrist::kinematics

@@ -2,11 +2,11 @@
 #include <cstdio>
 #include <string>
 
-#include "bytewrist/actuation.hpp"
-#include "bytewrist/kinematics_error.hpp"
-#include "bytewrist/workspace.hpp"
+#include "bytewrist/kinematics/actuation.hpp"
+#include "bytewrist/kinematics/errors.hpp"
+#include "bytewrist/kinematics/workspace.hpp"
 
-namespace bytewrist {
+namespace bytewrist::kinematics {
 namespace {
 
 std::string format(const char* fmt, int leg, double value) {
@@ -57,4 +57,4 @@ std::string ActuationError::message() const {
   return "unknown actuation error";
 }
 
-}  // namespace bytewrist
+}  // namespace bytewrist::kinematics

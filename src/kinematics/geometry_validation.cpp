@@ -1,11 +1,11 @@
 // The design relations of eq. 1, checked with a tolerance.
-#include "bytewrist/geometry_validation.hpp"
+#include "bytewrist/kinematics/geometry_validation.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <string>
 
-namespace bytewrist {
+namespace bytewrist::kinematics {
 namespace {
 
 std::string mismatch(double lhs, double rhs, double tolerance) {
@@ -48,4 +48,4 @@ Status<GeometryError> validate_geometry(const Geometry& g, double tolerance) {
   return Ok{};
 }
 
-}  // namespace bytewrist
+}  // namespace bytewrist::kinematics

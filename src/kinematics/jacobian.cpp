@@ -5,11 +5,11 @@
 #include <Eigen/LU>
 #include <cmath>
 
-#include "bytewrist/kinematics.hpp"
-#include "bytewrist/orientation.hpp"
-#include "kinematics/legs.hpp"
+#include "bytewrist/kinematics/kinematics.hpp"
+#include "bytewrist/kinematics/orientation.hpp"
+#include "legs.hpp"
 
-namespace bytewrist {
+namespace bytewrist::kinematics {
 namespace {
 
 // |det A| (unit rows, so <= 1) below which omega is not determined by theta_dot.
@@ -103,4 +103,4 @@ double Kinematics::conditioning(const Eigen::Vector3d& theta,
   return legs::inverse_condition(leg_matrices(sin0_, cos0_, theta, R).A);
 }
 
-}  // namespace bytewrist
+}  // namespace bytewrist::kinematics

@@ -1,5 +1,5 @@
 // Closed-form inverse kinematics and forward kinematics by Newton on SO(3) (spec/kinematics.md).
-#include "bytewrist/kinematics.hpp"
+#include "bytewrist/kinematics/kinematics.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -7,10 +7,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "bytewrist/orientation.hpp"
-#include "kinematics/legs.hpp"
+#include "bytewrist/kinematics/orientation.hpp"
+#include "legs.hpp"
 
-namespace bytewrist {
+namespace bytewrist::kinematics {
 namespace {
 
 // Newton stops when a step is this small: with quadratic convergence the error left is ~1e-20.
@@ -171,4 +171,4 @@ Expected<FkSolution, KinematicsError> Kinematics::forward(
   return solution;
 }
 
-}  // namespace bytewrist
+}  // namespace bytewrist::kinematics

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace bytewrist::legs {
+namespace bytewrist::kinematics::legs {
 
 inline constexpr double kHomeTheta[3] = {0.0, 4.0 * std::numbers::pi / 3.0,
                                          2.0 * std::numbers::pi / 3.0};
@@ -24,4 +24,4 @@ inline Eigen::Vector3d middle_axis(double sin0, double cos0, double theta) noexc
 // 1 / cond2 of a 3x3 matrix, from the eigenvalues of M^T M (closed form, no allocation).
 double inverse_condition(const Eigen::Matrix3d& M) noexcept;
 
-}  // namespace bytewrist::legs
+}  // namespace bytewrist::kinematics::legs

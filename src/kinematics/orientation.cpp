@@ -1,10 +1,10 @@
 // RPY <-> rotation (eq. 5 and eq. 10), angle unwrapping, and the rpy-rate -> omega map.
-#include "bytewrist/orientation.hpp"
+#include "bytewrist/kinematics/orientation.hpp"
 
 #include <cmath>
 #include <numbers>
 
-namespace bytewrist {
+namespace bytewrist::kinematics {
 
 Eigen::Matrix3d rotation_from_rpy(const Eigen::Vector3d& rpy) noexcept {
   const double cr = std::cos(rpy[0]), sr = std::sin(rpy[0]);
@@ -39,4 +39,4 @@ Eigen::Matrix3d omega_from_rpy_rate_matrix(const Eigen::Vector3d& rpy) noexcept 
   return E;
 }
 
-}  // namespace bytewrist
+}  // namespace bytewrist::kinematics

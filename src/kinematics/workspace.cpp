@@ -1,9 +1,9 @@
 // The tilt limit of eq. 14 and the projection of setpoints onto it.
-#include "bytewrist/workspace.hpp"
+#include "bytewrist/kinematics/workspace.hpp"
 
 #include <cmath>
 
-namespace bytewrist {
+namespace bytewrist::kinematics {
 
 Expected<Workspace, WorkspaceError> Workspace::create(double radius, double margin) noexcept {
   if (!std::isfinite(radius) || !std::isfinite(margin) || !(radius > 0.0) || !(margin >= 0.0) ||
@@ -34,4 +34,4 @@ Expected<Eigen::Vector3d, WorkspaceError> Workspace::project(
   return projected;
 }
 
-}  // namespace bytewrist
+}  // namespace bytewrist::kinematics

@@ -2,10 +2,10 @@
 // specific (payload), so every frame gets the first thing wrong with it as its error.
 #include <algorithm>
 
-#include "bytewrist/robstride_faults.hpp"
-#include "bytewrist/robstride_protocol.hpp"
-#include "bytewrist/robstride_scaling.hpp"
-#include "robstride/frame_layout.hpp"
+#include "bytewrist/robstride/faults.hpp"
+#include "bytewrist/robstride/protocol.hpp"
+#include "bytewrist/robstride/scaling.hpp"
+#include "frame_layout.hpp"
 
 namespace bytewrist::robstride {
 

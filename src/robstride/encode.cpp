@@ -1,9 +1,9 @@
 // Messages to frames. Every field is written explicitly; unused bytes stay 0 (spec §3).
 #include <cmath>
 
-#include "bytewrist/robstride_protocol.hpp"
-#include "bytewrist/robstride_scaling.hpp"
-#include "robstride/frame_layout.hpp"
+#include "bytewrist/robstride/protocol.hpp"
+#include "bytewrist/robstride/scaling.hpp"
+#include "frame_layout.hpp"
 
 namespace bytewrist::robstride {
 

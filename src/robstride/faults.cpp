@@ -1,4 +1,4 @@
-#include "bytewrist/robstride_faults.hpp"
+#include "bytewrist/robstride/faults.hpp"
 
 #include <array>
 #include <bit>

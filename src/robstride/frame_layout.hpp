@@ -4,7 +4,7 @@
 #include <array>
 #include <cstdint>
 
-#include "bytewrist/can_frame.hpp"
+#include "bytewrist/base/can_frame.hpp"
 
 namespace bytewrist::robstride::detail {
 

@@ -1,4 +1,4 @@
-#include "bytewrist/robstride_frame_text.hpp"
+#include "bytewrist/robstride/frame_text.hpp"
 
 #include <optional>
 

@@ -1,4 +1,4 @@
-#include "bytewrist/robstride_messages.hpp"
+#include "bytewrist/robstride/messages.hpp"
 
 #include <type_traits>
 

@@ -2,7 +2,7 @@
 // proven wrong on hardware for RS03 and was corrected for RS05.
 #include <array>
 
-#include "bytewrist/robstride_models.hpp"
+#include "bytewrist/robstride/models.hpp"
 
 namespace bytewrist::robstride {
 

@@ -1,4 +1,4 @@
-#include "bytewrist/robstride_params.hpp"
+#include "bytewrist/robstride/params.hpp"
 
 #include <array>
 #include <bit>

@@ -1,4 +1,4 @@
-#include "bytewrist/robstride_scaling.hpp"
+#include "bytewrist/robstride/scaling.hpp"
 
 #include <cmath>
 

@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 #include <linux/can/error.h>
 
-#include "can/error_frame.hpp"
+#include "error_frame.hpp"
 
 namespace bytewrist::can {
 namespace {

@@ -2,7 +2,7 @@
 // of it runs on a real vcan bus (tests/vcan/transport_*.sh).
 #include <gtest/gtest.h>
 
-#include "bytewrist/socketcan_bus.hpp"
+#include "bytewrist/can/socketcan_bus.hpp"
 
 namespace bytewrist::can {
 namespace {

@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 #include <linux/can/error.h>
 
-#include "bytewrist/socketpair_bus.hpp"
+#include "bytewrist/can/socketpair_bus.hpp"
 
 namespace bytewrist::can {
 namespace {

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tools/demo-report on recordings made up with a known answer, in the format `bytewristctl circle
+# tools/demo.d/report on recordings made up with a known answer, in the format `bytewristctl circle
 # --record` writes: the measured circle is the commanded one delayed by 0.040 s, so the delay must come
 # out as 0.040 s and the error at each zero crossing as R·sin(2π·0.04/T); a recording whose command
 # leaves the workspace makes it fail; plots are written.
@@ -44,7 +44,7 @@ PY
 
 mkdir "$out/inside" "$out/outside"
 make_recordings "$out/inside" 0.68
-report=$(python3 "$SRC/tools/demo-report" --out "$out/inside") || fail "report failed on a good run: $report"
+report=$(python3 "$SRC/tools/demo.d/report" --out "$out/inside") || fail "report failed on a good run: $report"
 echo "$report"
 python3 - "$report" <<'PY' || fail "the report's numbers are not the known answer"
 import math, sys
@@ -68,7 +68,7 @@ grep -q "EMULATED MOTORS" <<<"$report" || fail "the report does not say the moto
 grep -q "motor 1 (RS05), host 0xFD: inertia" <<<"$report" || fail "the emulator's parameters are not reported"
 
 make_recordings "$out/outside" 0.75
-if python3 "$SRC/tools/demo-report" --out "$out/outside" --no-plots >"$out/outside.txt" 2>&1; then
+if python3 "$SRC/tools/demo.d/report" --out "$out/outside" --no-plots >"$out/outside.txt" 2>&1; then
   fail "a command beyond the 0.7 rad limit was reported as a success: $(cat "$out/outside.txt")"
 fi
 grep -q "NO" "$out/outside.txt" || fail "the out-of-limit run is not marked: $(cat "$out/outside.txt")"

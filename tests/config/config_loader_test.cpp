@@ -5,9 +5,9 @@
 #include <limits>
 #include <string>
 
-#include "bytewrist/config_loader.hpp"
+#include "bytewrist/config/loader.hpp"
 
-namespace bytewrist {
+namespace bytewrist::config {
 namespace {
 
 // A complete, valid configuration; each test breaks one thing in it.
@@ -507,4 +507,4 @@ TEST(ConfigValidation, ChecksAConfigBuiltInCode) {
 }
 
 }  // namespace
-}  // namespace bytewrist
+}  // namespace bytewrist::config

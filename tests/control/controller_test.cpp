@@ -1,41 +1,40 @@
-#include "bytewrist/controller.hpp"
+#include "bytewrist/control/controller.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-namespace bytewrist {
+namespace bytewrist::control {
 namespace {
 
 constexpr double kDt = 0.002;
 
-Config make_config() {
-  Config config;
+ControllerSettings make_settings() {
+  ControllerSettings settings;
   for (int i = 0; i < 3; ++i) {
-    config.motors[i].id = i + 1;
-    config.motors[i].kp = 20.0 + i;
-    config.motors[i].kd = 0.4 + 0.1 * i;
+    settings.motors[i].kp = 20.0 + i;
+    settings.motors[i].kd = 0.4 + 0.1 * i;
   }
-  return config;
+  return settings;
 }
 
 // The motor positions the nested default mapping gives for a pose.
 Eigen::Vector3d motors_at(const Eigen::Vector3d& rpy) {
-  const auto kinematics = Kinematics::create(Geometry{}, 0.05);
+  const auto kinematics = kinematics::Kinematics::create(kinematics::Geometry{}, 0.05);
   const auto ik = kinematics->inverse(rpy);
-  return ActuationMap::nested().motor_from_theta(ik->theta);
+  return kinematics::ActuationMap::nested().motor_from_theta(ik->theta);
 }
 
 Controller started_at(const Eigen::Vector3d& rpy) {
-  auto controller = *Controller::create(make_config());
+  auto controller = *Controller::create(make_settings());
   EXPECT_TRUE(controller.measure(motors_at(rpy)));
   EXPECT_TRUE(controller.start_from_measured());
   return controller;
 }
 
 TEST(Controller, MeasuresThePoseOfTheMotorPositions) {
-  auto controller = *Controller::create(make_config());
+  auto controller = *Controller::create(make_settings());
   const auto pose = controller.measure(motors_at(Eigen::Vector3d(0.3, -0.2, 0.4)));
   ASSERT_TRUE(pose);
   EXPECT_LT((pose->fk.rpy - Eigen::Vector3d(0.3, -0.2, 0.4)).norm(), 1e-9);
@@ -63,7 +62,7 @@ TEST(Controller, HoldsTheMeasuredPoseExactlyWhenTheTargetIsThere) {
 }
 
 TEST(Controller, RefusesToStartWithoutAMeasurement) {
-  auto controller = *Controller::create(make_config());
+  auto controller = *Controller::create(make_settings());
   EXPECT_FALSE(controller.start_from_measured());
 }
 
@@ -120,19 +119,19 @@ TEST(Controller, CrossingYawPiDoesNotSpinMotorOne) {
 }
 
 TEST(Controller, RefusesAMeasuredPoseOutsideTheWorkspace) {
-  auto controller = *Controller::create(make_config());
+  auto controller = *Controller::create(make_settings());
   const auto pose = controller.measure(motors_at(Eigen::Vector3d(0.77, 0.0, 0.0)));
   ASSERT_FALSE(pose);
   EXPECT_EQ(pose.error().code, PlausibilityErrc::kOutsideWorkspace);
 }
 
 TEST(Controller, RefusesMotorPositionsThatGiveNoPose) {
-  auto controller = *Controller::create(make_config());
+  auto controller = *Controller::create(make_settings());
   EXPECT_FALSE(controller.measure(Eigen::Vector3d(0.0, 2.5, -2.5)));
 }
 
 TEST(Controller, RefusesNonFiniteMotorPositions) {
-  auto controller = *Controller::create(make_config());
+  auto controller = *Controller::create(make_settings());
   EXPECT_FALSE(controller.measure(Eigen::Vector3d(std::nan(""), 0.0, 0.0)));
 }
 
@@ -150,12 +149,12 @@ TEST(Controller, DampingCommandHasNoStiffnessAndTheConfiguredDamping) {
 }
 
 TEST(Controller, RejectsAnUnknownMotorModel) {
-  Config config = make_config();
-  config.motors[1].model = "RS99";
-  const auto controller = Controller::create(config);
+  ControllerSettings settings = make_settings();
+  settings.motors[1].model = "RS99";
+  const auto controller = Controller::create(settings);
   ASSERT_FALSE(controller);
   EXPECT_NE(controller.error().message.find("motors[1].model"), std::string::npos);
 }
 
 }  // namespace
-}  // namespace bytewrist
+}  // namespace bytewrist::control

@@ -1,8 +1,8 @@
-#include "bytewrist/daemon_state.hpp"
+#include "bytewrist/control/daemon_state.hpp"
 
 #include <gtest/gtest.h>
 
-namespace bytewrist {
+namespace bytewrist::control {
 namespace {
 
 TEST(DaemonState, AcceptsEnableOnlyWhenReady) {
@@ -53,4 +53,4 @@ TEST(DaemonState, AcceptsShutdownFromEveryOtherState) {
 }
 
 }  // namespace
-}  // namespace bytewrist
+}  // namespace bytewrist::control

@@ -1,12 +1,12 @@
-#include "bytewrist/fault_policy.hpp"
+#include "bytewrist/control/fault_policy.hpp"
 
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "bytewrist/robstride_faults.hpp"
+#include "bytewrist/robstride/faults.hpp"
 
-namespace bytewrist {
+namespace bytewrist::control {
 namespace {
 
 constexpr std::int64_t kMs = 1'000'000;
@@ -174,4 +174,4 @@ TEST(FaultReason, DescribesTheMotorAndNamesItsFaultBits) {
 }
 
 }  // namespace
-}  // namespace bytewrist
+}  // namespace bytewrist::control

@@ -1,4 +1,4 @@
-#include "bytewrist/shaping.hpp"
+#include "bytewrist/control/shaping.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,11 +6,11 @@
 #include <limits>
 #include <numbers>
 
-namespace bytewrist {
+namespace bytewrist::control {
 namespace {
 
-Workspace make_workspace() {
-  return *Workspace::create(0.7, 0.02);
+kinematics::Workspace make_workspace() {
+  return *kinematics::Workspace::create(0.7, 0.02);
 }
 
 TEST(ClampSetpoint, LeavesASetpointInsideTheWorkspaceUnchanged) {
@@ -150,4 +150,4 @@ TEST(SetpointShaper, StoppingPoseIsWhereBrakingComesToRest) {
 }
 
 }  // namespace
-}  // namespace bytewrist
+}  // namespace bytewrist::control

@@ -1,23 +1,23 @@
-#include "bytewrist/startup.hpp"
+#include "bytewrist/daemon/startup.hpp"
 
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <thread>
 
-#include "bytewrist/robstride_faults.hpp"
-#include "daemon/fake_motors.hpp"
-#include "daemon/loop_rig.hpp"
+#include "bytewrist/robstride/faults.hpp"
+#include "loop/fake_motors.hpp"
+#include "loop/loop_rig.hpp"
 
-namespace bytewrist {
+namespace bytewrist::daemon {
 namespace {
 
 // The fake drives answer on their own thread while start-up waits for them.
 struct StartupRig {
   StartupRig()
-      : config(testing::rig_config()),
+      : config(loop::testing::rig_config()),
         pair(can::SocketPair::create().value()),
-        controller(*Controller::create(config)),
+        controller(*control::Controller::create(config::controller_settings(config))),
         motors(pair.peer, config) {
     config.timeouts.startup = 0.2;
   }
@@ -36,10 +36,10 @@ struct StartupRig {
     if (thread.joinable()) thread.join();
   }
 
-  Config config;
+  config::Config config;
   can::SocketPair pair;
-  Controller controller;
-  testing::FakeMotors motors;
+  control::Controller controller;
+  loop::testing::FakeMotors motors;
   std::vector<CanFrame> sent;  // read only after stop()
   std::atomic<bool> done{false};
   std::thread thread;
@@ -66,7 +66,7 @@ TEST(StartUp, WritesOperationControlAndTheCanTimeoutToEveryMotorWhileStopped) {
   for (int motor = 1; motor <= 3; ++motor) {
     bool stopped = false, run_mode = false, can_timeout = false;
     for (const CanFrame& f : rig.sent) {
-      const auto m = testing::decode_request_of(f, motor);
+      const auto m = loop::testing::decode_request_of(f, motor);
       if (!m) continue;
       if (std::holds_alternative<robstride::Stop>(*m)) stopped = true;
       if (const auto* w = std::get_if<robstride::WriteParam>(&*m)) {
@@ -107,8 +107,8 @@ TEST(StartUp, RefusesAMotorReportingFaults) {
 TEST(StartUp, RefusesAnImplausibleMeasuredPose) {
   StartupRig rig;
   // Motor positions of a reachable pose tilted 0.77 rad: beyond the limit (and its tolerance).
-  const auto kinematics = Kinematics::create(Geometry{}, 0.05);
-  const Eigen::Vector3d motor = ActuationMap::nested().motor_from_theta(
+  const auto kinematics = kinematics::Kinematics::create(kinematics::Geometry{}, 0.05);
+  const Eigen::Vector3d motor = kinematics::ActuationMap::nested().motor_from_theta(
       kinematics->inverse(Eigen::Vector3d(0.77, 0, 0))->theta);
   rig.motors.position = {motor[0], motor[1], motor[2]};
   rig.start();
@@ -126,4 +126,4 @@ TEST(StartUp, ConvertsTheCanTimeoutToFiftyMicrosecondTicks) {
 }
 
 }  // namespace
-}  // namespace bytewrist
+}  // namespace bytewrist::daemon

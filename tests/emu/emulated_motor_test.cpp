@@ -1,11 +1,11 @@
 // The emulated drive, frame by frame through the shared codec, on a fake timeline (no bus, no
 // clock).
-#include "emulated_motor.hpp"
+#include "bytewrist/emu/emulated_motor.hpp"
 
 #include <gtest/gtest.h>
 
-#include "bytewrist/robstride_faults.hpp"
-#include "bytewrist/robstride_protocol.hpp"
+#include "bytewrist/robstride/faults.hpp"
+#include "bytewrist/robstride/protocol.hpp"
 
 namespace bytewrist::emu {
 namespace {

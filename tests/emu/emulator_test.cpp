@@ -1,9 +1,9 @@
 // The set of motors on one bus and its queue of frames to send.
-#include "emulator.hpp"
+#include "bytewrist/emu/emulator.hpp"
 
 #include <gtest/gtest.h>
 
-#include "bytewrist/robstride_protocol.hpp"
+#include "bytewrist/robstride/protocol.hpp"
 
 namespace bytewrist::emu {
 namespace {

@@ -1,4 +1,4 @@
-#include "fault_injection.hpp"
+#include "bytewrist/emu/fault_injection.hpp"
 
 #include <gtest/gtest.h>
 

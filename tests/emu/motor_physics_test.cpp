@@ -1,4 +1,4 @@
-#include "motor_physics.hpp"
+#include "bytewrist/emu/motor_physics.hpp"
 
 #include <gtest/gtest.h>
 

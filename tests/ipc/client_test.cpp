@@ -3,11 +3,11 @@
 
 #include <filesystem>
 
-#include "bytewrist/client.hpp"
-#include "bytewrist/ipc_server.hpp"
+#include "bytewrist/ipc/client.hpp"
+#include "bytewrist/ipc/server.hpp"
 #include "ipc/test_socket.hpp"
 
-namespace bytewrist {
+namespace bytewrist::ipc {
 namespace {
 
 using ipc::testing_support::FakeDaemon;
@@ -131,4 +131,4 @@ TEST_F(ClientTest, ReportsUnreachableWhenNoReplyComesInTime) {
 }
 
 }  // namespace
-}  // namespace bytewrist
+}  // namespace bytewrist::ipc

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "bytewrist/ipc_request.hpp"
+#include "bytewrist/ipc/request.hpp"
 
 namespace bytewrist::ipc {
 namespace {

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <memory>
 
-#include "bytewrist/ipc_server.hpp"
+#include "bytewrist/ipc/server.hpp"
 #include "ipc/test_socket.hpp"
 
 namespace bytewrist::ipc {

@@ -3,8 +3,8 @@
 
 #include <algorithm>
 
-#include "bytewrist/ipc_status.hpp"
-#include "bytewrist/ipc_status_csv.hpp"
+#include "bytewrist/ipc/status.hpp"
+#include "bytewrist/ipc/status_csv.hpp"
 
 namespace bytewrist::ipc {
 namespace {

@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <type_traits>
 
-#include "bytewrist/ipc_reply.hpp"
-#include "bytewrist/ipc_status.hpp"
+#include "bytewrist/ipc/reply.hpp"
+#include "bytewrist/ipc/status.hpp"
 
 namespace bytewrist::ipc {
 namespace {

@@ -16,7 +16,7 @@
 #include <thread>
 #include <vector>
 
-#include "bytewrist/ipc_server.hpp"
+#include "bytewrist/ipc/server.hpp"
 
 namespace bytewrist::ipc::testing_support {
 

@@ -4,10 +4,10 @@
 #include <limits>
 #include <random>
 
-#include "bytewrist/actuation.hpp"
-#include "bytewrist/kinematics.hpp"
+#include "bytewrist/kinematics/actuation.hpp"
+#include "bytewrist/kinematics/kinematics.hpp"
 
-namespace bytewrist {
+namespace bytewrist::kinematics {
 namespace {
 
 Eigen::Vector3d random_vector(std::mt19937_64& rng) {
@@ -107,4 +107,4 @@ TEST(Actuation, RejectsANonFiniteOffsetOrMatrixEntry) {
 }
 
 }  // namespace
-}  // namespace bytewrist
+}  // namespace bytewrist::kinematics

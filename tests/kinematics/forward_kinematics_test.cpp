@@ -7,11 +7,11 @@
 #include <limits>
 #include <numbers>
 
-#include "bytewrist/kinematics.hpp"
-#include "bytewrist/orientation.hpp"
+#include "bytewrist/kinematics/kinematics.hpp"
+#include "bytewrist/kinematics/orientation.hpp"
 #include "kinematics/table1.hpp"
 
-namespace bytewrist {
+namespace bytewrist::kinematics {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -104,4 +104,4 @@ TEST(ForwardKinematics, FailsWithATypedErrorWhenTheLinkagesCannotBeAssembled) {
 }
 
 }  // namespace
-}  // namespace bytewrist
+}  // namespace bytewrist::kinematics

@@ -3,10 +3,10 @@
 
 #include <limits>
 
-#include "bytewrist/geometry_validation.hpp"
-#include "bytewrist/kinematics.hpp"
+#include "bytewrist/kinematics/geometry_validation.hpp"
+#include "bytewrist/kinematics/kinematics.hpp"
 
-namespace bytewrist {
+namespace bytewrist::kinematics {
 namespace {
 
 TEST(GeometryValidation, AcceptsTable1) {
@@ -68,4 +68,4 @@ TEST(GeometryValidation, KinematicsCannotBeBuiltFromABadGeometry) {
 }
 
 }  // namespace
-}  // namespace bytewrist
+}  // namespace bytewrist::kinematics

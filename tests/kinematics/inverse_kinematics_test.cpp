@@ -5,11 +5,11 @@
 #include <limits>
 #include <numbers>
 
-#include "bytewrist/kinematics.hpp"
-#include "bytewrist/orientation.hpp"
+#include "bytewrist/kinematics/kinematics.hpp"
+#include "bytewrist/kinematics/orientation.hpp"
 #include "kinematics/table1.hpp"
 
-namespace bytewrist {
+namespace bytewrist::kinematics {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -83,4 +83,4 @@ TEST(InverseKinematics, MatrixAndRpyFormsAgree) {
 }
 
 }  // namespace
-}  // namespace bytewrist
+}  // namespace bytewrist::kinematics

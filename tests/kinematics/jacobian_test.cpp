@@ -7,11 +7,11 @@
 #include <numbers>
 #include <random>
 
-#include "bytewrist/kinematics.hpp"
-#include "bytewrist/orientation.hpp"
+#include "bytewrist/kinematics/kinematics.hpp"
+#include "bytewrist/kinematics/orientation.hpp"
 #include "kinematics/table1.hpp"
 
-namespace bytewrist {
+namespace bytewrist::kinematics {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -136,4 +136,4 @@ TEST(Jacobian, ReportsASingularLegInsteadOfDividingByZero) {
 }
 
 }  // namespace
-}  // namespace bytewrist
+}  // namespace bytewrist::kinematics

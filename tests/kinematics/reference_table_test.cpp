@@ -1,10 +1,10 @@
 // The reference values of spec/kinematics.md, to 1e-9.
 #include <gtest/gtest.h>
 
-#include "bytewrist/kinematics.hpp"
+#include "bytewrist/kinematics/kinematics.hpp"
 #include "kinematics/table1.hpp"
 
-namespace bytewrist {
+namespace bytewrist::kinematics {
 namespace {
 
 struct Reference {
@@ -54,4 +54,4 @@ TEST_P(ReferenceTable, ForwardKinematicsMatchesTheTable) {
 INSTANTIATE_TEST_SUITE_P(Spec, ReferenceTable, ::testing::ValuesIn(kReferences));
 
 }  // namespace
-}  // namespace bytewrist
+}  // namespace bytewrist::kinematics

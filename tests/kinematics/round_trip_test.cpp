@@ -6,11 +6,11 @@
 #include <random>
 #include <vector>
 
-#include "bytewrist/kinematics.hpp"
-#include "bytewrist/workspace.hpp"
+#include "bytewrist/kinematics/kinematics.hpp"
+#include "bytewrist/kinematics/workspace.hpp"
 #include "kinematics/table1.hpp"
 
-namespace bytewrist {
+namespace bytewrist::kinematics {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -107,4 +107,4 @@ TEST(RoundTrip, ConditioningStaysAwayFromSingularityOverTheWorkspace) {
 }
 
 }  // namespace
-}  // namespace bytewrist
+}  // namespace bytewrist::kinematics

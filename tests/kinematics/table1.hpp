@@ -3,13 +3,13 @@
 
 #include <gtest/gtest.h>
 
-#include "bytewrist/kinematics.hpp"
+#include "bytewrist/kinematics/kinematics.hpp"
 
-namespace bytewrist::test {
+namespace bytewrist::kinematics::test {
 
 inline const Kinematics& table1() {
   static const Kinematics kinematics = *Kinematics::create(Geometry{});
   return kinematics;
 }
 
-}  // namespace bytewrist::test
+}  // namespace bytewrist::kinematics::test

@@ -6,9 +6,9 @@
 #include <numbers>
 #include <random>
 
-#include "bytewrist/workspace.hpp"
+#include "bytewrist/kinematics/workspace.hpp"
 
-namespace bytewrist {
+namespace bytewrist::kinematics {
 namespace {
 
 TEST(Workspace, ContainsATiltStrictlyInsideTheRadius) {
@@ -70,4 +70,4 @@ TEST(Workspace, RejectsInvalidLimits) {
 }
 
 }  // namespace
-}  // namespace bytewrist
+}  // namespace bytewrist::kinematics

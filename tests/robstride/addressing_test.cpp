@@ -4,7 +4,7 @@
 
 #include <array>
 
-#include "bytewrist/robstride_protocol.hpp"
+#include "bytewrist/robstride/protocol.hpp"
 #include "robstride/frames.hpp"
 
 namespace bytewrist::robstride {

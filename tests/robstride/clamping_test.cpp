@@ -4,7 +4,7 @@
 
 #include <limits>
 
-#include "bytewrist/robstride_protocol.hpp"
+#include "bytewrist/robstride/protocol.hpp"
 #include "robstride/frames.hpp"
 
 namespace bytewrist::robstride {

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "bytewrist/robstride_faults.hpp"
-#include "bytewrist/robstride_protocol.hpp"
+#include "bytewrist/robstride/faults.hpp"
+#include "bytewrist/robstride/protocol.hpp"
 #include "robstride/frames.hpp"
 
 namespace bytewrist::robstride {

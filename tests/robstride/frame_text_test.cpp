@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "bytewrist/robstride_frame_text.hpp"
+#include "bytewrist/robstride/frame_text.hpp"
 #include "robstride/frames.hpp"
 
 namespace bytewrist::robstride {

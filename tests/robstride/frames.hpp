@@ -6,9 +6,9 @@
 #include <ostream>
 #include <string_view>
 
-#include "bytewrist/can_frame.hpp"
-#include "bytewrist/robstride_frame_text.hpp"
-#include "bytewrist/robstride_models.hpp"
+#include "bytewrist/base/can_frame.hpp"
+#include "bytewrist/robstride/frame_text.hpp"
+#include "bytewrist/robstride/models.hpp"
 
 namespace bytewrist {
 

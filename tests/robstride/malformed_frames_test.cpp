@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "bytewrist/robstride_protocol.hpp"
+#include "bytewrist/robstride/protocol.hpp"
 #include "robstride/frames.hpp"
 
 namespace bytewrist::robstride {

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "bytewrist/robstride_models.hpp"
+#include "bytewrist/robstride/models.hpp"
 
 namespace bytewrist::robstride {
 namespace {

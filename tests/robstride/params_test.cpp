@@ -3,8 +3,8 @@
 #include <cmath>
 #include <limits>
 
-#include "bytewrist/robstride_params.hpp"
-#include "bytewrist/robstride_protocol.hpp"
+#include "bytewrist/robstride/params.hpp"
+#include "bytewrist/robstride/protocol.hpp"
 #include "robstride/frames.hpp"
 
 namespace bytewrist::robstride {

@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "bytewrist/robstride_faults.hpp"
-#include "bytewrist/robstride_protocol.hpp"
+#include "bytewrist/robstride/faults.hpp"
+#include "bytewrist/robstride/protocol.hpp"
 
 namespace bytewrist::robstride {
 namespace {

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <limits>
 
-#include "bytewrist/robstride_models.hpp"
-#include "bytewrist/robstride_scaling.hpp"
+#include "bytewrist/robstride/models.hpp"
+#include "bytewrist/robstride/scaling.hpp"
 
 namespace bytewrist::robstride {
 namespace {

@@ -3,8 +3,8 @@
 
 #include <string>
 
-#include "bytewrist/robstride_faults.hpp"
-#include "bytewrist/robstride_protocol.hpp"
+#include "bytewrist/robstride/faults.hpp"
+#include "bytewrist/robstride/protocol.hpp"
 #include "robstride/frames.hpp"
 
 namespace bytewrist::robstride {

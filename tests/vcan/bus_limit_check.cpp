@@ -17,12 +17,12 @@
 #include <string>
 #include <variant>
 
-#include "bytewrist/config_actuation.hpp"
-#include "bytewrist/config_loader.hpp"
-#include "bytewrist/kinematics.hpp"
-#include "bytewrist/robstride_frame_text.hpp"
-#include "bytewrist/robstride_models.hpp"
-#include "bytewrist/robstride_protocol.hpp"
+#include "bytewrist/config/controller_settings.hpp"
+#include "bytewrist/config/loader.hpp"
+#include "bytewrist/kinematics/kinematics.hpp"
+#include "bytewrist/robstride/frame_text.hpp"
+#include "bytewrist/robstride/models.hpp"
+#include "bytewrist/robstride/protocol.hpp"
 
 using namespace bytewrist;
 
@@ -31,19 +31,19 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: bus_limit_check CONFIG CANDUMP_LOG RADIUS\n");
     return 2;
   }
-  auto config = load_config_file(argv[1]);
+  auto config = config::load_config_file(argv[1]);
   if (!config) {
     std::fprintf(stderr, "%s: %s\n", config.error().key.c_str(), config.error().message.c_str());
     return 2;
   }
   const double radius = std::stod(argv[3]);
-  auto kinematics = Kinematics::create(config->geometry, config->geometry_tolerance);
+  auto kinematics = kinematics::Kinematics::create(config->geometry, config->geometry_tolerance);
   std::array<robstride::BusMotor, 3> motors{};
   for (int i = 0; i < 3; ++i) {
     motors[i].id = static_cast<robstride::MotorId>(config->motors[i].id);
     motors[i].ranges = *robstride::find_model(config->motors[i].model);
   }
-  auto actuation = actuation_of(*config);
+  auto actuation = config::actuation_of(*config);
   if (!kinematics || !actuation) {
     std::fprintf(stderr, "the config's geometry or actuation does not build\n");
     return 2;
@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   }
 
   std::array<std::optional<double>, 3> commanded{};
-  std::optional<FkSolution> previous;
+  std::optional<kinematics::FkSolution> previous;
   long checked = 0;
   const double burst_gap = 0.5 / config->loop.rate_hz;
   double last_stamp = -1.0;

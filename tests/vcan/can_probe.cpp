@@ -9,9 +9,10 @@
 #include <cstdlib>
 #include <string>
 
-#include "bytewrist/socketcan_bus.hpp"
+#include "bytewrist/can/socketcan_bus.hpp"
 
 using namespace bytewrist::can;
+using bytewrist::MonotonicClock;
 
 namespace {
 volatile sig_atomic_t stop_requested = 0;

@@ -14,17 +14,17 @@
 #include <string>
 #include <vector>
 
-#include "bytewrist/config_loader.hpp"
-#include "bytewrist/robstride_frame_text.hpp"
-#include "bytewrist/robstride_models.hpp"
-#include "bytewrist/rt_setup.hpp"
-#include "bytewrist/socketcan_bus.hpp"
-#include "emulator.hpp"
+#include "bytewrist/can/socketcan_bus.hpp"
+#include "bytewrist/config/loader.hpp"
+#include "bytewrist/emu/emulator.hpp"
+#include "bytewrist/robstride/frame_text.hpp"
+#include "bytewrist/robstride/models.hpp"
+#include "bytewrist/rt/setup.hpp"
 
 namespace {
 
-using bytewrist::can::MonotonicClock;
-using bytewrist::can::MonotonicTime;
+using bytewrist::MonotonicClock;
+using bytewrist::MonotonicTime;
 namespace emu = bytewrist::emu;
 
 volatile sig_atomic_t stop_requested = 0;
@@ -118,13 +118,14 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(logger);
   spdlog::set_level(spdlog::level::from_str(log_level));
 
-  auto config = bytewrist::load_config_file(config_path);
+  auto config = bytewrist::config::load_config_file(config_path);
   if (!config) {
     spdlog::error("{}: {}", config_path, config.error().what());
     return 78;
   }
   if (iface.empty()) iface = config->can.interface;
-  for (const std::string& warning : bytewrist::apply_rt_setup({rt_priority, -1, false}).warnings)
+  for (const std::string& warning :
+       bytewrist::rt::apply_rt_setup({rt_priority, -1, false}).warnings)
     spdlog::warn("{}", warning);
 
   const MonotonicTime start = MonotonicClock::now();

@@ -12,18 +12,17 @@
 #include <string>
 #include <thread>
 
-#include "bytewrist/config_loader.hpp"
-#include "bytewrist/robstride_faults.hpp"
-#include "bytewrist/robstride_models.hpp"
-#include "bytewrist/robstride_protocol.hpp"
-#include "bytewrist/socketcan_bus.hpp"
+#include "bytewrist/can/socketcan_bus.hpp"
+#include "bytewrist/config/loader.hpp"
+#include "bytewrist/robstride/faults.hpp"
+#include "bytewrist/robstride/models.hpp"
+#include "bytewrist/robstride/protocol.hpp"
 #include "verbs.hpp"
 
 namespace bytewrist::ctl {
 namespace {
 
 namespace rs = robstride;
-using can::MonotonicClock;
 using std::chrono::milliseconds;
 
 struct BusOptions {
@@ -53,7 +52,7 @@ rs::HostId host_id(const BusOptions& options, const CommonOptions& common) {
     }
     return static_cast<rs::HostId>(value);
   }
-  auto config = load_config_file(common.config_path);
+  auto config = config::load_config_file(common.config_path);
   if (!config) throw VerbError(kExitConfig, common.config_path + ": " + config.error().what());
   return static_cast<rs::HostId>(config->can.host_id);
 }
@@ -104,7 +103,7 @@ int run_scan(const BusOptions& options, const CommonOptions& common, int pace_ms
   const rs::ModelRanges ranges = *rs::find_model("RS05");  // type 0 carries no scaled values
   std::map<int, rs::DeviceUid> found;
 
-  const auto collect_until = [&](can::MonotonicTime deadline) {
+  const auto collect_until = [&](MonotonicTime deadline) {
     for (;;) {
       auto received = bus.receive(deadline);
       if (!received) {
@@ -152,7 +151,7 @@ bool confirmed(int id) {
 // The model of motor `id`: --model if given, else the config's model of that motor, else RS05.
 std::string model_of(int id, const std::string& given, const CommonOptions& common) {
   if (!given.empty()) return given;
-  if (auto config = load_config_file(common.config_path)) {
+  if (auto config = config::load_config_file(common.config_path)) {
     for (const auto& motor : config->motors) {
       if (motor.id == id) return motor.model;
     }

@@ -3,7 +3,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "bytewrist/config_loader.hpp"
+#include "bytewrist/config/loader.hpp"
 #include "verbs.hpp"
 
 namespace bytewrist::ctl {
@@ -16,7 +16,7 @@ void add_config_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run)
   check->add_flag("--json", common.json, "print one JSON object instead of text");
   check->callback([&common, run, file] {
     run([&common, file] {
-      const auto config = load_config_file(*file);
+      const auto config = config::load_config_file(*file);
       if (common.json) {
         nlohmann::json out{{"file", *file}, {"ok", config.has_value()}};
         if (!config) {

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "bytewrist/config_loader.hpp"
-#include "bytewrist/robstride_faults.hpp"
-#include "bytewrist/robstride_frame_text.hpp"
-#include "bytewrist/robstride_protocol.hpp"
+#include "bytewrist/config/loader.hpp"
+#include "bytewrist/robstride/faults.hpp"
+#include "bytewrist/robstride/frame_text.hpp"
+#include "bytewrist/robstride/protocol.hpp"
 #include "verbs.hpp"
 
 namespace bytewrist::ctl {
@@ -263,9 +263,9 @@ void decode_text(std::string_view text, Parse parse, const ModelChoice& models, 
 ModelChoice choose_models(const std::string& model, const std::string& config_path) {
   ModelChoice choice;
   if (!config_path.empty()) {
-    const auto config = load_config_file(config_path);
+    const auto config = config::load_config_file(config_path);
     if (!config) throw VerbError(kExitConfig, config_path + ": " + config.error().what());
-    for (const MotorConfig& motor : config->motors) {
+    for (const config::MotorConfig& motor : config->motors) {
       const auto ranges = rs::find_model(motor.model);
       if (ranges) choice.per_motor[static_cast<rs::MotorId>(motor.id)] = *ranges;
     }

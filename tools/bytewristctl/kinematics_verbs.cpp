@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "bytewrist/actuation.hpp"
-#include "bytewrist/config_actuation.hpp"
-#include "bytewrist/config_loader.hpp"
-#include "bytewrist/kinematics.hpp"
-#include "bytewrist/workspace.hpp"
+#include "bytewrist/config/controller_settings.hpp"
+#include "bytewrist/config/loader.hpp"
+#include "bytewrist/kinematics/actuation.hpp"
+#include "bytewrist/kinematics/kinematics.hpp"
+#include "bytewrist/kinematics/workspace.hpp"
 #include "verbs.hpp"
 
 namespace bytewrist::ctl {
@@ -22,20 +22,21 @@ using Json = nlohmann::ordered_json;
 
 // What the verbs need from a config, each part validated by the core that uses it.
 struct Model {
-  Kinematics kinematics;
-  ActuationMap actuation;
-  Workspace workspace;
+  kinematics::Kinematics kinematics;
+  kinematics::ActuationMap actuation;
+  kinematics::Workspace workspace;
 };
 
 Model load_model(const std::string& path) {
-  const auto config = load_config_file(path);
+  const auto config = config::load_config_file(path);
   if (!config) throw VerbError(kExitConfig, path + ": " + config.error().what());
-  auto kinematics = Kinematics::create(config->geometry, config->geometry_tolerance);
+  auto kinematics = kinematics::Kinematics::create(config->geometry, config->geometry_tolerance);
   if (!kinematics)
     throw VerbError(kExitConfig, path + ": geometry: " + kinematics.error().message());
-  auto actuation = actuation_of(*config);
+  auto actuation = config::actuation_of(*config);
   if (!actuation) throw VerbError(kExitConfig, path + ": " + actuation.error().message());
-  auto workspace = Workspace::create(config->workspace.radius, config->workspace.margin);
+  auto workspace =
+      kinematics::Workspace::create(config->workspace.radius, config->workspace.margin);
   if (!workspace) throw VerbError(kExitConfig, path + ": " + workspace.error().message());
   return Model{*kinematics, *actuation, *workspace};
 }
@@ -68,7 +69,7 @@ Eigen::Vector3d vector_of(const std::vector<double>& values) {
   return {values.at(0), values.at(1), values.at(2)};
 }
 
-[[noreturn]] void fail(const KinematicsError& error) {
+[[noreturn]] void fail(const kinematics::KinematicsError& error) {
   throw VerbError(kExitError, error.message());
 }
 

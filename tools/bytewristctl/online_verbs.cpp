@@ -12,9 +12,9 @@
 #include <numbers>
 #include <thread>
 
-#include "bytewrist/client.hpp"
-#include "bytewrist/config_loader.hpp"
-#include "bytewrist/ipc_status_csv.hpp"
+#include "bytewrist/config/loader.hpp"
+#include "bytewrist/ipc/client.hpp"
+#include "bytewrist/ipc/status_csv.hpp"
 #include "verbs.hpp"
 
 namespace bytewrist::ctl {
@@ -26,27 +26,27 @@ struct OnlineOptions {
   std::string socket;  // "" = ipc.socket of --config
 };
 
-[[noreturn]] void throw_client_error(const ClientError& error) {
+[[noreturn]] void throw_client_error(const ipc::ClientError& error) {
   switch (error.kind) {
-    case ClientError::Kind::unreachable:
+    case ipc::ClientError::Kind::unreachable:
       throw VerbError(kExitUnreachable, error.message);
-    case ClientError::Kind::refused:
+    case ipc::ClientError::Kind::refused:
       throw VerbError(kExitRefused, "refused: " + error.message);
-    case ClientError::Kind::protocol:
+    case ipc::ClientError::Kind::protocol:
       break;
   }
   throw VerbError(kExitError, "bad reply from the daemon: " + error.message);
 }
 
 template <class T>
-T or_throw(Expected<T, ClientError> result) {
+T or_throw(Expected<T, ipc::ClientError> result) {
   if (!result) throw_client_error(result.error());
   return std::move(*result);
 }
 
 std::string socket_path(const CommonOptions& common, const OnlineOptions& online) {
   if (!online.socket.empty()) return online.socket;
-  const auto config = load_config_file(common.config_path);
+  const auto config = config::load_config_file(common.config_path);
   if (!config) {
     throw VerbError(kExitConfig,
                     common.config_path + ": " + config.error().what() + " (or give --socket PATH)");
@@ -54,8 +54,8 @@ std::string socket_path(const CommonOptions& common, const OnlineOptions& online
   return config->ipc.socket;
 }
 
-Client connect(const CommonOptions& common, const OnlineOptions& online) {
-  return or_throw(Client::connect(socket_path(common, online)));
+ipc::Client connect(const CommonOptions& common, const OnlineOptions& online) {
+  return or_throw(ipc::Client::connect(socket_path(common, online)));
 }
 
 std::string triple(const json& values) {
@@ -138,7 +138,7 @@ double loop_rate_of(const json& status) {
 // Writes status rows to a CSV from its own subscription, until stop() or `duration_s` (> 0).
 class Recorder {
  public:
-  Recorder(const std::string& path, Client subscription)
+  Recorder(const std::string& path, ipc::Client subscription)
       : file_(path), subscription_(std::move(subscription)) {
     if (!file_) throw VerbError(kExitError, "cannot write " + path);
     file_ << ipc::status_csv_header() << "\n";
@@ -168,14 +168,14 @@ class Recorder {
   }
   void stop() { stopping_ = true; }
   std::size_t rows() const { return rows_; }
-  const std::optional<ClientError>& error() const { return error_; }
+  const std::optional<ipc::ClientError>& error() const { return error_; }
 
  private:
   std::ofstream file_;
-  Client subscription_;
+  ipc::Client subscription_;
   std::atomic<bool> stopping_{false};
   std::size_t rows_ = 0;
-  std::optional<ClientError> error_;
+  std::optional<ipc::ClientError> error_;
 };
 
 timespec to_timespec(std::int64_t ns) {
@@ -230,14 +230,14 @@ int run_circle(const CommonOptions& common, const OnlineOptions& online, const C
                     "Hz, approach >= 0 s");
   }
   const std::string path = socket_path(common, online);
-  Client control = or_throw(Client::connect(path));
+  ipc::Client control = or_throw(ipc::Client::connect(path));
   const json status = or_throw(control.status());
   const std::array<double, 3> start = current_target(status);
 
   std::unique_ptr<Recorder> recorder;
   std::thread recording;
   if (!c.record_path.empty()) {
-    Client subscription = or_throw(Client::connect(path));
+    ipc::Client subscription = or_throw(ipc::Client::connect(path));
     if (auto subscribed = subscription.subscribe(loop_rate_of(status)); !subscribed) {
       throw_client_error(subscribed.error());
     }
@@ -311,7 +311,7 @@ void add_online_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run)
   add_common(status, common, *online);
   status->callback([&common, online, run] {
     run([&common, online] {
-      Client client = connect(common, *online);
+      ipc::Client client = connect(common, *online);
       print_status(or_throw(client.status()), common.json);
       return 0;
     });
@@ -328,7 +328,7 @@ void add_online_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run)
       for (double value : *rpy) {
         if (!std::isfinite(value)) throw VerbError(kExitError, "set: angles must be finite");
       }
-      Client client = connect(common, *online);
+      ipc::Client client = connect(common, *online);
       const json reply = or_throw(client.set(*rpy));
       if (common.json) {
         std::printf("%s\n", reply.dump().c_str());
@@ -343,11 +343,11 @@ void add_online_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run)
   const struct {
     const char* name;
     const char* help;
-    Expected<json, ClientError> (Client::*call)();
+    Expected<json, ipc::ClientError> (ipc::Client::*call)();
   } simple[] = {
-      {"enable", "enable the motors (from the measured pose)", &Client::enable},
-      {"disable", "disable the motors", &Client::disable},
-      {"clear-fault", "clear a latched fault once its cause is gone", &Client::clear_fault},
+      {"enable", "enable the motors (from the measured pose)", &ipc::Client::enable},
+      {"disable", "disable the motors", &ipc::Client::disable},
+      {"clear-fault", "clear a latched fault once its cause is gone", &ipc::Client::clear_fault},
   };
   for (const auto& verb : simple) {
     auto* sub = app.add_subcommand(verb.name, verb.help);
@@ -356,7 +356,7 @@ void add_online_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run)
     const std::string name = verb.name;
     sub->callback([&common, online, run, call, name] {
       run([&common, online, call, name] {
-        Client client = connect(common, *online);
+        ipc::Client client = connect(common, *online);
         print_reply(or_throw((client.*call)()), common.json, name.c_str());
         return 0;
       });
@@ -371,7 +371,7 @@ void add_online_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run)
   watch->add_option("--count", *watch_count, "stop after this many lines (0 = until interrupted)");
   watch->callback([&common, online, watch_hz, watch_count, run] {
     run([&common, online, watch_hz, watch_count] {
-      Client client = connect(common, *online);
+      ipc::Client client = connect(common, *online);
       if (auto subscribed = client.subscribe(*watch_hz); !subscribed) {
         throw_client_error(subscribed.error());
       }
@@ -405,7 +405,7 @@ void add_online_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run)
   record->callback([&common, online, duration, record_path, run] {
     run([&common, online, duration, record_path] {
       if (!(*duration > 0)) throw VerbError(kExitError, "record: --duration must be positive");
-      Client client = connect(common, *online);
+      ipc::Client client = connect(common, *online);
       const json status = or_throw(client.status());
       if (auto subscribed = client.subscribe(loop_rate_of(status)); !subscribed) {
         throw_client_error(subscribed.error());

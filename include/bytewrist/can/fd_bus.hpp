@@ -1,0 +1,45 @@
+// The code every CanBus implementation shares: non-blocking read and write of Linux `struct
+// can_frame` records on a file descriptor, waiting with ppoll up to an absolute monotonic deadline,
+// error frames turned into bus state, errno turned into typed results, counters. SocketCanBus (a
+// CAN_RAW socket) and SocketPairBus (the unit-test double) differ only in how the descriptor is
+// opened and how they tell whether the link is back up.
+#pragma once
+
+#include "bytewrist/can/bus.hpp"
+
+namespace bytewrist::can {
+
+class FdCanBus : public CanBus {
+ public:
+  FdCanBus(const FdCanBus&) = delete;
+  FdCanBus& operator=(const FdCanBus&) = delete;
+  ~FdCanBus() override;
+
+  Status<SendError> send(const CanFrame& frame) override;
+  Expected<ReceivedFrame, ReceiveError> receive(MonotonicTime deadline) override;
+  int fd() const override { return fd_; }
+  BusState state() const override { return state_; }
+  const BusCounters& counters() const override { return counters_; }
+
+  // errno of the last failed read or write (0 if none), for messages.
+  int last_errno() const { return last_errno_; }
+
+ protected:
+  explicit FdCanBus(int fd);  // takes ownership of a non-blocking descriptor
+  FdCanBus(FdCanBus&& other) noexcept;
+
+  // Asked while the state is interface_down: is the link usable again? (No notification arrives
+  // when an interface comes back up, so the bus looks.)
+  virtual bool link_is_up() const = 0;
+
+ private:
+  void mark_interface_down(int error);
+  void recheck_link();
+
+  int fd_ = -1;
+  BusState state_ = BusState::ok;
+  BusCounters counters_;
+  int last_errno_ = 0;
+};
+
+}  // namespace bytewrist::can

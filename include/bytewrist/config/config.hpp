@@ -1,0 +1,87 @@
+// The validated configuration of one wrist: what config/bytewrist.yaml holds, after load_config()
+// has checked every key. Units: millimetres, radians, seconds unless a name says otherwise.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "bytewrist/kinematics/geometry.hpp"
+
+namespace bytewrist::config {
+
+struct MotorConfig {
+  int id = 0;                  // CAN ID, 0..127
+  std::string model = "RS05";  // RS00..RS06, EL05
+  int direction = 1;           // +1 or -1
+  double zero_offset = 0.0;    // motor position at the home pose (rad)
+  double kp = 0.0;             // operation-control gains (N·m/rad, N·m·s/rad)
+  double kd = 0.0;
+};
+
+struct CanConfig {
+  std::string interface = "vcan0";
+  int host_id = 0xFD;
+  int bitrate = 1000000;  // assumed bus rate, for the bus-load budget
+};
+
+struct WorkspaceConfig {
+  double radius = 0.7;   // hard limit: pitch^2 + roll^2 < radius^2
+  double margin = 0.02;  // setpoints are clamped to radius - margin
+};
+
+struct LimitsConfig {
+  double max_velocity = 3.0;       // orientation-space rate limit (rad/s)
+  double max_acceleration = 40.0;  // orientation-space acceleration limit (rad/s^2)
+};
+
+struct ControlConfig {
+  bool velocity_feedforward = true;  // send the shaped pose's rate as the motors' velocity target
+};
+
+struct LoopConfig {
+  double rate_hz = 500.0;
+  int rt_priority = 80;  // SCHED_FIFO priority; 0 = do not ask for real-time scheduling
+  int cpu = -1;          // CPU to pin the loop to; -1 = no affinity
+  bool lock_memory = true;
+};
+
+struct TimeoutsConfig {
+  double feedback = 0.02;  // a motor silent this long is a fault (s)
+  double setpoint_stale =
+      0.5;  // a setpoint older than this is reported stale; the pose is held (s)
+  double motor_can_timeout = 0.1;  // the motors' own canTimeout: a dead daemon stops them (s)
+  double startup = 0.5;            // how long start-up waits for each motor's answer (s)
+};
+
+struct IpcConfig {
+  std::string socket = "/run/bytewrist/bytewrist.sock";
+  unsigned mode = 0660;  // socket file mode
+  std::string group;     // socket file group; empty = the daemon's group
+  int max_clients = 64;
+};
+
+struct RecorderConfig {
+  std::string path = "/var/lib/bytewrist/flight-recorder.csv";  // written when a fault latches
+  double seconds = 5.0;
+};
+
+struct Config {
+  CanConfig can;
+  std::array<MotorConfig, 3> motors;  // stages 1, 2, 3 (nested: motor 2 rides on linkage 1, ...)
+  kinematics::Geometry geometry;
+  double geometry_tolerance = 0.05;  // allowed error of the eq. 1 design relations (mm)
+  std::array<std::array<double, 3>, 3> actuation{
+      {{1, 0, 0}, {-1, 1, 0}, {0, -1, 1}}};  // dq = M dtheta
+  WorkspaceConfig workspace;
+  LimitsConfig limits;
+  ControlConfig control;
+  LoopConfig loop;
+  TimeoutsConfig timeouts;
+  IpcConfig ipc;
+  RecorderConfig recorder;
+  std::string log_level = "info";
+  bool enable_on_start = false;
+};
+
+}  // namespace bytewrist::config

@@ -1,0 +1,124 @@
+// The controller cycle, pure (no I/O, no clocks: dt comes in): from the newest target orientation
+// to the three operation-control commands, and from measured motor positions to the measured pose.
+//   target ─clamp─► shaper (rate/acceleration limits) ─► IK (multi-turn, near the last theta)
+//          ─► velocity feed-forward θ̇ = B⁻¹·A·ω ─► actuation map ─► per-motor command (Kp, Kd)
+//          ─► last guard (finite, inside the workspace limit, inside the motor's encodable range).
+// Nothing leaves step() unless it passed the guard; a failure is a typed CycleError, never a NaN.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+
+#include "bytewrist/base/expected.hpp"
+#include "bytewrist/control/settings.hpp"
+#include "bytewrist/control/shaping.hpp"
+#include "bytewrist/kinematics/actuation.hpp"
+#include "bytewrist/kinematics/kinematics.hpp"
+#include "bytewrist/kinematics/workspace.hpp"
+#include "bytewrist/robstride/messages.hpp"
+#include "bytewrist/robstride/models.hpp"
+
+namespace bytewrist::control {
+
+struct ControllerSetupError {
+  std::string message;
+};
+
+enum class CycleErrc : std::uint8_t {
+  kIkFailed,         // the shaped pose has no IK solution (kinematics error attached)
+  kFeedForward,      // the inverse velocity map failed (singular)
+  kNonFinite,        // the guard found a NaN or an infinity in a command
+  kOutsideLimit,     // the guard found the commanded tilt outside the workspace radius
+  kMotorOutOfRange,  // the guard found a motor position beyond the model's encodable range
+};
+
+struct CycleError {
+  CycleErrc code = CycleErrc::kNonFinite;
+  int motor = -1;
+  kinematics::KinematicsError kinematics{};
+  std::string message() const;
+};
+
+struct MeasuredPose {
+  Eigen::Vector3d motor = Eigen::Vector3d::Zero();  // measured motor positions (rad)
+  Eigen::Vector3d theta = Eigen::Vector3d::Zero();  // through the inverse actuation map
+  kinematics::FkSolution fk;                        // fk.rpy: the measured orientation
+};
+
+enum class PlausibilityErrc : std::uint8_t {
+  kNoSolution,        // FK fails on the measured positions (kinematics error attached)
+  kOutsideWorkspace,  // FK converges, but the tilt is beyond the limit (+ tolerance)
+  kNearSingularity,   // FK converges, but too close to a parallel singularity
+};
+
+struct PlausibilityError {
+  PlausibilityErrc code = PlausibilityErrc::kNoSolution;
+  kinematics::KinematicsError kinematics{};
+  double value = 0.0;  // tilt or conditioning
+  std::string message() const;
+};
+
+struct CycleCommand {
+  std::array<robstride::OperationCommand, 3> motors{};
+  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();       // commanded (shaped) orientation
+  Eigen::Vector3d rpy_rate = Eigen::Vector3d::Zero();  // its rate (the feed-forward source)
+  Eigen::Vector3d theta = Eigen::Vector3d::Zero();
+};
+
+class Controller {
+ public:
+  // A measured tilt this far beyond the radius is a kinematic inconsistency (tracking overshoot
+  // near the limit stays well below it).
+  static constexpr double kMeasuredTiltTolerance = 0.05;
+  // Below this 1/cond the measured pose is too close to a singularity to trust.
+  static constexpr double kMinConditioning = 0.2;
+
+  static Expected<Controller, ControllerSetupError> create(const ControllerSettings& settings);
+
+  // FK of measured motor positions, warm-started from the previous measurement (cold when none
+  // or when the warm start fails). The result is kept as the latest measurement.
+  Expected<MeasuredPose, PlausibilityError> measure(
+      const Eigen::Vector3d& motor_positions) noexcept;
+  const std::optional<MeasuredPose>& measured() const noexcept { return measured_; }
+
+  // Restarts the command path at the latest measured pose, at rest: the first command after this
+  // equals the measured pose. Returns false when there is no measurement.
+  bool start_from_measured() noexcept;
+
+  // One cycle: shape towards `target` (clamped again here), solve, feed forward, guard.
+  Expected<CycleCommand, CycleError> step(const Eigen::Vector3d& target, double dt) noexcept;
+
+  // The shaped pose now, and where it comes to rest when braking now (the "ramp to hold" target).
+  const Eigen::Vector3d& shaped_pose() const noexcept { return shaper_.pose(); }
+  Eigen::Vector3d stopping_pose() const noexcept { return shaper_.stopping_pose(); }
+  bool at_rest() const noexcept { return shaper_.at_rest(); }
+
+  // The damping command for the safe state: no stiffness, the configured damping, zero velocity,
+  // the last commanded position (or the measured one before any command).
+  std::array<robstride::OperationCommand, 3> damping_command() const noexcept;
+
+  const kinematics::Workspace& workspace() const noexcept { return workspace_; }
+  const std::optional<CycleCommand>& last_command() const noexcept { return last_; }
+
+ private:
+  Controller(const ControllerSettings& settings, kinematics::Kinematics kinematics,
+             kinematics::ActuationMap actuation, kinematics::Workspace workspace,
+             std::array<robstride::ModelRanges, 3> ranges);
+
+  Status<CycleError> guard(const CycleCommand& command) const noexcept;
+
+  std::array<MotorSettings, 3> motors_;
+  kinematics::Kinematics kinematics_;
+  kinematics::ActuationMap actuation_;
+  kinematics::Workspace workspace_;
+  std::array<robstride::ModelRanges, 3> ranges_;
+  bool velocity_feedforward_;
+  SetpointShaper shaper_;
+  std::optional<MeasuredPose> measured_;
+  std::optional<CycleCommand> last_;
+  Eigen::Vector3d theta_ref_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace bytewrist::control

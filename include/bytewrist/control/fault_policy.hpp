@@ -1,0 +1,95 @@
+// The fault policy, pure: from what the loop knows of the three motors and the bus, decide whether
+// a fault latches and why. Any one motor's fault stops all three (a parallel mechanism with one
+// limp motor can back-drive the others). The latched reason stays until clear() succeeds, which it
+// does only once the cause is gone.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "bytewrist/robstride/messages.hpp"
+
+namespace bytewrist::control {
+
+enum class FaultKind : std::uint8_t {
+  motor_fault_bits,         // a status (type 2/24) or type-21 frame reports fault bits
+  motor_silent,             // no feedback for longer than timeouts.feedback
+  replies_missing,          // too many commands in a row or in the recent window went unanswered
+  left_run_mode,            // a motor dropped out of run mode while enabled
+  enable_failed,            // a motor did not reach run mode after enable
+  kinematic_inconsistency,  // the measured motor positions give no valid pose (FK fails / outside)
+  command_guard,            // a computed command failed the last check before encoding
+  bus_off,                  // the CAN controller went bus-off
+  interface_lost,           // the CAN interface went down or vanished
+};
+std::string_view to_string(FaultKind kind);
+
+struct FaultReason {
+  FaultKind kind = FaultKind::motor_fault_bits;
+  int motor = -1;          // 0..2 when one motor is at fault, else -1
+  std::uint32_t bits = 0;  // the fault bits (status bits, or the type-21 fault word)
+  std::int64_t at_ns = 0;  // monotonic time of latching
+  // The bits are a type-21 fault word rather than status-frame bits: the two number their faults
+  // differently (status bit 0 is under-voltage, fault-word bit 0 over-temperature).
+  bool from_fault_word = false;
+
+  // e.g. "motor 2 (id 2): fault bits over_temperature"; built off the real-time path.
+  std::string describe(const std::array<int, 3>& motor_ids) const;
+};
+
+// What the loop knows of one motor, updated from its replies.
+struct MotorObservation {
+  bool seen = false;
+  std::int64_t last_feedback_ns = 0;  // monotonic time of the newest status frame
+  robstride::MotorMode mode = robstride::MotorMode::reset;
+  std::uint8_t status_faults = 0;  // Feedback::faults of the newest status
+  std::uint32_t fault_word = 0;    // newest type-21 fault word (0 once a status shows no fault)
+  double position = 0, velocity = 0, torque = 0, temperature = 0;
+  std::uint32_t misses_in_a_row = 0;  // commands whose reply did not arrive before the next one
+  std::uint64_t recent_misses = 0;    // bit i = the i-th most recent command went unanswered
+  std::uint64_t total_misses = 0;
+};
+using MotorObservations = std::array<MotorObservation, 3>;
+
+enum class BusHealth : std::uint8_t { ok, bus_off, interface_lost };
+
+// A motor whose newest miss streak is at most this long still counts as answering (window rule).
+inline constexpr std::uint32_t kStillAnsweringMisses = 8;
+
+struct FaultLimits {
+  std::int64_t feedback_timeout_ns = 0;
+  std::uint32_t max_misses_in_a_row = 0;
+  std::uint32_t max_recent_misses = 0;  // of the last 64 commands
+};
+
+// Records whether the command just before this cycle was answered.
+void record_reply(MotorObservation& motor, bool answered) noexcept;
+
+// The checks that apply in every state in which the motors are polled: the bus, fault bits,
+// silence, then reply misses (too many in a row, or too many of the last 64 while the motor still
+// answers now and then). Returns the first fault found, motors in stage order.
+std::optional<FaultReason> check_motors(const MotorObservations& motors, BusHealth bus,
+                                        const FaultLimits& limits, std::int64_t now_ns) noexcept;
+
+// Enabled only: every motor must be in run mode.
+std::optional<FaultReason> check_run_mode(const MotorObservations& motors,
+                                          std::int64_t now_ns) noexcept;
+
+// The latch. latch() keeps the first reason until clear().
+class FaultLatch {
+ public:
+  // Latches `reason` unless a fault is already latched; returns true when it latched now.
+  bool latch(const FaultReason& reason) noexcept;
+  // Clears the latch when the current checks (`still`) find nothing; returns whether it cleared.
+  bool clear(const std::optional<FaultReason>& still) noexcept;
+  const std::optional<FaultReason>& reason() const noexcept { return reason_; }
+  bool latched() const noexcept { return reason_.has_value(); }
+
+ private:
+  std::optional<FaultReason> reason_;
+};
+
+}  // namespace bytewrist::control

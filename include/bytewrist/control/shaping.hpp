@@ -1,0 +1,67 @@
+// Setpoint conditioning in orientation space, pure (time comes in as dt):
+//  - clamp_setpoint(): refuses non-finite setpoints, projects the tilt onto the workspace disk of
+//    radius (radius - margin) and says whether it did;
+//  - SetpointShaper: a second-order rate and acceleration limiter from the current shaped pose to
+//    the target. The limits apply to the Euclidean norm of the rpy-rate vector (not per axis), so
+//    the shaped pose moves along the straight line towards the target and every axis arrives
+//    together. Yaw is an angle: the shaper goes the short way round (the yaw error is wrapped into
+//    (-pi, pi]), and the shaped yaw is continuous, multi-turn, never wrapped.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+
+#include "bytewrist/base/expected.hpp"
+#include "bytewrist/kinematics/workspace.hpp"
+
+namespace bytewrist::control {
+
+enum class SetpointErrc {
+  kNonFinite,  // a NaN or an infinity: refused, never clamped
+};
+
+struct SetpointError {
+  SetpointErrc code = SetpointErrc::kNonFinite;
+  int axis = -1;  // 0 roll, 1 pitch, 2 yaw
+  std::string message() const;
+};
+
+struct ClampedSetpoint {
+  Eigen::Vector3d rpy;   // inside the disk of radius - margin
+  bool clamped = false;  // the tilt was projected onto the limit
+};
+
+Expected<ClampedSetpoint, SetpointError> clamp_setpoint(const kinematics::Workspace& workspace,
+                                                        const Eigen::Vector3d& rpy) noexcept;
+
+struct ShapingLimits {
+  double max_velocity = 0.0;      // rad/s, norm of the rpy-rate vector
+  double max_acceleration = 0.0;  // rad/s^2, norm of its derivative
+};
+
+class SetpointShaper {
+ public:
+  explicit SetpointShaper(const ShapingLimits& limits) noexcept : limits_(limits) {}
+
+  // Restarts at `rpy` at rest (on enable: the measured pose, so there is never a jump).
+  void reset(const Eigen::Vector3d& rpy) noexcept;
+
+  // Advances by dt (s) towards `target`; returns the new shaped pose. A non-positive or non-finite
+  // dt leaves the state unchanged.
+  const Eigen::Vector3d& step(const Eigen::Vector3d& target, double dt) noexcept;
+
+  // Where the shaped pose comes to rest when braking now at the acceleration limit: the target
+  // that "ramp to hold" uses.
+  Eigen::Vector3d stopping_pose() const noexcept;
+
+  const Eigen::Vector3d& pose() const noexcept { return pose_; }
+  const Eigen::Vector3d& rate() const noexcept { return rate_; }  // rpy rate (rad/s)
+  bool at_rest() const noexcept { return rate_.isZero(); }
+
+ private:
+  ShapingLimits limits_;
+  Eigen::Vector3d pose_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rate_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace bytewrist::control

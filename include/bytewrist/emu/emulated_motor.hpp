@@ -1,0 +1,111 @@
+// One emulated RobStride drive: the protocol responder of spec §10 over the MotorPhysics model,
+// with fault injection. Pure: frames and the monotonic time come in as arguments and the frames to
+// send go out with the time they are due, so the whole behaviour is testable frame by frame, no
+// bus.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <random>
+#include <vector>
+
+#include "bytewrist/base/can_frame.hpp"
+#include "bytewrist/base/time.hpp"
+#include "bytewrist/emu/fault_injection.hpp"
+#include "bytewrist/emu/motor_physics.hpp"
+#include "bytewrist/robstride/messages.hpp"
+#include "bytewrist/robstride/models.hpp"
+
+namespace bytewrist::emu {
+
+using std::chrono::nanoseconds;
+
+struct Outgoing {
+  MonotonicTime due;
+  CanFrame frame;
+};
+
+// Reply latencies of a real drive (spec §10, bench p50 values).
+struct ReplyTiming {
+  nanoseconds status{200'000};     // type 2 after types 1, 4, 6, 18, 22, 24
+  nanoseconds enable{1'500'000};   // the Run status after an enable
+  nanoseconds device_id{150'000};  // type 0
+  nanoseconds read_param{200'000};
+  nanoseconds blackout_delay{550'000'000};  // after a set-zero, silence starts this much later
+  nanoseconds blackout_length{55'000'000};  // ... and lasts this long
+};
+
+struct MotorSetup {
+  robstride::MotorId id = 1;
+  robstride::ModelRanges ranges;
+  robstride::HostId host = robstride::kDefaultHostId;
+  PhysicsParams physics;
+  ReplyTiming timing;
+  std::uint64_t seed = 1;
+};
+
+class EmulatedMotor {
+ public:
+  EmulatedMotor(const MotorSetup& setup, MonotonicTime now);
+
+  // A frame seen on the bus at `now`; replies (if any) are appended to `out`.
+  void on_frame(const CanFrame& frame, MonotonicTime now, std::vector<Outgoing>& out);
+  // Advances the physics to `now` and emits what time alone causes: active reports, the canTimeout
+  // drop to reset, over-temperature.
+  void tick(MonotonicTime now, std::vector<Outgoing>& out);
+  // When tick() next has something to do (a report, the canTimeout expiry; at the latest in 20 ms).
+  MonotonicTime next_event(MonotonicTime now) const;
+
+  // Applies one injection at `now`; a raised fault is reported at once (type 21, status bits).
+  void inject(const Injection& injection, MonotonicTime now, std::vector<Outgoing>& out);
+
+  robstride::MotorId id() const { return id_; }
+  robstride::MotorMode mode() const { return mode_; }
+  std::uint8_t faults() const { return faults_; }
+  const MotorState& state() const { return physics_.state(); }
+  bool active_report() const { return active_report_; }
+  robstride::DeviceUid uid() const { return uid_; }
+
+ private:
+  void advance_to(MonotonicTime now);
+  void reply(robstride::Message message, MonotonicTime due, std::vector<Outgoing>& out);
+  robstride::Feedback status(bool active_report) const;
+  void latch_fault(std::uint8_t status_bits, std::uint32_t fault_word, MonotonicTime now,
+                   std::vector<Outgoing>& out);
+  void handle(const robstride::Message& message, MonotonicTime now, std::vector<Outgoing>& out);
+  std::optional<robstride::ParamBytes> read_param(std::uint16_t index) const;
+  void write_param(std::uint16_t index, const robstride::ParamValue& value);
+  nanoseconds report_period() const;
+  bool in_blackout(MonotonicTime now) const;
+
+  robstride::MotorId id_;
+  robstride::ModelRanges ranges_;
+  robstride::HostId host_;
+  ReplyTiming timing_;
+  robstride::DeviceUid uid_{};
+  MotorPhysics physics_;
+  MonotonicTime physics_time_;
+
+  robstride::MotorMode mode_ = robstride::MotorMode::reset;
+  std::uint8_t faults_ = 0;  // latched status fault bits
+  robstride::OperationCommand command_;
+  std::map<std::uint16_t, robstride::ParamValue> params_;
+  bool active_report_ = false;
+  MonotonicTime next_report_;
+  MonotonicTime last_frame_;
+
+  // Injections.
+  bool silent_ = false;
+  bool mit_protocol_ = false;
+  bool blackout_after_zero_ = false;
+  nanoseconds late_{0};
+  nanoseconds jitter_{0};
+  double drop_fraction_ = 0;
+  bool under_voltage_ = false;
+  std::optional<MonotonicTime> blackout_start_;
+  std::mt19937_64 random_;
+};
+
+}  // namespace bytewrist::emu

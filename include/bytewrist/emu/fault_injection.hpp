@@ -1,0 +1,51 @@
+// Fault-injection commands of the emulator, one per line, the same from the command line
+// (--inject LINE) and at run time (lines written to the --control FIFO):
+//   silent ID [on|off]         the motor answers nothing and sends no reports (unplugged)
+//   late ID DURATION           every reply DURATION later (e.g. 5ms, 300us, 0.1s)
+//   jitter ID DURATION         every reply up to DURATION later, uniformly at random
+//   drop ID FRACTION           drops that fraction (0..1) of replies at random
+//   fault ID KIND              raises a fault: over_temperature, over_current, under_voltage,
+//   encoder position ID RAD            moves the shaft to RAD (e.g. a start position) temperature
+//   ID CELSIUS     sets the winding temperature protocol ID private|mit    the protocol the motor
+//   speaks (mit: ignores private-protocol frames) blackout-after-zero on|off the ~50 ms silence
+//   ~0.55 s after a set-zero (spec §10) clear ID                   removes every injection of the
+//   motor (not latched faults)
+// ID is a motor CAN ID or `all`. Pure parsing, no I/O.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "bytewrist/base/expected.hpp"
+
+namespace bytewrist::emu {
+
+enum class InjectedFault : std::uint8_t { over_temperature, over_current, under_voltage, encoder };
+
+struct Injection {
+  enum class Kind : std::uint8_t {
+    silent,
+    late,
+    jitter,
+    drop,
+    fault,
+    position,
+    temperature,
+    protocol_mit,
+    blackout_after_zero,
+    clear,
+  };
+  Kind kind = Kind::clear;
+  int motor = -1;  // -1 = all motors
+  bool on = true;  // silent, protocol_mit (false = private), blackout_after_zero
+  std::chrono::nanoseconds duration{0};  // late, jitter
+  double value = 0;                      // drop fraction, position, temperature
+  InjectedFault fault = InjectedFault::over_temperature;
+};
+
+// Parses one line; the error says what is wrong with it.
+Expected<Injection, std::string> parse_injection(std::string_view line);
+
+}  // namespace bytewrist::emu

@@ -1,0 +1,42 @@
+// Replies of the socket protocol and their wire form (pure): one JSON object and a newline per
+// request, "ok" always present, "error" when false, the request's "id" echoed when it had one.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "bytewrist/ipc/request.hpp"
+#include "bytewrist/ipc/status.hpp"
+
+namespace bytewrist::ipc {
+
+// What the daemon answers to set, enable, disable and clear_fault.
+struct Reply {
+  bool ok = true;
+  std::string error;                         // why, when !ok
+  std::optional<bool> clamped;               // set: the target was moved onto the workspace limit
+  std::optional<std::array<double, 3>> rpy;  // set: the target the daemon will track (rad)
+  std::string_view state;                    // the daemon state after the request ("" = omitted)
+
+  static Reply refused(std::string why) {
+    Reply reply;
+    reply.ok = false;
+    reply.error = std::move(why);
+    return reply;
+  }
+};
+
+// {"ok":true,"clamped":false,"rpy":[...],"state":"enabled","id":7}\n
+std::string reply_line(const Reply& reply, const std::string& id);
+// {"ok":false,"error":"...","code":"malformed_json"}\n
+std::string error_line(const RequestError& error);
+// The status object with "ok":true (status replies and subscription stream alike).
+std::string status_line(const StatusSnapshot& status, const std::string& id);
+// {"ok":true,"subscribed":true,"hz":50}\n
+std::string subscribed_line(double hz, const std::string& id);
+// A refusal the server itself gives (too many clients, line too long): {"ok":false,"error":...}\n
+std::string server_error_line(std::string_view code, std::string_view message);
+
+}  // namespace bytewrist::ipc

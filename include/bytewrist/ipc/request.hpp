@@ -1,0 +1,53 @@
+// The daemon's socket requests (spec/interfaces.md), parsed strictly from one line of JSON. Pure:
+// no I/O. Anything but a well-formed, known request with well-typed, finite, bounded fields is a
+// RequestError saying what was wrong, so the daemon never acts on a half-understood request.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+#include "bytewrist/base/expected.hpp"
+
+namespace bytewrist::ipc {
+
+inline constexpr std::size_t kMaxRequestLine = 4096;  // bytes, without the newline
+inline constexpr double kMinSubscribeHz = 1.0;
+inline constexpr double kMaxSubscribeHz = 1000.0;
+// Setpoint components beyond this are refused as nonsense rather than clamped (rad). Finite values
+// within it reach the daemon, which clamps them onto the workspace and says so in its reply.
+inline constexpr double kMaxSetpointMagnitude = 1000.0;
+
+enum class Command { status, set, enable, disable, clear_fault, subscribe };
+std::string_view to_string(Command command);  // the wire name: "status", "clear_fault", ...
+
+struct Request {
+  Command command = Command::status;
+  std::array<double, 3>
+      rpy{};        // set: [roll, pitch, yaw] (rad), finite, |v| <= kMaxSetpointMagnitude
+  double hz = 0.0;  // subscribe: kMinSubscribeHz..kMaxSubscribeHz
+  std::string id;   // the client's optional "id" as JSON text ("" = none), echoed
+};
+
+enum class RequestErrorKind {
+  too_long,         // the line exceeds kMaxRequestLine
+  malformed_json,   // not parseable JSON
+  number_overflow,  // a number that does not fit a double (1e400)
+  not_an_object,    // valid JSON, but not an object
+  bad_command,      // "cmd" missing or not a string
+  unknown_command,  // "cmd" names no request
+  unknown_field,    // a field the command does not take
+  bad_field,        // a field of the wrong type, length or range
+};
+std::string_view to_string(RequestErrorKind kind);  // "too_long", "malformed_json", ...
+
+struct RequestError {
+  RequestErrorKind kind;
+  std::string message;  // e.g. "set: rpy[1] must be finite and within +-1000 rad"
+  std::string id;       // the request's "id" when it could be read, for the reply
+};
+
+Expected<Request, RequestError> parse_request(std::string_view line);
+
+}  // namespace bytewrist::ipc

@@ -1,0 +1,66 @@
+// The daemon's socket server: a Unix stream socket served on its own, non-real-time thread (epoll),
+// newline-delimited JSON, one reply per request, many clients at once. It never blocks on a client:
+// writes are non-blocking into a bounded per-client buffer, and a client whose buffer fills (one
+// that never reads) is dropped. It calls into the daemon only through RequestHandler, always from
+// its own thread.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include "bytewrist/base/expected.hpp"
+#include "bytewrist/ipc/reply.hpp"
+#include "bytewrist/ipc/request.hpp"
+#include "bytewrist/ipc/status.hpp"
+
+namespace bytewrist::ipc {
+
+// The daemon's side. Both are called on the server thread only, one call at a time; they must not
+// block for long (the daemon hands requests to its loop without locks the loop can wait on).
+class RequestHandler {
+ public:
+  virtual ~RequestHandler() = default;
+  // set, enable, disable, clear_fault (status and subscribe are answered from snapshot()).
+  virtual Reply handle(const Request& request) = 0;
+  // The newest state, for status replies and subscriptions.
+  virtual StatusSnapshot snapshot() = 0;
+};
+
+struct ServerOptions {
+  std::string path;                        // socket file
+  unsigned mode = 0660;                    // socket file mode
+  std::string group;                       // socket file group; "" = leave as created
+  int max_clients = 64;                    // one more is told so and closed
+  std::size_t max_line = kMaxRequestLine;  // longer: an error reply, then the connection is closed
+  std::size_t max_output = 1u << 20;       // per-client unsent bytes; beyond: the client is dropped
+};
+
+struct ServerError {
+  std::string message;  // e.g. "another daemon is listening on /run/bytewrist/bytewrist.sock"
+};
+
+class Server {
+ public:
+  // Binds the socket (removing a stale socket file first; refusing if a live server answers there
+  // or the path is not a socket), applies mode and group, and starts the server thread.
+  static Expected<std::unique_ptr<Server>, ServerError> start(ServerOptions options,
+                                                              RequestHandler& handler);
+  ~Server();  // stop()
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+
+  // Closes every connection, stops the thread and removes the socket file. Idempotent; call it from
+  // any thread but the server's own (not from inside a RequestHandler call).
+  void stop();
+
+  std::size_t client_count() const;
+
+  struct Impl;
+
+ private:
+  explicit Server(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace bytewrist::ipc

@@ -1,0 +1,149 @@
+// The real-time control loop of the daemon: one cycle() per period, run() keeps the period with
+// absolute deadlines. Each cycle: receive every pending reply (non-blocking), account for the
+// replies that did not come, FK of the measured positions, the pending request, the fault checks,
+// the newest setpoint, one frame per motor for the state (stop while ready or faulted, enable then
+// operation control while enabling, operation control while enabled, damping then stop after a
+// fault), publish the snapshot, record a sample. After begin() nothing in cycle() allocates.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <optional>
+
+#include "bytewrist/can/bus.hpp"
+#include "bytewrist/config/config.hpp"
+#include "bytewrist/control/controller.hpp"
+#include "bytewrist/control/daemon_state.hpp"
+#include "bytewrist/control/fault_policy.hpp"
+#include "bytewrist/loop/flight_recorder.hpp"
+#include "bytewrist/loop/request_mailbox.hpp"
+#include "bytewrist/loop/seqlock.hpp"
+#include "bytewrist/loop/setpoint_slot.hpp"
+#include "bytewrist/loop/snapshot.hpp"
+#include "bytewrist/robstride/protocol.hpp"
+#include "bytewrist/rt/schedule.hpp"
+
+namespace bytewrist::loop {
+
+// The hand-over points between the loop and the other threads.
+struct LoopChannels {
+  SetpointSlot setpoints;
+  RequestMailbox requests;
+  Seqlock<LoopSnapshot> snapshot;
+  std::atomic<bool> shutdown{false};  // set by the signal thread
+};
+
+class ControlLoop {
+ public:
+  // After a fault from enabling/enabled: this long of damping before the stop frames.
+  static constexpr std::int64_t kDampingNs = 100'000'000;
+  // Shutdown gives up waiting for the motors to confirm reset after this long.
+  static constexpr std::int64_t kStopTimeoutNs = 2'000'000'000;
+  // clear_fault waits this many cycles for the replies to the clearing stop frames.
+  static constexpr int kClearCycles = 3;
+  // One frame outstanding per motor: while its reply is missing, the motor gets no new frame (each
+  // cycle counts a miss), until the frame is given up after this many cycles and a new one goes.
+  // So a reply is matched to the one frame it can answer, and late replies show up as misses.
+  static constexpr int kReplyExpiryCycles = 2;
+
+  ControlLoop(const config::Config& config, control::Controller& controller, can::CanBus& bus,
+              LoopChannels& channels, FlightRecorder* recorder);
+
+  // Enters ready, with the controller's measurement from start-up. `now_ns` is CLOCK_MONOTONIC.
+  void begin(std::int64_t now_ns);
+  // One cycle at `now_ns`.
+  void cycle(std::int64_t now_ns);
+  // Waits (at most until `deadline_ns`) for the replies to this cycle's frames, so that a reply
+  // counts as missed only when it did not come within the period.
+  void await_replies(std::int64_t deadline_ns);
+  // Cycles at the configured rate until stopping has finished; measures the wake-up timing.
+  void run();
+
+  control::DaemonState state() const noexcept { return state_; }
+  bool finished() const noexcept { return finished_; }
+  // Shutdown ended with every motor confirmed out of run mode.
+  bool stopped_cleanly() const noexcept { return stopped_cleanly_; }
+  const control::MotorObservations& observations() const noexcept { return motors_; }
+
+ private:
+  void receive_replies(std::int64_t now_ns);
+  void apply(const robstride::Message& message, std::int64_t now_ns);
+  void account_replies();
+  control::BusHealth bus_health() const noexcept;
+  void measure();
+  void handle_request(std::int64_t now_ns);
+  void finish_clearing(std::int64_t now_ns);
+  void check_faults(std::int64_t now_ns);
+  void latch(const control::FaultReason& reason, std::int64_t now_ns);
+  void read_setpoint(std::int64_t now_ns);
+  void act(std::int64_t now_ns, double dt);
+  void send_operation(const std::array<robstride::OperationCommand, 3>& commands);
+  void send_stop(bool clear_fault);
+  void send_enable();
+  void send(int motor, const CanFrame& frame, bool always = false);
+  void command(const Eigen::Vector3d& target, double dt, std::int64_t now_ns);
+  void publish(std::int64_t now_ns);
+  void record(std::int64_t now_ns, std::int64_t period_ns);
+  void answer(std::uint64_t sequence, control::Verdict verdict,
+              const std::optional<control::FaultReason>& cause);
+
+  const config::Config& config_;
+  control::Controller& controller_;
+  can::CanBus& bus_;
+  LoopChannels& channels_;
+  FlightRecorder* recorder_;
+
+  std::array<robstride::BusMotor, 3> bus_motors_{};
+  robstride::HostId host_;
+  control::FaultLimits limits_{};
+  std::int64_t period_ns_;
+  std::int64_t stale_ns_;
+  std::int64_t enable_timeout_ns_;
+
+  control::DaemonState state_ = control::DaemonState::starting;
+  control::FaultLatch latch_;
+  control::MotorObservations motors_{};
+  std::array<int, 3> outstanding_{};  // cycles the motor's frame has waited; 0 = none
+  std::array<bool, 3> answered_{};
+  bool interface_lost_ = false;
+  std::uint64_t unexpected_frames_ = 0;
+
+  bool measured_ok_ = false;
+  std::optional<control::PlausibilityError> measure_error_;
+
+  // enabling / enabled
+  std::int64_t enable_started_ns_ = 0;
+  std::array<bool, 3> enable_sent_{};
+  std::uint64_t enable_sequence_ = 0;  // setpoints up to this one predate the enable: ignored
+  Eigen::Vector3d hold_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
+  std::optional<control::CycleCommand> last_command_;
+  bool was_enabled_ = false;
+
+  // fault
+  std::int64_t damping_until_ns_ = 0;
+  int clearing_cycles_ = 0;  // > 0 while a clear_fault is in progress
+  std::uint64_t clearing_sequence_ = 0;
+
+  // stopping
+  bool stop_ramp_ = false;
+  std::int64_t stop_deadline_ns_ = 0;
+  int cycles_since_stop_ = 0;
+  bool finished_ = false;
+  bool stopped_cleanly_ = false;
+
+  Setpoint setpoint_{};
+  bool setpoint_stale_ = false;
+
+  // timing
+  std::int64_t last_cycle_ns_ = 0;
+  std::int64_t wake_late_ns_ = 0;
+  std::int64_t wake_late_max_ns_ = 0;
+  std::uint64_t cycles_ = 0;
+  rt::PeriodStats period_stats_;
+  rt::PeriodSummary period_summary_{};
+  std::uint64_t overruns_ = 0, skipped_ = 0;
+};
+
+}  // namespace bytewrist::loop

@@ -1,0 +1,57 @@
+// The sleeping policy of the fixed-rate loop, free of clocks so it can be tested with injected
+// time, and the loop's period statistics in a fixed-size histogram (no allocation while recording).
+// Times are nanoseconds of CLOCK_MONOTONIC.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+namespace bytewrist::rt {
+
+// Absolute deadlines on a fixed grid start + k·period. When a cycle's work ends after the next
+// deadline has already passed, the missed deadlines are skipped (counted as an overrun), so the
+// loop never runs two steps back to back to catch up and stays on its original phase.
+class DeadlineSchedule {
+ public:
+  DeadlineSchedule(std::int64_t period_ns, std::int64_t start_ns);
+
+  // Called when a cycle's work is done: the deadline to sleep until before the next cycle.
+  std::int64_t next_deadline(std::int64_t now_ns);
+
+  std::int64_t period_ns() const { return period_ns_; }
+  std::int64_t current_deadline() const { return deadline_; }
+  std::uint64_t overruns() const { return overruns_; }          // cycles that ended too late
+  std::uint64_t skipped_deadlines() const { return skipped_; }  // grid points never served
+
+ private:
+  std::int64_t period_ns_;
+  std::int64_t deadline_;
+  std::uint64_t overruns_ = 0;
+  std::uint64_t skipped_ = 0;
+};
+
+struct PeriodSummary {
+  std::uint64_t samples = 0;
+  double mean_us = 0.0;
+  double p99_us = 0.0;  // upper edge of the histogram bin holding the 99th percentile
+  double max_us = 0.0;
+};
+
+// Measured periods (wake-up to wake-up) in 10 µs bins up to 100 ms, plus an overflow bin.
+class PeriodStats {
+ public:
+  static constexpr std::int64_t kBinNs = 10'000;
+  static constexpr std::size_t kBins = 10'000;
+
+  void record(std::int64_t period_ns);
+  PeriodSummary summary() const;
+  void reset();
+
+ private:
+  std::array<std::uint32_t, kBins + 1> bins_{};
+  std::uint64_t samples_ = 0;
+  double sum_ns_ = 0.0;
+  std::int64_t max_ns_ = 0;
+};
+
+}  // namespace bytewrist::rt

@@ -1,0 +1,190 @@
+#include "bytewrist/loop/control_loop.hpp"
+
+#include <gtest/gtest.h>
+
+#include "bytewrist/robstride/faults.hpp"
+#include "loop/loop_rig.hpp"
+
+namespace bytewrist::loop {
+namespace {
+
+using testing::decode_request_of;
+using testing::LoopRig;
+
+int count_type(const std::vector<CanFrame>& frames, robstride::CommType type) {
+  int n = 0;
+  for (const CanFrame& f : frames) n += robstride::split_id(f.id).type == static_cast<int>(type);
+  return n;
+}
+
+TEST(ControlLoop, PollsEveryMotorWithAStopWhileReady) {
+  LoopRig rig;
+  const auto sent = rig.step();
+  EXPECT_EQ(count_type(sent, robstride::CommType::stop), 3);
+  EXPECT_EQ(rig.snapshot().state, control::DaemonState::ready);
+}
+
+TEST(ControlLoop, EnablesAndThenCommandsTheMeasuredPose) {
+  LoopRig rig({0.3, -0.2, 0.25});
+  const RequestResult result = rig.request(control::Request::enable);
+  EXPECT_EQ(result.verdict, control::Verdict::accepted);
+  rig.run(5);
+  EXPECT_EQ(rig.snapshot().state, control::DaemonState::enabled);
+  const auto sent = rig.step();
+  ASSERT_EQ(count_type(sent, robstride::CommType::operation_control), 3);
+  const std::array<double, 3> measured{0.3, -0.2, 0.25};
+  for (const CanFrame& f : sent) {
+    const int motor = robstride::split_id(f.id).dest;
+    const auto m = decode_request_of(f, motor);
+    ASSERT_TRUE(m);
+    const auto& control = std::get<robstride::OperationControl>(*m);
+    EXPECT_NEAR(control.command.position, measured[motor - 1], 1e-3) << "motor " << motor;
+  }
+}
+
+TEST(ControlLoop, IgnoresASetpointSentBeforeTheEnable) {
+  LoopRig rig;
+  rig.channels.setpoints.write({0.3, 0.0, 0.0}, rig.now);
+  rig.request(control::Request::enable);
+  rig.run(200);
+  // It holds the measured pose (0, or the one-LSB position quantization of the replies, 2e-4 rad,
+  // when replies came in before the request was taken), never the 0.3 sent before the enable.
+  EXPECT_NEAR(rig.snapshot().rpy_cmd[0], 0.0, 1e-3);
+}
+
+TEST(ControlLoop, TracksASetpointSentAfterTheEnable) {
+  LoopRig rig;
+  rig.request(control::Request::enable);
+  rig.run(5);
+  rig.channels.setpoints.write({0.3, -0.1, 0.5}, rig.now);
+  rig.run(500);
+  const LoopSnapshot s = rig.snapshot();
+  EXPECT_NEAR(s.rpy_cmd[0], 0.3, 1e-6);
+  EXPECT_NEAR(s.rpy_meas[0], 0.3, 1e-3);
+  EXPECT_NEAR(s.rpy_meas[2], 0.5, 1e-3);
+}
+
+TEST(ControlLoop, ReportsAStaleSetpointAndHoldsItsPoseWithoutAFault) {
+  LoopRig rig;
+  rig.request(control::Request::enable);
+  rig.channels.setpoints.write({0.2, 0.0, 0.0}, rig.now);
+  rig.run(400);  // 0.8 s > setpoint_stale 0.5 s
+  const LoopSnapshot s = rig.snapshot();
+  EXPECT_TRUE(s.setpoint_stale);
+  EXPECT_EQ(s.state, control::DaemonState::enabled);
+  EXPECT_NEAR(s.rpy_cmd[0], 0.2, 1e-9);
+}
+
+TEST(ControlLoop, LatchesMotorSilentAndStopsEveryMotor) {
+  LoopRig rig;
+  rig.request(control::Request::enable);
+  rig.run(5);
+  rig.motors.silent[1] = true;
+  rig.run(30);  // 60 ms > feedback timeout 20 ms
+  const LoopSnapshot s = rig.snapshot();
+  ASSERT_EQ(s.state, control::DaemonState::fault);
+  EXPECT_EQ(s.fault.kind, control::FaultKind::motor_silent);
+  EXPECT_EQ(s.fault.motor, 1);
+  rig.run(60);  // past the damping time
+  const auto sent = rig.step();
+  EXPECT_EQ(count_type(sent, robstride::CommType::operation_control), 0);
+  EXPECT_GE(count_type(sent, robstride::CommType::stop), 2);  // the silent one waits for its reply
+  EXPECT_EQ(rig.motors.mode[0], robstride::MotorMode::reset);
+  EXPECT_EQ(rig.motors.mode[2], robstride::MotorMode::reset);
+}
+
+TEST(ControlLoop, DampsBeforeStoppingAfterAFault) {
+  LoopRig rig;
+  rig.request(control::Request::enable);
+  rig.run(5);
+  rig.motors.faults[2] = robstride::status_fault::over_temperature;
+  rig.step();
+  const auto sent = rig.step();
+  ASSERT_EQ(rig.snapshot().state, control::DaemonState::fault);
+  for (const CanFrame& f : sent) {
+    const auto m = decode_request_of(f, robstride::split_id(f.id).dest);
+    ASSERT_TRUE(m);
+    const auto* control = std::get_if<robstride::OperationControl>(&*m);
+    ASSERT_NE(control, nullptr) << "expected a damping frame first";
+    EXPECT_DOUBLE_EQ(control->command.kp, 0.0);
+    EXPECT_NEAR(control->command.kd, 0.4, 1e-3);
+  }
+}
+
+TEST(ControlLoop, LatchesLeftRunModeWhenAMotorDropsToReset) {
+  LoopRig rig;
+  rig.request(control::Request::enable);
+  rig.run(5);
+  rig.motors.mode[0] = robstride::MotorMode::reset;
+  rig.run(3);
+  EXPECT_EQ(rig.snapshot().fault.kind, control::FaultKind::left_run_mode);
+  EXPECT_EQ(rig.snapshot().fault.motor, 0);
+}
+
+TEST(ControlLoop, RefusesEnableWhileAFaultIsLatched) {
+  LoopRig rig;
+  rig.motors.silent[0] = true;
+  rig.run(30);
+  ASSERT_EQ(rig.snapshot().state, control::DaemonState::fault);
+  EXPECT_EQ(rig.request(control::Request::enable).verdict, control::Verdict::refused);
+}
+
+TEST(ControlLoop, RefusesClearFaultWhileTheCauseRemains) {
+  LoopRig rig;
+  rig.motors.silent[0] = true;
+  rig.run(30);
+  const RequestResult result = rig.request(control::Request::clear_fault);
+  EXPECT_EQ(result.verdict, control::Verdict::refused);
+  EXPECT_TRUE(result.has_cause);
+  EXPECT_EQ(result.cause.kind, control::FaultKind::motor_silent);
+  EXPECT_EQ(rig.snapshot().state, control::DaemonState::fault);
+}
+
+TEST(ControlLoop, ClearsAFaultOnceTheCauseIsGoneAndEnablesAgain) {
+  LoopRig rig;
+  rig.motors.faults[1] = robstride::status_fault::over_current;
+  rig.run(3);
+  ASSERT_EQ(rig.snapshot().state, control::DaemonState::fault);
+  // The clear_fault stop frames (type 4, byte 0 = 1) clear the drive's own latch.
+  EXPECT_EQ(rig.request(control::Request::clear_fault).verdict, control::Verdict::accepted);
+  EXPECT_EQ(rig.snapshot().state, control::DaemonState::ready);
+  EXPECT_EQ(rig.request(control::Request::enable).verdict, control::Verdict::accepted);
+  rig.run(5);
+  EXPECT_EQ(rig.snapshot().state, control::DaemonState::enabled);
+}
+
+TEST(ControlLoop, CountsLateRepliesAsMissesAndLatchesRepliesMissing) {
+  LoopRig rig;
+  rig.request(control::Request::enable);
+  rig.run(5);
+  // Motor 1's replies come three cycles late: fresh enough for the feedback timeout, but each
+  // command waits cycles for its answer.
+  rig.motors.delay[0] = 3;
+  for (int i = 0; i < 200 && rig.snapshot().state != control::DaemonState::fault; ++i) rig.step();
+  EXPECT_EQ(rig.snapshot().fault.kind, control::FaultKind::replies_missing);
+  EXPECT_EQ(rig.snapshot().fault.motor, 0);
+}
+
+TEST(ControlLoop, LatchesInterfaceLostWhenTheBusGoesAway) {
+  LoopRig rig;
+  rig.request(control::Request::enable);
+  rig.run(5);
+  rig.pair.peer.disconnect();
+  for (int i = 0; i < 3; ++i) rig.loop->cycle(rig.now += LoopRig::kPeriod);
+  EXPECT_EQ(rig.snapshot().fault.kind, control::FaultKind::interface_lost);
+}
+
+TEST(ControlLoop, ShutdownRampsToHoldStopsEveryMotorAndFinishesCleanly) {
+  LoopRig rig;
+  rig.request(control::Request::enable);
+  rig.channels.setpoints.write({0.0, 0.0, 3.0}, rig.now);
+  rig.run(100);  // moving at the rate limit
+  rig.channels.shutdown = true;
+  for (int i = 0; i < 1000 && !rig.loop->finished(); ++i) rig.step();
+  EXPECT_TRUE(rig.loop->finished());
+  EXPECT_TRUE(rig.loop->stopped_cleanly());
+  for (auto mode : rig.motors.mode) EXPECT_EQ(mode, robstride::MotorMode::reset);
+}
+
+}  // namespace
+}  // namespace bytewrist::loop

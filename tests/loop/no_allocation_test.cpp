@@ -1,0 +1,97 @@
+// The loop body allocates nothing after start: every operator new (and malloc through it) in this
+// binary is counted while `counting` is set, around ControlLoop::cycle() only.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "loop/loop_rig.hpp"
+
+// These replacements pair malloc with free by design; gcc, seeing them inlined into gtest's own
+// new/delete pairs, would flag them.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+namespace {
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) {
+  return operator new(size);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+
+namespace bytewrist::loop {
+namespace {
+
+using testing::LoopRig;
+
+// Runs `cycles` loop cycles with allocation counting on around each cycle() (not around the fake
+// motors' answers, which are the test's side of the wire).
+long allocations_over(LoopRig& rig, int cycles) {
+  allocations = 0;
+  for (int i = 0; i < cycles; ++i) {
+    rig.now += LoopRig::kPeriod;
+    counting = true;
+    rig.loop->cycle(rig.now);
+    counting = false;
+    rig.motors.answer_all();
+  }
+  return allocations.load();
+}
+
+TEST(NoAllocation, CountsAnAllocationWhenThereIsOne) {
+  // The counter itself works: a deliberate allocation inside the window is seen.
+  allocations = 0;
+  counting = true;
+  auto* p = new int(7);
+  counting = false;
+  delete p;
+  EXPECT_EQ(allocations.load(), 1);
+}
+
+TEST(NoAllocation, LoopCyclesAllocateNothingWhileReady) {
+  LoopRig rig({0.2, -0.1, 0.1});
+  rig.run(10);
+  EXPECT_EQ(allocations_over(rig, 500), 0);
+}
+
+TEST(NoAllocation, LoopCyclesAllocateNothingWhileEnabledAndTracking) {
+  LoopRig rig({0.2, -0.1, 0.1});
+  rig.request(control::Request::enable);
+  rig.run(10);
+  ASSERT_EQ(rig.snapshot().state, control::DaemonState::enabled);
+  rig.channels.setpoints.write({0.4, 0.3, -1.0}, rig.now);
+  EXPECT_EQ(allocations_over(rig, 500), 0);
+  rig.channels.setpoints.write({-5.0, 5.0, 2.0}, rig.now);  // clamped
+  EXPECT_EQ(allocations_over(rig, 500), 0);
+}
+
+TEST(NoAllocation, LoopCyclesAllocateNothingThroughAFaultAndItsSafeState) {
+  LoopRig rig;
+  rig.request(control::Request::enable);
+  rig.run(10);
+  rig.motors.silent[2] = true;
+  EXPECT_EQ(allocations_over(rig, 200), 0);
+  EXPECT_EQ(rig.snapshot().state, control::DaemonState::fault);
+}
+
+}  // namespace
+}  // namespace bytewrist::loop

@@ -138,7 +138,7 @@ TEST(Controller, RefusesNonFiniteMotorPositions) {
 
 TEST(Controller, DampingCommandHasNoStiffnessAndTheConfiguredDamping) {
   auto controller = started_at(Eigen::Vector3d(0.2, 0.0, 0.0));
-  controller.step(Eigen::Vector3d(0.2, 0.0, 0.0), kDt);
+  ASSERT_TRUE(controller.step(Eigen::Vector3d(0.2, 0.0, 0.0), kDt));  // the damping holds there
   const auto damping = controller.damping_command();
   const Eigen::Vector3d motors = motors_at(Eigen::Vector3d(0.2, 0.0, 0.0));
   for (int i = 0; i < 3; ++i) {

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <string_view>
 
 namespace bytewrist::robstride {
@@ -51,5 +52,19 @@ std::span<const NamedBit> warning_word_names();
 // The name of a single-bit mask: the table's name, "bit_N" for a bit the manual does not name,
 // "bits" for a mask of several bits.
 std::string_view bit_name(std::span<const NamedBit> table, std::uint32_t mask);
+
+// Calls visit(name) for every bit set in `bits`, lowest first, named as bit_name() names it. Does
+// not allocate: the names are the tables'.
+template <class Visit>
+void for_each_bit_name(std::span<const NamedBit> table, std::uint32_t bits, Visit&& visit) {
+  for (std::uint32_t bit = 0; bit < 32; ++bit) {
+    const std::uint32_t mask = std::uint32_t{1} << bit;
+    if (bits & mask) visit(bit_name(table, mask));
+  }
+}
+
+// The names of the bits set in `bits`, comma-separated, e.g. "under_voltage,over_temperature"; ""
+// for none.
+std::string bit_names(std::span<const NamedBit> table, std::uint32_t bits);
 
 }  // namespace bytewrist::robstride

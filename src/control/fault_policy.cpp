@@ -30,21 +30,6 @@ std::string_view to_string(FaultKind kind) {
   return "unknown";
 }
 
-namespace {
-
-std::string bit_names(std::span<const robstride::NamedBit> table, std::uint32_t bits) {
-  std::string out;
-  for (std::uint32_t bit = 0; bit < 32; ++bit) {
-    const std::uint32_t mask = 1u << bit;
-    if ((bits & mask) == 0) continue;
-    if (!out.empty()) out += ",";
-    out += robstride::bit_name(table, mask);
-  }
-  return out;
-}
-
-}  // namespace
-
 std::string FaultReason::describe(const std::array<int, 3>& motor_ids) const {
   std::string out(to_string(kind));
   if (motor >= 0 && motor < 3) {
@@ -54,8 +39,8 @@ std::string FaultReason::describe(const std::array<int, 3>& motor_ids) const {
   if (kind == FaultKind::motor_fault_bits && bits != 0) {
     const bool status = !from_fault_word;
     out += status ? " status faults " : " fault word ";
-    out +=
-        bit_names(status ? robstride::status_fault_names() : robstride::fault_word_names(), bits);
+    out += robstride::bit_names(
+        status ? robstride::status_fault_names() : robstride::fault_word_names(), bits);
   }
   return out;
 }

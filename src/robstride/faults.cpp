@@ -60,4 +60,13 @@ std::string_view bit_name(std::span<const NamedBit> table, std::uint32_t mask) {
   return "bits";
 }
 
+std::string bit_names(std::span<const NamedBit> table, std::uint32_t bits) {
+  std::string out;
+  for_each_bit_name(table, bits, [&out](std::string_view name) {
+    if (!out.empty()) out += ',';
+    out += name;
+  });
+  return out;
+}
+
 }  // namespace bytewrist::robstride

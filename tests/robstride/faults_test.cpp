@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <string_view>
+#include <vector>
+
 #include "bytewrist/robstride_faults.hpp"
 #include "bytewrist/robstride_protocol.hpp"
 #include "robstride/frames.hpp"
@@ -37,6 +40,21 @@ TEST(Faults, NamesTheFaultWordBitsOfTheManual) {
 TEST(Faults, NamesAnUndocumentedBitByItsNumber) {
   EXPECT_EQ(bit_name(fault_word_names(), 1u << 6), "bit_6");
   EXPECT_EQ(bit_name(warning_word_names(), 1u << 31), "bit_31");
+}
+
+TEST(Faults, VisitsTheNamesOfTheSetBitsLowestFirst) {
+  std::vector<std::string_view> names;
+  for_each_bit_name(fault_word_names(),
+                    fault_word::stall_overload | fault_word::driver_chip | 1u << 31,
+                    [&names](std::string_view name) { names.push_back(name); });
+  EXPECT_EQ(names, (std::vector<std::string_view>{"driver_chip", "stall_overload", "bit_31"}));
+}
+
+TEST(Faults, JoinsTheNamesOfTheSetBitsWithCommas) {
+  EXPECT_EQ(
+      bit_names(status_fault_names(), status_fault::under_voltage | status_fault::over_temperature),
+      "under_voltage,over_temperature");
+  EXPECT_EQ(bit_names(status_fault_names(), 0), "");
 }
 
 TEST(Faults, ReadsTheFaultAndWarningWordsLittleEndian) {

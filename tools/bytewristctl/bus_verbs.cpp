@@ -92,9 +92,8 @@ std::string hex(const rs::DeviceUid& uid) {
 
 nlohmann::json fault_names(std::uint8_t faults) {
   nlohmann::json names = nlohmann::json::array();
-  for (const rs::NamedBit& bit : rs::status_fault_names()) {
-    if (faults & bit.mask) names.push_back(std::string(bit.name));
-  }
+  rs::for_each_bit_name(rs::status_fault_names(), faults,
+                        [&names](std::string_view name) { names.push_back(std::string(name)); });
   return names;
 }
 

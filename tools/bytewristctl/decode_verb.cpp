@@ -50,12 +50,10 @@ std::string hex_bytes(const std::uint8_t* bytes, std::size_t n) {
   return out;
 }
 
-Json bit_names(std::span<const rs::NamedBit> table, std::uint32_t word) {
+Json bit_names_json(std::span<const rs::NamedBit> table, std::uint32_t word) {
   Json names = Json::array();
-  for (std::uint32_t bit = 0; bit < 32; ++bit) {
-    const std::uint32_t mask = 1u << bit;
-    if (word & mask) names.push_back(std::string(rs::bit_name(table, mask)));
-  }
+  rs::for_each_bit_name(table, word,
+                        [&names](std::string_view name) { names.push_back(std::string(name)); });
   return names;
 }
 
@@ -80,7 +78,7 @@ void add_param(Json& out, std::uint16_t index) {
 
 void add_status(Json& out, rs::MotorMode mode, std::uint8_t faults) {
   out["mode"] = std::string(rs::mode_name(mode));
-  out["faults"] = bit_names(rs::status_fault_names(), faults);
+  out["faults"] = bit_names_json(rs::status_fault_names(), faults);
 }
 
 std::string_view baud_name(rs::BaudRate rate) {
@@ -148,8 +146,8 @@ void add_fields(Json& out, const rs::Message& message) {
           out["value"] = value_json(m.value);
           out["raw"] = hex_bytes(m.raw.data(), m.raw.size());
         } else if constexpr (std::is_same_v<T, rs::FaultReport>) {
-          out["faults"] = bit_names(rs::fault_word_names(), m.faults);
-          out["warnings"] = bit_names(rs::warning_word_names(), m.warnings);
+          out["faults"] = bit_names_json(rs::fault_word_names(), m.faults);
+          out["warnings"] = bit_names_json(rs::warning_word_names(), m.warnings);
           out["fault_word"] = hex(m.faults, 8);
           out["warning_word"] = hex(m.warnings, 8);
         } else if constexpr (std::is_same_v<T, rs::SetBaudRate>) {

@@ -33,6 +33,8 @@ enum class BusState : std::uint8_t {
   restarted,
   interface_down,
 };
+// The one name of each state, in logs and the status JSON alike: "active" (ok), "warning",
+// "passive", "bus_off", "restarted", "down" (interface_down).
 std::string_view to_string(BusState state);
 
 enum class SendError : std::uint8_t {

@@ -6,17 +6,17 @@ namespace bytewrist::can {
 std::string_view to_string(BusState state) {
   switch (state) {
     case BusState::ok:
-      return "ok";
+      return "active";
     case BusState::error_warning:
-      return "error-warning";
+      return "warning";
     case BusState::error_passive:
-      return "error-passive";
+      return "passive";
     case BusState::bus_off:
-      return "bus-off";
+      return "bus_off";
     case BusState::restarted:
       return "restarted";
     case BusState::interface_down:
-      return "interface-down";
+      return "down";
   }
   return "unknown";
 }

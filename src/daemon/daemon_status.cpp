@@ -7,28 +7,18 @@ namespace bytewrist {
 
 namespace {
 
+// A controller restarted after bus-off is error-active again; clients see it as such (the bus-off
+// itself has latched a fault already).
 std::string_view bus_state_name(std::uint8_t state) {
-  switch (static_cast<can::BusState>(state)) {
-    case can::BusState::ok:
-    case can::BusState::restarted:
-      return "active";
-    case can::BusState::error_warning:
-      return "warning";
-    case can::BusState::error_passive:
-      return "passive";
-    case can::BusState::bus_off:
-      return "bus_off";
-    case can::BusState::interface_down:
-      return "down";
-  }
-  return "unknown";
+  const auto bus = static_cast<can::BusState>(state);
+  return can::to_string(bus == can::BusState::restarted ? can::BusState::ok : bus);
 }
 
 void add_fault_names(ipc::MotorStatus& out, std::span<const robstride::NamedBit> table,
                      std::uint32_t bits) {
-  for (std::uint32_t bit = 0; bit < 32 && out.fault_count < out.faults.size(); ++bit) {
-    if (bits & (1u << bit)) out.faults[out.fault_count++] = robstride::bit_name(table, 1u << bit);
-  }
+  robstride::for_each_bit_name(table, bits, [&out](std::string_view name) {
+    if (out.fault_count < out.faults.size()) out.faults[out.fault_count++] = name;
+  });
 }
 
 }  // namespace

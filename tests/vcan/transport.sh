@@ -9,11 +9,11 @@ wait_for "$work/probe" '^ready$' || fail "can_probe did not start"
 
 # Error frames (CAN_ERR_FLAG set, linux/can/error.h), as a controller driver would deliver them.
 cansend "$IFACE" 20000004#0020000000000000  # CAN_ERR_CRTL, TX passive
-wait_for "$work/probe" '^state error-passive$' 5 || fail "error-passive not reported: $(cat "$work/probe")"
-pass "controller error frame -> error-passive"
+wait_for "$work/probe" '^state passive$' 5 || fail "passive not reported: $(cat "$work/probe")"
+pass "controller error frame -> passive"
 cansend "$IFACE" 20000040#0000000000000000  # CAN_ERR_BUSOFF
-wait_for "$work/probe" '^state bus-off$' 5 || fail "bus-off not reported"
-pass "bus-off error frame -> bus-off"
+wait_for "$work/probe" '^state bus_off$' 5 || fail "bus_off not reported"
+pass "bus-off error frame -> bus_off"
 cansend "$IFACE" 20000100#0000000000000000  # CAN_ERR_RESTARTED
 wait_for "$work/probe" '^state restarted$' 5 || fail "restart not reported"
 pass "restarted error frame -> restarted"
@@ -23,13 +23,13 @@ wait_for "$work/probe" '^frame 0300FD01#0102030405060708$' 5 || fail "data frame
 pass "data frame received intact"
 
 ip link set dev "$IFACE" down
-wait_for "$work/probe" '^state interface-down$' 5 || fail "interface down not reported"
-pass "ip link set down -> interface-down"
+wait_for "$work/probe" '^state down$' 5 || fail "interface down not reported"
+pass "ip link set down -> down"
 ip link set dev "$IFACE" up
-wait_for "$work/probe" '^state ok$' 5 || fail "interface up again not reported"
+wait_for "$work/probe" '^state active$' 5 || fail "interface up again not reported"
 cansend "$IFACE" 12345679#02
 wait_for "$work/probe" '^frame 12345679#02$' 5 || fail "no frame after the interface came back"
-pass "ip link set up -> ok, frames flow again"
+pass "ip link set up -> active, frames flow again"
 
 kill -TERM "$probe"
 wait "$probe" || fail "can_probe failed"

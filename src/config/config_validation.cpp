@@ -2,12 +2,12 @@
 // wrong in words an operator can act on.
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <string>
 
 #include "bytewrist/config_loader.hpp"
 #include "bytewrist/geometry_validation.hpp"
 #include "bytewrist/robstride_models.hpp"
+#include "bytewrist/robstride_params.hpp"
 
 namespace bytewrist {
 namespace {
@@ -161,9 +161,8 @@ Status<ConfigError> check_loop_and_timeouts(const Config& config) {
                       num(loop.rate_hz) + " Hz), got " + num(t.feedback));
   BYTEWRIST_CHECK(std::isfinite(t.setpoint_stale) && t.setpoint_stale > 0.0,
                   "timeouts.setpoint_stale", "must be positive (s), got " + num(t.setpoint_stale));
-  // canTimeout (0x7028) is a uint32 in 50 us units; 0 would switch the motors' watchdog off.
-  constexpr double kCanTimeoutUnit = 50e-6;
-  const double max_can_timeout = std::numeric_limits<std::uint32_t>::max() * kCanTimeoutUnit;
+  // canTimeout is a uint32 count of 50 us ticks; 0 would switch the motors' watchdog off.
+  const double max_can_timeout = robstride::kMaxCanTimeoutSeconds;
   BYTEWRIST_CHECK(
       std::isfinite(t.motor_can_timeout) && t.motor_can_timeout > 0.0, "timeouts.motor_can_timeout",
       "must be positive: 0 disables the motors' own watchdog, got " + num(t.motor_can_timeout));

@@ -14,21 +14,36 @@ constexpr ParamAccess R = ParamAccess::read_only;
 
 // spec/robstride-protocol.md §6, ordered by index.
 constexpr auto kTable = std::to_array<ParamInfo>({
-    {0x7005, "run_mode", uint8, RW},        {0x7006, "iq_ref", float32, RW},
-    {0x700A, "spd_ref", float32, RW},       {0x700B, "limit_torque", float32, RW},
-    {0x7010, "cur_kp", float32, RW},        {0x7011, "cur_ki", float32, RW},
-    {0x7014, "cur_filt_gain", float32, RW}, {0x7016, "loc_ref", float32, RW},
-    {0x7017, "limit_spd", float32, RW},     {0x7018, "limit_cur", float32, RW},
-    {0x7019, "mechPos", float32, R},        {0x701A, "iqf", float32, R},
-    {0x701B, "mechVel", float32, R},        {0x701C, "VBUS", float32, R},
-    {0x701D, "rotation", int16, RW},        {0x701E, "loc_kp", float32, RW},
-    {0x701F, "spd_kp", float32, RW},        {0x7020, "spd_ki", float32, RW},
-    {0x7021, "spd_filt_gain", float32, RW}, {0x7022, "acc_rad", float32, RW},
-    {0x7024, "vel_max", float32, RW},       {0x7025, "acc_set", float32, RW},
-    {0x7026, "EPScan_time", uint16, RW},    {0x7028, "canTimeout", uint32, RW},
-    {0x7029, "zero_sta", uint8, RW},        {0x702A, "damper", uint8, RW},
-    {0x702B, "add_offset", float32, RW},    {0x702C, "alveolous_open", uint8, RW},
-    {0x702D, "iq_test", uint8, RW},         {0x702E, "dcc_set", float32, RW},
+    {param::run_mode, "run_mode", uint8, RW},
+    {param::iq_ref, "iq_ref", float32, RW},
+    {param::spd_ref, "spd_ref", float32, RW},
+    {param::limit_torque, "limit_torque", float32, RW},
+    {param::cur_kp, "cur_kp", float32, RW},
+    {param::cur_ki, "cur_ki", float32, RW},
+    {param::cur_filt_gain, "cur_filt_gain", float32, RW},
+    {param::loc_ref, "loc_ref", float32, RW},
+    {param::limit_spd, "limit_spd", float32, RW},
+    {param::limit_cur, "limit_cur", float32, RW},
+    {param::mechPos, "mechPos", float32, R},
+    {param::iqf, "iqf", float32, R},
+    {param::mechVel, "mechVel", float32, R},
+    {param::VBUS, "VBUS", float32, R},
+    {param::rotation, "rotation", int16, RW},
+    {param::loc_kp, "loc_kp", float32, RW},
+    {param::spd_kp, "spd_kp", float32, RW},
+    {param::spd_ki, "spd_ki", float32, RW},
+    {param::spd_filt_gain, "spd_filt_gain", float32, RW},
+    {param::acc_rad, "acc_rad", float32, RW},
+    {param::vel_max, "vel_max", float32, RW},
+    {param::acc_set, "acc_set", float32, RW},
+    {param::EPScan_time, "EPScan_time", uint16, RW},
+    {param::canTimeout, "canTimeout", uint32, RW},
+    {param::zero_sta, "zero_sta", uint8, RW},
+    {param::damper, "damper", uint8, RW},
+    {param::add_offset, "add_offset", float32, RW},
+    {param::alveolous_open, "alveolous_open", uint8, RW},
+    {param::iq_test, "iq_test", uint8, RW},
+    {param::dcc_set, "dcc_set", float32, RW},
 });
 
 std::uint32_t load_le(const ParamBytes& b) {
@@ -138,6 +153,11 @@ Status<ParamError> check_param_write(const ParamInfo& param, const ParamValue& v
     return unexpected(ParamError{ParamErrorKind::read_only});
   }
   return Ok{};
+}
+
+std::uint32_t can_timeout_ticks(double seconds) {
+  const double ticks = std::round(seconds / std::chrono::duration<double>(kCanTimeoutTick).count());
+  return ticks < 1.0 ? 1u : static_cast<std::uint32_t>(ticks);
 }
 
 }  // namespace bytewrist::robstride

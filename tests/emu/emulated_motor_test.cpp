@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "bytewrist/robstride_faults.hpp"
+#include "bytewrist/robstride_params.hpp"
 #include "bytewrist/robstride_protocol.hpp"
 
 namespace bytewrist::emu {
@@ -131,10 +132,11 @@ TEST(EmulatedMotor, AnswersAReadOfAnUnknownIndexWithStatusOneAndAZeroPayload) {
 
 TEST(EmulatedMotor, ReadsBackAWrittenParameter) {
   Drive drive;
-  const auto write = drive.send(write_u32(0x7028, 2000), t0);
+  const auto write = drive.send(write_u32(rs::param::canTimeout, 2000), t0);
   ASSERT_EQ(write.size(), 1u);
   EXPECT_TRUE(std::holds_alternative<rs::Feedback>(decode(write[0])));
-  const auto read = drive.send(rs::encode_read_param(0xFD, 1, 0x7028), t0 + milliseconds(1));
+  const auto read =
+      drive.send(rs::encode_read_param(0xFD, 1, rs::param::canTimeout), t0 + milliseconds(1));
   ASSERT_EQ(read.size(), 1u);
   const auto reply = std::get<rs::ReadParamReply>(decode(read[0]));
   EXPECT_TRUE(reply.ok);
@@ -145,14 +147,15 @@ TEST(EmulatedMotor, ReadsBackAWrittenParameter) {
 TEST(EmulatedMotor, ReportsItsPositionAsMechPos) {
   Drive drive;
   drive.inject("position 1 0.25", t0);
-  const auto read = drive.send(rs::encode_read_param(0xFD, 1, 0x7019), t0 + milliseconds(1));
+  const auto read =
+      drive.send(rs::encode_read_param(0xFD, 1, rs::param::mechPos), t0 + milliseconds(1));
   const auto reply = std::get<rs::ReadParamReply>(decode(read[0]));
   EXPECT_FLOAT_EQ(std::get<float>(*reply.value), 0.25f);
 }
 
 TEST(EmulatedMotor, DropsToResetWhenNoFrameArrivesWithinCanTimeout) {
   Drive drive;
-  drive.send(write_u32(0x7028, 200), t0);  // 200 · 50 µs = 10 ms
+  drive.send(write_u32(rs::param::canTimeout, 200), t0);  // 200 · 50 µs = 10 ms
   drive.send(rs::encode_enable(0xFD, 1), t0);
   drive.tick(t0 + milliseconds(9));
   EXPECT_EQ(drive.motor.mode(), rs::MotorMode::run);

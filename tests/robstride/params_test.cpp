@@ -26,6 +26,21 @@ TEST(Params, FindsAParameterByName) {
   EXPECT_EQ(p->access, ParamAccess::read_only);
 }
 
+TEST(Params, NamedIndicesAreTheTableEntriesOfThatName) {
+  EXPECT_EQ(find_param(std::string_view{"run_mode"})->index, param::run_mode);
+  EXPECT_EQ(find_param(std::string_view{"canTimeout"})->index, param::canTimeout);
+  EXPECT_EQ(find_param(std::string_view{"EPScan_time"})->index, param::EPScan_time);
+  EXPECT_EQ(param::run_mode, 0x7005);
+  EXPECT_EQ(param::canTimeout, 0x7028);
+}
+
+TEST(Params, ConvertsACanTimeoutToFiftyMicrosecondTicks) {
+  EXPECT_EQ(can_timeout_ticks(1.0), 20000u);
+  EXPECT_EQ(can_timeout_ticks(0.1), 2000u);
+  EXPECT_EQ(can_timeout_ticks(1e-9), 1u);  // never 0, which would disable the watchdog
+  EXPECT_NEAR(kMaxCanTimeoutSeconds, 214748.36475, 1e-6);
+}
+
 TEST(Params, GivesEachTypeOfTheSpecTable) {
   EXPECT_EQ(find_param(0x7005)->type, ParamType::uint8);    // run_mode
   EXPECT_EQ(find_param(0x7026)->type, ParamType::uint16);   // EPScan_time

@@ -82,16 +82,17 @@ void EmulatedMotor::advance_to(MonotonicTime now) {
   if (now <= physics_time_ || step.count() <= 0) return;
   const long steps = static_cast<long>((now - physics_time_) / step);
   TorqueCommand applied;
-  const bool runs = mode_ == rs::MotorMode::run &&
-                    param_as<std::uint8_t>(params_.at(0x7005), 0) == 0;  // operation control
+  const bool runs =
+      mode_ == rs::MotorMode::run &&
+      param_as<std::uint8_t>(params_.at(rs::param::run_mode), 0) == 0;  // operation control
   if (runs) {
     applied = {command_.position,
                command_.velocity,
                command_.kp,
                command_.kd,
                command_.torque,
-               std::min(ranges_.torque,
-                        std::abs(static_cast<double>(param_as<float>(params_.at(0x700B), 0))))};
+               std::min(ranges_.torque, std::abs(static_cast<double>(param_as<float>(
+                                            params_.at(rs::param::limit_torque), 0))))};
   }
   physics_.advance(steps, applied);
   physics_time_ += steps * step;
@@ -140,7 +141,7 @@ void EmulatedMotor::latch_fault(std::uint8_t status_bits, std::uint32_t fault_wo
 }
 
 nanoseconds EmulatedMotor::report_period() const {
-  const auto n = param_as<std::uint16_t>(params_.at(0x7026), 1);
+  const auto n = param_as<std::uint16_t>(params_.at(rs::param::EPScan_time), 1);
   return nanoseconds(std::int64_t{5'000'000} * n + 5'000'000);  // 1 = 10 ms, +5 ms per step
 }
 
@@ -148,13 +149,13 @@ std::optional<rs::ParamBytes> EmulatedMotor::read_param(std::uint16_t index) con
   const auto it = params_.find(index);
   if (it == params_.end()) return std::nullopt;
   switch (index) {  // measured values
-    case 0x7019:
+    case rs::param::mechPos:
       return rs::encode_param_value(static_cast<float>(state().position));
-    case 0x701B:
+    case rs::param::mechVel:
       return rs::encode_param_value(static_cast<float>(state().velocity));
-    case 0x701A:
+    case rs::param::iqf:
       return rs::encode_param_value(static_cast<float>(state().torque / kTorqueConstant));
-    case 0x701C:
+    case rs::param::VBUS:
       return rs::encode_param_value(
           static_cast<float>(under_voltage_ ? kUnderVoltage : kBusVoltage));
     default:
@@ -166,8 +167,8 @@ void EmulatedMotor::write_param(std::uint16_t index, const rs::ParamValue& value
   const auto info = rs::find_param(index);
   if (!info || !rs::check_param_write(*info, value)) return;
   // The control mode changes only while stopped (manual §4.3 precautions).
-  if (index == 0x7005 && mode_ == rs::MotorMode::run) return;
-  if (index == 0x700B) {
+  if (index == rs::param::run_mode && mode_ == rs::MotorMode::run) return;
+  if (index == rs::param::limit_torque) {
     const float limit =
         std::clamp(param_as<float>(value, 0), 0.0f, static_cast<float>(ranges_.torque));
     params_[index] = limit;
@@ -250,9 +251,9 @@ void EmulatedMotor::handle(const rs::Message& message, MonotonicTime now,
 
 void EmulatedMotor::tick(MonotonicTime now, std::vector<Outgoing>& out) {
   advance_to(now);
-  const auto timeout_ticks = param_as<std::uint32_t>(params_.at(0x7028), 0);
+  const auto timeout_ticks = param_as<std::uint32_t>(params_.at(rs::param::canTimeout), 0);
   if (timeout_ticks != 0 && mode_ == rs::MotorMode::run &&
-      now - last_frame_ > nanoseconds(std::int64_t{50'000} * timeout_ticks)) {
+      now - last_frame_ > timeout_ticks * rs::kCanTimeoutTick) {
     mode_ = rs::MotorMode::reset;  // communication loss: disable (manual §3.3.6)
   }
   if (state().temperature >= physics_.params().over_temperature &&
@@ -272,9 +273,9 @@ void EmulatedMotor::tick(MonotonicTime now, std::vector<Outgoing>& out) {
 MonotonicTime EmulatedMotor::next_event(MonotonicTime now) const {
   MonotonicTime next = now + kMaxIdle;
   if (active_report_) next = std::min(next, next_report_);
-  const auto timeout_ticks = param_as<std::uint32_t>(params_.at(0x7028), 0);
+  const auto timeout_ticks = param_as<std::uint32_t>(params_.at(rs::param::canTimeout), 0);
   if (timeout_ticks != 0 && mode_ == rs::MotorMode::run) {
-    next = std::min(next, last_frame_ + nanoseconds(std::int64_t{50'000} * timeout_ticks + 1));
+    next = std::min(next, last_frame_ + timeout_ticks * rs::kCanTimeoutTick + nanoseconds(1));
   }
   return next;
 }

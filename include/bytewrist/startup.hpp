@@ -1,7 +1,7 @@
 // Start-up of the motors, fail closed (runs before the loop, not real-time): for each configured
 // motor in stage order, find it (type 0 device-ID request), check that it answers in the private
 // protocol and read its run_mode (type 17), stop it (type 4), write run_mode = 0 (operation
-// control) while stopped and its canTimeout (0x7028, 50 µs units) so that a dead daemon stops it,
+// control) while stopped and its canTimeout (50 µs ticks) so that a dead daemon stops it,
 // and take its measured position from the status reply. Then FK of the measured pose and the
 // plausibility check (inside the workspace, FK converges on the home branch, away from a
 // singularity). Any failure is a StartupError that names the motor and the step.
@@ -18,8 +18,28 @@
 
 namespace bytewrist {
 
+enum class StartupErrc : std::uint8_t {
+  kNoDeviceId,              // no answer to the device-ID request: missing, unpowered, another ID
+  kNoParameterRead,         // answers type 0 but not a private-protocol read (MIT or CANopen?)
+  kNoStopReply,             // no answer to the stop frame
+  kRunModeNotConfirmed,     // no status reply to the run_mode = 0 write
+  kCanTimeoutNotConfirmed,  // no status reply to the canTimeout write
+  kMotorFaults,             // the motor reports fault bits
+  kStillRunning,            // still in run mode after the stop frame
+  kImplausiblePose,         // the measured pose failed the plausibility check
+};
+
 struct StartupError {
-  std::string message;
+  StartupErrc code = StartupErrc::kNoDeviceId;
+  int stage = -1;                    // 0..2: the motor at fault (its stage), -1 for the pose
+  int motor_id = 0;                  // its CAN ID
+  std::string interface {};          // the CAN interface asked on
+  double timeout = 0.0;              // how long each step waited for a reply (s)
+  std::uint32_t value = 0;           // kCanTimeoutNotConfirmed: ticks; kMotorFaults: status bits
+  PlausibilityError plausibility{};  // kImplausiblePose
+
+  // e.g. "motor 3 (id 3) did not answer the device-ID request (type 0) within 0.5 s on can0: ..."
+  std::string message() const;
 };
 
 struct StartedMotor {
@@ -32,9 +52,6 @@ struct StartupReport {
   std::array<StartedMotor, 3> motors{};
   Eigen::Vector3d rpy = Eigen::Vector3d::Zero();  // measured pose
 };
-
-// canTimeout ticks (50 µs each) for a timeout in seconds, at least 1 (0 would disable it).
-std::uint32_t can_timeout_ticks(double seconds);
 
 Expected<StartupReport, StartupError> start_up_motors(can::CanBus& bus, const Config& config,
                                                       Controller& controller);

@@ -17,6 +17,7 @@
 #include "bytewrist/daemon_status.hpp"
 #include "bytewrist/ipc_server.hpp"
 #include "bytewrist/monotonic_clock.hpp"
+#include "bytewrist/robstride_params.hpp"
 #include "bytewrist/rt_setup.hpp"
 #include "bytewrist/socketcan_bus.hpp"
 #include "bytewrist/startup.hpp"
@@ -302,8 +303,9 @@ int run_daemon(const DaemonOptions& options) {
       ids[0], ids[1], ids[2], config.loop.rate_hz);
   auto started = start_up_motors(*bus, config, *controller);
   if (!started) {
-    log(spdlog::level::err, "start-up refused: {}", started.error().message);
-    sd_notifyf(0, "STATUS=start-up refused: %s", started.error().message.c_str());
+    const std::string why = started.error().message();
+    log(spdlog::level::err, "start-up refused: {}", why);
+    sd_notifyf(0, "STATUS=start-up refused: %s", why.c_str());
     return kExitFailure;
   }
   for (const StartedMotor& m : started->motors) {
@@ -312,7 +314,7 @@ int run_daemon(const DaemonOptions& options) {
   }
   log(spdlog::level::info, "measured pose rpy [{:.4f}, {:.4f}, {:.4f}]; canTimeout {} ticks",
       started->rpy[0], started->rpy[1], started->rpy[2],
-      can_timeout_ticks(config.timeouts.motor_can_timeout));
+      robstride::can_timeout_ticks(config.timeouts.motor_can_timeout));
 
   auto channels = std::make_unique<LoopChannels>();
   FlightRecorder recorder(static_cast<std::size_t>(config.recorder.seconds * config.loop.rate_hz));

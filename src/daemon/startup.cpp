@@ -1,6 +1,5 @@
 #include "bytewrist/startup.hpp"
 
-#include <cmath>
 #include <functional>
 #include <optional>
 #include <variant>
@@ -12,9 +11,6 @@
 namespace bytewrist {
 
 namespace {
-
-constexpr std::uint16_t kRunModeIndex = 0x7005;
-constexpr std::uint16_t kCanTimeoutIndex = 0x7028;
 
 using Match = std::function<bool(const robstride::Message&)>;
 
@@ -63,32 +59,50 @@ Match feedback_from(robstride::MotorId id) {
   };
 }
 
-std::string fault_names(std::uint8_t bits) {
-  std::string out;
-  for (int b = 0; b < 8; ++b) {
-    if (bits & (1u << b)) {
-      if (!out.empty()) out += ",";
-      out += robstride::bit_name(robstride::status_fault_names(), 1u << b);
-    }
-  }
-  return out;
-}
-
 }  // namespace
 
-std::uint32_t can_timeout_ticks(double seconds) {
-  const double ticks = std::round(seconds / 50e-6);
-  return ticks < 1.0 ? 1u : static_cast<std::uint32_t>(ticks);
+std::string StartupError::message() const {
+  const std::string who = name_of(stage, motor_id);
+  const std::string within = " within " + std::to_string(timeout) + " s";
+  switch (code) {
+    case StartupErrc::kNoDeviceId:
+      return who + " did not answer the device-ID request (type 0)" + within + " on " + interface +
+             ": missing, unpowered or on another ID";
+    case StartupErrc::kNoParameterRead:
+      return who + " answers the device-ID request but not a private-protocol parameter read of " +
+             "run_mode (type 17)" + within + ": is it set to the MIT or CANopen protocol?";
+    case StartupErrc::kNoStopReply:
+      return who + " did not answer the stop frame (type 4)" + within;
+    case StartupErrc::kRunModeNotConfirmed:
+      return who + " did not confirm run_mode = 0 (operation control)" + within;
+    case StartupErrc::kCanTimeoutNotConfirmed:
+      return who + " did not confirm canTimeout = " + std::to_string(value) + within;
+    case StartupErrc::kMotorFaults:
+      return who +
+             " reports faults: " + robstride::bit_names(robstride::status_fault_names(), value);
+    case StartupErrc::kStillRunning:
+      return who + " is still in run mode after the stop frame";
+    case StartupErrc::kImplausiblePose:
+      return "implausible measured pose at start-up: " + plausibility.message() +
+             "; refusing to enable";
+  }
+  return "start-up failed";
 }
 
 Expected<StartupReport, StartupError> start_up_motors(can::CanBus& bus, const Config& config,
                                                       Controller& controller) {
   Session session(bus, config);
   StartupReport report;
-  const std::string within = " within " + std::to_string(config.timeouts.startup) + " s";
   for (int i = 0; i < 3; ++i) {
     const robstride::MotorId id = session.motor(i).id;
-    const std::string who = name_of(i, id);
+    const auto failure = [&](StartupErrc code, std::uint32_t value = 0) {
+      return unexpected(StartupError{.code = code,
+                                     .stage = i,
+                                     .motor_id = id,
+                                     .interface = config.can.interface,
+                                     .timeout = config.timeouts.startup,
+                                     .value = value});
+    };
     StartedMotor& started = report.motors[i];
     started.id = id;
 
@@ -97,50 +111,37 @@ Expected<StartupReport, StartupError> start_up_motors(can::CanBus& bus, const Co
                                const auto* r = std::get_if<robstride::DeviceIdReply>(&m);
                                return r && r->motor == id;
                              });
-    if (!found) {
-      return unexpected(StartupError{who + " did not answer the device-ID request (type 0)" +
-                                     within + " on " + config.can.interface +
-                                     ": missing, unpowered or on another ID"});
-    }
+    if (!found) return failure(StartupErrc::kNoDeviceId);
 
-    auto mode = session.ask(robstride::encode_read_param(session.host(), id, kRunModeIndex),
-                            [id](const robstride::Message& m) {
-                              const auto* r = std::get_if<robstride::ReadParamReply>(&m);
-                              return r && r->motor == id && r->index == kRunModeIndex;
-                            });
+    auto mode =
+        session.ask(robstride::encode_read_param(session.host(), id, robstride::param::run_mode),
+                    [id](const robstride::Message& m) {
+                      const auto* r = std::get_if<robstride::ReadParamReply>(&m);
+                      return r && r->motor == id && r->index == robstride::param::run_mode;
+                    });
     const auto* mode_reply = mode ? std::get_if<robstride::ReadParamReply>(&*mode) : nullptr;
     if (!mode_reply || !mode_reply->ok || !mode_reply->value) {
-      return unexpected(StartupError{who + " answers the device-ID request but not a private-" +
-                                     "protocol parameter read of run_mode (type 17)" + within +
-                                     ": is it set to the MIT or CANopen protocol?"});
+      return failure(StartupErrc::kNoParameterRead);
     }
     if (const auto* v = std::get_if<std::uint8_t>(&*mode_reply->value))
       started.run_mode_before = *v;
 
     if (!session.ask(robstride::encode_stop(session.host(), id), feedback_from(id))) {
-      return unexpected(StartupError{who + " did not answer the stop frame (type 4)" + within});
+      return failure(StartupErrc::kNoStopReply);
     }
-    auto run_mode = robstride::encode_write_param(session.host(), id, kRunModeIndex,
+    auto run_mode = robstride::encode_write_param(session.host(), id, robstride::param::run_mode,
                                                   robstride::ParamValue{std::uint8_t{0}});
     if (!run_mode || !session.ask(*run_mode, feedback_from(id))) {
-      return unexpected(
-          StartupError{who + " did not confirm run_mode = 0 (operation control)" + within});
+      return failure(StartupErrc::kRunModeNotConfirmed);
     }
-    const std::uint32_t ticks = can_timeout_ticks(config.timeouts.motor_can_timeout);
-    auto timeout = robstride::encode_write_param(session.host(), id, kCanTimeoutIndex,
+    const std::uint32_t ticks = robstride::can_timeout_ticks(config.timeouts.motor_can_timeout);
+    auto timeout = robstride::encode_write_param(session.host(), id, robstride::param::canTimeout,
                                                  robstride::ParamValue{ticks});
     auto status = timeout ? session.ask(*timeout, feedback_from(id)) : std::nullopt;
-    if (!status) {
-      return unexpected(StartupError{
-          who + " did not confirm canTimeout = " + std::to_string(ticks) + " (0x7028)" + within});
-    }
+    if (!status) return failure(StartupErrc::kCanTimeoutNotConfirmed, ticks);
     const auto& fb = std::get<robstride::Feedback>(*status);
-    if (fb.faults != 0) {
-      return unexpected(StartupError{who + " reports faults: " + fault_names(fb.faults)});
-    }
-    if (fb.mode == robstride::MotorMode::run) {
-      return unexpected(StartupError{who + " is still in run mode after the stop frame"});
-    }
+    if (fb.faults != 0) return failure(StartupErrc::kMotorFaults, fb.faults);
+    if (fb.mode == robstride::MotorMode::run) return failure(StartupErrc::kStillRunning);
     started.position = fb.position;
   }
 
@@ -148,8 +149,8 @@ Expected<StartupReport, StartupError> start_up_motors(can::CanBus& bus, const Co
                                   report.motors[2].position);
   auto pose = controller.measure(positions);
   if (!pose) {
-    return unexpected(StartupError{"implausible measured pose at start-up: " +
-                                   pose.error().message() + "; refusing to enable"});
+    return unexpected(
+        StartupError{.code = StartupErrc::kImplausiblePose, .plausibility = pose.error()});
   }
   report.rpy = pose->fk.rpy;
   return report;

@@ -51,7 +51,7 @@ TEST(StartUp, FindsEveryMotorAndMeasuresThePose) {
   rig.start();
   const auto report = start_up_motors(rig.pair.bus, rig.config, rig.controller);
   rig.stop();
-  ASSERT_TRUE(report) << report.error().message;
+  ASSERT_TRUE(report) << report.error().message();
   EXPECT_NEAR(report->motors[0].position, 0.2, 1e-3);
   EXPECT_NEAR(report->rpy[2], 0.2, 1e-3);  // motor 1 alone turns every linkage: a yaw
   EXPECT_TRUE(rig.controller.measured().has_value());
@@ -71,8 +71,10 @@ TEST(StartUp, WritesOperationControlAndTheCanTimeoutToEveryMotorWhileStopped) {
       if (std::holds_alternative<robstride::Stop>(*m)) stopped = true;
       if (const auto* w = std::get_if<robstride::WriteParam>(&*m)) {
         EXPECT_TRUE(stopped) << "a parameter written before the stop";
-        if (w->index == 0x7005) run_mode = std::get<std::uint8_t>(*w->value) == 0;
-        if (w->index == 0x7028) can_timeout = std::get<std::uint32_t>(*w->value) == 2000;
+        if (w->index == robstride::param::run_mode)
+          run_mode = std::get<std::uint8_t>(*w->value) == 0;
+        if (w->index == robstride::param::canTimeout)
+          can_timeout = std::get<std::uint32_t>(*w->value) == 2000;
       }
       EXPECT_FALSE(std::holds_alternative<robstride::Enable>(*m)) << "start-up enabled a motor";
     }
@@ -88,9 +90,11 @@ TEST(StartUp, RefusesWithTheMissingMotorNamed) {
   const auto report = start_up_motors(rig.pair.bus, rig.config, rig.controller);
   rig.stop();
   ASSERT_FALSE(report);
-  EXPECT_NE(report.error().message.find("motor 3 (id 3) did not answer the device-ID request"),
+  EXPECT_EQ(report.error().code, StartupErrc::kNoDeviceId);
+  EXPECT_EQ(report.error().stage, 2);
+  EXPECT_NE(report.error().message().find("motor 3 (id 3) did not answer the device-ID request"),
             std::string::npos)
-      << report.error().message;
+      << report.error().message();
 }
 
 TEST(StartUp, RefusesAMotorReportingFaults) {
@@ -100,8 +104,10 @@ TEST(StartUp, RefusesAMotorReportingFaults) {
   const auto report = start_up_motors(rig.pair.bus, rig.config, rig.controller);
   rig.stop();
   ASSERT_FALSE(report);
-  EXPECT_NE(report.error().message.find("under_voltage"), std::string::npos)
-      << report.error().message;
+  EXPECT_EQ(report.error().code, StartupErrc::kMotorFaults);
+  EXPECT_EQ(report.error().stage, 1);
+  EXPECT_NE(report.error().message().find("under_voltage"), std::string::npos)
+      << report.error().message();
 }
 
 TEST(StartUp, RefusesAnImplausibleMeasuredPose) {
@@ -115,14 +121,10 @@ TEST(StartUp, RefusesAnImplausibleMeasuredPose) {
   const auto report = start_up_motors(rig.pair.bus, rig.config, rig.controller);
   rig.stop();
   ASSERT_FALSE(report);
-  EXPECT_NE(report.error().message.find("implausible measured pose"), std::string::npos)
-      << report.error().message;
-}
-
-TEST(StartUp, ConvertsTheCanTimeoutToFiftyMicrosecondTicks) {
-  EXPECT_EQ(can_timeout_ticks(1.0), 20000u);
-  EXPECT_EQ(can_timeout_ticks(0.1), 2000u);
-  EXPECT_EQ(can_timeout_ticks(1e-9), 1u);  // never 0, which would disable it
+  EXPECT_EQ(report.error().code, StartupErrc::kImplausiblePose);
+  EXPECT_EQ(report.error().plausibility.code, PlausibilityErrc::kOutsideWorkspace);
+  EXPECT_NE(report.error().message().find("implausible measured pose"), std::string::npos)
+      << report.error().message();
 }
 
 }  // namespace

@@ -177,7 +177,7 @@ int main(int argc, char** argv) {
 
   auto started = start_up_motors(*bus, config, *controller);
   if (!started) {
-    std::fprintf(stderr, "start-up refused: %s\n", started.error().message.c_str());
+    std::fprintf(stderr, "start-up refused: %s\n", started.error().message().c_str());
     stop_peer_thread();
     return 1;
   }

@@ -22,8 +22,22 @@
 
 namespace bytewrist {
 
+enum class ControllerSetupErrc : std::uint8_t {
+  kGeometry,      // the geometry fails its design relations (geometry error attached)
+  kUnknownModel,  // a motor's model is none the codec knows
+  kActuation,     // the actuation map cannot be built (actuation error attached)
+  kWorkspace,     // the workspace limits are unusable (workspace error attached)
+};
+
 struct ControllerSetupError {
-  std::string message;
+  ControllerSetupErrc code = ControllerSetupErrc::kGeometry;
+  int motor = -1;  // kUnknownModel: 0..2
+  GeometryError geometry{};
+  ActuationError actuation{};
+  WorkspaceError workspace{};
+
+  // e.g. "motors[1].model: unknown RobStride model (RS00..RS06, EL05)"
+  std::string message() const;
 };
 
 enum class CycleErrc : std::uint8_t {

@@ -40,22 +40,48 @@ std::string PlausibilityError::message() const {
   return "implausible measured pose";
 }
 
+std::string ControllerSetupError::message() const {
+  switch (code) {
+    case ControllerSetupErrc::kGeometry:
+      return geometry.message();
+    case ControllerSetupErrc::kUnknownModel:
+      return "motors[" + std::to_string(motor) +
+             "].model: " + std::string(robstride::UnknownModel{}.message());
+    case ControllerSetupErrc::kActuation:
+      return actuation.message();
+    case ControllerSetupErrc::kWorkspace:
+      return workspace.message();
+  }
+  return "controller setup failed";
+}
+
 Expected<Controller, ControllerSetupError> Controller::create(const Config& config) {
+  ControllerSetupError error;
   auto kinematics = Kinematics::create(config.geometry, config.geometry_tolerance);
-  if (!kinematics) return unexpected(ControllerSetupError{kinematics.error().message()});
+  if (!kinematics) {
+    error.geometry = kinematics.error();
+    return unexpected(std::move(error));
+  }
   std::array<robstride::ModelRanges, 3> ranges{};
   for (int i = 0; i < 3; ++i) {
     auto model = robstride::find_model(config.motors[i].model);
-    if (!model) {
-      return unexpected(ControllerSetupError{"motors[" + std::to_string(i) +
-                                             "].model: " + std::string(model.error().message())});
-    }
+    if (!model)
+      return unexpected(
+          ControllerSetupError{.code = ControllerSetupErrc::kUnknownModel, .motor = i});
     ranges[i] = *model;
   }
   auto actuation = actuation_of(config);
-  if (!actuation) return unexpected(ControllerSetupError{actuation.error().message()});
+  if (!actuation) {
+    error.code = ControllerSetupErrc::kActuation;
+    error.actuation = actuation.error();
+    return unexpected(std::move(error));
+  }
   auto workspace = Workspace::create(config.workspace.radius, config.workspace.margin);
-  if (!workspace) return unexpected(ControllerSetupError{workspace.error().message()});
+  if (!workspace) {
+    error.code = ControllerSetupErrc::kWorkspace;
+    error.workspace = workspace.error();
+    return unexpected(std::move(error));
+  }
   return Controller(config, *kinematics, *actuation, *workspace, ranges);
 }
 

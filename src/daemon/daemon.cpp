@@ -285,7 +285,7 @@ int run_daemon(const DaemonOptions& options) {
 
   auto controller = Controller::create(config);
   if (!controller) {
-    log(spdlog::level::err, "config {}: {}", options.config_path, controller.error().message);
+    log(spdlog::level::err, "config {}: {}", options.config_path, controller.error().message());
     return kExitConfig;
   }
 

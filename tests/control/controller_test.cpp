@@ -154,7 +154,9 @@ TEST(Controller, RejectsAnUnknownMotorModel) {
   config.motors[1].model = "RS99";
   const auto controller = Controller::create(config);
   ASSERT_FALSE(controller);
-  EXPECT_NE(controller.error().message.find("motors[1].model"), std::string::npos);
+  EXPECT_EQ(controller.error().code, ControllerSetupErrc::kUnknownModel);
+  EXPECT_EQ(controller.error().motor, 1);
+  EXPECT_NE(controller.error().message().find("motors[1].model"), std::string::npos);
 }
 
 }  // namespace

@@ -132,7 +132,7 @@ int main(int argc, char** argv) {
   config.loop.cpu = cpu;
   auto controller = Controller::create(config);
   if (!controller) {
-    std::fprintf(stderr, "config: %s\n", controller.error().message.c_str());
+    std::fprintf(stderr, "config: %s\n", controller.error().message().c_str());
     return 78;
   }
 

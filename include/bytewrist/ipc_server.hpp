@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -36,8 +37,22 @@ struct ServerOptions {
   std::size_t max_output = 1u << 20;       // per-client unsent bytes; beyond: the client is dropped
 };
 
+enum class ServerErrc : std::uint8_t {
+  kBadPath,        // the socket path is empty or longer than a sockaddr_un holds
+  kNotASocket,     // a file that is not a socket is in the way: not removed
+  kAlreadyServed,  // a live server answers on the path (another daemon)
+  kUnknownGroup,   // no group of that name
+  kSystemCall,     // a system call failed: `step` says at what, sys_errno why
+};
+
 struct ServerError {
-  std::string message;  // e.g. "another daemon is listening on /run/bytewrist/bytewrist.sock"
+  ServerErrc code = ServerErrc::kSystemCall;
+  std::string subject{};  // the socket path, or the group for kUnknownGroup
+  std::string step{};     // kSystemCall: e.g. "cannot bind /run/bytewrist/bytewrist.sock"
+  int sys_errno = 0;
+
+  // e.g. "another daemon is listening on /run/bytewrist/bytewrist.sock"
+  std::string message() const;
 };
 
 class Server {

@@ -329,7 +329,7 @@ int run_daemon(const DaemonOptions& options) {
   server_options.max_clients = config.ipc.max_clients;
   auto server = ipc::Server::start(server_options, handler);
   if (!server) {
-    log(spdlog::level::err, "cannot serve {}: {}", config.ipc.socket, server.error().message);
+    log(spdlog::level::err, "cannot serve {}: {}", config.ipc.socket, server.error().message());
     return kExitUnavailable;
   }
   log(spdlog::level::info, "listening on {}", config.ipc.socket);

@@ -8,7 +8,6 @@
 #include <atomic>
 #include <cerrno>
 #include <cstdint>
-#include <cstring>
 #include <ctime>
 #include <exception>
 #include <mutex>
@@ -308,12 +307,14 @@ Expected<std::unique_ptr<Server>, ServerError> Server::start(ServerOptions optio
   impl->wake_fd = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   impl->timer_fd = ::timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
   if (impl->epoll_fd < 0 || impl->wake_fd < 0 || impl->timer_fd < 0) {
-    const std::string why = std::strerror(errno);
+    const int error = errno;
     for (int fd : {impl->epoll_fd, impl->wake_fd, impl->timer_fd, impl->listener.fd}) {
       if (fd >= 0) ::close(fd);
     }
     ::unlink(impl->options.path.c_str());
-    return unexpected(ServerError{"cannot set up the server's event loop: " + why});
+    return unexpected(ServerError{.code = ServerErrc::kSystemCall,
+                                  .step = "cannot set up the server's event loop",
+                                  .sys_errno = error});
   }
   impl->watch(impl->listener.fd, EPOLLIN, EPOLL_CTL_ADD);
   impl->watch(impl->wake_fd, EPOLLIN, EPOLL_CTL_ADD);

@@ -13,8 +13,9 @@
 namespace bytewrist::ipc {
 namespace {
 
-Unexpected<ServerError> failure(const std::string& what, int error_number) {
-  return unexpected(ServerError{what + ": " + std::strerror(error_number)});
+Unexpected<ServerError> failure(const std::string& step, int error_number) {
+  return unexpected(
+      ServerError{.code = ServerErrc::kSystemCall, .step = step, .sys_errno = error_number});
 }
 
 sockaddr_un address_of(const std::string& path) {
@@ -32,7 +33,7 @@ Status<ServerError> clear_stale_socket(const std::string& path) {
     return failure("cannot inspect " + path, errno);
   }
   if (!S_ISSOCK(info.st_mode)) {
-    return unexpected(ServerError{path + " exists and is not a socket; not removing it"});
+    return unexpected(ServerError{.code = ServerErrc::kNotASocket, .subject = path});
   }
   const int probe = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
   if (probe < 0) return failure("cannot create a Unix socket", errno);
@@ -42,7 +43,7 @@ Status<ServerError> clear_stale_socket(const std::string& path) {
   const int connect_errno = errno;
   ::close(probe);
   if (connected == 0) {
-    return unexpected(ServerError{"another daemon is listening on " + path});
+    return unexpected(ServerError{.code = ServerErrc::kAlreadyServed, .subject = path});
   }
   if (connect_errno != ECONNREFUSED) return failure("cannot probe " + path, connect_errno);
   if (::unlink(path.c_str()) != 0 && errno != ENOENT) {
@@ -58,7 +59,8 @@ Status<ServerError> apply_group(const std::string& path, const std::string& grou
   struct group* found = nullptr;
   const int error = ::getgrnam_r(group.c_str(), &entry, buffer.data(), buffer.size(), &found);
   if (error != 0) return failure("cannot look up group " + group, error);
-  if (found == nullptr) return unexpected(ServerError{"unknown group \"" + group + "\""});
+  if (found == nullptr)
+    return unexpected(ServerError{.code = ServerErrc::kUnknownGroup, .subject = group});
   if (::chown(path.c_str(), static_cast<uid_t>(-1), found->gr_gid) != 0) {
     return failure("cannot give " + path + " to group " + group, errno);
   }
@@ -67,10 +69,27 @@ Status<ServerError> apply_group(const std::string& path, const std::string& grou
 
 }  // namespace
 
+std::string ServerError::message() const {
+  switch (code) {
+    case ServerErrc::kBadPath:
+      return "socket path must be 1 to " + std::to_string(sizeof(sockaddr_un{}.sun_path) - 1) +
+             " characters: \"" + subject + "\"";
+    case ServerErrc::kNotASocket:
+      return subject + " exists and is not a socket; not removing it";
+    case ServerErrc::kAlreadyServed:
+      return "another daemon is listening on " + subject;
+    case ServerErrc::kUnknownGroup:
+      return "unknown group \"" + subject + "\"";
+    case ServerErrc::kSystemCall:
+      return step + ": " + std::strerror(sys_errno);
+  }
+  return "server error";
+}
+
 Expected<Listener, ServerError> open_listener(const ServerOptions& options) {
   const std::string& path = options.path;
   if (path.empty() || path.size() >= sizeof(sockaddr_un{}.sun_path)) {
-    return unexpected(ServerError{"socket path must be 1 to 107 characters: \"" + path + "\""});
+    return unexpected(ServerError{.code = ServerErrc::kBadPath, .subject = path});
   }
   if (auto cleared = clear_stale_socket(path); !cleared) return unexpected(cleared.error());
 

@@ -27,7 +27,7 @@ class ClientTest : public ::testing::Test {
     ipc::ServerOptions options;
     options.path = path_;
     auto started = ipc::Server::start(options, daemon_);
-    ASSERT_TRUE(started) << started.error().message;
+    ASSERT_TRUE(started) << started.error().message();
     server_ = std::move(*started);
   }
   Client connected() {

@@ -31,7 +31,7 @@ class ServerTest : public ::testing::Test {
   }
   void start() {
     auto started = Server::start(options_, daemon_);
-    ASSERT_TRUE(started) << started.error().message;
+    ASSERT_TRUE(started) << started.error().message();
     server_ = std::move(*started);
   }
 
@@ -231,7 +231,8 @@ TEST_F(ServerTest, RefusesAnUnknownGroup) {
   options_.group = "no-such-group-bytewrist";
   const auto started = Server::start(options_, daemon_);
   ASSERT_FALSE(started);
-  EXPECT_EQ(started.error().message, "unknown group \"no-such-group-bytewrist\"");
+  EXPECT_EQ(started.error().code, ServerErrc::kUnknownGroup);
+  EXPECT_EQ(started.error().message(), "unknown group \"no-such-group-bytewrist\"");
   EXPECT_FALSE(std::filesystem::exists(options_.path));
 }
 
@@ -255,7 +256,8 @@ TEST_F(ServerTest, RefusesToStartWhereAnotherServerIsListening) {
   FakeDaemon other;
   const auto second = Server::start(options_, other);
   ASSERT_FALSE(second);
-  EXPECT_EQ(second.error().message, "another daemon is listening on " + options_.path);
+  EXPECT_EQ(second.error().code, ServerErrc::kAlreadyServed);
+  EXPECT_EQ(second.error().message(), "another daemon is listening on " + options_.path);
   RawClient client(options_.path);
   client.send("{\"cmd\":\"status\"}\n");
   EXPECT_EQ(client.object()["ok"], true);  // the first one still serves
@@ -265,7 +267,8 @@ TEST_F(ServerTest, RefusesToReplaceAFileThatIsNotASocket) {
   std::ofstream(options_.path) << "precious";
   const auto started = Server::start(options_, daemon_);
   ASSERT_FALSE(started);
-  EXPECT_EQ(started.error().message,
+  EXPECT_EQ(started.error().code, ServerErrc::kNotASocket);
+  EXPECT_EQ(started.error().message(),
             options_.path + " exists and is not a socket; not removing it");
 }
 

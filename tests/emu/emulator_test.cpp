@@ -55,7 +55,8 @@ TEST(Emulator, RejectsAnInjectionForAMotorItDoesNotHave) {
   Emulator emulator = three_motors();
   const auto result = emulator.inject(*parse_injection("silent 9"), t0);
   ASSERT_FALSE(result.has_value());
-  EXPECT_NE(result.error().find("9"), std::string::npos);
+  EXPECT_EQ(result.error().code, InjectionErrc::kNoSuchMotor);
+  EXPECT_EQ(result.error().message(), "no emulated motor 9");
 }
 
 TEST(Emulator, AppliesAnInjectionForAllToEveryMotor) {

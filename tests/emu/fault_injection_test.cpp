@@ -55,7 +55,21 @@ TEST(FaultInjection, ParsesProtocolAndBlackout) {
 TEST(FaultInjection, RejectsAnUnknownVerbWithAMessageNamingIt) {
   const auto parsed = parse_injection("explode 1");
   ASSERT_FALSE(parsed.has_value());
-  EXPECT_NE(parsed.error().find("explode"), std::string::npos);
+  EXPECT_EQ(parsed.error().code, InjectionErrc::kUnknownVerb);
+  EXPECT_EQ(parsed.error().message(), "unknown injection 'explode'");
+}
+
+TEST(FaultInjection, TellsAMalformedArgumentFromABadMotorAndAnUnknownFault) {
+  EXPECT_EQ(parse_injection("drop 1 2").error().code, InjectionErrc::kBadArguments);
+  EXPECT_EQ(parse_injection("drop 1 2").error().message(), "usage: drop ID FRACTION (0..1)");
+  EXPECT_EQ(parse_injection("late 1 5").error().message(),
+            "usage: late ID DURATION (e.g. 5ms, 300us; at most 60s)");
+  EXPECT_EQ(parse_injection("drop x 0.5").error().code, InjectionErrc::kBadMotor);
+  EXPECT_EQ(parse_injection("drop x 0.5").error().message(),
+            "'drop' needs a motor ID 0..127 or 'all'");
+  EXPECT_EQ(parse_injection("fault 1 melt").error().code, InjectionErrc::kUnknownFault);
+  EXPECT_NE(parse_injection("fault 1 melt").error().message().find("'melt'"), std::string::npos);
+  EXPECT_EQ(parse_injection("  ").error().code, InjectionErrc::kEmpty);
 }
 
 TEST(FaultInjection, RejectsANonFinitePosition) {

@@ -16,7 +16,7 @@ void Emulator::tick(MonotonicTime now) {
   for (EmulatedMotor& motor : motors_) motor.tick(now, pending_);
 }
 
-Expected<Ok, std::string> Emulator::inject(const Injection& injection, MonotonicTime now) {
+Status<InjectionError> Emulator::inject(const Injection& injection, MonotonicTime now) {
   bool found = false;
   for (EmulatedMotor& motor : motors_) {
     if (injection.motor < 0 || motor.id() == injection.motor) {
@@ -24,7 +24,10 @@ Expected<Ok, std::string> Emulator::inject(const Injection& injection, Monotonic
       found = true;
     }
   }
-  if (!found) return unexpected("no emulated motor " + std::to_string(injection.motor));
+  if (!found) {
+    return unexpected(
+        InjectionError{.code = InjectionErrc::kNoSuchMotor, .motor = injection.motor});
+  }
   return Ok{};
 }
 

@@ -16,7 +16,7 @@ class Emulator {
   void on_frame(const CanFrame& frame, MonotonicTime now);
   void tick(MonotonicTime now);
   // Applies an injection to its motor (or all); an error names an unknown motor.
-  Expected<Ok, std::string> inject(const Injection& injection, MonotonicTime now);
+  Status<InjectionError> inject(const Injection& injection, MonotonicTime now);
 
   // The frames due by `now`, in due order, removed from the queue.
   std::vector<CanFrame> take_due(MonotonicTime now);

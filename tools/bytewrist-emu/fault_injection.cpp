@@ -70,29 +70,66 @@ bool parse_on_off(std::string_view text, bool& on) {
 
 // Messages are joined piece by piece: gcc 12 at -O3 raises a false -Wrestrict on chains of
 // std::string operator+.
-Unexpected<std::string> fail(std::initializer_list<std::string_view> pieces) {
+std::string joined(std::initializer_list<std::string_view> pieces) {
   std::string message;
   for (std::string_view piece : pieces) message.append(piece);
-  return unexpected(std::move(message));
+  return message;
+}
+
+std::string usage(std::string_view verb) {
+  if (verb == "blackout-after-zero") return "usage: blackout-after-zero on|off";
+  if (verb == "silent") return "usage: silent ID [on|off]";
+  if (verb == "late" || verb == "jitter") {
+    return joined({"usage: ", verb, " ID DURATION (e.g. 5ms, 300us; at most 60s)"});
+  }
+  if (verb == "drop") return "usage: drop ID FRACTION (0..1)";
+  if (verb == "fault") return "usage: fault ID over_temperature|over_current|under_voltage|encoder";
+  if (verb == "position" || verb == "temperature") return joined({"usage: ", verb, " ID VALUE"});
+  if (verb == "protocol") return "usage: protocol ID private|mit";
+  return "usage: clear ID";
 }
 
 }  // namespace
 
-Expected<Injection, std::string> parse_injection(std::string_view line) {
+std::string InjectionError::message() const {
+  switch (code) {
+    case InjectionErrc::kEmpty:
+      return "empty injection";
+    case InjectionErrc::kUnknownVerb:
+      return joined({"unknown injection '", verb, "'"});
+    case InjectionErrc::kBadMotor:
+      return joined({"'", verb, "' needs a motor ID 0..127 or 'all'"});
+    case InjectionErrc::kBadArguments:
+      return usage(verb);
+    case InjectionErrc::kUnknownFault:
+      return joined(
+          {"unknown fault '", arg, "' (over_temperature, over_current, under_voltage, encoder)"});
+    case InjectionErrc::kNoSuchMotor:
+      return joined({"no emulated motor ", std::to_string(motor)});
+  }
+  return "bad injection";
+}
+
+Expected<Injection, InjectionError> parse_injection(std::string_view line) {
   const auto words = split_words(line);
-  if (words.empty()) return fail({"empty injection"});
+  if (words.empty()) return unexpected(InjectionError{.code = InjectionErrc::kEmpty});
   const std::string_view verb = words[0];
+  const auto fail = [verb](InjectionErrc code, std::string_view arg = {}) {
+    return unexpected(
+        InjectionError{.code = code, .verb = std::string(verb), .arg = std::string(arg)});
+  };
+  const auto bad_arguments = [&fail] { return fail(InjectionErrc::kBadArguments); };
   Injection injection;
 
   if (verb == "blackout-after-zero") {
     injection.kind = Injection::Kind::blackout_after_zero;
     if (words.size() != 2 || !parse_on_off(words[1], injection.on)) {
-      return fail({"usage: blackout-after-zero on|off"});
+      return bad_arguments();
     }
     return injection;
   }
   if (words.size() < 2 || !parse_motor(words[1], injection.motor)) {
-    return fail({"'", verb, "' needs a motor ID 0..127 or 'all'"});
+    return fail(InjectionErrc::kBadMotor);
   }
   const std::string_view arg = words.size() > 2 ? words[2] : std::string_view{};
   const bool one_arg = words.size() == 3;
@@ -100,23 +137,22 @@ Expected<Injection, std::string> parse_injection(std::string_view line) {
   if (verb == "silent") {
     injection.kind = Injection::Kind::silent;
     if (words.size() > 3 || (words.size() == 3 && !parse_on_off(arg, injection.on))) {
-      return fail({"usage: silent ID [on|off]"});
+      return bad_arguments();
     }
   } else if (verb == "late" || verb == "jitter") {
     injection.kind = verb == "late" ? Injection::Kind::late : Injection::Kind::jitter;
     if (!one_arg || !parse_duration(arg, injection.duration)) {
-      return fail({"usage: ", verb, " ID DURATION (e.g. 5ms, 300us; at most 60s)"});
+      return bad_arguments();
     }
   } else if (verb == "drop") {
     injection.kind = Injection::Kind::drop;
     if (!one_arg || !parse_number(arg, injection.value) || injection.value < 0 ||
         injection.value > 1) {
-      return fail({"usage: drop ID FRACTION (0..1)"});
+      return bad_arguments();
     }
   } else if (verb == "fault") {
     injection.kind = Injection::Kind::fault;
-    if (!one_arg)
-      return fail({"usage: fault ID over_temperature|over_current|under_voltage|encoder"});
+    if (!one_arg) return bad_arguments();
     if (arg == "over_temperature")
       injection.fault = InjectedFault::over_temperature;
     else if (arg == "over_current")
@@ -126,23 +162,21 @@ Expected<Injection, std::string> parse_injection(std::string_view line) {
     else if (arg == "encoder")
       injection.fault = InjectedFault::encoder;
     else
-      return fail(
-          {"unknown fault '", arg, "' (over_temperature, over_current, under_voltage, encoder)"});
+      return fail(InjectionErrc::kUnknownFault, arg);
   } else if (verb == "position" || verb == "temperature") {
     injection.kind = verb == "position" ? Injection::Kind::position : Injection::Kind::temperature;
     if (!one_arg || !parse_number(arg, injection.value)) {
-      return fail({"usage: ", verb, " ID VALUE"});
+      return bad_arguments();
     }
   } else if (verb == "protocol") {
     injection.kind = Injection::Kind::protocol_mit;
-    if (!one_arg || (arg != "mit" && arg != "private"))
-      return fail({"usage: protocol ID private|mit"});
+    if (!one_arg || (arg != "mit" && arg != "private")) return bad_arguments();
     injection.on = arg == "mit";
   } else if (verb == "clear") {
     injection.kind = Injection::Kind::clear;
-    if (words.size() != 2) return fail({"usage: clear ID"});
+    if (words.size() != 2) return bad_arguments();
   } else {
-    return fail({"unknown injection '", verb, "'"});
+    return fail(InjectionErrc::kUnknownVerb);
   }
   return injection;
 }

@@ -45,7 +45,26 @@ struct Injection {
   InjectedFault fault = InjectedFault::over_temperature;
 };
 
+enum class InjectionErrc : std::uint8_t {
+  kEmpty,         // a blank line
+  kUnknownVerb,   // no injection of that name
+  kBadMotor,      // the motor ID is missing, or neither 0..127 nor `all`
+  kBadArguments,  // the verb's arguments are missing, extra or malformed
+  kUnknownFault,  // `fault ID KIND` with a KIND the emulator does not raise
+  kNoSuchMotor,   // a well-formed injection for a motor the emulator does not run
+};
+
+struct InjectionError {
+  InjectionErrc code = InjectionErrc::kEmpty;
+  std::string verb{};  // the line's first word
+  std::string arg{};   // kUnknownFault: the fault asked for
+  int motor = -1;      // kNoSuchMotor: its ID
+
+  // e.g. "usage: drop ID FRACTION (0..1)", "no emulated motor 9"
+  std::string message() const;
+};
+
 // Parses one line; the error says what is wrong with it.
-Expected<Injection, std::string> parse_injection(std::string_view line);
+Expected<Injection, InjectionError> parse_injection(std::string_view line);
 
 }  // namespace bytewrist::emu

@@ -67,11 +67,11 @@ class ControlFifo {
 void apply(emu::Emulator& emulator, const std::string& line, MonotonicTime now) {
   auto injection = emu::parse_injection(line);
   if (!injection) {
-    spdlog::error("injection '{}': {}", line, injection.error());
+    spdlog::error("injection '{}': {}", line, injection.error().message());
     return;
   }
   if (auto applied = emulator.inject(*injection, now); !applied) {
-    spdlog::error("injection '{}': {}", line, applied.error());
+    spdlog::error("injection '{}': {}", line, applied.error().message());
     return;
   }
   spdlog::info("injected: {}", line);
@@ -149,11 +149,11 @@ int main(int argc, char** argv) {
   for (const std::string& line : injections) {
     auto injection = emu::parse_injection(line);
     if (!injection) {
-      spdlog::error("--inject '{}': {}", line, injection.error());
+      spdlog::error("--inject '{}': {}", line, injection.error().message());
       return 2;
     }
     if (auto applied = emulator.inject(*injection, start); !applied) {
-      spdlog::error("--inject '{}': {}", line, applied.error());
+      spdlog::error("--inject '{}': {}", line, applied.error().message());
       return 2;
     }
     spdlog::info("injected: {}", line);

@@ -29,6 +29,21 @@ struct RecorderSample {
   std::array<std::uint8_t, 3> mode{}, faults{};
 };
 
+enum class DumpErrc : std::uint8_t {
+  kCannotOpen,    // the temporary file cannot be created
+  kWriteFailed,   // writing it failed (disk full, I/O error)
+  kCannotRename,  // it cannot replace the dump file
+};
+
+struct DumpError {
+  DumpErrc code = DumpErrc::kCannotOpen;
+  std::string path{};  // the dump file asked for
+  int sys_errno = 0;   // kCannotOpen, kCannotRename
+
+  // e.g. "cannot write /var/lib/bytewrist/recorder.csv.tmp: No such file or directory"
+  std::string message() const;
+};
+
 class FlightRecorder {
  public:
   explicit FlightRecorder(std::size_t capacity);
@@ -39,7 +54,7 @@ class FlightRecorder {
 
   // Dump side: if a dump was requested, copies the ring (oldest first), releases it to the loop
   // and writes the CSV to `path`. Returns whether a dump was written; an error says why not.
-  Expected<bool, std::string> dump_if_requested(const std::string& path);
+  Expected<bool, DumpError> dump_if_requested(const std::string& path);
 
   // The samples in order, oldest first (for tests and dumps; call only while frozen or idle).
   std::vector<RecorderSample> copy() const;

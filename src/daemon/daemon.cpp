@@ -187,7 +187,7 @@ class Supervisor {
       last_state_ = s.state;
     }
     if (auto dumped = recorder_.dump_if_requested(config_.recorder.path); !dumped) {
-      log(spdlog::level::warn, "flight recorder: {}", dumped.error());
+      log(spdlog::level::warn, "flight recorder: {}", dumped.error().message());
     } else if (*dumped) {
       log(spdlog::level::info, "flight recorder written to {}", config_.recorder.path);
     }

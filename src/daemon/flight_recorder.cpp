@@ -30,21 +30,43 @@ std::vector<RecorderSample> FlightRecorder::copy() const {
   return out;
 }
 
-Expected<bool, std::string> FlightRecorder::dump_if_requested(const std::string& path) {
+namespace {
+
+std::string partial_path(const std::string& path) {
+  return path + ".tmp";
+}
+
+}  // namespace
+
+std::string DumpError::message() const {
+  const std::string partial = partial_path(path);
+  switch (code) {
+    case DumpErrc::kCannotOpen:
+      return "cannot write " + partial + ": " + std::strerror(sys_errno);
+    case DumpErrc::kWriteFailed:
+      return "writing " + partial + " failed";
+    case DumpErrc::kCannotRename:
+      return "cannot rename " + partial + " to " + path + ": " + std::strerror(sys_errno);
+  }
+  return "cannot dump the flight recorder to " + path;
+}
+
+Expected<bool, DumpError> FlightRecorder::dump_if_requested(const std::string& path) {
   if (!dump_requested_.exchange(false, std::memory_order_acq_rel)) return false;
   const std::vector<RecorderSample> samples = copy();
   frozen_.store(false, std::memory_order_release);
 
-  const std::string partial = path + ".tmp";
+  const std::string partial = partial_path(path);
   {
     std::ofstream out(partial, std::ios::trunc);
-    if (!out) return unexpected("cannot write " + partial + ": " + std::strerror(errno));
+    if (!out)
+      return unexpected(DumpError{.code = DumpErrc::kCannotOpen, .path = path, .sys_errno = errno});
     out << csv_header();
     for (const RecorderSample& s : samples) out << csv_row(s);
-    if (!out.flush()) return unexpected("writing " + partial + " failed");
+    if (!out.flush()) return unexpected(DumpError{.code = DumpErrc::kWriteFailed, .path = path});
   }
   if (std::rename(partial.c_str(), path.c_str()) != 0) {
-    return unexpected("cannot rename " + partial + " to " + path + ": " + std::strerror(errno));
+    return unexpected(DumpError{.code = DumpErrc::kCannotRename, .path = path, .sys_errno = errno});
   }
   return true;
 }

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -43,7 +44,7 @@ TEST(FlightRecorder, WritesTheRingAsCsvWhenADumpIsRequested) {
   recorder.request_dump();
   const std::string path = ::testing::TempDir() + "/recorder.csv";
   const auto written = recorder.dump_if_requested(path);
-  ASSERT_TRUE(written) << written.error();
+  ASSERT_TRUE(written) << written.error().message();
   EXPECT_TRUE(*written);
   std::ifstream in(path);
   std::string header, line;
@@ -68,7 +69,9 @@ TEST(FlightRecorder, SaysWhyWhenThePathCannotBeWritten) {
   recorder.request_dump();
   const auto written = recorder.dump_if_requested("/nonexistent-dir/recorder.csv");
   ASSERT_FALSE(written);
-  EXPECT_NE(written.error().find("/nonexistent-dir"), std::string::npos);
+  EXPECT_EQ(written.error().code, DumpErrc::kCannotOpen);
+  EXPECT_EQ(written.error().sys_errno, ENOENT);
+  EXPECT_NE(written.error().message().find("/nonexistent-dir"), std::string::npos);
 }
 
 TEST(FlightRecorder, IsSignalledByTheLoopWhenAFaultLatches) {

@@ -27,16 +27,20 @@ enum class StartupErrc : std::uint8_t {
   kMotorFaults,             // the motor reports fault bits
   kStillRunning,            // still in run mode after the stop frame
   kImplausiblePose,         // the measured pose failed the plausibility check
+  kSendFailed,              // the bus refused a frame to the motor (send_error says why)
+  kReceiveFailed,           // the bus failed while waiting for its reply (receive_error says why)
 };
 
 struct StartupError {
   StartupErrc code = StartupErrc::kNoDeviceId;
-  int stage = -1;                    // 0..2: the motor at fault (its stage), -1 for the pose
-  int motor_id = 0;                  // its CAN ID
-  std::string interface {};          // the CAN interface asked on
-  double timeout = 0.0;              // how long each step waited for a reply (s)
-  std::uint32_t value = 0;           // kCanTimeoutNotConfirmed: ticks; kMotorFaults: status bits
-  PlausibilityError plausibility{};  // kImplausiblePose
+  int stage = -1;                     // 0..2: the motor at fault (its stage), -1 for the pose
+  int motor_id = 0;                   // its CAN ID
+  std::string interface {};           // the CAN interface asked on
+  double timeout = 0.0;               // how long each step waited for a reply (s)
+  std::uint32_t value = 0;            // kCanTimeoutNotConfirmed: ticks; kMotorFaults: status bits
+  PlausibilityError plausibility{};   // kImplausiblePose
+  can::SendError send_error{};        // kSendFailed
+  can::ReceiveError receive_error{};  // kReceiveFailed
 
   // e.g. "motor 3 (id 3) did not answer the device-ID request (type 0) within 0.5 s on can0: ..."
   std::string message() const;

@@ -24,18 +24,39 @@ class Session {
     host_ = static_cast<robstride::HostId>(config.can.host_id);
   }
 
-  // Sends `frame` and waits up to timeouts.startup for a reply that `match` accepts.
+  // Sends `frame` and waits up to timeouts.startup for a reply that `match` accepts. Without one,
+  // bus_failure() says whether the bus was to blame rather than the motor.
   std::optional<robstride::Message> ask(const CanFrame& frame, const Match& match) {
-    if (!bus_.send(frame)) return std::nullopt;
+    send_error_.reset();
+    receive_error_.reset();
+    if (auto sent = bus_.send(frame); !sent) {
+      send_error_ = sent.error();
+      return std::nullopt;
+    }
     const auto deadline =
         can::MonotonicClock::now() + std::chrono::duration_cast<can::MonotonicClock::duration>(
                                          std::chrono::duration<double>(config_.timeouts.startup));
     while (true) {
       auto received = bus_.receive(deadline);
-      if (!received) return std::nullopt;
+      if (!received) {
+        if (received.error() != can::ReceiveError::timed_out) receive_error_ = received.error();
+        return std::nullopt;
+      }
       auto message = robstride::decode_reply(received->frame, host_, motors_);
       if (message && match(*message)) return *message;
     }
+  }
+
+  // Turns "no reply" into the bus's own error when the last ask() failed on the bus.
+  StartupError bus_failure(StartupError error) const {
+    if (send_error_) {
+      error.code = StartupErrc::kSendFailed;
+      error.send_error = *send_error_;
+    } else if (receive_error_) {
+      error.code = StartupErrc::kReceiveFailed;
+      error.receive_error = *receive_error_;
+    }
+    return error;
   }
 
   robstride::HostId host() const { return host_; }
@@ -46,6 +67,8 @@ class Session {
   const Config& config_;
   std::array<robstride::BusMotor, 3> motors_{};
   robstride::HostId host_ = robstride::kDefaultHostId;
+  std::optional<can::SendError> send_error_;
+  std::optional<can::ReceiveError> receive_error_;
 };
 
 std::string name_of(int stage, int id) {
@@ -85,6 +108,12 @@ std::string StartupError::message() const {
     case StartupErrc::kImplausiblePose:
       return "implausible measured pose at start-up: " + plausibility.message() +
              "; refusing to enable";
+    case StartupErrc::kSendFailed:
+      return who + ": cannot send to it on " + interface + ": " +
+             std::string(can::to_string(send_error));
+    case StartupErrc::kReceiveFailed:
+      return who + ": receiving its reply on " + interface +
+             " failed: " + std::string(can::to_string(receive_error));
   }
   return "start-up failed";
 }
@@ -96,12 +125,12 @@ Expected<StartupReport, StartupError> start_up_motors(can::CanBus& bus, const Co
   for (int i = 0; i < 3; ++i) {
     const robstride::MotorId id = session.motor(i).id;
     const auto failure = [&](StartupErrc code, std::uint32_t value = 0) {
-      return unexpected(StartupError{.code = code,
-                                     .stage = i,
-                                     .motor_id = id,
-                                     .interface = config.can.interface,
-                                     .timeout = config.timeouts.startup,
-                                     .value = value});
+      return unexpected(session.bus_failure(StartupError{.code = code,
+                                                         .stage = i,
+                                                         .motor_id = id,
+                                                         .interface = config.can.interface,
+                                                         .timeout = config.timeouts.startup,
+                                                         .value = value}));
     };
     StartedMotor& started = report.motors[i];
     started.id = id;

@@ -97,6 +97,17 @@ TEST(StartUp, RefusesWithTheMissingMotorNamed) {
       << report.error().message();
 }
 
+TEST(StartUp, SaysTheBusFailedRatherThanThatTheMotorIsMissing) {
+  StartupRig rig;
+  rig.pair.peer.disconnect();  // the interface is gone before the first request
+  const auto report = start_up_motors(rig.pair.bus, rig.config, rig.controller);
+  ASSERT_FALSE(report);
+  EXPECT_EQ(report.error().code, StartupErrc::kSendFailed);
+  EXPECT_EQ(report.error().send_error, can::SendError::interface_down);
+  EXPECT_EQ(report.error().message().find("did not answer"), std::string::npos)
+      << report.error().message();
+}
+
 TEST(StartUp, RefusesAMotorReportingFaults) {
   StartupRig rig;
   rig.motors.faults[1] = robstride::status_fault::under_voltage;

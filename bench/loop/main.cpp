@@ -132,7 +132,7 @@ int main(int argc, char** argv) {
   config.loop.cpu = cpu;
   auto controller = control::Controller::create(config::controller_settings(config));
   if (!controller) {
-    std::fprintf(stderr, "config: %s\n", controller.error().message.c_str());
+    std::fprintf(stderr, "config: %s\n", controller.error().message().c_str());
     return 78;
   }
 
@@ -177,7 +177,7 @@ int main(int argc, char** argv) {
 
   auto started = daemon::start_up_motors(*bus, config, *controller);
   if (!started) {
-    std::fprintf(stderr, "start-up refused: %s\n", started.error().message.c_str());
+    std::fprintf(stderr, "start-up refused: %s\n", started.error().message().c_str());
     stop_peer_thread();
     return 1;
   }

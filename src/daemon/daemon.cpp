@@ -19,6 +19,7 @@
 #include "bytewrist/daemon/status.hpp"
 #include "bytewrist/ipc/server.hpp"
 #include "bytewrist/loop/control_loop.hpp"
+#include "bytewrist/robstride/params.hpp"
 #include "bytewrist/rt/clock.hpp"
 #include "bytewrist/rt/setup.hpp"
 
@@ -189,7 +190,7 @@ class Supervisor {
       last_state_ = s.state;
     }
     if (auto dumped = recorder_.dump_if_requested(config_.recorder.path); !dumped) {
-      log(spdlog::level::warn, "flight recorder: {}", dumped.error());
+      log(spdlog::level::warn, "flight recorder: {}", dumped.error().message());
     } else if (*dumped) {
       log(spdlog::level::info, "flight recorder written to {}", config_.recorder.path);
     }
@@ -287,7 +288,7 @@ int run_daemon(const DaemonOptions& options) {
 
   auto controller = control::Controller::create(config::controller_settings(config));
   if (!controller) {
-    log(spdlog::level::err, "config {}: {}", options.config_path, controller.error().message);
+    log(spdlog::level::err, "config {}: {}", options.config_path, controller.error().message());
     return kExitConfig;
   }
 
@@ -305,8 +306,9 @@ int run_daemon(const DaemonOptions& options) {
       ids[0], ids[1], ids[2], config.loop.rate_hz);
   auto started = start_up_motors(*bus, config, *controller);
   if (!started) {
-    log(spdlog::level::err, "start-up refused: {}", started.error().message);
-    sd_notifyf(0, "STATUS=start-up refused: %s", started.error().message.c_str());
+    const std::string why = started.error().message();
+    log(spdlog::level::err, "start-up refused: {}", why);
+    sd_notifyf(0, "STATUS=start-up refused: %s", why.c_str());
     return kExitFailure;
   }
   for (const StartedMotor& m : started->motors) {
@@ -315,7 +317,7 @@ int run_daemon(const DaemonOptions& options) {
   }
   log(spdlog::level::info, "measured pose rpy [{:.4f}, {:.4f}, {:.4f}]; canTimeout {} ticks",
       started->rpy[0], started->rpy[1], started->rpy[2],
-      can_timeout_ticks(config.timeouts.motor_can_timeout));
+      robstride::can_timeout_ticks(config.timeouts.motor_can_timeout));
 
   auto channels = std::make_unique<loop::LoopChannels>();
   loop::FlightRecorder recorder(
@@ -331,7 +333,7 @@ int run_daemon(const DaemonOptions& options) {
   server_options.max_clients = config.ipc.max_clients;
   auto server = ipc::Server::start(server_options, handler);
   if (!server) {
-    log(spdlog::level::err, "cannot serve {}: {}", config.ipc.socket, server.error().message);
+    log(spdlog::level::err, "cannot serve {}: {}", config.ipc.socket, server.error().message());
     return kExitUnavailable;
   }
   log(spdlog::level::info, "listening on {}", config.ipc.socket);

@@ -137,7 +137,7 @@ TEST(Controller, RefusesNonFiniteMotorPositions) {
 
 TEST(Controller, DampingCommandHasNoStiffnessAndTheConfiguredDamping) {
   auto controller = started_at(Eigen::Vector3d(0.2, 0.0, 0.0));
-  controller.step(Eigen::Vector3d(0.2, 0.0, 0.0), kDt);
+  ASSERT_TRUE(controller.step(Eigen::Vector3d(0.2, 0.0, 0.0), kDt));  // the damping holds there
   const auto damping = controller.damping_command();
   const Eigen::Vector3d motors = motors_at(Eigen::Vector3d(0.2, 0.0, 0.0));
   for (int i = 0; i < 3; ++i) {
@@ -153,7 +153,9 @@ TEST(Controller, RejectsAnUnknownMotorModel) {
   settings.motors[1].model = "RS99";
   const auto controller = Controller::create(settings);
   ASSERT_FALSE(controller);
-  EXPECT_NE(controller.error().message.find("motors[1].model"), std::string::npos);
+  EXPECT_EQ(controller.error().code, ControllerSetupErrc::kUnknownModel);
+  EXPECT_EQ(controller.error().motor, 1);
+  EXPECT_NE(controller.error().message().find("motors[1].model"), std::string::npos);
 }
 
 }  // namespace

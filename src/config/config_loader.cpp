@@ -1,9 +1,17 @@
-// YAML -> Config: the structural half of loading (keys, types, shapes). The value rules live in
-// config_validation.cpp so that a Config built in code can be checked the same way.
+// YAML -> Config: the structural half of loading (keys, types, shapes), each key as the schema
+// declares it. The value rules live in config_validation.cpp so that a Config built in code can be
+// checked the same way.
 #include "bytewrist/config_loader.hpp"
 
+#include <algorithm>
 #include <fstream>
+#include <optional>
 #include <sstream>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "bytewrist/config_schema.hpp"
 
 #include "config/yaml_reader.hpp"
 
@@ -12,128 +20,83 @@ namespace {
 
 using config_detail::fail;
 using config_detail::MapReader;
+using config_schema::AnyKey;
 
-void read_can(const YAML::Node& node, CanConfig& can) {
-  const MapReader map(node, "can", {"interface", "host_id", "bitrate"});
-  map.read("interface", can.interface);
-  map.read("host_id", can.host_id);
-  map.read("bitrate", can.bitrate);
+// The map a key lives in ("" = the top level) and its name in that map.
+std::pair<std::string, std::string> split_path(const std::string& path) {
+  const auto dot = path.find('.');
+  if (dot == std::string::npos) return {"", path};
+  return {path.substr(0, dot), path.substr(dot + 1)};
+}
+
+// The names `map_name` may hold: its keys' names, and for the top level also every section.
+std::vector<std::string> names_in(const std::string& map_name) {
+  std::vector<std::string> names;
+  if (map_name.empty()) names.push_back(config_schema::kMotorsKey);
+  for (const AnyKey<Config>& key : config_schema::schema().keys) {
+    const auto [map, name] = split_path(config_schema::path_of(key));
+    std::string entry;
+    if (map_name.empty()) {
+      entry = map.empty() ? name : map;  // a top-level key or a section
+    } else if (map == map_name) {
+      entry = name;
+    } else {
+      continue;
+    }
+    if (std::find(names.begin(), names.end(), entry) == names.end()) names.push_back(entry);
+  }
+  return names;
+}
+
+template <class Owner>
+void read_key(const MapReader& map, const std::string& name, const AnyKey<Owner>& any,
+              Owner& owner) {
+  std::visit(
+      [&](const auto& key) {
+        if (key.required && !map.has(name)) fail(map.path_of(name), "is required");
+        map.read(name, key.ref(owner));
+      },
+      any);
 }
 
 void read_motors(const YAML::Node& node, std::array<MotorConfig, 3>& motors) {
-  if (!node) fail("motors", "is required: one entry per stage, exactly 3 (fail closed)");
-  if (!node.IsSequence()) fail("motors", "must be a list of 3 motors");
+  const std::string list = config_schema::kMotorsKey;
+  if (!node) fail(list, "is required: one entry per stage, exactly 3 (fail closed)");
+  if (!node.IsSequence()) fail(list, "must be a list of 3 motors");
   if (node.size() != motors.size()) {
-    fail("motors", "must list exactly 3 motors, got " + std::to_string(node.size()));
+    fail(list, "must list exactly 3 motors, got " + std::to_string(node.size()));
   }
+  const auto& keys = config_schema::schema().motor_keys;
+  std::vector<std::string> names;
+  for (const auto& key : keys) names.push_back(config_schema::path_of(key));
   for (std::size_t i = 0; i < motors.size(); ++i) {
-    const MapReader map(node[i], "motors[" + std::to_string(i) + "]",
-                        {"id", "model", "direction", "zero_offset", "kp", "kd"});
-    // The ID says which motor on the bus is which stage: never defaulted.
-    if (!map.has("id")) fail(map.path_of("id"), "is required");
-    MotorConfig& motor = motors[i];
-    map.read("id", motor.id);
-    map.read("model", motor.model);
-    map.read("direction", motor.direction);
-    map.read("zero_offset", motor.zero_offset);
-    map.read("kp", motor.kp);
-    map.read("kd", motor.kd);
+    const MapReader map(node[i], list + "[" + std::to_string(i) + "]", names);
+    for (std::size_t k = 0; k < keys.size(); ++k) read_key(map, names[k], keys[k], motors[i]);
   }
-}
-
-void read_geometry(const YAML::Node& node, Config& config) {
-  const MapReader map(node, "geometry", {"R1", "R2", "h", "Rl", "l1", "l2", "tolerance"});
-  map.read("R1", config.geometry.R1);
-  map.read("R2", config.geometry.R2);
-  map.read("h", config.geometry.h);
-  map.read("Rl", config.geometry.Rl);
-  map.read("l1", config.geometry.l1);
-  map.read("l2", config.geometry.l2);
-  map.read("tolerance", config.geometry_tolerance);
-}
-
-void read_actuation(const YAML::Node& node, std::array<std::array<double, 3>, 3>& matrix) {
-  const MapReader map(node, "actuation", {"matrix"});
-  if (!map.has("matrix")) return;
-  const YAML::Node rows = map.child("matrix");
-  if (!rows.IsSequence() || rows.size() != 3) fail("actuation.matrix", "must be a list of 3 rows");
-  for (std::size_t r = 0; r < 3; ++r) {
-    const std::string row_key = "actuation.matrix[" + std::to_string(r) + "]";
-    if (!rows[r].IsSequence() || rows[r].size() != 3) fail(row_key, "must be a list of 3 numbers");
-    for (std::size_t c = 0; c < 3; ++c) {
-      matrix[r][c] =
-          config_detail::read_double(rows[r][c], row_key + "[" + std::to_string(c) + "]");
-    }
-  }
-}
-
-void read_workspace(const YAML::Node& node, WorkspaceConfig& workspace) {
-  const MapReader map(node, "workspace", {"radius", "margin"});
-  map.read("radius", workspace.radius);
-  map.read("margin", workspace.margin);
-}
-
-void read_limits(const YAML::Node& node, LimitsConfig& limits) {
-  const MapReader map(node, "limits", {"max_velocity", "max_acceleration"});
-  map.read("max_velocity", limits.max_velocity);
-  map.read("max_acceleration", limits.max_acceleration);
-}
-
-void read_control(const YAML::Node& node, ControlConfig& control) {
-  const MapReader map(node, "control", {"velocity_feedforward"});
-  map.read("velocity_feedforward", control.velocity_feedforward);
-}
-
-void read_loop(const YAML::Node& node, LoopConfig& loop) {
-  const MapReader map(node, "loop", {"rate_hz", "rt_priority", "cpu", "lock_memory"});
-  map.read("rate_hz", loop.rate_hz);
-  map.read("rt_priority", loop.rt_priority);
-  map.read("cpu", loop.cpu);
-  map.read("lock_memory", loop.lock_memory);
-}
-
-void read_timeouts(const YAML::Node& node, TimeoutsConfig& timeouts) {
-  const MapReader map(node, "timeouts",
-                      {"feedback", "setpoint_stale", "motor_can_timeout", "startup"});
-  map.read("feedback", timeouts.feedback);
-  map.read("setpoint_stale", timeouts.setpoint_stale);
-  map.read("motor_can_timeout", timeouts.motor_can_timeout);
-  map.read("startup", timeouts.startup);
-}
-
-void read_ipc(const YAML::Node& node, IpcConfig& ipc) {
-  const MapReader map(node, "ipc", {"socket", "mode", "group", "max_clients"});
-  map.read("socket", ipc.socket);
-  map.read_octal("mode", ipc.mode);
-  map.read("group", ipc.group);
-  map.read("max_clients", ipc.max_clients);
-}
-
-void read_recorder(const YAML::Node& node, RecorderConfig& recorder) {
-  const MapReader map(node, "recorder", {"path", "seconds"});
-  map.read("path", recorder.path);
-  map.read("seconds", recorder.seconds);
 }
 
 Config read_config(const YAML::Node& root) {
   Config config;
   if (!root || root.IsNull()) fail("", "the configuration is empty (motors are required)");
-  const MapReader map(root, "",
-                      {"can", "motors", "geometry", "actuation", "workspace", "limits", "control",
-                       "loop", "timeouts", "ipc", "recorder", "log_level", "enable_on_start"});
-  if (map.has("can")) read_can(map.child("can"), config.can);
-  read_motors(map.child("motors"), config.motors);
-  if (map.has("geometry")) read_geometry(map.child("geometry"), config);
-  if (map.has("actuation")) read_actuation(map.child("actuation"), config.actuation);
-  if (map.has("workspace")) read_workspace(map.child("workspace"), config.workspace);
-  if (map.has("limits")) read_limits(map.child("limits"), config.limits);
-  if (map.has("control")) read_control(map.child("control"), config.control);
-  if (map.has("loop")) read_loop(map.child("loop"), config.loop);
-  if (map.has("timeouts")) read_timeouts(map.child("timeouts"), config.timeouts);
-  if (map.has("ipc")) read_ipc(map.child("ipc"), config.ipc);
-  if (map.has("recorder")) read_recorder(map.child("recorder"), config.recorder);
-  map.read("log_level", config.log_level);
-  map.read("enable_on_start", config.enable_on_start);
+  const MapReader top(root, "", names_in(""));
+  read_motors(top.child(config_schema::kMotorsKey), config.motors);
+  // A section's map is checked for unknown and duplicate keys when the first of its keys is read
+  // (the schema lists a section's keys together).
+  std::string section;
+  std::optional<MapReader> map;
+  for (const AnyKey<Config>& any : config_schema::schema().keys) {
+    const auto [map_name, name] = split_path(config_schema::path_of(any));
+    if (map_name.empty()) {
+      read_key(top, name, any, config);
+      continue;
+    }
+    if (!top.has(map_name)) continue;
+    if (map_name != section) {
+      section = map_name;
+      map.emplace(top.child(map_name), map_name, names_in(map_name));
+    }
+    read_key(*map, name, any, config);
+  }
   return config;
 }
 

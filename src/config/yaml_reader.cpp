@@ -117,8 +117,36 @@ std::string read_string(const YAML::Node& node, const std::string& key) {
   return node.Scalar();
 }
 
-MapReader::MapReader(const YAML::Node& node, std::string path,
-                     std::initializer_list<const char*> keys)
+void read_value(const YAML::Node& node, const std::string& key, double& out) {
+  out = read_double(node, key);
+}
+void read_value(const YAML::Node& node, const std::string& key, int& out) {
+  out = read_int(node, key);
+}
+void read_value(const YAML::Node& node, const std::string& key, unsigned& out) {
+  out = read_octal(node, key);
+}
+void read_value(const YAML::Node& node, const std::string& key, bool& out) {
+  out = read_bool(node, key);
+}
+void read_value(const YAML::Node& node, const std::string& key, std::string& out) {
+  out = read_string(node, key);
+}
+void read_value(const YAML::Node& node, const std::string& key, config_schema::Matrix3& out) {
+  if (!node.IsSequence() || node.size() != out.size()) fail(key, "must be a list of 3 rows");
+  for (std::size_t r = 0; r < out.size(); ++r) {
+    const std::string row_key = key + "[" + std::to_string(r) + "]";
+    const YAML::Node row = node[r];
+    if (!row.IsSequence() || row.size() != out[r].size()) {
+      fail(row_key, "must be a list of 3 numbers");
+    }
+    for (std::size_t c = 0; c < out[r].size(); ++c) {
+      out[r][c] = read_double(row[c], row_key + "[" + std::to_string(c) + "]");
+    }
+  }
+}
+
+MapReader::MapReader(const YAML::Node& node, std::string path, const std::vector<std::string>& keys)
     : node_(node), path_(std::move(path)) {
   if (!node.IsMap()) {
     fail(path_, std::string("must be a map, got ") + type_name(node));
@@ -128,38 +156,22 @@ MapReader::MapReader(const YAML::Node& node, std::string path,
     if (!entry.first.IsScalar()) fail(path_, "has a key that is not a string");
     const std::string name = entry.first.Scalar();
     bool known = false;
-    for (const char* allowed : keys) known = known || name == allowed;
-    if (!known) fail(path_of(name.c_str()), "unknown key");
-    if (!seen.insert(name).second) fail(path_of(name.c_str()), "duplicate key");
+    for (const std::string& allowed : keys) known = known || name == allowed;
+    if (!known) fail(path_of(name), "unknown key");
+    if (!seen.insert(name).second) fail(path_of(name), "duplicate key");
   }
 }
 
-bool MapReader::has(const char* key) const {
+bool MapReader::has(const std::string& key) const {
   return static_cast<bool>(node_[key]);
 }
 
-YAML::Node MapReader::child(const char* key) const {
+YAML::Node MapReader::child(const std::string& key) const {
   return node_[key];
 }
 
-std::string MapReader::path_of(const char* key) const {
-  return path_.empty() ? std::string(key) : path_ + "." + key;
-}
-
-void MapReader::read(const char* key, double& out) const {
-  if (has(key)) out = read_double(node_[key], path_of(key));
-}
-void MapReader::read(const char* key, int& out) const {
-  if (has(key)) out = read_int(node_[key], path_of(key));
-}
-void MapReader::read(const char* key, bool& out) const {
-  if (has(key)) out = read_bool(node_[key], path_of(key));
-}
-void MapReader::read(const char* key, std::string& out) const {
-  if (has(key)) out = read_string(node_[key], path_of(key));
-}
-void MapReader::read_octal(const char* key, unsigned& out) const {
-  if (has(key)) out = config_detail::read_octal(node_[key], path_of(key));
+std::string MapReader::path_of(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
 }
 
 }  // namespace bytewrist::config_detail

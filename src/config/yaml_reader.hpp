@@ -4,11 +4,11 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <initializer_list>
 #include <string>
 #include <vector>
 
 #include "bytewrist/config_loader.hpp"
+#include "bytewrist/config_schema.hpp"
 
 namespace bytewrist::config_detail {
 
@@ -27,21 +27,28 @@ unsigned read_octal(const YAML::Node& node, const std::string& key);
 bool read_bool(const YAML::Node& node, const std::string& key);
 std::string read_string(const YAML::Node& node, const std::string& key);
 
+// The same by the type of `out`, as the schema's keys are typed (an unsigned is an octal mode).
+void read_value(const YAML::Node& node, const std::string& key, double& out);
+void read_value(const YAML::Node& node, const std::string& key, int& out);
+void read_value(const YAML::Node& node, const std::string& key, unsigned& out);
+void read_value(const YAML::Node& node, const std::string& key, bool& out);
+void read_value(const YAML::Node& node, const std::string& key, std::string& out);
+void read_value(const YAML::Node& node, const std::string& key, config_schema::Matrix3& out);
+
 // One YAML map with a fixed set of allowed keys. Construction rejects a non-map, unknown keys and
-// duplicate keys; the read_* methods leave `out` untouched when the key is absent.
+// duplicate keys; read() leaves `out` untouched when the key is absent.
 class MapReader {
  public:
-  MapReader(const YAML::Node& node, std::string path, std::initializer_list<const char*> keys);
+  MapReader(const YAML::Node& node, std::string path, const std::vector<std::string>& keys);
 
-  bool has(const char* key) const;
-  YAML::Node child(const char* key) const;
-  std::string path_of(const char* key) const;
+  bool has(const std::string& key) const;
+  YAML::Node child(const std::string& key) const;
+  std::string path_of(const std::string& key) const;
 
-  void read(const char* key, double& out) const;
-  void read(const char* key, int& out) const;
-  void read(const char* key, bool& out) const;
-  void read(const char* key, std::string& out) const;
-  void read_octal(const char* key, unsigned& out) const;
+  template <class T>
+  void read(const std::string& key, T& out) const {
+    if (has(key)) read_value(node_[key], path_of(key), out);
+  }
 
  private:
   YAML::Node node_;

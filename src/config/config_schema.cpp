@@ -1,0 +1,193 @@
+// The table of every configuration key: path, member, rules with their messages, doc.
+#include "bytewrist/config_schema.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <type_traits>
+#include <utility>
+
+namespace bytewrist::config_schema {
+namespace {
+
+// `(owner.*m1).*m2 ...`: the member a chain of member pointers names, from Config or MotorConfig.
+template <auto... members>
+struct Member {
+  template <class Owner>
+  static auto& of(Owner& owner) {
+    return (owner.*....*members);
+  }
+};
+
+// The class a chain of member pointers starts from, and the type of the member it ends at.
+template <auto first, auto... rest>
+struct Chain {
+  template <class M>
+  struct ClassOf;
+  template <class C, class V>
+  struct ClassOf<V C::*> {
+    using type = C;
+  };
+  using Owner = typename ClassOf<decltype(first)>::type;
+  using Value = std::remove_cvref_t<decltype(Member<first, rest...>::of(std::declval<Owner&>()))>;
+};
+
+template <auto... members>
+AnyKey<typename Chain<members...>::Owner> key(
+    std::string path, std::string doc,
+    std::vector<Rule<typename Chain<members...>::Value>> rules = {}, bool required = false) {
+  using Owner = typename Chain<members...>::Owner;
+  using T = typename Chain<members...>::Value;
+  return Key<Owner, T>{std::move(path),
+                       &Member<members...>::template of<Owner>,
+                       &Member<members...>::template of<const Owner>,
+                       std::move(rules),
+                       std::move(doc),
+                       required};
+}
+
+Rule<double> positive(std::string message) {
+  return {[](const double& v) { return v > 0.0; }, std::move(message)};
+}
+
+// canTimeout (0x7028) is a uint32 in 50 us units.
+constexpr double kMaxMotorCanTimeout = std::numeric_limits<std::uint32_t>::max() * 50e-6;
+
+Schema make_schema() {
+  using C = Config;
+  Schema s;
+  s.keys = {
+      // SocketCAN names are limited to IFNAMSIZ - 1 = 15 characters.
+      key<&C::can, &CanConfig::interface>(
+          "can.interface", "SocketCAN interface (can0 on the robot)",
+          {{[](const std::string& v) { return !v.empty() && v.size() <= 15; },
+            "must be a network interface name of 1 to 15 characters", Shown::nothing}}),
+      key<&C::can, &CanConfig::host_id>(
+          "can.host_id", "our node ID in the RobStride private protocol",
+          {{[](const int& v) { return v >= 0 && v <= 0xFF; }, "must be 0..255 (an 8-bit node ID)"},
+           // Motors answer a device-ID request with 0xFE in the host byte.
+           {[](const int& v) { return v != 0xFE; },
+            "0xFE is the motors' reply marker and cannot be the host ID", Shown::nothing}}),
+      key<&C::can, &CanConfig::bitrate>(
+          "can.bitrate", "bus rate assumed for the bus-load budget (set on the interface)",
+          {{[](const int& v) { return v == 125000 || v == 250000 || v == 500000 || v == 1000000; },
+            "must be one of the RobStride rates 125000, 250000, 500000, 1000000"}}),
+      key<&C::geometry, &Geometry::R1>("geometry.R1", "radius of the driving-linkage joints (mm)",
+                                       {positive("must be a positive length (mm)")}),
+      key<&C::geometry, &Geometry::R2>("geometry.R2", "radius of the platform joints (mm)",
+                                       {positive("must be a positive length (mm)")}),
+      key<&C::geometry, &Geometry::h>("geometry.h", "base-to-platform centre distance (mm)",
+                                      {positive("must be a positive length (mm)")}),
+      key<&C::geometry, &Geometry::Rl>("geometry.Rl", "arc radius of the arc link (mm)",
+                                       {positive("must be a positive length (mm)")}),
+      key<&C::geometry, &Geometry::l1>("geometry.l1", "first straight segment of the arc link (mm)",
+                                       {positive("must be a positive length (mm)")}),
+      key<&C::geometry, &Geometry::l2>("geometry.l2",
+                                       "second straight segment of the arc link (mm)",
+                                       {positive("must be a positive length (mm)")}),
+      key<&C::geometry_tolerance>(
+          "geometry.tolerance", "allowed error of the eq. 1 design relations (mm)",
+          {{[](const double& v) { return v > 0.0 && v <= 1.0; }, "must be in (0, 1] mm"}}),
+      key<&C::actuation>("actuation.matrix", "M of motor - zero_offset = direction * M * theta",
+                         {{[](const Matrix3& m) {
+                             for (const auto& row : m) {
+                               for (double v : row) {
+                                 if (!std::isfinite(v)) return false;
+                               }
+                             }
+                             return true;
+                           },
+                           "must hold finite numbers", Shown::nothing}}),
+      // 0.96 rad (55 deg) is beyond the paper's measured motion range; past it the links collide.
+      key<&C::workspace, &WorkspaceConfig::radius>(
+          "workspace.radius", "hard limit pitch^2 + roll^2 < radius^2 (rad)",
+          {{[](const double& v) { return v > 0.0 && v <= 0.96; }, "must be in (0, 0.96] rad"}}),
+      key<&C::workspace, &WorkspaceConfig::margin>(
+          "workspace.margin", "setpoints are clamped onto radius - margin (rad)"),
+      key<&C::limits, &LimitsConfig::max_velocity>("limits.max_velocity",
+                                                   "orientation-space speed limit (rad/s)",
+                                                   {positive("must be a positive rate (rad/s)")}),
+      key<&C::limits, &LimitsConfig::max_acceleration>(
+          "limits.max_acceleration", "orientation-space acceleration limit (rad/s^2)",
+          {positive("must be a positive rate (rad/s^2)")}),
+      key<&C::control, &ControlConfig::velocity_feedforward>(
+          "control.velocity_feedforward", "send the shaped pose's rate as the velocity target"),
+      key<&C::loop, &LoopConfig::rate_hz>(
+          "loop.rate_hz", "control rate (Hz)",
+          {{[](const double& v) { return v >= 50.0 && v <= 2000.0; }, "must be in [50, 2000] Hz"}}),
+      key<&C::loop, &LoopConfig::rt_priority>(
+          "loop.rt_priority", "SCHED_FIFO priority of the loop; 0 = normal scheduling",
+          {{[](const int& v) { return v >= 0 && v <= 99; },
+            "must be a SCHED_FIFO priority 0..99 (0 = normal scheduling)"}}),
+      key<&C::loop, &LoopConfig::cpu>("loop.cpu",
+                                      "CPU the loop thread is pinned to; -1 = no pinning",
+                                      {{[](const int& v) { return v >= -1 && v < 1024; },
+                                        "must be a CPU number 0..1023 or -1 (no pinning)"}}),
+      key<&C::loop, &LoopConfig::lock_memory>("loop.lock_memory",
+                                              "mlockall so the loop never page-faults"),
+      key<&C::timeouts, &TimeoutsConfig::feedback>("timeouts.feedback",
+                                                   "a motor silent this long latches a fault (s)"),
+      key<&C::timeouts, &TimeoutsConfig::setpoint_stale>(
+          "timeouts.setpoint_stale", "an older setpoint is reported stale; the pose is held (s)",
+          {positive("must be positive (s)")}),
+      key<&C::timeouts, &TimeoutsConfig::motor_can_timeout>(
+          "timeouts.motor_can_timeout", "the motors' own canTimeout: a dead daemon stops them (s)",
+          {positive("must be positive: 0 disables the motors' own watchdog"),
+           {[](const double& v) { return v <= kMaxMotorCanTimeout; },
+            "must fit the motors' uint32 count of 50 us (at most " +
+                value_text(kMaxMotorCanTimeout) + " s)"}}),
+      key<&C::timeouts, &TimeoutsConfig::startup>(
+          "timeouts.startup", "how long start-up waits for each motor's answers (s)",
+          {positive("must be positive (s)")}),
+      // sockaddr_un.sun_path holds 108 bytes including the terminating NUL.
+      key<&C::ipc, &IpcConfig::socket>(
+          "ipc.socket", "path of the Unix socket",
+          {{[](const std::string& v) { return !v.empty() && v.size() <= 107; },
+            "must be a socket path of 1 to 107 characters", Shown::nothing}}),
+      key<&C::ipc, &IpcConfig::mode>("ipc.mode", "socket file mode (octal, as for chmod)",
+                                     {{[](const unsigned& v) { return v <= 0777; },
+                                       "must be a file mode in 0..0777", Shown::nothing}}),
+      key<&C::ipc, &IpcConfig::group>("ipc.group", "socket file group; \"\" = the daemon's own"),
+      key<&C::ipc, &IpcConfig::max_clients>(
+          "ipc.max_clients", "clients served at once",
+          {{[](const int& v) { return v >= 1 && v <= 4096; }, "must be in 1..4096"}}),
+      key<&C::recorder, &RecorderConfig::path>(
+          "recorder.path", "flight-recorder file, written when a fault latches",
+          {{[](const std::string& v) { return !v.empty(); }, "must not be empty", Shown::nothing}}),
+      key<&C::recorder, &RecorderConfig::seconds>(
+          "recorder.seconds", "history the ring buffer keeps (s)",
+          {{[](const double& v) { return v > 0.0 && v <= 600.0; }, "must be in (0, 600] s"}}),
+      key<&C::log_level>("log_level", "trace, debug, info, warn or error",
+                         {{[](const std::string& v) {
+                             return v == "trace" || v == "debug" || v == "info" || v == "warn" ||
+                                    v == "error";
+                           },
+                           "must be one of trace, debug, info, warn, error", Shown::quoted}}),
+      key<&C::enable_on_start>("enable_on_start", "enable the motors as soon as start-up succeeds"),
+  };
+  // The model, the offset and the gains are checked against each other (the model's ranges).
+  s.motor_keys = {
+      // The ID says which motor on the bus is which stage: never defaulted.
+      key<&MotorConfig::id>(
+          "id", "CAN ID of the stage's motor",
+          {{[](const int& v) { return v >= 0 && v <= 127; }, "must be a motor CAN ID 0..127"}},
+          true),
+      key<&MotorConfig::model>("model", "RobStride model: RS00..RS06, EL05"),
+      key<&MotorConfig::direction>(
+          "direction", "+1 or -1: the motor's sense relative to the linkage",
+          {{[](const int& v) { return v == 1 || v == -1; }, "must be 1 or -1"}}),
+      key<&MotorConfig::zero_offset>("zero_offset", "motor position at the home pose (rad)"),
+      key<&MotorConfig::kp>("kp", "position gain (N*m/rad)"),
+      key<&MotorConfig::kd>("kd", "velocity gain (N*m*s/rad)"),
+  };
+  return s;
+}
+
+}  // namespace
+
+const Schema& schema() {
+  static const Schema table = make_schema();
+  return table;
+}
+
+}  // namespace bytewrist::config_schema

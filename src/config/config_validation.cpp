@@ -44,7 +44,7 @@ bool holds(const config_schema::Rule<T>& rule, const T& value) {
 }
 
 template <class T>
-std::string broken(const config_schema::Rule<T>& rule, const T& value) {
+std::string message_of(const config_schema::Rule<T>& rule, const T& value) {
   switch (rule.shown) {
     case config_schema::Shown::value:
       return rule.message + ", got " + config_schema::value_text(value);
@@ -66,7 +66,7 @@ Status<ConfigError> check_key_rules(const std::vector<AnyKey<Owner>>& keys, cons
         [&](const auto& key) -> Status<ConfigError> {
           const auto& value = key.get(owner);
           for (const auto& rule : key.rules) {
-            BYTEWRIST_CHECK(holds(rule, value), prefix + key.path, broken(rule, value));
+            BYTEWRIST_CHECK(holds(rule, value), prefix + key.path, message_of(rule, value));
           }
           return Ok{};
         },

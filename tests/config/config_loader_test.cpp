@@ -506,5 +506,17 @@ TEST(ConfigValidation, ChecksAConfigBuiltInCode) {
   EXPECT_EQ(result.error().key, "loop.rate_hz");
 }
 
+TEST(ConfigValidation, RejectsAnInfiniteLimitBuiltInCode) {
+  Config config;
+  config.motors[0].id = 1;
+  config.motors[1].id = 2;
+  config.motors[2].id = 3;
+  config.limits.max_velocity = std::numeric_limits<double>::infinity();
+  const auto result = validate_config(config);
+  ASSERT_FALSE(result);
+  EXPECT_EQ(result.error().key, "limits.max_velocity");
+  EXPECT_EQ(result.error().message, "must be a positive rate (rad/s), got inf");
+}
+
 }  // namespace
 }  // namespace bytewrist

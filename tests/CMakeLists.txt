@@ -14,7 +14,8 @@ bytewrist_test(emu SOURCES emulated_motor_test.cpp emulator_test.cpp fault_injec
   motor_physics_test.cpp)
 bytewrist_test(rt SOURCES schedule_test.cpp)
 bytewrist_test(can SOURCES error_frame_test.cpp socketcan_bus_test.cpp socketpair_bus_test.cpp)
-bytewrist_test(config SOURCES config_loader_test.cpp controller_settings_test.cpp)
+bytewrist_test(config SOURCES config_loader_test.cpp config_schema_test.cpp
+  controller_settings_test.cpp)
 bytewrist_test(ipc SOURCES client_test.cpp request_test.cpp server_test.cpp status_csv_test.cpp
   status_test.cpp)
 bytewrist_test(loop SOURCES control_loop_test.cpp flight_recorder_test.cpp no_allocation_test.cpp

@@ -14,21 +14,20 @@ set(BYTEWRIST_CONFIG_DIR /etc/bytewrist)
 # Debian's directory for pure-Python modules of the system python3.
 set(BYTEWRIST_PYTHON_DIR lib/python3/dist-packages)
 
-# The unit names /usr/bin/bytewristd (and /usr/share/doc), the paths of the .deb. The installed copy names the binary where
-# this install really puts it: rewritten when the rules run, so that `cmake --install --prefix P`
-# and CPack's own prefix are honoured, not the prefix the build was configured with.
-set(_unit_source ${PROJECT_SOURCE_DIR}/systemd/bytewrist@.service)
+# The unit names the installed bytewristd and README. Their directories below the prefix are known
+# now, the prefix only when the install runs: `cmake --install --prefix P` and CPack (prefix /usr)
+# install with a prefix of their own. So configure_file fills in the directories and leaves
+# @CMAKE_INSTALL_PREFIX@ in the template, and the install step configures that with its own prefix.
+set(BYTEWRIST_UNIT_BINDIR "@CMAKE_INSTALL_PREFIX@/${CMAKE_INSTALL_BINDIR}")
+set(BYTEWRIST_UNIT_DOCDIR "@CMAKE_INSTALL_PREFIX@/${CMAKE_INSTALL_DOCDIR}")
+set(_unit_template ${PROJECT_BINARY_DIR}/systemd/bytewrist@.service.in)
+configure_file(systemd/bytewrist@.service ${_unit_template} @ONLY)
 # Staged under a name of its own per destination, so installs running side by side (the tests run
 # cpack and cmake --install at the same time) never write each other's copy.
 install(CODE "
-  file(READ \"${_unit_source}\" unit)
-  string(REPLACE \"ExecStart=/usr/bin/bytewristd\"
-                 \"ExecStart=\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}/bytewristd\" unit \"\${unit}\")
-  string(REPLACE \"file:///usr/share/doc/bytewrist/\"
-                 \"file://\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DOCDIR}/\" unit \"\${unit}\")
   string(MD5 staging \"\$ENV{DESTDIR}|\${CMAKE_INSTALL_PREFIX}\")
   set(staged \"${PROJECT_BINARY_DIR}/systemd/\${staging}/bytewrist@.service\")
-  file(WRITE \"\${staged}\" \"\${unit}\")
+  configure_file(\"${_unit_template}\" \"\${staged}\" @ONLY)
   file(INSTALL DESTINATION \"\${CMAKE_INSTALL_PREFIX}/${BYTEWRIST_UNIT_DIR}\" TYPE FILE FILES \"\${staged}\")
 ")
 install(FILES systemd/bytewrist.sysusers DESTINATION ${BYTEWRIST_SYSUSERS_DIR} RENAME bytewrist.conf)

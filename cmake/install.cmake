@@ -38,6 +38,10 @@ install(FILES systemd/bytewrist.tmpfiles DESTINATION ${BYTEWRIST_TMPFILES_DIR} R
 install(FILES systemd/80-bytewrist-can.network DESTINATION ${CMAKE_INSTALL_DATADIR}/bytewrist)
 
 install(FILES config/bytewrist.yaml DESTINATION ${BYTEWRIST_CONFIG_DIR} RENAME example.yaml)
+# bytewristctl's default --config (and the socket from it) is this example where the package put
+# it, never the source tree (tools/bytewristctl/default_paths.hpp).
+target_compile_definitions(bytewristctl PRIVATE
+  BYTEWRIST_EXAMPLE_CONFIG="${BYTEWRIST_CONFIG_DIR}/example.yaml")
 
 install(FILES python/bytewrist_client.py DESTINATION ${BYTEWRIST_PYTHON_DIR})
 

@@ -3,8 +3,6 @@ file(GLOB ctl_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bytewristctl
 add_executable(bytewristctl ${ctl_sources})
 target_include_directories(bytewristctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bytewristctl)
 target_link_libraries(bytewristctl PRIVATE bytewrist CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_compile_definitions(bytewristctl PRIVATE
-  BYTEWRIST_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/bytewrist.yaml")
 install(TARGETS bytewristctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # bytewrist-emu: virtual RobStride motors; shares the codec, nothing of the controller.

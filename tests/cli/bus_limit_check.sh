@@ -17,7 +17,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 # position range +-4pi, big-endian u16; spec/robstride-protocol.md) per pose, from `bytewristctl ik`.
 capture() {
   while [ "$#" -gt 0 ]; do
-    "$ctl" ik --json -- "$1" "$2" "$3"
+    "$ctl" ik --json --config "$config" -- "$1" "$2" "$3"
     shift 3
   done | python3 -c '
 import json, math, sys

@@ -17,6 +17,7 @@
 #include "bytewrist/robstride_models.hpp"
 #include "bytewrist/robstride_protocol.hpp"
 #include "bytewrist/socketcan_bus.hpp"
+#include "default_paths.hpp"
 #include "verbs.hpp"
 
 namespace bytewrist::ctl {
@@ -53,8 +54,11 @@ rs::HostId host_id(const BusOptions& options, const CommonOptions& common) {
     }
     return static_cast<rs::HostId>(value);
   }
-  auto config = load_config_file(common.config_path);
-  if (!config) throw VerbError(kExitConfig, common.config_path + ": " + config.error().what());
+  const std::string path = config_path(common);
+  auto config = load_config_file(path);
+  if (!config) {
+    throw VerbError(kExitConfig, path + ": " + config.error().what() + " (or give --host ID)");
+  }
   return static_cast<rs::HostId>(config->can.host_id);
 }
 
@@ -152,7 +156,7 @@ bool confirmed(int id) {
 // The model of motor `id`: --model if given, else the config's model of that motor, else RS05.
 std::string model_of(int id, const std::string& given, const CommonOptions& common) {
   if (!given.empty()) return given;
-  if (auto config = load_config_file(common.config_path)) {
+  if (auto config = load_config_file(config_path(common))) {
     for (const auto& motor : config->motors) {
       if (motor.id == id) return motor.model;
     }

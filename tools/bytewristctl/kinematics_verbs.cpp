@@ -13,6 +13,7 @@
 #include "bytewrist/config_loader.hpp"
 #include "bytewrist/kinematics.hpp"
 #include "bytewrist/workspace.hpp"
+#include "default_paths.hpp"
 #include "verbs.hpp"
 
 namespace bytewrist::ctl {
@@ -73,7 +74,7 @@ Eigen::Vector3d vector_of(const std::vector<double>& values) {
 }
 
 int run_ik(const CommonOptions& common, const Eigen::Vector3d& rpy) {
-  const Model model = load_model(common.config_path);
+  const Model model = load_model(config_path(common));
   const auto ik = model.kinematics.inverse(rpy);
   if (!ik) fail(ik.error());
   const Eigen::Vector3d motor = model.actuation.motor_from_theta(ik->theta);
@@ -96,7 +97,7 @@ int run_ik(const CommonOptions& common, const Eigen::Vector3d& rpy) {
 }
 
 int run_fk(const CommonOptions& common, const Eigen::Vector3d& theta) {
-  const Model model = load_model(common.config_path);
+  const Model model = load_model(config_path(common));
   const auto fk = model.kinematics.forward(theta);
   if (!fk) fail(fk.error());
   if (common.json) {
@@ -119,7 +120,7 @@ int run_fk(const CommonOptions& common, const Eigen::Vector3d& theta) {
 }
 
 int run_jacobian(const CommonOptions& common, const Eigen::Vector3d& theta) {
-  const Model model = load_model(common.config_path);
+  const Model model = load_model(config_path(common));
   const auto fk = model.kinematics.forward(theta);
   if (!fk) fail(fk.error());
   const auto rpy_rate = model.kinematics.rpy_rate_jacobian(theta, fk->R);

@@ -13,18 +13,14 @@
 #include <thread>
 
 #include "bytewrist/client.hpp"
-#include "bytewrist/config_loader.hpp"
 #include "bytewrist/ipc_status_csv.hpp"
+#include "default_paths.hpp"
 #include "verbs.hpp"
 
 namespace bytewrist::ctl {
 namespace {
 
 using json = nlohmann::json;
-
-struct OnlineOptions {
-  std::string socket;  // "" = ipc.socket of --config
-};
 
 [[noreturn]] void throw_client_error(const ClientError& error) {
   switch (error.kind) {
@@ -44,18 +40,8 @@ T or_throw(Expected<T, ClientError> result) {
   return std::move(*result);
 }
 
-std::string socket_path(const CommonOptions& common, const OnlineOptions& online) {
-  if (!online.socket.empty()) return online.socket;
-  const auto config = load_config_file(common.config_path);
-  if (!config) {
-    throw VerbError(kExitConfig,
-                    common.config_path + ": " + config.error().what() + " (or give --socket PATH)");
-  }
-  return config->ipc.socket;
-}
-
-Client connect(const CommonOptions& common, const OnlineOptions& online) {
-  return or_throw(Client::connect(socket_path(common, online)));
+Client connect(const CommonOptions& common) {
+  return or_throw(Client::connect(socket_path(common)));
 }
 
 std::string triple(const json& values) {
@@ -222,14 +208,14 @@ std::array<double, 3> current_target(const json& status) {
   throw VerbError(kExitError, "the daemon's status has no pose to start the circle from");
 }
 
-int run_circle(const CommonOptions& common, const OnlineOptions& online, const CircleOptions& c) {
+int run_circle(const CommonOptions& common, const CircleOptions& c) {
   if (!(c.radius >= 0 && c.radius < 1.0) || !(c.period >= 0.2) || c.cycles < 1 ||
       !(c.rate >= 1 && c.rate <= 1000) || !(c.approach >= 0)) {
     throw VerbError(kExitError,
                     "circle: need 0 <= radius < 1 rad, period >= 0.2 s, cycles >= 1, rate 1..1000 "
                     "Hz, approach >= 0 s");
   }
-  const std::string path = socket_path(common, online);
+  const std::string path = socket_path(common);
   Client control = or_throw(Client::connect(path));
   const json status = or_throw(control.status());
   const std::array<double, 3> start = current_target(status);
@@ -296,39 +282,39 @@ int run_circle(const CommonOptions& common, const OnlineOptions& online, const C
   return 0;
 }
 
-void add_common(CLI::App* verb, CommonOptions& common, OnlineOptions& online) {
+void add_common(CLI::App* verb, CommonOptions& common) {
   verb->add_flag("--json", common.json, "one JSON object per line on stdout");
   verb->add_option("--config", common.config_path, "config whose ipc.socket to use");
-  verb->add_option("--socket", online.socket, "the daemon's socket (default: ipc.socket)");
+  verb->add_option("--socket", common.socket,
+                   "the daemon's socket (default: $BYTEWRIST_SOCKET, else the installed config's "
+                   "ipc.socket, else /run/bytewrist/bytewrist.sock)");
 }
 
 }  // namespace
 
 void add_online_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run) {
-  auto online = std::make_shared<OnlineOptions>();
-
   auto* status = app.add_subcommand("status", "show the daemon's state");
-  add_common(status, common, *online);
-  status->callback([&common, online, run] {
-    run([&common, online] {
-      Client client = connect(common, *online);
+  add_common(status, common);
+  status->callback([&common, run] {
+    run([&common] {
+      Client client = connect(common);
       print_status(or_throw(client.status()), common.json);
       return 0;
     });
   });
 
   auto* set = app.add_subcommand("set", "set the target orientation (rad)");
-  add_common(set, common, *online);
+  add_common(set, common);
   auto rpy = std::make_shared<std::array<double, 3>>();
   set->add_option("ROLL", (*rpy)[0])->required();
   set->add_option("PITCH", (*rpy)[1])->required();
   set->add_option("YAW", (*rpy)[2])->required();
-  set->callback([&common, online, rpy, run] {
-    run([&common, online, rpy] {
+  set->callback([&common, rpy, run] {
+    run([&common, rpy] {
       for (double value : *rpy) {
         if (!std::isfinite(value)) throw VerbError(kExitError, "set: angles must be finite");
       }
-      Client client = connect(common, *online);
+      Client client = connect(common);
       const json reply = or_throw(client.set(*rpy));
       if (common.json) {
         std::printf("%s\n", reply.dump().c_str());
@@ -351,12 +337,12 @@ void add_online_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run)
   };
   for (const auto& verb : simple) {
     auto* sub = app.add_subcommand(verb.name, verb.help);
-    add_common(sub, common, *online);
+    add_common(sub, common);
     const auto call = verb.call;
     const std::string name = verb.name;
-    sub->callback([&common, online, run, call, name] {
-      run([&common, online, call, name] {
-        Client client = connect(common, *online);
+    sub->callback([&common, run, call, name] {
+      run([&common, call, name] {
+        Client client = connect(common);
         print_reply(or_throw((client.*call)()), common.json, name.c_str());
         return 0;
       });
@@ -364,14 +350,14 @@ void add_online_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run)
   }
 
   auto* watch = app.add_subcommand("watch", "print the daemon's status as it changes");
-  add_common(watch, common, *online);
+  add_common(watch, common);
   auto watch_hz = std::make_shared<double>(10.0);
   auto watch_count = std::make_shared<int>(0);
   watch->add_option("--hz", *watch_hz, "status lines per second (1..1000)");
   watch->add_option("--count", *watch_count, "stop after this many lines (0 = until interrupted)");
-  watch->callback([&common, online, watch_hz, watch_count, run] {
-    run([&common, online, watch_hz, watch_count] {
-      Client client = connect(common, *online);
+  watch->callback([&common, watch_hz, watch_count, run] {
+    run([&common, watch_hz, watch_count] {
+      Client client = connect(common);
       if (auto subscribed = client.subscribe(*watch_hz); !subscribed) {
         throw_client_error(subscribed.error());
       }
@@ -383,7 +369,7 @@ void add_online_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run)
   });
 
   auto* circle = app.add_subcommand("circle", "the paper's motion-range test: a circle of tilt");
-  add_common(circle, common, *online);
+  add_common(circle, common);
   auto circle_options = std::make_shared<CircleOptions>();
   circle->add_option("--radius", circle_options->radius, "tilt radius (rad), default 0.68");
   circle->add_option("--period", circle_options->period, "seconds per revolution, default 4");
@@ -392,20 +378,20 @@ void add_online_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run)
   circle->add_option("--approach", circle_options->approach,
                      "seconds to glide onto the circle's first point, default 2");
   circle->add_option("--record", circle_options->record_path, "write a CSV of the run");
-  circle->callback([&common, online, circle_options, run] {
-    run([&common, online, circle_options] { return run_circle(common, *online, *circle_options); });
+  circle->callback([&common, circle_options, run] {
+    run([&common, circle_options] { return run_circle(common, *circle_options); });
   });
 
   auto* record = app.add_subcommand("record", "record the status at loop rate into a CSV");
-  add_common(record, common, *online);
+  add_common(record, common);
   auto duration = std::make_shared<double>(0.0);
   auto record_path = std::make_shared<std::string>();
   record->add_option("--duration", *duration, "seconds to record")->required();
   record->add_option("FILE", *record_path, "the CSV to write")->required();
-  record->callback([&common, online, duration, record_path, run] {
-    run([&common, online, duration, record_path] {
+  record->callback([&common, duration, record_path, run] {
+    run([&common, duration, record_path] {
       if (!(*duration > 0)) throw VerbError(kExitError, "record: --duration must be positive");
-      Client client = connect(common, *online);
+      Client client = connect(common);
       const json status = or_throw(client.status());
       if (auto subscribed = client.subscribe(loop_rate_of(status)); !subscribed) {
         throw_client_error(subscribed.error());

@@ -21,10 +21,12 @@ struct VerbError : std::runtime_error {
   int exit_code;
 };
 
-// Options every verb shares.
+// Options several verbs share; each verb declares the ones it takes (they may also stand before the
+// verb: options_before_verb.hpp). Empty paths were not given (default_paths.hpp).
 struct CommonOptions {
   bool json = false;
-  std::string config_path = BYTEWRIST_DEFAULT_CONFIG;
+  std::string config_path;
+  std::string socket;
 };
 
 // A verb's body runs after parsing; it returns the exit code.

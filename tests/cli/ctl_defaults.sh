@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Where bytewristctl looks without --config or --socket, run as ROOT/usr/bin/bytewristctl (the
+# package's layout) from a directory outside the checkout: offline verbs read
+# ROOT/etc/bytewrist/example.yaml; the socket is --socket, else --config's ipc.socket, else
+# $BYTEWRIST_SOCKET, else the example's ipc.socket, else /run/bytewrist/bytewrist.sock. The build
+# tree's bytewristctl reads no config of the checkout: its default is /etc/bytewrist/example.yaml.
+set -euo pipefail
+BUILD=${BUILD:?BUILD must name the build directory}
+SRC=${SRC:?SRC must name the source directory}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "ctl_defaults: FAIL: $*" >&2; exit 1; }
+unset BYTEWRIST_SOCKET
+
+root=$tmp/root
+mkdir -p "$root/usr/bin" "$root/etc/bytewrist" "$tmp/cwd"
+cp "$BUILD/tools/bytewristctl" "$root/usr/bin/"
+sed "s|^  socket: .*|  socket: $tmp/example.sock|" "$SRC/config/bytewrist.yaml" > "$root/etc/bytewrist/example.yaml"
+grep -q "socket: $tmp/example.sock" "$root/etc/bytewrist/example.yaml" || fail "could not set the example's ipc.socket"
+sed "s|^  socket: .*|  socket: $tmp/given.sock|" "$SRC/config/bytewrist.yaml" > "$tmp/given.yaml"
+ctl=$root/usr/bin/bytewristctl
+cd "$tmp/cwd"
+
+# expect_exit CODE CMD...: runs CMD, checks its exit status; stdout and stderr in $tmp/out, $tmp/err.
+expect_exit() {
+  local want=$1; shift
+  set +e
+  "$@" > "$tmp/out" 2> "$tmp/err"
+  local rc=$?
+  set -e
+  [[ $rc -eq $want ]] || fail "$* exited $rc, expected $want; stderr: $(cat "$tmp/err")"
+}
+# expect_unreachable SOCKET CMD...: CMD fails with exit 3, naming SOCKET.
+expect_unreachable() {
+  local socket=$1; shift
+  expect_exit 3 "$@"
+  grep -q "cannot reach the daemon at $socket:" "$tmp/err" || fail "$* does not name $socket: $(cat "$tmp/err")"
+}
+
+expect_exit 0 "$ctl" ik --json 0 0.3 0
+grep -q '^{"rpy":\[0.0,0.3,0.0\],"theta":\[' "$tmp/out" || fail "ik from the example config: $(cat "$tmp/out")"
+echo "ROOT/usr/bin/bytewristctl ik: reads ROOT/etc/bytewrist/example.yaml"
+
+expect_unreachable "$tmp/example.sock" "$ctl" status
+BYTEWRIST_SOCKET=$tmp/env.sock expect_unreachable "$tmp/env.sock" "$ctl" status
+BYTEWRIST_SOCKET=$tmp/env.sock expect_unreachable "$tmp/option.sock" "$ctl" status --socket "$tmp/option.sock"
+BYTEWRIST_SOCKET=$tmp/env.sock expect_unreachable "$tmp/given.sock" "$ctl" status --config "$tmp/given.yaml"
+echo "status: --socket, else --config's ipc.socket, else \$BYTEWRIST_SOCKET, else the example's ipc.socket"
+
+rm "$root/etc/bytewrist/example.yaml"
+expect_unreachable /run/bytewrist/bytewrist.sock "$ctl" status
+expect_exit 78 "$ctl" ik 0 0.3 0
+grep -q "cannot read $root/etc/bytewrist/example.yaml" "$tmp/err" || fail "ik without an example config: $(cat "$tmp/err")"
+echo "without the example: status names /run/bytewrist/bytewrist.sock, ik names the missing example"
+
+# The build tree's bytewristctl: the installed example, never the checkout's config.
+if [[ -e /etc/bytewrist/example.yaml ]]; then
+  expect_exit 0 "$BUILD/tools/bytewristctl" ik 0 0.3 0
+  echo "build tree: ik read the installed /etc/bytewrist/example.yaml"
+else
+  expect_exit 78 "$BUILD/tools/bytewristctl" ik 0 0.3 0
+  grep -q "cannot read /etc/bytewrist/example.yaml" "$tmp/err" || fail "build tree ik: $(cat "$tmp/err")"
+  echo "build tree: ik without --config names /etc/bytewrist/example.yaml (none here), not the checkout's"
+fi

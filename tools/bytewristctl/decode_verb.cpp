@@ -284,12 +284,11 @@ ModelChoice choose_models(const std::string& model, const std::string& config_pa
 struct DecodeOptions {
   std::string model;
   std::vector<std::string> frames;
-  bool config_given = false;
 };
 
 int run_decode(const CommonOptions& common, const DecodeOptions& options) {
-  const ModelChoice models =
-      choose_models(options.model, options.config_given ? common.config_path : "");
+  // Only a --config given reads a config: without one, frames decode as RS05.
+  const ModelChoice models = choose_models(options.model, common.config_path);
   Printer printer(common.json);
   if (!options.frames.empty()) {
     for (const std::string& text : options.frames) {
@@ -316,10 +315,8 @@ void add_decode_verb(CLI::App& app, CommonOptions& common, const VerbSink& run) 
   verb->add_option("--model", options->model,
                    "motor model for every frame (default: per motor from --config, else RS05)");
   verb->add_flag("--json", common.json, "one JSON object per line");
-  CLI::Option* config =
-      verb->add_option("--config", common.config_path, "config file: the model of each motor ID");
-  verb->callback([&common, options, config, run] {
-    options->config_given = config->count() > 0;
+  verb->add_option("--config", common.config_path, "config file: the model of each motor ID");
+  verb->callback([&common, options, run] {
     run([&common, options] { return run_decode(common, *options); });
   });
 }

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "options_before_verb.hpp"
 #include "verbs.hpp"
 
 int main(int argc, char** argv) {
@@ -12,6 +13,7 @@ int main(int argc, char** argv) {
   app.allow_extras(false);
 
   CommonOptions common;
+  const OptionsBeforeVerb options_before_verb(app, common);
   VerbBody body;
   const VerbSink run = [&body](VerbBody b) { body = std::move(b); };
   add_kinematics_verbs(app, common, run);
@@ -22,6 +24,7 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+    options_before_verb.check(app);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }

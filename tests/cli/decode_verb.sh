@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # bytewristctl decode (spec/interfaces.md): the acceptance frame with --model RS03; the default model
-# RS05 and the model per motor from --config; candump lines on stdin in both formats; a frame that is
-# not private protocol gives "type": null with an error and decoding goes on (exit 1 at the end);
-# parameter frames name their index and value; text mode prints one line per frame.
+# RS05 and the model per motor from --config; candump lines on stdin in both formats; a CAN frame that
+# is not private protocol gives "type": null with an error and decoding goes on, and is no error for
+# the exit status (exit 0), while a line that is not a CAN frame at all is (exit 1); parameter frames
+# name their index and value; text mode prints one line per frame.
 set -euo pipefail
 ctl="${BUILD:?}/tools/bytewristctl"
 shipped="${SRC:?}/config/bytewrist.yaml"
@@ -69,7 +70,7 @@ out=$(printf '%s\n' \
   "$ctl" decode --json --model RS03)
 rc=$?
 set -e
-[[ $rc -eq 1 ]] || fail "bad frames on stdin gave exit $rc, not 1"
+[[ $rc -eq 1 ]] || fail "a line that is no CAN frame on stdin gave exit $rc, not 1"
 check "$out" \
   'len(objs) == 5' \
   'objs[0]["name"] == "enable" and objs[0]["motor"] == 1 and objs[0]["host"] == 0xFD' \
@@ -78,16 +79,35 @@ check "$out" \
   'objs[3]["type"] is None and objs[3]["error"]' \
   'objs[4]["mode"] == "reset" and objs[4]["temperature"] == 24.0'
 
+# A shared bus: another node's standard frames between the motors' are reported, not an error.
+out=$(printf '%s\n' \
+  '(1700000000.123456) vcan0 0300FD01#0000000000000000' \
+  '(1700000000.123500) vcan0 123#DEADBEEF' \
+  '  vcan0  07F   [8]  FF FF FF FF FF FF FF FC' \
+  '(1700000000.223456) vcan0 020001FD#7FFE7F367FFF00F0' |
+  "$ctl" decode --json --model RS03) || fail "frames of another protocol on stdin gave exit $?, not 0"
+check "$out" \
+  'len(objs) == 4 and objs[0]["name"] == "enable" and objs[3]["mode"] == "reset"' \
+  'objs[1]["type"] is None and objs[1]["id"] == "0x123" and "standard" in objs[1]["error"]' \
+  'objs[2]["type"] is None and objs[2]["id"] == "0x07F" and "standard" in objs[2]["error"]'
+
+# As arguments the same: another protocol's frame exits 0, an argument that is no frame exits 1.
+"$ctl" decode --json 123#00 0300FD01#0000000000000000 > "$tmp/out" ||
+  fail "a standard frame as an argument gave exit $?, not 0"
+set +e
+"$ctl" decode --json 0300FD01#0000000000000000 0300FD01 > "$tmp/out"
+rc=$?
+set -e
+[[ $rc -eq 1 ]] || fail "an argument that is no CAN frame gave exit $rc, not 1"
+check "$(cat "$tmp/out")" 'len(objs) == 2 and objs[0]["name"] == "enable" and objs[1]["type"] is None'
+
 # A fault in the status identifier is named.
 out=$("$ctl" decode --json --model RS03 028401FD#7FFF7FFF7FFF0500)
 check "$out" 'objs[0]["faults"] == ["over_temperature"] and objs[0]["temperature"] == 128.0'
 
-# Text mode: one readable line per frame, the bad one included.
-set +e
-text=$("$ctl" decode --model RS03 0300FD7F#0000000000000000 0300FD7F#00)
-rc=$?
-set -e
-[[ $rc -eq 1 ]] || fail "a short frame gave exit $rc, not 1"
+# Text mode: one readable line per frame, the malformed one included (a CAN frame still: exit 0).
+text=$("$ctl" decode --model RS03 0300FD7F#0000000000000000 0300FD7F#00) ||
+  fail "a short RobStride frame gave exit $?, not 0"
 [[ $(printf '%s\n' "$text" | wc -l) -eq 2 ]] || fail "text mode did not print two lines: $text"
 [[ "$text" == *"enable"* && "$text" == *"error: data length is not 8"* ]] || fail "text mode: $text"
 

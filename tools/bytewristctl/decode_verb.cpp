@@ -1,7 +1,8 @@
 // bytewristctl decode: RobStride private-protocol frames, given as cansend `ID#DATA` arguments or
 // as candump lines on stdin (both `candump -L` and the default format), decoded one object per
-// frame (spec/interfaces.md). A frame that does not decode gives an object with "type": null and
-// "error", and decoding goes on; the exit status is 1 if any frame did not decode.
+// frame. A CAN frame that is not RobStride private protocol (another node's on a shared bus, a
+// standard 11-bit frame, a malformed payload) gives an object with "type": null and "error", and
+// decoding goes on. The exit status is 1 only if some input was not a CAN frame at all.
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -235,29 +236,37 @@ class Printer {
  public:
   explicit Printer(bool json) : json_(json) {}
 
+  // A CAN frame, decoded or not: what a bus carries, whatever its protocol.
+  void print_frame(const Json& out) { print(out); }
+
+  // Input that is not a CAN frame: bad input, for the exit status.
+  void print_not_a_frame(const Json& out) {
+    not_frames_ = true;
+    print(out);
+  }
+
+  int exit_code() const { return not_frames_ ? kExitError : 0; }
+
+ private:
   void print(const Json& out) {
-    if (out["type"].is_null()) failures_ = true;
     const std::string line = json_ ? out.dump() : text_line(out);
     std::fputs(line.c_str(), stdout);
     std::fputc('\n', stdout);
     std::fflush(stdout);  // one line per frame as it comes, for `candump | bytewristctl decode`
   }
 
-  int exit_code() const { return failures_ ? kExitError : 0; }
-
- private:
   bool json_;
-  bool failures_ = false;
+  bool not_frames_ = false;
 };
 
 template <class Parse>
 void decode_text(std::string_view text, Parse parse, const ModelChoice& models, Printer& printer) {
   const auto frame = parse(text);
   if (!frame) {
-    printer.print(error_object(nullptr, text, frame.error().message()));
+    printer.print_not_a_frame(error_object(nullptr, text, frame.error().message()));
     return;
   }
-  printer.print(decode_frame(*frame, text, models));
+  printer.print_frame(decode_frame(*frame, text, models));
 }
 
 ModelChoice choose_models(const std::string& model, const std::string& config_path) {

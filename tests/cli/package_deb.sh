@@ -2,7 +2,12 @@
 # The .deb: CPack builds it from the build directory (into a scratch directory), and its file list
 # holds the programs, the unit, the sysusers/tmpfiles entries, the example config, the Python client
 # and the docs under /usr and /etc; the unit inside starts /usr/bin/bytewristd; the control part
-# declares library dependencies and marks the config as a conffile.
+# declares library dependencies and marks the config as a conffile. Then the extracted package's
+# programs run as a new user runs them: no --config, no --socket, no $BYTEWRIST_SOCKET, from a
+# directory outside the checkout. bytewristctl ik answers from the package's example config,
+# status fails only because no daemon listens at the default socket, bytewristd and bytewrist-emu
+# print their usage; and an edit of the extracted example shows in both verbs (they read the
+# package's file, not the checkout's config the build was made from).
 set -euo pipefail
 BUILD=${BUILD:?BUILD must name the build directory}
 out=$(mktemp -d)
@@ -39,3 +44,59 @@ done
 grep -q 'systemd-sysusers /usr/lib/sysusers.d/bytewrist.conf' "$out/control/postinst" ||
   fail "postinst does not create the service user"
 echo "Depends: $depends"
+
+# The extracted package's programs, as a new user runs them.
+unset BYTEWRIST_SOCKET
+root=$out/root
+ctl=$root/usr/bin/bytewristctl
+example=$root/etc/bytewrist/example.yaml
+mkdir "$out/cwd"
+cd "$out/cwd"
+# run CMD...: CMD's exit status in $rc, stdout and stderr in $out/stdout, $out/stderr.
+run() {
+  set +e
+  "$@" >"$out/stdout" 2>"$out/stderr"
+  rc=$?
+  set -e
+}
+
+run "$ctl" ik 0 0.3 0 --json
+[ "$rc" -eq 0 ] || fail "usr/bin/bytewristctl ik 0 0.3 0 exited $rc: $(cat "$out/stderr")"
+python3 - "$out/stdout" <<'PY' || fail "usr/bin/bytewristctl ik 0 0.3 0: not a sane answer: $(cat "$out/stdout")"
+import json, math, sys
+lines = open(sys.argv[1]).read().splitlines()
+assert len(lines) == 1, lines
+o = json.loads(lines[0])
+assert o["rpy"] == [0.0, 0.3, 0.0] and o["in_workspace"] is True, o
+for key in ("theta", "phi", "motor"):
+    assert len(o[key]) == 3 and all(math.isfinite(v) for v in o[key]), (key, o)
+assert abs(o["theta"][0]) < 1e-9 and o["motor"][1] < 0 < o["motor"][2], o
+PY
+echo "usr/bin/bytewristctl ik 0 0.3 0: $(cat "$out/stdout")"
+
+socket=$(sed -n 's/^  socket: *\([^ ]*\).*/\1/p' "$example")
+[ "$socket" = /run/bytewrist/bytewrist.sock ] || fail "the example's ipc.socket is '$socket'"
+run "$ctl" status
+[ "$rc" -eq 3 ] || fail "usr/bin/bytewristctl status exited $rc, not 3 (daemon unreachable): $(cat "$out/stderr")"
+[ "$(cat "$out/stderr")" = "bytewristctl: cannot reach the daemon at $socket: No such file or directory" ] ||
+  fail "usr/bin/bytewristctl status: $(cat "$out/stderr")"
+echo "usr/bin/bytewristctl status: exit 3, $(cat "$out/stderr")"
+
+for program in bytewristd bytewrist-emu; do
+  run "$root/usr/bin/$program" --help
+  [ "$rc" -eq 0 ] || fail "usr/bin/$program --help exited $rc: $(cat "$out/stderr")"
+  grep -q "^Usage: .*$program" "$out/stdout" || fail "usr/bin/$program --help: $(cat "$out/stdout")"
+done
+echo "usr/bin/bytewristd --help and usr/bin/bytewrist-emu --help: usage"
+
+# The package's own example is what they read: motor 2 reversed and another socket in the extracted
+# copy change the answers.
+sed -i -e "s|^  socket: .*|  socket: $out/edited.sock|" \
+  -e 's/{id: 2, model: RS05, direction: 1,/{id: 2, model: RS05, direction: -1,/' "$example"
+run "$ctl" status
+[ "$rc" -eq 3 ] && grep -q "cannot reach the daemon at $out/edited.sock:" "$out/stderr" ||
+  fail "bytewristctl status did not take the socket of the package's example: exit $rc, $(cat "$out/stderr")"
+run "$ctl" ik 0 0.3 0 --json
+[ "$rc" -eq 0 ] && grep -q '"motor":\[0.0,0.28' "$out/stdout" ||
+  fail "bytewristctl ik did not take motor 2's direction from the package's example: exit $rc, $(cat "$out/stdout") $(cat "$out/stderr")"
+echo "an edit of the extracted example.yaml shows in status and ik: they read the package's config"

@@ -17,7 +17,7 @@ bytewrist_module(rt DEPS base LIBS Threads::Threads
 bytewrist_module(can DEPS base rt
   SOURCES error_frame.cpp fd_bus.cpp names.cpp socketcan_bus.cpp socketpair_bus.cpp)
 bytewrist_module(config DEPS base kinematics robstride control LIBS yaml-cpp
-  SOURCES config_loader.cpp config_schema.cpp config_validation.cpp config_value_text.cpp
+  SOURCES loader.cpp schema.cpp validation.cpp value_text.cpp
           yaml_reader.cpp)
 bytewrist_module(ipc DEPS base rt LIBS nlohmann_json::nlohmann_json Threads::Threads
   SOURCES client.cpp reply.cpp request.cpp server.cpp status.cpp status_csv.cpp unix_listener.cpp)

@@ -1,5 +1,5 @@
 // YAML -> Config: the structural half of loading (keys, types, shapes), each key as the schema
-// declares it. The value rules live in config_validation.cpp so that a Config built in code can be
+// declares it. The value rules live in validation.cpp so that a Config built in code can be
 // checked the same way.
 #include "bytewrist/config/loader.hpp"
 

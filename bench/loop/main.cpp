@@ -61,15 +61,15 @@ Percentiles percentiles(std::vector<double> us) {
 void run_peer(can::SocketPairPeer& peer, emu::Emulator& emulator, const std::atomic<bool>& stop) {
   using namespace std::chrono;
   while (!stop.load(std::memory_order_relaxed)) {
-    const auto now = MonotonicClock::now();
+    const auto now = rt::now();
     emulator.tick(now);
     for (const auto& frame : emulator.take_due(now)) peer.inject(frame);
-    while (auto frame = peer.next_sent(now)) emulator.on_frame(*frame, MonotonicClock::now());
+    while (auto frame = peer.next_sent(now)) emulator.on_frame(*frame, rt::now());
     const auto wake = emulator.next_wake(now);
     if (wake - now < milliseconds(2)) {
-      rt::sleep_until_ns(duration_cast<nanoseconds>(wake.time_since_epoch()).count());
+      rt::sleep_until(wake);
     } else if (auto frame = peer.next_sent(std::min(wake, now + milliseconds(5)))) {
-      emulator.on_frame(*frame, MonotonicClock::now());
+      emulator.on_frame(*frame, rt::now());
     }
   }
 }
@@ -150,7 +150,7 @@ int main(int argc, char** argv) {
     }
     bus = std::make_unique<can::SocketPairBus>(std::move(pair->bus));
     peer.emplace(std::move(pair->peer));
-    emulator.emplace(drive_setups(config), MonotonicClock::now());
+    emulator.emplace(drive_setups(config), rt::now());
     // The drives are hardware on the robot, not subject to this host's scheduler: their thread
     // runs real-time too, one priority step below the loop.
     peer_thread = std::thread([&] {
@@ -194,7 +194,7 @@ int main(int argc, char** argv) {
     for (const std::string& warning : rt.warnings)
       std::fprintf(stderr, "rt: %s\n", warning.c_str());
     fifo = rt.fifo;
-    loop.begin(rt::monotonic_now_ns());
+    loop.begin(to_ns(rt::now()));
     const std::int64_t cpu_start = thread_cpu_ns();
     loop.run();
     loop_cpu_ns = thread_cpu_ns() - cpu_start;
@@ -204,10 +204,10 @@ int main(int argc, char** argv) {
   const auto enabled = channels->requests.submit(control::Request::enable, 5000);
   const bool enable_ok = enabled && enabled->verdict == control::Verdict::accepted;
   if (!enable_ok) std::fprintf(stderr, "the loop did not accept the enable\n");
-  const std::int64_t t0 = rt::monotonic_now_ns();
+  const std::int64_t t0 = to_ns(rt::now());
   const std::int64_t measure_from = t0 + static_cast<std::int64_t>(warmup * 1e9);
   const std::int64_t end = measure_from + static_cast<std::int64_t>(seconds * 1e9);
-  for (std::int64_t now = t0; now < end; now = rt::monotonic_now_ns()) {
+  for (std::int64_t now = t0; now < end; now = to_ns(rt::now())) {
     const double phase = 2.0 * M_PI * static_cast<double>(now - t0) / 1e9 / circle_period;
     // Start at the home pose and widen to the radius over the first second: no jump.
     const double r = radius * std::min(1.0, static_cast<double>(now - t0) / 1e9);

@@ -1,4 +1,5 @@
 #include "bytewrist/can/fd_bus.hpp"
+#include "bytewrist/rt/clock.hpp"
 
 #include <linux/can.h>
 #include <poll.h>
@@ -81,7 +82,7 @@ Expected<ReceivedFrame, ReceiveError> FdCanBus::receive(MonotonicTime deadline) 
     can_frame raw{};
     const ssize_t n = ::recv(fd_, &raw, sizeof raw, MSG_DONTWAIT);
     if (n == static_cast<ssize_t>(sizeof raw)) {
-      const MonotonicTime now = MonotonicClock::now();
+      const MonotonicTime now = rt::now();
       std::array<std::uint8_t, 8> data{};
       std::memcpy(data.data(), raw.data, sizeof raw.data);
       if (raw.can_id & CAN_ERR_FLAG) {
@@ -118,7 +119,7 @@ Expected<ReceivedFrame, ReceiveError> FdCanBus::receive(MonotonicTime deadline) 
       ++counters_.io_errors;
       return unexpected(ReceiveError::io_error);
     }
-    const MonotonicTime now = MonotonicClock::now();
+    const MonotonicTime now = rt::now();
     if (now >= deadline) {
       return unexpected(state_ == BusState::interface_down ? ReceiveError::interface_down
                                                            : ReceiveError::timed_out);

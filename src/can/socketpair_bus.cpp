@@ -1,4 +1,5 @@
 #include "bytewrist/can/socketpair_bus.hpp"
+#include "bytewrist/rt/clock.hpp"
 
 #include <linux/can.h>
 #include <linux/can/error.h>
@@ -57,7 +58,7 @@ std::optional<CanFrame> SocketPairPeer::next_sent(MonotonicTime deadline) {
       std::memcpy(frame.data.data(), raw.data, sizeof raw.data);
       return frame;
     }
-    const auto now = MonotonicClock::now();
+    const auto now = rt::now();
     if (errno != EAGAIN || now >= deadline) return std::nullopt;
     const auto ms = std::chrono::ceil<std::chrono::milliseconds>(deadline - now).count();
     pollfd pfd{fd_, POLLIN, 0};

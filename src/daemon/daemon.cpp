@@ -97,7 +97,7 @@ class Handler final : public ipc::RequestHandler {
     const auto clamped = control::clamp_setpoint(workspace_, rpy);
     if (!clamped) return ipc::Reply::refused(clamped.error().message());
     channels_.setpoints.write({clamped->rpy[0], clamped->rpy[1], clamped->rpy[2]},
-                              rt::monotonic_now_ns());
+                              to_ns(rt::now()));
     ipc::Reply reply;
     reply.clamped = clamped->clamped;
     reply.rpy = std::array<double, 3>{clamped->rpy[0], clamped->rpy[1], clamped->rpy[2]};
@@ -199,7 +199,7 @@ class Supervisor {
 
   void watchdog(const loop::LoopSnapshot& s) {
     if (watchdog_ns_ <= 0) return;
-    const std::int64_t now = rt::monotonic_now_ns();
+    const std::int64_t now = to_ns(rt::now());
     if (now - last_check_ns_ < watchdog_ns_ / 2) return;
     const double expected_cycles =
         static_cast<double>(now - last_check_ns_) / 1e9 * config_.loop.rate_hz;
@@ -348,7 +348,7 @@ int run_daemon(const DaemonOptions& options) {
     for (const std::string& warning : rt.warnings) log(spdlog::level::warn, "{}", warning);
     realtime = rt.fifo;
     // The feedback ages start here, after the (possibly slow) memory locking.
-    loop->begin(rt::monotonic_now_ns());
+    loop->begin(to_ns(rt::now()));
     loop->run();
   });
   if (config.enable_on_start) {

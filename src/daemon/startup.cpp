@@ -7,6 +7,7 @@
 #include "bytewrist/robstride/faults.hpp"
 #include "bytewrist/robstride/params.hpp"
 #include "bytewrist/robstride/protocol.hpp"
+#include "bytewrist/rt/clock.hpp"
 
 namespace bytewrist::daemon {
 
@@ -33,9 +34,8 @@ class Session {
       send_error_ = sent.error();
       return std::nullopt;
     }
-    const auto deadline =
-        MonotonicClock::now() + std::chrono::duration_cast<MonotonicClock::duration>(
-                                    std::chrono::duration<double>(config_.timeouts.startup));
+    const auto deadline = rt::now() + std::chrono::duration_cast<MonotonicClock::duration>(
+                                          std::chrono::duration<double>(config_.timeouts.startup));
     while (true) {
       auto received = bus_.receive(deadline);
       if (!received) {

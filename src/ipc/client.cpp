@@ -1,5 +1,7 @@
 #include "bytewrist/ipc/client.hpp"
 
+#include "bytewrist/rt/clock.hpp"
+
 #include <poll.h>
 #include <sys/socket.h>
 #include <sys/un.h>
@@ -23,12 +25,6 @@ Unexpected<ClientError> unreachable(std::string message) {
 }
 Unexpected<ClientError> protocol(std::string message) {
   return unexpected(ClientError{ClientError::Kind::protocol, std::move(message)});
-}
-
-std::int64_t monotonic_ms() {
-  timespec now{};
-  ::clock_gettime(CLOCK_MONOTONIC, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1000 + now.tv_nsec / 1'000'000;
 }
 
 Expected<json, ClientError> checked(json reply) {
@@ -112,11 +108,12 @@ Status<ClientError> Client::send_line(const std::string& line) {
 }
 
 Expected<json, ClientError> Client::read_object() {
-  const std::int64_t deadline = monotonic_ms() + timeout_.count();
+  const MonotonicTime deadline = rt::now() + timeout_;
   std::size_t newline;
   while ((newline = buffer_.find('\n')) == std::string::npos) {
     if (buffer_.size() > kMaxReplyLine) return protocol("reply line longer than 1 MiB");
-    const std::int64_t left = deadline - monotonic_ms();
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - rt::now()).count();
     if (left <= 0) return unreachable("no reply from " + path_ + " in time");
     pollfd waiting{fd_, POLLIN, 0};
     const int ready = ::poll(&waiting, 1, static_cast<int>(left));

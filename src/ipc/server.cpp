@@ -16,16 +16,11 @@
 #include <vector>
 
 #include "bytewrist/ipc/server.hpp"
+#include "bytewrist/rt/clock.hpp"
 #include "unix_listener.hpp"
 
 namespace bytewrist::ipc {
 namespace {
-
-std::int64_t monotonic_ns() {
-  timespec now{};
-  ::clock_gettime(CLOCK_MONOTONIC, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
-}
 
 struct Connection {
   int fd = -1;
@@ -200,7 +195,7 @@ void Server::Impl::on_line(Connection& c, std::string_view line) {
         return;
       case Command::subscribe:
         c.period_ns = static_cast<std::int64_t>(1e9 / request->hz);
-        c.next_due_ns = monotonic_ns();
+        c.next_due_ns = to_ns(rt::now());
         enqueue(c, subscribed_line(request->hz, request->id));
         return;
       default:
@@ -257,7 +252,7 @@ void Server::Impl::close_connection(int fd) {
 }
 
 void Server::Impl::publish_due() {
-  const std::int64_t now = monotonic_ns();
+  const std::int64_t now = to_ns(rt::now());
   std::string line;  // one snapshot per tick, shared by every subscriber due
   std::vector<int> due;
   for (auto& [fd, c] : connections) {

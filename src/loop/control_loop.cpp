@@ -157,7 +157,7 @@ void ControlLoop::await_replies(std::int64_t deadline_ns) {
       ++unexpected_frames_;
       continue;
     }
-    apply(*message, rt::monotonic_now_ns());
+    apply(*message, to_ns(rt::now()));
   }
 }
 
@@ -499,20 +499,20 @@ void ControlLoop::record(std::int64_t now_ns, std::int64_t period_ns) {
 }
 
 void ControlLoop::run() {
-  rt::DeadlineSchedule schedule(period_ns_, rt::monotonic_now_ns());
+  rt::DeadlineSchedule schedule(period_ns_, to_ns(rt::now()));
   std::int64_t previous_wake = 0;
   while (!finished_) {
-    const std::int64_t wake = rt::monotonic_now_ns();
+    const std::int64_t wake = to_ns(rt::now());
     wake_late_ns_ = wake - schedule.current_deadline();
     wake_late_max_ns_ = std::max(wake_late_max_ns_, wake_late_ns_);
     if (previous_wake != 0) period_stats_.record(wake - previous_wake);
     previous_wake = wake;
     cycle(wake);
-    const std::int64_t deadline = schedule.next_deadline(rt::monotonic_now_ns());
+    const std::int64_t deadline = schedule.next_deadline(to_ns(rt::now()));
     overruns_ = schedule.overruns();
     skipped_ = schedule.skipped_deadlines();
     await_replies(deadline);
-    rt::sleep_until_ns(deadline);
+    rt::sleep_until(from_ns(deadline));
   }
 }
 

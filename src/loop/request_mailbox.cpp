@@ -1,4 +1,5 @@
 #include "bytewrist/loop/request_mailbox.hpp"
+#include "bytewrist/rt/clock.hpp"
 
 #include <chrono>
 #include <thread>
@@ -9,8 +10,8 @@ std::optional<RequestResult> RequestMailbox::submit(control::Request request, in
   std::lock_guard<std::mutex> lock(clients_);
   const std::uint64_t sequence = ++next_;
   posted_.store(sequence << 8 | static_cast<std::uint8_t>(request), std::memory_order_release);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
-  while (std::chrono::steady_clock::now() < deadline) {
+  const auto deadline = rt::now() + std::chrono::milliseconds(timeout_ms);
+  while (rt::now() < deadline) {
     const RequestResult result = answers_.load();
     if (result.sequence == sequence) return result;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));

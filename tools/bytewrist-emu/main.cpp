@@ -19,6 +19,7 @@
 #include "bytewrist/emu/emulator.hpp"
 #include "bytewrist/robstride/frame_text.hpp"
 #include "bytewrist/robstride/models.hpp"
+#include "bytewrist/rt/clock.hpp"
 #include "bytewrist/rt/setup.hpp"
 
 namespace {
@@ -128,7 +129,7 @@ int main(int argc, char** argv) {
        bytewrist::rt::apply_rt_setup({rt_priority, -1, false}).warnings)
     spdlog::warn("{}", warning);
 
-  const MonotonicTime start = MonotonicClock::now();
+  const MonotonicTime start = bytewrist::rt::now();
   std::vector<emu::MotorSetup> setups;
   for (const auto& motor : config->motors) {
     auto model = bytewrist::robstride::find_model(motor.model);
@@ -208,7 +209,7 @@ int main(int argc, char** argv) {
   spdlog::info("emulating {} motor(s) on {}", setups.size(), iface);
   bytewrist::can::BusState last_state = bus->state();
   while (!stop_requested) {
-    MonotonicTime now = MonotonicClock::now();
+    MonotonicTime now = bytewrist::rt::now();
     emulator.tick(now);
     for (const auto& frame : emulator.take_due(now)) {
       spdlog::debug("send {}", bytewrist::robstride::format_cansend(frame).view());
@@ -227,10 +228,10 @@ int main(int argc, char** argv) {
 
     if (control.fd() >= 0 && (fds[1].revents & POLLIN)) {
       for (const std::string& line : control.read_lines())
-        apply(emulator, line, MonotonicClock::now());
+        apply(emulator, line, bytewrist::rt::now());
     }
     for (;;) {  // drain what arrived, without waiting
-      auto received = bus->receive(MonotonicClock::now() - std::chrono::seconds(1));
+      auto received = bus->receive(bytewrist::rt::now() - std::chrono::seconds(1));
       if (!received) break;
       spdlog::debug("recv {}", bytewrist::robstride::format_cansend(received->frame).view());
       emulator.on_frame(received->frame, received->received_at);

@@ -17,6 +17,7 @@
 #include "bytewrist/robstride/faults.hpp"
 #include "bytewrist/robstride/models.hpp"
 #include "bytewrist/robstride/protocol.hpp"
+#include "bytewrist/rt/clock.hpp"
 #include "default_paths.hpp"
 #include "verbs.hpp"
 
@@ -125,9 +126,9 @@ int run_scan(const BusOptions& options, const CommonOptions& common, int pace_ms
   // One request at a time, paced: a burst of 128 requests makes every motor answer at once.
   for (int id = 0; id <= rs::kMaxMotorId; ++id) {
     send_or_throw(bus, rs::encode_device_id_request(host, static_cast<rs::MotorId>(id)));
-    collect_until(MonotonicClock::now() + milliseconds(pace_ms));
+    collect_until(rt::now() + milliseconds(pace_ms));
   }
-  collect_until(MonotonicClock::now() + milliseconds(options.reply_ms));
+  collect_until(rt::now() + milliseconds(options.reply_ms));
 
   for (const auto& [id, uid] : found) {
     if (common.json) {
@@ -179,7 +180,7 @@ int run_zero(const BusOptions& options, const CommonOptions& common, int id, boo
   send_or_throw(bus, rs::encode_set_zero(host, static_cast<rs::MotorId>(id)));
 
   const rs::BusMotor expected[] = {{static_cast<rs::MotorId>(id), *model}};
-  const auto deadline = MonotonicClock::now() + milliseconds(options.reply_ms);
+  const auto deadline = rt::now() + milliseconds(options.reply_ms);
   for (;;) {
     auto received = bus.receive(deadline);
     if (!received) {

@@ -1,7 +1,5 @@
 // bytewristctl: the online verbs, talking to the daemon over its socket through bytewrist::Client.
 // Exit 3 when the daemon cannot be reached, 4 when it refuses (its message on stderr).
-#include <time.h>
-
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -14,6 +12,7 @@
 
 #include "bytewrist/ipc/client.hpp"
 #include "bytewrist/ipc/status_csv.hpp"
+#include "bytewrist/rt/clock.hpp"
 #include "default_paths.hpp"
 #include "verbs.hpp"
 
@@ -164,16 +163,6 @@ class Recorder {
   std::optional<ipc::ClientError> error_;
 };
 
-timespec to_timespec(std::int64_t ns) {
-  return timespec{static_cast<time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
-}
-
-std::int64_t monotonic_ns() {
-  timespec now{};
-  ::clock_gettime(CLOCK_MONOTONIC, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
-}
-
 struct CircleOptions {
   double radius = 0.68;  // rad: the paper's motion-range circle
   double period = 4.0;   // s per revolution
@@ -241,13 +230,11 @@ int run_circle(const CommonOptions& common, const CircleOptions& c) {
   const double total_s = approach_s + c.cycles * c.period;
   const std::array<double, 3> first = circle_point(c, 0.0);
   std::size_t clamped = 0;
-  const std::int64_t t0 = monotonic_ns();
+  const std::int64_t t0 = to_ns(rt::now());
   // Absolute deadlines on the monotonic clock: a late wake-up does not shift the later ones.
   for (std::int64_t k = 0;; ++k) {
     const std::int64_t deadline = t0 + k * period_ns;
-    const timespec wake = to_timespec(deadline);
-    while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr) == EINTR) {
-    }
+    rt::sleep_until(from_ns(deadline));
     const double t = static_cast<double>(k * period_ns) * 1e-9;
     if (t > total_s) break;
     const auto setpoint = t < approach_s && approach_s > 0 ? blend(start, first, t / approach_s)

@@ -1,13 +1,17 @@
-// CLOCK_MONOTONIC in nanoseconds, and absolute-deadline sleeping on it (never wall-clock time).
+// The project's one reading of the clock, CLOCK_MONOTONIC (never wall-clock time), and
+// absolute-deadline sleeping on it. Everything that needs "now" asks here; the pure cores take the
+// time as an argument instead.
 #pragma once
 
-#include <cstdint>
+#include "bytewrist/base/time.hpp"
 
 namespace bytewrist::rt {
 
-std::int64_t monotonic_now_ns();
+// clock_gettime(CLOCK_MONOTONIC): one system call where there is no vDSO (user-mode Linux), so the
+// control loop reads it once per cycle.
+MonotonicTime now() noexcept;
 
 // clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME), resumed after signals until the deadline.
-void sleep_until_ns(std::int64_t deadline_ns);
+void sleep_until(MonotonicTime deadline) noexcept;
 
 }  // namespace bytewrist::rt

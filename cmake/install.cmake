@@ -37,7 +37,20 @@ install(FILES systemd/bytewrist.tmpfiles DESTINATION ${BYTEWRIST_TMPFILES_DIR} R
 # an example to copy into /etc/systemd/network/ (README, commissioning).
 install(FILES systemd/80-bytewrist-can.network DESTINATION ${CMAKE_INSTALL_DATADIR}/bytewrist)
 
-install(FILES config/bytewrist.yaml DESTINATION ${BYTEWRIST_CONFIG_DIR} RENAME example.yaml)
+# The installed example is the repository's config for a robot's bus: can0, where the repository's
+# own copy names vcan0 for the demo and the tests. Made at configure time; a config whose interface
+# line changed shape stops the configure instead of shipping vcan0.
+file(READ config/bytewrist.yaml _example)
+set(_vcan_line "  interface: vcan0      # SocketCAN interface (can0 on the robot)")
+string(FIND "${_example}" "${_vcan_line}" _at)
+if(_at LESS 0)
+  message(FATAL_ERROR "config/bytewrist.yaml: no line '${_vcan_line}' to make the robot's example from")
+endif()
+string(REPLACE "${_vcan_line}"
+               "  interface: can0       # SocketCAN interface of the robot's wrist bus (vcan0: emulated)"
+               _example "${_example}")
+file(WRITE ${PROJECT_BINARY_DIR}/example.yaml "${_example}")
+install(FILES ${PROJECT_BINARY_DIR}/example.yaml DESTINATION ${BYTEWRIST_CONFIG_DIR})
 # bytewristctl's default --config (and the socket from it) is this example where the package put
 # it, never the source tree (tools/bytewristctl/default_paths.hpp).
 target_compile_definitions(bytewristctl PRIVATE

@@ -52,6 +52,10 @@ ctl=$root/usr/bin/bytewristctl
 example=$root/etc/bytewrist/example.yaml
 mkdir "$out/cwd"
 cd "$out/cwd"
+# The installed example is for a robot's bus, and otherwise the repository's config.
+grep -q '^  interface: can0 ' "$example" || fail "the installed example does not name can0"
+diff <(grep -v '^  interface:' "$example") <(grep -v '^  interface:' "$SRC/config/bytewrist.yaml") >/dev/null ||
+  fail "the installed example differs from config/bytewrist.yaml beyond its interface"
 # run CMD...: CMD's exit status in $rc, stdout and stderr in $out/stdout, $out/stderr.
 run() {
   set +e

@@ -1,4 +1,4 @@
-// libFuzzer harness of the config loader (include/bytewrist/config_loader.hpp). Input: YAML text.
+// libFuzzer harness of the config loader (include/bytewrist/config/loader.hpp). Input: YAML text.
 // Invariants: never a crash, UB or uncaught exception; a refused config names what is wrong; an
 // accepted one passes the loader's own semantic validation.
 #include <cstddef>

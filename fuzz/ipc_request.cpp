@@ -1,4 +1,4 @@
-// libFuzzer harness of the daemon's socket request parser (include/bytewrist/ipc_request.hpp).
+// libFuzzer harness of the daemon's socket request parser (include/bytewrist/ipc/request.hpp).
 // Input: one request line.
 // Invariants: never a crash, UB or uncaught exception; an accepted request respects the parser's
 // promises (finite, bounded setpoint; subscribe rate within its range; not longer than the limit);

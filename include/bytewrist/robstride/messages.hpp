@@ -160,7 +160,7 @@ struct Feedback {  // type 2 status, or type 24 periodic report (same layout)
   HostId host = kDefaultHostId;
   bool active_report = false;  // type 24 rather than 2
   MotorMode mode = MotorMode::reset;
-  std::uint8_t faults = 0;  // status_fault bits (robstride_faults.hpp)
+  std::uint8_t faults = 0;  // status_fault bits (robstride/faults.hpp)
   double position = 0;      // rad
   double velocity = 0;      // rad/s
   double torque = 0;        // N·m

@@ -41,8 +41,8 @@ AnyKey<typename Chain<members...>::Owner> key(
   using Owner = typename Chain<members...>::Owner;
   using T = typename Chain<members...>::Value;
   return Key<Owner, T>{std::move(path),
-                       &Member<members...>::template of<Owner>,
-                       &Member<members...>::template of<const Owner>,
+                       [](Owner& owner) -> T& { return Member<members...>::of(owner); },
+                       [](const Owner& owner) -> const T& { return Member<members...>::of(owner); },
                        std::move(rules),
                        std::move(doc),
                        required};

@@ -297,6 +297,9 @@ void EmulatedMotor::inject(const Injection& injection, MonotonicTime now,
     case Kind::drop:
       drop_fraction_ = injection.value;
       break;
+    case Kind::reset:
+      mode_ = rs::MotorMode::reset;  // the next status says so; nothing is latched
+      break;
     case Kind::position:
       physics_.set_position(injection.value);
       break;

@@ -86,6 +86,7 @@ std::string usage(std::string_view verb) {
   if (verb == "fault") return "usage: fault ID over_temperature|over_current|under_voltage|encoder";
   if (verb == "position" || verb == "temperature") return joined({"usage: ", verb, " ID VALUE"});
   if (verb == "protocol") return "usage: protocol ID private|mit";
+  if (verb == "reset") return "usage: reset ID";
   return "usage: clear ID";
 }
 
@@ -163,6 +164,9 @@ Expected<Injection, InjectionError> parse_injection(std::string_view line) {
       injection.fault = InjectedFault::encoder;
     else
       return fail(InjectionErrc::kUnknownFault, arg);
+  } else if (verb == "reset") {
+    injection.kind = Injection::Kind::reset;
+    if (words.size() != 2) return bad_arguments();
   } else if (verb == "position" || verb == "temperature") {
     injection.kind = verb == "position" ? Injection::Kind::position : Injection::Kind::temperature;
     if (!one_arg || !parse_number(arg, injection.value)) {

@@ -287,6 +287,18 @@ TEST(EmulatedMotor, RaisesUnderVoltageAgainAfterAClearUntilTheInjectionIsCleared
   EXPECT_EQ(drive.motor.faults(), 0);
 }
 
+TEST(EmulatedMotor, LeavesRunModeWithoutAFaultOnAResetInjectionAndEnablesAgain) {
+  Drive drive;
+  drive.send(rs::encode_enable(0xFD, 1), t0);
+  ASSERT_EQ(drive.motor.mode(), rs::MotorMode::run);
+  EXPECT_TRUE(drive.inject("reset 1", t0 + milliseconds(1)).empty());  // no type 21: no fault
+  const auto out = drive.send(operation(0.0, 20.0, 0.4), t0 + milliseconds(2));
+  EXPECT_EQ(status_of(out[0]).mode, rs::MotorMode::reset);
+  EXPECT_EQ(status_of(out[0]).faults, 0);
+  drive.send(rs::encode_enable(0xFD, 1), t0 + milliseconds(3));
+  EXPECT_EQ(drive.motor.mode(), rs::MotorMode::run);
+}
+
 TEST(EmulatedMotor, IgnoresPrivateProtocolFramesInMitProtocol) {
   Drive drive;
   drive.inject("protocol 1 mit", t0);

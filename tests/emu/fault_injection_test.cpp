@@ -37,6 +37,12 @@ TEST(FaultInjection, ParsesEachFaultKind) {
   EXPECT_FALSE(parse_injection("fault 1 gremlins").has_value());
 }
 
+TEST(FaultInjection, ParsesResetWithItsMotorAndNothingElse) {
+  EXPECT_EQ(parse_injection("reset 3")->kind, Kind::reset);
+  EXPECT_EQ(parse_injection("reset 3")->motor, 3);
+  EXPECT_EQ(parse_injection("reset 3 now").error().message(), "usage: reset ID");
+}
+
 TEST(FaultInjection, ParsesAllAsEveryMotor) {
   EXPECT_EQ(parse_injection("clear all")->motor, -1);
 }

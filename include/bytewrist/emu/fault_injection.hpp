@@ -1,15 +1,18 @@
 // Fault-injection commands of the emulator, one per line, the same from the command line
 // (--inject LINE) and at run time (lines written to the --control FIFO):
-//   silent ID [on|off]         the motor answers nothing and sends no reports (unplugged)
-//   late ID DURATION           every reply DURATION later (e.g. 5ms, 300us, 0.1s)
-//   jitter ID DURATION         every reply up to DURATION later, uniformly at random
-//   drop ID FRACTION           drops that fraction (0..1) of replies at random
-//   fault ID KIND              raises a fault: over_temperature, over_current, under_voltage,
-//   encoder position ID RAD            moves the shaft to RAD (e.g. a start position) temperature
-//   ID CELSIUS     sets the winding temperature protocol ID private|mit    the protocol the motor
-//   speaks (mit: ignores private-protocol frames) blackout-after-zero on|off the ~50 ms silence
-//   ~0.55 s after a set-zero (spec §10) clear ID                   removes every injection of the
-//   motor (not latched faults)
+//   silent ID [on|off]          the motor answers nothing and sends no reports (unplugged)
+//   late ID DURATION            every reply DURATION later (e.g. 5ms, 300us, 0.1s)
+//   jitter ID DURATION          every reply up to DURATION later, uniformly at random
+//   drop ID FRACTION            drops that fraction (0..1) of replies at random
+//   fault ID KIND               raises a fault: over_temperature, over_current, under_voltage,
+//                               encoder
+//   reset ID                    leaves run mode for reset on its own, no fault (a brown-out,
+//                               another host's stop frame); an enable brings it back
+//   position ID RAD             moves the shaft to RAD (e.g. a start position)
+//   temperature ID CELSIUS      sets the winding temperature
+//   protocol ID private|mit     the protocol the motor speaks (mit: ignores private frames)
+//   blackout-after-zero on|off  the ~50 ms silence ~0.55 s after a set-zero
+//   clear ID                    removes every injection of the motor (not latched faults)
 // ID is a motor CAN ID or `all`. Pure parsing, no I/O.
 #pragma once
 
@@ -31,6 +34,7 @@ struct Injection {
     jitter,
     drop,
     fault,
+    reset,
     position,
     temperature,
     protocol_mit,

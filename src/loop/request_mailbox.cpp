@@ -7,15 +7,25 @@ namespace bytewrist::loop {
 
 std::optional<RequestResult> RequestMailbox::submit(control::Request request, int timeout_ms) {
   std::lock_guard<std::mutex> lock(clients_);
-  const std::uint64_t sequence = ++next_;
-  posted_.store(sequence << 8 | static_cast<std::uint8_t>(request), std::memory_order_release);
+  const std::uint64_t sequence = post(request);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
   while (std::chrono::steady_clock::now() < deadline) {
-    const RequestResult result = answers_.load();
-    if (result.sequence == sequence) return result;
+    if (auto result = answer_to(sequence)) return result;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   return std::nullopt;
+}
+
+std::uint64_t RequestMailbox::post(control::Request request) {
+  const std::uint64_t sequence = ++next_;
+  posted_.store(sequence << 8 | static_cast<std::uint8_t>(request), std::memory_order_release);
+  return sequence;
+}
+
+std::optional<RequestResult> RequestMailbox::answer_to(std::uint64_t sequence) const {
+  const RequestResult result = answers_.load();
+  if (result.sequence != sequence) return std::nullopt;
+  return result;
 }
 
 bool RequestMailbox::take(control::Request& request, std::uint64_t& sequence) noexcept {

@@ -28,6 +28,11 @@ class RequestMailbox {
   // Socket side: posts `request` and waits (polling, at most `timeout_ms`) for the loop's answer;
   // empty when the loop did not answer in time.
   std::optional<RequestResult> submit(control::Request request, int timeout_ms);
+  // submit() without the wait, for a caller that cycles the loop itself (the loop's unit tests, on
+  // injected time, with no second thread and no clock): post() returns the request's sequence and
+  // answer_to() is the loop's answer once it has given one. Not serialised with other clients.
+  std::uint64_t post(control::Request request);
+  std::optional<RequestResult> answer_to(std::uint64_t sequence) const;
 
   // Loop side, never blocking: the pending request, if any.
   bool take(control::Request& request, std::uint64_t& sequence) noexcept;
@@ -35,7 +40,7 @@ class RequestMailbox {
 
  private:
   std::mutex clients_;
-  std::uint64_t next_ = 0;                // guarded by clients_
+  std::uint64_t next_ = 0;                // guarded by clients_ in submit()
   std::atomic<std::uint64_t> posted_{0};  // sequence << 8 | request
   std::uint64_t taken_ = 0;               // loop only
   Seqlock<RequestResult> answers_;

@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include "bytewrist/robstride/faults.hpp"
 #include "loop/loop_rig.hpp"
 
 namespace bytewrist::loop {
@@ -47,8 +46,8 @@ TEST(ControlLoop, IgnoresASetpointSentBeforeTheEnable) {
   rig.channels.setpoints.write({0.3, 0.0, 0.0}, rig.now);
   rig.request(control::Request::enable);
   rig.run(200);
-  // It holds the measured pose (0, or the one-LSB position quantization of the replies, 2e-4 rad,
-  // when replies came in before the request was taken), never the 0.3 sent before the enable.
+  // It holds the measured pose (0: the request is taken in the first cycle, before any reply),
+  // never the 0.3 sent before the enable.
   EXPECT_NEAR(rig.snapshot().rpy_cmd[0], 0.0, 1e-3);
 }
 
@@ -79,7 +78,7 @@ TEST(ControlLoop, LatchesMotorSilentAndStopsEveryMotor) {
   LoopRig rig;
   rig.request(control::Request::enable);
   rig.run(5);
-  rig.motors.silent[1] = true;
+  rig.inject("silent 2");
   rig.run(30);  // 60 ms > feedback timeout 20 ms
   const LoopSnapshot s = rig.snapshot();
   ASSERT_EQ(s.state, control::DaemonState::fault);
@@ -89,15 +88,15 @@ TEST(ControlLoop, LatchesMotorSilentAndStopsEveryMotor) {
   const auto sent = rig.step();
   EXPECT_EQ(count_type(sent, robstride::CommType::operation_control), 0);
   EXPECT_GE(count_type(sent, robstride::CommType::stop), 2);  // the silent one waits for its reply
-  EXPECT_EQ(rig.motors.mode[0], robstride::MotorMode::reset);
-  EXPECT_EQ(rig.motors.mode[2], robstride::MotorMode::reset);
+  EXPECT_EQ(rig.motors.motor(0).mode(), robstride::MotorMode::reset);
+  EXPECT_EQ(rig.motors.motor(2).mode(), robstride::MotorMode::reset);
 }
 
 TEST(ControlLoop, DampsBeforeStoppingAfterAFault) {
   LoopRig rig;
   rig.request(control::Request::enable);
   rig.run(5);
-  rig.motors.faults[2] = robstride::status_fault::over_temperature;
+  rig.inject("fault 3 over_temperature");
   rig.step();
   const auto sent = rig.step();
   ASSERT_EQ(rig.snapshot().state, control::DaemonState::fault);
@@ -115,7 +114,7 @@ TEST(ControlLoop, LatchesLeftRunModeWhenAMotorDropsToReset) {
   LoopRig rig;
   rig.request(control::Request::enable);
   rig.run(5);
-  rig.motors.mode[0] = robstride::MotorMode::reset;
+  rig.inject("reset 1");
   rig.run(3);
   EXPECT_EQ(rig.snapshot().fault.kind, control::FaultKind::left_run_mode);
   EXPECT_EQ(rig.snapshot().fault.motor, 0);
@@ -123,7 +122,7 @@ TEST(ControlLoop, LatchesLeftRunModeWhenAMotorDropsToReset) {
 
 TEST(ControlLoop, RefusesEnableWhileAFaultIsLatched) {
   LoopRig rig;
-  rig.motors.silent[0] = true;
+  rig.inject("silent 1");
   rig.run(30);
   ASSERT_EQ(rig.snapshot().state, control::DaemonState::fault);
   EXPECT_EQ(rig.request(control::Request::enable).verdict, control::Verdict::refused);
@@ -131,7 +130,7 @@ TEST(ControlLoop, RefusesEnableWhileAFaultIsLatched) {
 
 TEST(ControlLoop, RefusesClearFaultWhileTheCauseRemains) {
   LoopRig rig;
-  rig.motors.silent[0] = true;
+  rig.inject("silent 1");
   rig.run(30);
   const RequestResult result = rig.request(control::Request::clear_fault);
   EXPECT_EQ(result.verdict, control::Verdict::refused);
@@ -142,7 +141,7 @@ TEST(ControlLoop, RefusesClearFaultWhileTheCauseRemains) {
 
 TEST(ControlLoop, ClearsAFaultOnceTheCauseIsGoneAndEnablesAgain) {
   LoopRig rig;
-  rig.motors.faults[1] = robstride::status_fault::over_current;
+  rig.inject("fault 2 over_current");
   rig.run(3);
   ASSERT_EQ(rig.snapshot().state, control::DaemonState::fault);
   // The clear_fault stop frames (type 4, byte 0 = 1) clear the drive's own latch.
@@ -157,9 +156,9 @@ TEST(ControlLoop, CountsLateRepliesAsMissesAndLatchesRepliesMissing) {
   LoopRig rig;
   rig.request(control::Request::enable);
   rig.run(5);
-  // Motor 1's replies come three cycles late: fresh enough for the feedback timeout, but each
-  // command waits cycles for its answer.
-  rig.motors.delay[0] = 3;
+  // Motor 1's replies come three cycles (6 ms) late: fresh enough for the feedback timeout, but
+  // each command waits cycles for its answer.
+  rig.inject("late 1 6ms");
   for (int i = 0; i < 200 && rig.snapshot().state != control::DaemonState::fault; ++i) rig.step();
   EXPECT_EQ(rig.snapshot().fault.kind, control::FaultKind::replies_missing);
   EXPECT_EQ(rig.snapshot().fault.motor, 0);
@@ -183,7 +182,7 @@ TEST(ControlLoop, ShutdownRampsToHoldStopsEveryMotorAndFinishesCleanly) {
   for (int i = 0; i < 1000 && !rig.loop->finished(); ++i) rig.step();
   EXPECT_TRUE(rig.loop->finished());
   EXPECT_TRUE(rig.loop->stopped_cleanly());
-  for (auto mode : rig.motors.mode) EXPECT_EQ(mode, robstride::MotorMode::reset);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(rig.motors.motor(i).mode(), robstride::MotorMode::reset);
 }
 
 }  // namespace

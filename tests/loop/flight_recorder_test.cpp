@@ -77,7 +77,7 @@ TEST(FlightRecorder, SaysWhyWhenThePathCannotBeWritten) {
 TEST(FlightRecorder, IsSignalledByTheLoopWhenAFaultLatches) {
   testing::LoopRig rig;
   rig.run(5);
-  rig.motors.silent[0] = true;
+  rig.inject("silent 1");
   rig.run(30);
   ASSERT_EQ(rig.snapshot().state, control::DaemonState::fault);
   const std::string path = ::testing::TempDir() + "/recorder-fault.csv";

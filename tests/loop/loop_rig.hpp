@@ -1,15 +1,21 @@
-// Test rig: the real ControlLoop on a socketpair bus with FakeMotors at the far end, driven cycle
-// by cycle with an injected monotonic time.
+// Test rig: the real ControlLoop on a socketpair bus, driven cycle by cycle with an injected
+// monotonic time, with the emulator library's drives (EmulatedMotors) at the far end advanced to
+// that same time.
+//
+// Nothing here sleeps, starts a thread or takes a time from the clock (the bus calls get deadlines
+// in the past, so they never wait): the loop, the drives and the requests move only when the test
+// steps them, so every run sees the same frames at the same injected times and a test's outcome
+// never depends on the machine's load or the scheduler.
 #pragma once
 
 #include <gtest/gtest.h>
 
-#include <future>
 #include <memory>
+#include <string_view>
 
 #include "bytewrist/config/controller_settings.hpp"
 #include "bytewrist/loop/control_loop.hpp"
-#include "loop/fake_motors.hpp"
+#include "loop/emulated_motors.hpp"
 
 namespace bytewrist::loop::testing {
 
@@ -25,49 +31,60 @@ inline config::Config rig_config() {
 
 struct LoopRig {
   static constexpr std::int64_t kPeriod = 2'000'000;  // 500 Hz
+  // A request the loop has not answered after this many cycles (5 s) has failed.
+  static constexpr int kRequestCycles = 2500;
 
   explicit LoopRig(const std::array<double, 3>& start_positions = {0, 0, 0})
       : config(rig_config()),
         pair(can::SocketPair::create().value()),
         controller(*control::Controller::create(config::controller_settings(config))),
-        motors(pair.peer, config) {
-    motors.position = start_positions;
+        motors(pair.peer, config, from_ns(now)) {
+    for (int i = 0; i < 3; ++i) motors.place(i, start_positions[i], from_ns(now));
     EXPECT_TRUE(controller.measure(
         Eigen::Vector3d(start_positions[0], start_positions[1], start_positions[2])));
     loop = std::make_unique<ControlLoop>(config, controller, pair.bus, channels, &recorder);
     loop->begin(now);
   }
 
-  // One cycle, then the motors answer; returns what the loop sent.
+  // One cycle; returns what the loop sent. The replies due by the cycle's time are on the wire
+  // when it reads, and the drives see its frames at its time.
   std::vector<CanFrame> step() {
     now += kPeriod;
+    deliver_replies();
     loop->cycle(now);
-    return motors.answer_all();
+    return take_sent();
   }
+  void deliver_replies() { motors.send_due(from_ns(now)); }
+  std::vector<CanFrame> take_sent() { return motors.receive_sent(from_ns(now)); }
 
   void run(int cycles) {
     for (int i = 0; i < cycles; ++i) step();
   }
 
-  // Posts a request the way the socket thread does and cycles until the loop answers.
+  // Posts a request (submit() without its wait) and cycles until the loop answers.
   RequestResult request(control::Request r) {
-    auto answer = std::async(std::launch::async, [&] { return channels.requests.submit(r, 5000); });
-    while (answer.wait_for(std::chrono::milliseconds(1)) != std::future_status::ready) step();
-    auto result = answer.get();
-    EXPECT_TRUE(result.has_value());
-    return result.value_or(RequestResult{});
+    const std::uint64_t sequence = channels.requests.post(r);
+    for (int i = 0; i < kRequestCycles; ++i) {
+      step();
+      if (auto answer = channels.requests.answer_to(sequence)) return *answer;
+    }
+    ADD_FAILURE() << "the loop did not answer the request within " << kRequestCycles << " cycles";
+    return RequestResult{};
   }
+
+  // One bytewrist-emu injection line at the rig's time, e.g. "silent 2".
+  void inject(std::string_view line) { motors.inject(line, from_ns(now)); }
 
   LoopSnapshot snapshot() const { return channels.snapshot.load(); }
 
+  std::int64_t now = 1'000'000'000;
   config::Config config;
   can::SocketPair pair;
   control::Controller controller;
   LoopChannels channels;
   FlightRecorder recorder{1000};
-  FakeMotors motors;
+  EmulatedMotors motors;
   std::unique_ptr<ControlLoop> loop;
-  std::int64_t now = 1'000'000'000;
 };
 
 inline std::optional<robstride::Message> decode_request_of(const CanFrame& frame, int motor) {

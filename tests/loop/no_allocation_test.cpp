@@ -43,16 +43,17 @@ namespace {
 
 using testing::LoopRig;
 
-// Runs `cycles` loop cycles with allocation counting on around each cycle() (not around the fake
-// motors' answers, which are the test's side of the wire).
+// Runs `cycles` loop cycles with allocation counting on around each cycle() (not around the
+// emulated motors, which are the test's side of the wire).
 long allocations_over(LoopRig& rig, int cycles) {
   allocations = 0;
   for (int i = 0; i < cycles; ++i) {
     rig.now += LoopRig::kPeriod;
+    rig.deliver_replies();
     counting = true;
     rig.loop->cycle(rig.now);
     counting = false;
-    rig.motors.answer_all();
+    rig.take_sent();
   }
   return allocations.load();
 }
@@ -88,7 +89,7 @@ TEST(NoAllocation, LoopCyclesAllocateNothingThroughAFaultAndItsSafeState) {
   LoopRig rig;
   rig.request(control::Request::enable);
   rig.run(10);
-  rig.motors.silent[2] = true;
+  rig.inject("silent 3");
   EXPECT_EQ(allocations_over(rig, 200), 0);
   EXPECT_EQ(rig.snapshot().state, control::DaemonState::fault);
 }

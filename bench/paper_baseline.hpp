@@ -1,7 +1,7 @@
 // The paper's kinematics method (section III), implemented faithfully as the benchmarks' baseline:
 // forward kinematics by Newton-Raphson on the three dot-product equations of eq. 4 for phi, the
 // rotation from eq. 7-9, the RPY angles from eq. 10, and the numerical Jacobian of eq. 13.
-// Only the errata of spec/kinematics.md are applied: the platform normal's sign (erratum 1, so that
+// Only the errata of docs/kinematics.md §7 apply: the platform normal's sign (erratum 1, so that
 // the rotation is proper), the forward difference's missing "- alpha(theta)" term (erratum 2), and
 // eq. 4's denominator (erratum 4). The Newton step uses the exact derivative of eq. 4 with respect
 // to phi (the paper does not say how it forms it; this is the most favourable choice for the

@@ -1,4 +1,4 @@
-// The analytic Jacobians (spec/kinematics.md, "Jacobian"). Differentiating a_i(theta_i) . v_i = 0
+// The analytic Jacobians (docs/kinematics.md §6). Differentiating a_i(theta_i) . v_i = 0
 // gives, per leg, omega . (a_i x v_i) = theta_dot_i * z . (a_i x v_i), i.e. A omega = B theta_dot
 // with A's rows (a_i x v_i)^T and B = diag(z . (a_i x v_i)) = diag(sin0 cos phi_i).
 #include <Eigen/Geometry>

@@ -1,4 +1,5 @@
-// Closed-form inverse kinematics and forward kinematics by Newton on SO(3) (spec/kinematics.md).
+// Closed-form inverse kinematics and forward kinematics by Newton on SO(3) (docs/kinematics.md
+// §4, §5).
 #include "bytewrist/kinematics/kinematics.hpp"
 
 #include <Eigen/Eigenvalues>

@@ -1,4 +1,4 @@
-// The per-leg vectors of the mechanism (spec/kinematics.md, "Joint model"), shared by IK, FK and
+// The per-leg vectors of the mechanism (docs/kinematics.md §2, "Joint model"), shared by IK, FK and
 // the Jacobians. a_i: middle joint axis (unit(P_i - O1)); v_i0: platform joint direction at home.
 #pragma once
 

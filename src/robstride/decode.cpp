@@ -77,7 +77,8 @@ std::optional<ParamValue> typed_value(std::uint16_t index, const ParamBytes& raw
   return decode_param_value(param->type, raw);
 }
 
-// Unused bytes are 0 (spec §3); a frame with anything else there is not one we understand.
+// Unused bytes are 0 (docs/robstride-protocol.md §3); a frame with anything else there is not one
+// we understand.
 bool zero_from(const Data& d, std::size_t first) {
   return std::all_of(d.begin() + static_cast<std::ptrdiff_t>(first), d.end(),
                      [](std::uint8_t b) { return b == 0; });
@@ -198,7 +199,8 @@ Result decode_reply_payload(const CanFrame& frame, const ModelRanges& ranges) {
     case CommType::active_report:
       return decode_status(frame, ranges);
     case CommType::read_param: {
-      // Status 01 (failed read) comes with an all-zero payload (spec §3, row 15).
+      // Status 01 (failed read) comes with an all-zero payload (docs/robstride-protocol.md §3 and
+      // §9 row 15).
       if (id.high() > 1 || d[2] != 0 || d[3] != 0 || (id.high() == 1 && !zero_from(d, 0))) {
         return fail(DecodeErrorKind::malformed_payload);
       }

@@ -1,4 +1,5 @@
-// Messages to frames. Every field is written explicitly; unused bytes stay 0 (spec §3).
+// Messages to frames. Every field is written explicitly; unused bytes stay 0
+// (docs/robstride-protocol.md §3).
 #include <cmath>
 
 #include "bytewrist/robstride/protocol.hpp"

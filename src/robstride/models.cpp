@@ -1,5 +1,5 @@
-// Per-model ranges: the manuals' values (spec §5), not the official Python SDK's table, which is
-// proven wrong on hardware for RS03 and was corrected for RS05.
+// Per-model ranges: the manuals' values (docs/robstride-protocol.md §5), not the official Python
+// SDK's table, which is proven wrong on hardware for RS03 and was corrected for RS05.
 #include <array>
 
 #include "bytewrist/robstride/models.hpp"

@@ -12,7 +12,7 @@ using enum ParamType;
 constexpr ParamAccess RW = ParamAccess::read_write;
 constexpr ParamAccess R = ParamAccess::read_only;
 
-// spec/robstride-protocol.md §6, ordered by index.
+// docs/robstride-protocol.md §6, ordered by index.
 constexpr auto kTable = std::to_array<ParamInfo>({
     {param::run_mode, "run_mode", uint8, RW},
     {param::iq_ref, "iq_ref", float32, RW},

@@ -1,4 +1,4 @@
-// The reference values of spec/kinematics.md, to 1e-9.
+// The reference values of docs/kinematics.md §8, to 1e-9.
 #include <gtest/gtest.h>
 
 #include "bytewrist/kinematics/kinematics.hpp"

@@ -11,7 +11,7 @@ namespace bytewrist::robstride {
 namespace {
 
 TEST(Faults, NamesTheSixStatusBitsInIdentifierOrder) {
-  // Identifier bits 16..21 (spec §4).
+  // Identifier bits 16..21 (docs/robstride-protocol.md §4).
   const char* names[] = {"under_voltage",    "over_current",   "over_temperature",
                          "magnetic_encoder", "stall_overload", "not_calibrated"};
   for (int bit = 0; bit < 6; ++bit) {

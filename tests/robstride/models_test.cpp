@@ -13,7 +13,7 @@ TEST(Models, ListsTheEightModelsOfTheManuals) {
 }
 
 TEST(Models, GivesTheManualRangesNotTheSdkTable) {
-  // spec §5: the SDK's RS03 ±50 rad/s and RS05 ±33 rad/s / ±17 N·m are wrong.
+  // docs/robstride-protocol.md §5: the SDK's RS03 ±50 rad/s and RS05 ±33 rad/s / ±17 N·m are wrong.
   const ModelRanges rs03 = *find_model("RS03");
   EXPECT_EQ(rs03, (ModelRanges{"RS03", 12.57, 20, 60, 5000, 100}));
   const ModelRanges rs05 = *find_model("RS05");

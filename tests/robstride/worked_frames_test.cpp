@@ -1,4 +1,4 @@
-// The worked frames of spec/robstride-protocol.md §9, byte for byte, in both directions.
+// The worked frames of docs/robstride-protocol.md §9, byte for byte, in both directions.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -100,7 +100,7 @@ TEST(WorkedFrame, Row14MechPosReplyHoldsMinus4p26eMinus5Rad) {
   EXPECT_NEAR(std::get<float>(*reply.value), -4.26e-5f, 0.005e-5f);
 }
 
-// ---- status frames (types 2 and 24): the spec's physical values ------------------------------
+// ---- status frames (types 2 and 24): the physical values of §9 -------------------------------
 
 struct StatusRow {
   std::string name;
@@ -108,7 +108,7 @@ struct StatusRow {
   bool active_report;
   MotorMode mode;
   double position, velocity, torque, temperature;
-  double tolerance;  // half a unit of the last digit the spec states
+  double tolerance;  // half a unit of the last digit §9 states
 };
 
 void PrintTo(const StatusRow& row, std::ostream* os) {
@@ -141,7 +141,7 @@ TEST_P(StatusWorkedFrame, ReencodesItsDecodedValuesToTheSameBytes) {
   EXPECT_FALSE(encoded->clamped);
 }
 
-// Values: the spec where it states them (rows 5, 8), else the manual formula to 4 decimals.
+// Values: those of §9 where it states them (rows 5, 8), else the manual formula to 4 decimals.
 const StatusRow kStatusRows[] = {
     {"row05_enable_reply_run", "028001FD#7FFF7FDA803100F0", false, MotorMode::run, -0.0002, -0.023,
      0.091, 24.0, 0.0005},

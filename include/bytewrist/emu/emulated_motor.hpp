@@ -1,7 +1,7 @@
-// One emulated RobStride drive: the protocol responder of spec §10 over the MotorPhysics model,
-// with fault injection. Pure: frames and the monotonic time come in as arguments and the frames to
-// send go out with the time they are due, so the whole behaviour is testable frame by frame, no
-// bus.
+// One emulated RobStride drive: the protocol responder of docs/robstride-protocol.md §10 over the
+// MotorPhysics model, with fault injection. Pure: frames and the monotonic time come in as
+// arguments and the frames to send go out with the time they are due, so the whole behaviour is
+// testable frame by frame, no bus.
 #pragma once
 
 #include <chrono>
@@ -27,7 +27,7 @@ struct Outgoing {
   CanFrame frame;
 };
 
-// Reply latencies of a real drive (spec §10, bench p50 values).
+// Reply latencies of a real drive (docs/robstride-protocol.md §10, bench p50 values).
 struct ReplyTiming {
   nanoseconds status{200'000};     // type 2 after types 1, 4, 6, 18, 22, 24
   nanoseconds enable{1'500'000};   // the Run status after an enable

@@ -4,12 +4,14 @@
 //   late ID DURATION           every reply DURATION later (e.g. 5ms, 300us, 0.1s)
 //   jitter ID DURATION         every reply up to DURATION later, uniformly at random
 //   drop ID FRACTION           drops that fraction (0..1) of replies at random
-//   fault ID KIND              raises a fault: over_temperature, over_current, under_voltage,
-//   encoder position ID RAD            moves the shaft to RAD (e.g. a start position) temperature
-//   ID CELSIUS     sets the winding temperature protocol ID private|mit    the protocol the motor
-//   speaks (mit: ignores private-protocol frames) blackout-after-zero on|off the ~50 ms silence
-//   ~0.55 s after a set-zero (spec §10) clear ID                   removes every injection of the
-//   motor (not latched faults)
+//   fault ID KIND              raises a fault: over_temperature, over_current, under_voltage or
+//                              encoder
+//   position ID RAD            moves the shaft to RAD (e.g. a start position)
+//   temperature ID CELSIUS     sets the winding temperature
+//   protocol ID private|mit    the protocol the motor speaks (mit: ignores private-protocol frames)
+//   blackout-after-zero on|off the ~50 ms silence ~0.55 s after a set-zero
+//                              (docs/robstride-protocol.md §10)
+//   clear ID                   removes every injection of the motor (not latched faults)
 // ID is a motor CAN ID or `all`. Pure parsing, no I/O.
 #pragma once
 

@@ -22,7 +22,8 @@ struct PhysicsParams {
   std::string describe() const;
 };
 
-// What the drive applies: the operation-control law (spec §5) and its torque limit.
+// What the drive applies: the operation-control law (docs/robstride-protocol.md §5) and its torque
+// limit.
 struct TorqueCommand {
   double position = 0, velocity = 0, kp = 0, kd = 0, torque = 0;
   double limit = 0;  // |τ| ≤ limit (N·m); 0 = no torque (drive disabled)

@@ -1,5 +1,5 @@
 // The actuation mapping between driving-linkage angles (theta) and motor positions, kept explicit
-// and out of the kinematics (spec/kinematics.md, "the three stages are nested"):
+// and out of the kinematics (docs/kinematics.md §3, "the three stages are nested"):
 //   motor = offset + dir .* (M * (theta - theta_home))        (positions)
 //   motor_velocity = dir .* (M * theta_dot)                    (velocities, no offset)
 //   tau_theta = M^T * (dir .* tau_motor)                       (torques, by virtual work)

@@ -1,4 +1,4 @@
-// Kinematics of the ByteWrist spherical 3-RRR mechanism with coaxial inputs (spec/kinematics.md):
+// Kinematics of the ByteWrist spherical 3-RRR mechanism with coaxial inputs (docs/kinematics.md):
 // closed-form inverse kinematics, forward kinematics by Newton on SO(3), and the analytic
 // Jacobians. Pure and real-time safe: no I/O, no clocks, no logging, no heap allocation; every
 // failure is a KinematicsError, never a NaN.

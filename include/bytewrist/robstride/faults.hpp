@@ -1,5 +1,5 @@
 // Fault and warning bits by name: the six fault bits of a type-2/24 status identifier
-// (spec/robstride-protocol.md §4) and the fault and warning words of a type-21 frame (§7).
+// (docs/robstride-protocol.md §4) and the fault and warning words of a type-21 frame (§7).
 #pragma once
 
 #include <cstdint>

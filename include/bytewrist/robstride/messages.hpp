@@ -1,4 +1,4 @@
-// Every message of the RobStride private protocol (spec/robstride-protocol.md §3), as a value in
+// Every message of the RobStride private protocol (docs/robstride-protocol.md §3), as a value in
 // physical units: what decode() yields and encode() takes. Host -> motor requests and motor -> host
 // replies alike, so the controller and the emulator share one vocabulary.
 #pragma once

@@ -1,4 +1,4 @@
-// The RobStride models and their private-protocol scaling ranges (spec/robstride-protocol.md §5,
+// The RobStride models and their private-protocol scaling ranges (docs/robstride-protocol.md §5,
 // manual values). The protocol is the same for every model; only these ranges differ.
 #pragma once
 

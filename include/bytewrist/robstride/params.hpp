@@ -1,4 +1,4 @@
-// The parameter table of the drives (spec/robstride-protocol.md §6), read and written with
+// The parameter table of the drives (docs/robstride-protocol.md §6), read and written with
 // communication types 17 and 18: index, name, value type, access; typed values and their 4 wire
 // bytes (little-endian, IEEE-754 float32 for floats, 1- and 2-byte values from byte 4 on).
 #pragma once

@@ -1,4 +1,4 @@
-// The RobStride private-protocol codec (spec/robstride-protocol.md §2-§4): messages to and from
+// The RobStride private-protocol codec (docs/robstride-protocol.md §2-§4): messages to and from
 // 29-bit CAN frames, byte-exact. Pure: no I/O, no clocks, no logging, no heap; safe in the
 // real-time loop. Decoding never trusts the frame: every malformed, foreign or unknown frame is a
 // typed DecodeError, never a crash, never a NaN.
@@ -106,8 +106,9 @@ struct DecodeError {
 
 enum class Direction : std::uint8_t { host_to_motor, motor_to_host };
 
-// Unused data bytes and identifier bits must be 0 and command bytes defined (spec §3), so a frame
-// that decodes re-encodes to exactly itself (the version answer's unspecified last byte aside).
+// Unused data bytes and identifier bits must be 0 and command bytes defined
+// (docs/robstride-protocol.md §3), so a frame that decodes re-encodes to exactly itself (the
+// version answer's unspecified last byte aside).
 
 // Decodes a frame known to travel in the given direction. No address checks.
 Expected<Message, DecodeError> decode(const CanFrame& frame, Direction direction,

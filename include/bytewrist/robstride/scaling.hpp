@@ -1,4 +1,4 @@
-// The manuals' float <-> unsigned-integer field mapping (spec/robstride-protocol.md §5): clamp,
+// The manuals' float <-> unsigned-integer field mapping (docs/robstride-protocol.md §5): clamp,
 // then truncate. bits = 16 for the private protocol (the MIT protocol uses 12 for some fields).
 #pragma once
 

@@ -14,7 +14,8 @@ trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
 # capture ROLL PITCH YAW...: candump -L lines of one operation-control frame per motor (RS05
-# position range +-4pi, big-endian u16; docs/robstride-protocol.md §4-§5) per pose, from `bytewristctl ik`.
+# position range +-4pi, big-endian u16; docs/robstride-protocol.md §4-§5) per pose, from
+# `bytewristctl ik`.
 capture() {
   while [ "$#" -gt 0 ]; do
     "$ctl" ik --json --config "$config" -- "$1" "$2" "$3"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# bytewristctl decode (spec/interfaces.md): the acceptance frame with --model RS03; the default model
+# bytewristctl decode (README, "Command line"): a status frame with --model RS03; the default model
 # RS05 and the model per motor from --config; candump lines on stdin in both formats; a CAN frame that
 # is not private protocol gives "type": null with an error and decoding goes on, and is no error for
 # the exit status (exit 0), while a line that is not a CAN frame at all is (exit 1); parameter frames
@@ -26,7 +26,7 @@ for assertion in sys.argv[2:]:
 PY
 }
 
-# Acceptance: issue 3.
+# The status frame of docs/robstride-protocol.md §9 row 8 (RS03 ranges), with --model RS03.
 out=$("$ctl" decode --json 028001FD#7E2875107D9900E6 --model RS03)
 check "$out" \
   'len(objs) == 1 and objs[0]["type"] == 2 and objs[0]["name"] == "feedback"' \
@@ -48,7 +48,7 @@ check "$out" \
   'objs[0]["model"] == "RS03" and near(objs[0]["torque"], -1.125, 5e-4)' \
   'objs[1]["model"] == "RS05" and near(objs[1]["torque"], -1.125 * 5.5 / 60, 5e-4)'
 
-# Operation control (spec §9 row 7) and parameter frames (rows 10, 13).
+# Operation control (docs/robstride-protocol.md §9 row 7) and parameter frames (rows 10 and 13).
 out=$("$ctl" decode --json --model RS03 018AAA01#8A2E8332028F051E 1200FD01#0570000001000000 \
   11007FFD#1E7000000000F041)
 check "$out" \

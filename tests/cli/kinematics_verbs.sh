@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The acceptance of issue 2 for bytewristctl ik / fk / jacobian (spec/interfaces.md): JSON shapes and
+# bytewristctl ik / fk / jacobian as the README's "Command line" describes them: JSON shapes and
 # values, negative positionals, errors on stderr with a non-zero exit and nothing on stdout. Every
 # call names its --config: the build tree's bytewristctl has no config of its own.
 set -euo pipefail
@@ -23,7 +23,7 @@ exec(sys.argv[2])
 ' "$1" "$2" || fail "check failed on: $1"
 }
 
-# ik with negative positionals, the issue's reference pose.
+# ik with negative positionals, a reference pose of docs/kinematics.md §8.
 out=$("$ctl" ik --config "$config" --json -0.2 0.5 -0.7)
 check "$out" '
 assert list(o) == ["rpy", "theta", "phi", "motor", "in_workspace"], list(o)

@@ -1,4 +1,5 @@
-// The status object and reply lines: spec field names, null for the unknown, never a NaN.
+// The status object and reply lines: the names of docs/protocol.md, null for the unknown, never a
+// NaN.
 #include <gtest/gtest.h>
 
 #include <limits>

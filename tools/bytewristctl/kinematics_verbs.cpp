@@ -1,5 +1,5 @@
-// bytewristctl: the offline kinematics verbs ik, fk and jacobian (spec/interfaces.md). They load
-// the geometry and actuation mapping from the config, solve with the kinematics core and print
+// bytewristctl: the offline kinematics verbs ik, fk and jacobian (README, "Command line"). They
+// load the geometry and actuation mapping from the config, solve with the kinematics core and print
 // either one JSON object per line (--json) or a readable table. Every failure is a VerbError:
 // nothing is printed on stdout unless the whole result is valid.
 #include <cstdio>

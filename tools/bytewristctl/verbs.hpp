@@ -9,7 +9,7 @@
 
 namespace bytewrist::ctl {
 
-// Exit codes of the contract (spec/interfaces.md).
+// Exit codes users and scripts rely on (README, "Command line").
 inline constexpr int kExitError = 1;        // bad input, unreachable pose, failed solve
 inline constexpr int kExitUnreachable = 3;  // the daemon cannot be reached
 inline constexpr int kExitRefused = 4;      // the daemon refused the request

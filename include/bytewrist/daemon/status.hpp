@@ -1,5 +1,5 @@
-// The loop's snapshot as the socket shows it (spec/interfaces.md status object). Runs on the socket
-// thread, never in the loop.
+// The loop's snapshot as the socket shows it (docs/protocol.md, "The status object"). Runs on the
+// socket thread, never in the loop.
 #pragma once
 
 #include <array>

@@ -1,4 +1,4 @@
-// A client of the daemon's socket (spec/interfaces.md): one connection, one request at a time, each
+// A client of the daemon's socket (docs/protocol.md): one connection, one request at a time, each
 // answered by one reply. A reply with "ok": false becomes a `refused` error carrying the daemon's
 // message; a daemon that cannot be reached, hangs up or does not answer in time is `unreachable`.
 #pragma once

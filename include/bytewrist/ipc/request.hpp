@@ -1,6 +1,7 @@
-// The daemon's socket requests (spec/interfaces.md), parsed strictly from one line of JSON. Pure:
-// no I/O. Anything but a well-formed, known request with well-typed, finite, bounded fields is a
-// RequestError saying what was wrong, so the daemon never acts on a half-understood request.
+// The daemon's socket requests (docs/protocol.md, "Requests"), parsed strictly from one line of
+// JSON. Pure: no I/O. Anything but a well-formed, known request with well-typed, finite, bounded
+// fields is a RequestError saying what was wrong, so the daemon never acts on a half-understood
+// request.
 #pragma once
 
 #include <array>

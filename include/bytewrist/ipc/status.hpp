@@ -1,6 +1,6 @@
 // The daemon's state as the socket shows it: a plain, trivially copyable struct that the control
 // loop fills each cycle (no heap, so it can cross threads through a seqlock) and the IPC thread
-// turns into the status object of spec/interfaces.md. Names of states, modes and faults are views
+// turns into the status object of docs/protocol.md. Names of states, modes and faults are views
 // of static strings; the one free-text field, the latched fault reason, is a fixed buffer.
 #pragma once
 
@@ -67,8 +67,8 @@ struct StatusSnapshot {
   std::string_view fault_reason_view() const noexcept;
 };
 
-// The status object: every field above by its spec name; "fault" is null or the reason; non-finite
-// numbers become null (never a NaN on the wire).
+// The status object: every field above by the names of docs/protocol.md; "fault" is null or the
+// reason; non-finite numbers become null (never a NaN on the wire).
 nlohmann::json to_json(const StatusSnapshot& status);
 
 }  // namespace bytewrist::ipc

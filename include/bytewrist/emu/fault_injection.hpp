@@ -12,6 +12,7 @@
 //   temperature ID CELSIUS      sets the winding temperature
 //   protocol ID private|mit     the protocol the motor speaks (mit: ignores private frames)
 //   blackout-after-zero on|off  the ~50 ms silence ~0.55 s after a set-zero
+//                               (docs/robstride-protocol.md §10)
 //   clear ID                    removes every injection of the motor (not latched faults)
 // ID is a motor CAN ID or `all`. Pure parsing, no I/O.
 #pragma once

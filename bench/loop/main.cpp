@@ -194,7 +194,7 @@ int main(int argc, char** argv) {
     for (const std::string& warning : rt.warnings)
       std::fprintf(stderr, "rt: %s\n", warning.c_str());
     fifo = rt.fifo;
-    loop.begin(to_ns(rt::now()));
+    loop.begin(rt::now());
     const std::int64_t cpu_start = thread_cpu_ns();
     loop.run();
     loop_cpu_ns = thread_cpu_ns() - cpu_start;
@@ -211,7 +211,7 @@ int main(int argc, char** argv) {
     const double phase = 2.0 * M_PI * static_cast<double>(now - t0) / 1e9 / circle_period;
     // Start at the home pose and widen to the radius over the first second: no jump.
     const double r = radius * std::min(1.0, static_cast<double>(now - t0) / 1e9);
-    channels->setpoints.write({r * std::sin(phase), r * std::cos(phase), 0.0}, now);
+    channels->setpoints.write({r * std::sin(phase), r * std::cos(phase), 0.0}, from_ns(now));
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   const loop::LoopSnapshot last = channels->snapshot.load();

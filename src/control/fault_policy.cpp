@@ -56,21 +56,20 @@ void record_reply(MotorObservation& motor, bool answered) noexcept {
 }
 
 std::optional<FaultReason> check_motors(const MotorObservations& motors, BusHealth bus,
-                                        const FaultLimits& limits, std::int64_t now_ns) noexcept {
-  if (bus == BusHealth::interface_lost)
-    return FaultReason{FaultKind::interface_lost, -1, 0, now_ns};
-  if (bus == BusHealth::bus_off) return FaultReason{FaultKind::bus_off, -1, 0, now_ns};
+                                        const FaultLimits& limits, MonotonicTime now) noexcept {
+  if (bus == BusHealth::interface_lost) return FaultReason{FaultKind::interface_lost, -1, 0, now};
+  if (bus == BusHealth::bus_off) return FaultReason{FaultKind::bus_off, -1, 0, now};
   for (int i = 0; i < 3; ++i) {
     const MotorObservation& m = motors[i];
     if (m.status_faults != 0)
-      return FaultReason{FaultKind::motor_fault_bits, i, m.status_faults, now_ns};
+      return FaultReason{FaultKind::motor_fault_bits, i, m.status_faults, now};
     if (m.fault_word != 0)
-      return FaultReason{FaultKind::motor_fault_bits, i, m.fault_word, now_ns, true};
+      return FaultReason{FaultKind::motor_fault_bits, i, m.fault_word, now, true};
   }
   for (int i = 0; i < 3; ++i) {
     const MotorObservation& m = motors[i];
-    if (!m.seen || now_ns - m.last_feedback_ns > limits.feedback_timeout_ns) {
-      return FaultReason{FaultKind::motor_silent, i, 0, now_ns};
+    if (!m.seen || now - m.last_feedback > limits.feedback_timeout) {
+      return FaultReason{FaultKind::motor_silent, i, 0, now};
     }
   }
   for (int i = 0; i < 3; ++i) {
@@ -81,17 +80,17 @@ std::optional<FaultReason> check_motors(const MotorObservations& motors, BusHeal
         m.misses_in_a_row <= kStillAnsweringMisses &&
         static_cast<std::uint32_t>(std::popcount(m.recent_misses)) > limits.max_recent_misses;
     if (m.misses_in_a_row > limits.max_misses_in_a_row || lossy) {
-      return FaultReason{FaultKind::replies_missing, i, 0, now_ns};
+      return FaultReason{FaultKind::replies_missing, i, 0, now};
     }
   }
   return std::nullopt;
 }
 
 std::optional<FaultReason> check_run_mode(const MotorObservations& motors,
-                                          std::int64_t now_ns) noexcept {
+                                          MonotonicTime now) noexcept {
   for (int i = 0; i < 3; ++i) {
     if (motors[i].mode != robstride::MotorMode::run) {
-      return FaultReason{FaultKind::left_run_mode, i, 0, now_ns};
+      return FaultReason{FaultKind::left_run_mode, i, 0, now};
     }
   }
   return std::nullopt;

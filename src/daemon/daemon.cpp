@@ -96,8 +96,7 @@ class Handler final : public ipc::RequestHandler {
     const Eigen::Vector3d rpy(request.rpy[0], request.rpy[1], request.rpy[2]);
     const auto clamped = control::clamp_setpoint(workspace_, rpy);
     if (!clamped) return ipc::Reply::refused(clamped.error().message());
-    channels_.setpoints.write({clamped->rpy[0], clamped->rpy[1], clamped->rpy[2]},
-                              to_ns(rt::now()));
+    channels_.setpoints.write({clamped->rpy[0], clamped->rpy[1], clamped->rpy[2]}, rt::now());
     ipc::Reply reply;
     reply.clamped = clamped->clamped;
     reply.rpy = std::array<double, 3>{clamped->rpy[0], clamped->rpy[1], clamped->rpy[2]};
@@ -170,11 +169,11 @@ class Supervisor {
   void poll() {
     const loop::LoopSnapshot s = channels_.snapshot.load();
     const std::array<int, 3> ids{s.motors[0].id, s.motors[1].id, s.motors[2].id};
-    if (s.fault_latched && (!fault_logged_ || s.fault.at_ns != logged_fault_at_)) {
+    if (s.fault_latched && (!fault_logged_ || s.fault.at != logged_fault_at_)) {
       log(spdlog::level::err, "fault latched: {}; all motors to damping, then stop",
           s.fault.describe(ids));
       fault_logged_ = true;
-      logged_fault_at_ = s.fault.at_ns;
+      logged_fault_at_ = s.fault.at;
     }
     if (!s.fault_latched) fault_logged_ = false;
     if (s.state != last_state_) {
@@ -224,7 +223,7 @@ class Supervisor {
   control::DaemonState last_state_ = control::DaemonState::starting;
   bool ready_sent_ = false;
   bool fault_logged_ = false;
-  std::int64_t logged_fault_at_ = 0;
+  MonotonicTime logged_fault_at_{};
   std::int64_t watchdog_ns_ = 0;
   std::int64_t last_check_ns_ = 0;
   std::uint64_t last_heartbeat_ = 0, last_overruns_ = 0;
@@ -348,7 +347,7 @@ int run_daemon(const DaemonOptions& options) {
     for (const std::string& warning : rt.warnings) log(spdlog::level::warn, "{}", warning);
     realtime = rt.fifo;
     // The feedback ages start here, after the (possibly slow) memory locking.
-    loop->begin(to_ns(rt::now()));
+    loop->begin(rt::now());
     loop->run();
   });
   if (config.enable_on_start) {

@@ -25,7 +25,7 @@ void add_fault_names(ipc::MotorStatus& out, std::span<const robstride::NamedBit>
 
 ipc::StatusSnapshot to_status(const loop::LoopSnapshot& s, bool realtime) {
   ipc::StatusSnapshot out;
-  out.time_s = static_cast<double>(s.stamp_ns) / 1e9;
+  out.time_s = std::chrono::duration<double>(s.stamp.time_since_epoch()).count();
   out.state = to_string(s.state);
   out.rpy_target = s.rpy_target;
   out.rpy_cmd = s.rpy_cmd;

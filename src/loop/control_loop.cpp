@@ -9,13 +9,14 @@ namespace bytewrist::loop {
 
 namespace {
 
-std::int64_t seconds_to_ns(double seconds) {
-  return static_cast<std::int64_t>(seconds * 1e9);
+using std::chrono::nanoseconds;
+
+nanoseconds from_seconds(double seconds) {
+  return nanoseconds(static_cast<std::int64_t>(seconds * 1e9));
 }
 
-MonotonicTime as_time_point(std::int64_t ns) {
-  return MonotonicTime(
-      std::chrono::duration_cast<MonotonicClock::duration>(std::chrono::nanoseconds(ns)));
+double milliseconds_between(MonotonicTime from, MonotonicTime to) {
+  return std::chrono::duration<double, std::milli>(to - from).count();
 }
 
 template <class... Ts>
@@ -39,14 +40,14 @@ ControlLoop::ControlLoop(const config::Config& config, control::Controller& cont
       channels_(channels),
       recorder_(recorder),
       host_(static_cast<robstride::HostId>(config.can.host_id)),
-      period_ns_(static_cast<std::int64_t>(1e9 / config.loop.rate_hz)),
-      stale_ns_(seconds_to_ns(config.timeouts.setpoint_stale)),
-      enable_timeout_ns_(seconds_to_ns(config.timeouts.startup)) {
+      period_(from_seconds(1.0 / config.loop.rate_hz)),
+      stale_(from_seconds(config.timeouts.setpoint_stale)),
+      enable_timeout_(from_seconds(config.timeouts.startup)) {
   for (int i = 0; i < 3; ++i) {
     bus_motors_[i].id = static_cast<robstride::MotorId>(config.motors[i].id);
     bus_motors_[i].ranges = *robstride::find_model(config.motors[i].model);
   }
-  limits_.feedback_timeout_ns = seconds_to_ns(config.timeouts.feedback);
+  limits_.feedback_timeout = from_seconds(config.timeouts.feedback);
   // In a row: as many cycles as the feedback timeout spans (at least 3); in the window of the last
   // 64 commands: more than half (losing most replies; an occasional stall of a slow host is not).
   limits_.max_misses_in_a_row = std::max<std::uint32_t>(
@@ -54,7 +55,7 @@ ControlLoop::ControlLoop(const config::Config& config, control::Controller& cont
   limits_.max_recent_misses = 32;
 }
 
-void ControlLoop::begin(std::int64_t now_ns) {
+void ControlLoop::begin(MonotonicTime now) {
   state_ = control::DaemonState::ready;
   measured_ok_ = controller_.measured().has_value();
   if (measured_ok_) hold_ = controller_.measured()->fk.rpy;
@@ -62,21 +63,23 @@ void ControlLoop::begin(std::int64_t now_ns) {
   // first cycles measure the real pose, never zeros).
   for (int i = 0; i < 3; ++i) {
     motors_[i].seen = true;
-    motors_[i].last_feedback_ns = now_ns;
+    motors_[i].last_feedback = now;
     if (measured_ok_) motors_[i].position = controller_.measured()->motor[i];
   }
-  last_cycle_ns_ = now_ns;
+  last_cycle_ = now;
   setpoint_ = channels_.setpoints.read_or(setpoint_);
-  publish(now_ns);
+  publish(now);
 }
 
-void ControlLoop::cycle(std::int64_t now_ns) {
-  const std::int64_t period = cycles_ == 0 ? period_ns_ : now_ns - last_cycle_ns_;
-  const double dt = static_cast<double>(std::clamp<std::int64_t>(period, 0, 4 * period_ns_)) / 1e9;
-  last_cycle_ns_ = now_ns;
+void ControlLoop::cycle(MonotonicTime now) {
+  const nanoseconds period = cycles_ == 0 ? period_ : now - last_cycle_;
+  // A stall is not a reason to take one big step: dt is bounded by four periods.
+  const double dt =
+      std::chrono::duration<double>(std::clamp(period, nanoseconds(0), 4 * period_)).count();
+  last_cycle_ = now;
   ++cycles_;
 
-  receive_replies(now_ns);
+  receive_replies(now);
   account_replies();
   measure();
   if (channels_.shutdown.load(std::memory_order_acquire) &&
@@ -86,18 +89,18 @@ void ControlLoop::cycle(std::int64_t now_ns) {
     state_ = control::DaemonState::stopping;
     stop_ramp_ = was_enabled_ && last_command_.has_value();
     if (stop_ramp_) target_ = controller_.stopping_pose();
-    stop_deadline_ns_ = now_ns + kStopTimeoutNs;
+    stop_deadline_ = now + kStopTimeout;
   }
-  handle_request(now_ns);
-  check_faults(now_ns);
-  read_setpoint(now_ns);
-  act(now_ns, dt);
-  publish(now_ns);
-  record(now_ns, period);
+  handle_request(now);
+  check_faults(now);
+  read_setpoint(now);
+  act(now, dt);
+  publish(now);
+  record(now, period);
 }
 
-void ControlLoop::receive_replies(std::int64_t now_ns) {
-  const auto past = as_time_point(0);  // a deadline in the past: poll once per frame
+void ControlLoop::receive_replies(MonotonicTime now) {
+  const MonotonicTime past{};  // a deadline in the past: poll once per frame
   for (int budget = 64; budget > 0; --budget) {
     auto received = bus_.receive(past);
     if (!received) {
@@ -110,12 +113,12 @@ void ControlLoop::receive_replies(std::int64_t now_ns) {
       ++unexpected_frames_;
       continue;
     }
-    apply(*message, now_ns);
+    apply(*message, now);
   }
   if (bus_.state() != can::BusState::interface_down) interface_lost_ = false;
 }
 
-void ControlLoop::apply(const robstride::Message& message, std::int64_t now_ns) {
+void ControlLoop::apply(const robstride::Message& message, MonotonicTime now) {
   const robstride::MotorId id = robstride::motor_of(message);
   int index = -1;
   for (int i = 0; i < 3; ++i) {
@@ -129,7 +132,7 @@ void ControlLoop::apply(const robstride::Message& message, std::int64_t now_ns) 
   std::visit(Overloaded{
                  [&](const robstride::Feedback& fb) {
                    m.seen = true;
-                   m.last_feedback_ns = now_ns;
+                   m.last_feedback = now;
                    m.mode = fb.mode;
                    m.status_faults = fb.faults;
                    m.position = fb.position;
@@ -144,8 +147,7 @@ void ControlLoop::apply(const robstride::Message& message, std::int64_t now_ns) 
              message);
 }
 
-void ControlLoop::await_replies(std::int64_t deadline_ns) {
-  const auto deadline = as_time_point(deadline_ns);
+void ControlLoop::await_replies(MonotonicTime deadline) {
   for (int budget = 64; budget > 0; --budget) {
     bool waiting = false;
     for (int i = 0; i < 3; ++i) waiting = waiting || (outstanding_[i] > 0 && !answered_[i]);
@@ -157,7 +159,7 @@ void ControlLoop::await_replies(std::int64_t deadline_ns) {
       ++unexpected_frames_;
       continue;
     }
-    apply(*message, to_ns(rt::now()));
+    apply(*message, rt::now());
   }
 }
 
@@ -208,8 +210,8 @@ void ControlLoop::answer(std::uint64_t sequence, control::Verdict verdict,
   channels_.requests.answer(result);
 }
 
-void ControlLoop::handle_request(std::int64_t now_ns) {
-  if (clearing_cycles_ > 0 && --clearing_cycles_ == 0) finish_clearing(now_ns);
+void ControlLoop::handle_request(MonotonicTime now) {
+  if (clearing_cycles_ > 0 && --clearing_cycles_ == 0) finish_clearing(now);
   control::Request request = control::Request::none;
   std::uint64_t sequence = 0;
   if (!channels_.requests.take(request, sequence)) return;
@@ -222,11 +224,11 @@ void ControlLoop::handle_request(std::int64_t now_ns) {
     case control::Request::enable:
       if (!measured_ok_ || !controller_.start_from_measured()) {
         answer(sequence, control::Verdict::refused,
-               control::FaultReason{control::FaultKind::kinematic_inconsistency, -1, 0, now_ns});
+               control::FaultReason{control::FaultKind::kinematic_inconsistency, -1, 0, now});
         return;
       }
       state_ = control::DaemonState::enabling;
-      enable_started_ns_ = now_ns;
+      enable_started_ = now;
       enable_sent_ = {false, false, false};
       enable_sequence_ = channels_.setpoints.read_or(setpoint_).sequence;
       hold_ = controller_.shaped_pose();
@@ -249,11 +251,11 @@ void ControlLoop::handle_request(std::int64_t now_ns) {
   answer(sequence, control::Verdict::accepted, std::nullopt);
 }
 
-void ControlLoop::finish_clearing(std::int64_t now_ns) {
+void ControlLoop::finish_clearing(MonotonicTime now) {
   std::optional<control::FaultReason> still =
-      control::check_motors(motors_, bus_health(), limits_, now_ns);
+      control::check_motors(motors_, bus_health(), limits_, now);
   if (!still && !measured_ok_)
-    still = control::FaultReason{control::FaultKind::kinematic_inconsistency, -1, 0, now_ns};
+    still = control::FaultReason{control::FaultKind::kinematic_inconsistency, -1, 0, now};
   if (state_ == control::DaemonState::fault && latch_.clear(still)) {
     state_ = control::DaemonState::ready;
     last_command_.reset();
@@ -263,34 +265,34 @@ void ControlLoop::finish_clearing(std::int64_t now_ns) {
   }
 }
 
-void ControlLoop::latch(const control::FaultReason& reason, std::int64_t now_ns) {
+void ControlLoop::latch(const control::FaultReason& reason, MonotonicTime now) {
   if (!latch_.latch(reason)) return;
   const bool moving =
       state_ == control::DaemonState::enabled || state_ == control::DaemonState::enabling;
-  damping_until_ns_ = moving && last_command_ ? now_ns + kDampingNs : now_ns;
+  damping_until_ = moving && last_command_ ? now + kDamping : now;
   state_ = control::DaemonState::fault;
   clearing_cycles_ = 0;
   if (recorder_) recorder_->request_dump();
 }
 
-void ControlLoop::check_faults(std::int64_t now_ns) {
+void ControlLoop::check_faults(MonotonicTime now) {
   if (state_ == control::DaemonState::starting || state_ == control::DaemonState::stopping ||
       state_ == control::DaemonState::fault) {
     return;
   }
-  if (auto fault = control::check_motors(motors_, bus_health(), limits_, now_ns)) {
-    latch(*fault, now_ns);
+  if (auto fault = control::check_motors(motors_, bus_health(), limits_, now)) {
+    latch(*fault, now);
     return;
   }
   if (state_ == control::DaemonState::enabled) {
-    if (auto fault = control::check_run_mode(motors_, now_ns)) {
-      latch(*fault, now_ns);
+    if (auto fault = control::check_run_mode(motors_, now)) {
+      latch(*fault, now);
       return;
     }
   }
   if ((state_ == control::DaemonState::enabled || state_ == control::DaemonState::enabling) &&
       !measured_ok_) {
-    latch(control::FaultReason{control::FaultKind::kinematic_inconsistency, -1, 0, now_ns}, now_ns);
+    latch(control::FaultReason{control::FaultKind::kinematic_inconsistency, -1, 0, now}, now);
     return;
   }
   if (state_ == control::DaemonState::enabling) {
@@ -298,19 +300,19 @@ void ControlLoop::check_faults(std::int64_t now_ns) {
     for (const auto& m : motors_) all_run = all_run && m.mode == robstride::MotorMode::run;
     if (all_run && enable_sent_[0] && enable_sent_[1] && enable_sent_[2]) {
       state_ = control::DaemonState::enabled;
-    } else if (now_ns - enable_started_ns_ > enable_timeout_ns_) {
+    } else if (now - enable_started_ > enable_timeout_) {
       int laggard = -1;
       for (int i = 0; i < 3 && laggard < 0; ++i) {
         if (motors_[i].mode != robstride::MotorMode::run) laggard = i;
       }
-      latch(control::FaultReason{control::FaultKind::enable_failed, laggard, 0, now_ns}, now_ns);
+      latch(control::FaultReason{control::FaultKind::enable_failed, laggard, 0, now}, now);
     }
   }
 }
 
-void ControlLoop::read_setpoint(std::int64_t now_ns) {
+void ControlLoop::read_setpoint(MonotonicTime now) {
   setpoint_ = channels_.setpoints.read_or(setpoint_);
-  setpoint_stale_ = setpoint_.sequence == 0 || now_ns - setpoint_.stamp_ns > stale_ns_;
+  setpoint_stale_ = setpoint_.sequence == 0 || now - setpoint_.stamp > stale_;
   if (state_ != control::DaemonState::enabled) return;
   // Only setpoints that arrived after the enable move the wrist; a stale one is held (its pose
   // stays the target), which is not a fault.
@@ -321,7 +323,7 @@ void ControlLoop::read_setpoint(std::int64_t now_ns) {
   }
 }
 
-void ControlLoop::act(std::int64_t now_ns, double dt) {
+void ControlLoop::act(MonotonicTime now, double dt) {
   switch (state_) {
     case control::DaemonState::starting:
     case control::DaemonState::ready:
@@ -331,14 +333,14 @@ void ControlLoop::act(std::int64_t now_ns, double dt) {
       if (!(enable_sent_[0] && enable_sent_[1] && enable_sent_[2])) {
         send_enable();
       } else {
-        command(hold_, dt, now_ns);
+        command(hold_, dt, now);
       }
       break;
     case control::DaemonState::enabled:
-      command(target_, dt, now_ns);
+      command(target_, dt, now);
       break;
     case control::DaemonState::fault:
-      if (now_ns < damping_until_ns_) {
+      if (now < damping_until_) {
         send_operation(controller_.damping_command());
       } else {
         send_stop(clearing_cycles_ == kClearCycles);
@@ -361,7 +363,7 @@ void ControlLoop::act(std::int64_t now_ns, double dt) {
         if (all_reset && cycles_since_stop_ >= 2) {
           finished_ = true;
           stopped_cleanly_ = true;
-        } else if (now_ns > stop_deadline_ns_) {
+        } else if (now > stop_deadline_) {
           finished_ = true;
         }
         ++cycles_since_stop_;
@@ -370,12 +372,11 @@ void ControlLoop::act(std::int64_t now_ns, double dt) {
   }
 }
 
-void ControlLoop::command(const Eigen::Vector3d& target, double dt, std::int64_t now_ns) {
+void ControlLoop::command(const Eigen::Vector3d& target, double dt, MonotonicTime now) {
   auto c = controller_.step(target, dt);
   if (!c) {
     // Nothing unguarded is ever sent: this cycle sends no operation frame at all.
-    latch(control::FaultReason{control::FaultKind::command_guard, c.error().motor, 0, now_ns},
-          now_ns);
+    latch(control::FaultReason{control::FaultKind::command_guard, c.error().motor, 0, now}, now);
     send_stop(false);
     return;
   }
@@ -415,9 +416,9 @@ void ControlLoop::send_enable() {
   }
 }
 
-void ControlLoop::publish(std::int64_t now_ns) {
+void ControlLoop::publish(MonotonicTime now) {
   LoopSnapshot s;
-  s.stamp_ns = now_ns;
+  s.stamp = now;
   s.heartbeat = cycles_;
   s.state = state_;
   s.fault_latched = latch_.latched();
@@ -435,8 +436,7 @@ void ControlLoop::publish(std::int64_t now_ns) {
   s.rpy_target = state_ == control::DaemonState::enabled ? to_array(target_) : s.rpy_cmd;
   s.setpoint_seen = setpoint_.sequence != 0;
   s.setpoint_stale = setpoint_stale_;
-  s.setpoint_age_ms =
-      s.setpoint_seen ? static_cast<double>(now_ns - setpoint_.stamp_ns) / 1e6 : -1.0;
+  s.setpoint_age_ms = s.setpoint_seen ? milliseconds_between(setpoint_.stamp, now) : -1.0;
   for (int i = 0; i < 3; ++i) {
     const control::MotorObservation& m = motors_[i];
     MotorSnapshot& out = s.motors[i];
@@ -449,7 +449,7 @@ void ControlLoop::publish(std::int64_t now_ns) {
     out.velocity = m.velocity;
     out.torque = m.torque;
     out.temperature = m.temperature;
-    out.age_ms = m.seen ? static_cast<double>(now_ns - m.last_feedback_ns) / 1e6 : -1.0;
+    out.age_ms = m.seen ? milliseconds_between(m.last_feedback, now) : -1.0;
     out.reply_misses = m.total_misses;
   }
   if (cycles_ % 64 == 1) period_summary_ = period_stats_.summary();
@@ -460,7 +460,7 @@ void ControlLoop::publish(std::int64_t now_ns) {
   s.loop.period_mean_us = period_summary_.mean_us;
   s.loop.period_p99_us = period_summary_.p99_us;
   s.loop.period_max_us = period_summary_.max_us;
-  s.loop.wake_late_max_us = static_cast<double>(wake_late_max_ns_) / 1e3;
+  s.loop.wake_late_max_us = std::chrono::duration<double, std::micro>(wake_late_max_).count();
   s.bus_state = static_cast<std::uint8_t>(bus_.state());
   const auto& counters = bus_.counters();
   s.tx = counters.tx;
@@ -471,12 +471,12 @@ void ControlLoop::publish(std::int64_t now_ns) {
   channels_.snapshot.store(s);
 }
 
-void ControlLoop::record(std::int64_t now_ns, std::int64_t period_ns) {
+void ControlLoop::record(MonotonicTime now, nanoseconds period) {
   if (!recorder_) return;
   RecorderSample r;
-  r.t_ns = now_ns;
-  r.period_ns = period_ns;
-  r.wake_late_ns = wake_late_ns_;
+  r.t_ns = to_ns(now);
+  r.period_ns = period.count();
+  r.wake_late_ns = wake_late_.count();
   r.state = static_cast<std::uint8_t>(state_);
   r.setpoint = setpoint_.rpy;
   r.target = to_array(target_);
@@ -499,20 +499,20 @@ void ControlLoop::record(std::int64_t now_ns, std::int64_t period_ns) {
 }
 
 void ControlLoop::run() {
-  rt::DeadlineSchedule schedule(period_ns_, to_ns(rt::now()));
-  std::int64_t previous_wake = 0;
+  rt::DeadlineSchedule schedule(period_, rt::now());
+  std::optional<MonotonicTime> previous_wake;
   while (!finished_) {
-    const std::int64_t wake = to_ns(rt::now());
-    wake_late_ns_ = wake - schedule.current_deadline();
-    wake_late_max_ns_ = std::max(wake_late_max_ns_, wake_late_ns_);
-    if (previous_wake != 0) period_stats_.record(wake - previous_wake);
+    const MonotonicTime wake = rt::now();
+    wake_late_ = wake - schedule.current_deadline();
+    wake_late_max_ = std::max(wake_late_max_, wake_late_);
+    if (previous_wake) period_stats_.record(wake - *previous_wake);
     previous_wake = wake;
     cycle(wake);
-    const std::int64_t deadline = schedule.next_deadline(to_ns(rt::now()));
+    const MonotonicTime deadline = schedule.next_deadline(rt::now());
     overruns_ = schedule.overruns();
     skipped_ = schedule.skipped_deadlines();
     await_replies(deadline);
-    rt::sleep_until(from_ns(deadline));
+    rt::sleep_until(deadline);
   }
 }
 

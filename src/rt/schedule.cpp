@@ -4,23 +4,23 @@
 
 namespace bytewrist::rt {
 
-DeadlineSchedule::DeadlineSchedule(std::int64_t period_ns, std::int64_t start_ns)
-    : period_ns_(std::max<std::int64_t>(period_ns, 1)), deadline_(start_ns) {}
+DeadlineSchedule::DeadlineSchedule(std::chrono::nanoseconds period, MonotonicTime start)
+    : period_(std::max(period, std::chrono::nanoseconds(1))), deadline_(start) {}
 
-std::int64_t DeadlineSchedule::next_deadline(std::int64_t now_ns) {
-  deadline_ += period_ns_;
-  if (now_ns >= deadline_) {
+MonotonicTime DeadlineSchedule::next_deadline(MonotonicTime now) {
+  deadline_ += period_;
+  if (now >= deadline_) {
     // Late: jump to the first grid point still ahead of now instead of running the missed ones.
-    const std::int64_t missed = (now_ns - deadline_) / period_ns_ + 1;
-    deadline_ += missed * period_ns_;
+    const std::int64_t missed = (now - deadline_) / period_ + 1;
+    deadline_ += missed * period_;
     ++overruns_;
     skipped_ += static_cast<std::uint64_t>(missed);
   }
   return deadline_;
 }
 
-void PeriodStats::record(std::int64_t period_ns) {
-  const std::int64_t clamped = std::max<std::int64_t>(period_ns, 0);
+void PeriodStats::record(std::chrono::nanoseconds period) {
+  const std::int64_t clamped = std::max<std::int64_t>(period.count(), 0);
   const auto bin = static_cast<std::size_t>(clamped / kBinNs);
   ++bins_[std::min(bin, kBins)];
   ++samples_;

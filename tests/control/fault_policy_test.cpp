@@ -9,27 +9,31 @@
 namespace bytewrist::control {
 namespace {
 
-constexpr std::int64_t kMs = 1'000'000;
-constexpr FaultLimits kLimits{20 * kMs, 5, 16};
+using std::chrono::milliseconds;
+// The tests' times, in milliseconds from an arbitrary origin.
+constexpr MonotonicTime at_ms(int ms) {
+  return MonotonicTime{} + milliseconds(ms);
+}
+constexpr FaultLimits kLimits{milliseconds(20), 5, 16};
 
-MotorObservations healthy(std::int64_t now) {
+MotorObservations healthy(MonotonicTime now) {
   MotorObservations motors{};
   for (auto& m : motors) {
     m.seen = true;
-    m.last_feedback_ns = now;
+    m.last_feedback = now;
     m.mode = robstride::MotorMode::run;
   }
   return motors;
 }
 
 TEST(FaultPolicy, FindsNothingWhenAllMotorsAnswerWithoutFaults) {
-  EXPECT_FALSE(check_motors(healthy(100 * kMs), BusHealth::ok, kLimits, 100 * kMs));
+  EXPECT_FALSE(check_motors(healthy(at_ms(100)), BusHealth::ok, kLimits, at_ms(100)));
 }
 
 TEST(FaultPolicy, LatchesStatusFaultBitsOfOneMotorWithItsIndex) {
-  auto motors = healthy(0);
+  auto motors = healthy(at_ms(0));
   motors[1].status_faults = robstride::status_fault::over_temperature;
-  const auto fault = check_motors(motors, BusHealth::ok, kLimits, 0);
+  const auto fault = check_motors(motors, BusHealth::ok, kLimits, at_ms(0));
   ASSERT_TRUE(fault);
   EXPECT_EQ(fault->kind, FaultKind::motor_fault_bits);
   EXPECT_EQ(fault->motor, 1);
@@ -37,9 +41,9 @@ TEST(FaultPolicy, LatchesStatusFaultBitsOfOneMotorWithItsIndex) {
 }
 
 TEST(FaultPolicy, LatchesATypeTwentyOneFaultWord) {
-  auto motors = healthy(0);
+  auto motors = healthy(at_ms(0));
   motors[2].fault_word = robstride::fault_word::driver_chip;
-  const auto fault = check_motors(motors, BusHealth::ok, kLimits, 0);
+  const auto fault = check_motors(motors, BusHealth::ok, kLimits, at_ms(0));
   ASSERT_TRUE(fault);
   EXPECT_EQ(fault->kind, FaultKind::motor_fault_bits);
   EXPECT_EQ(fault->motor, 2);
@@ -47,9 +51,9 @@ TEST(FaultPolicy, LatchesATypeTwentyOneFaultWord) {
 
 TEST(FaultPolicy, NamesAFaultWordByTheFaultWordsOwnBits) {
   // Fault-word bit 0 is over-temperature; status bit 0 would be under-voltage.
-  auto motors = healthy(0);
+  auto motors = healthy(at_ms(0));
   motors[0].fault_word = robstride::fault_word::over_temperature;
-  const auto fault = check_motors(motors, BusHealth::ok, kLimits, 0);
+  const auto fault = check_motors(motors, BusHealth::ok, kLimits, at_ms(0));
   ASSERT_TRUE(fault);
   const std::string text = fault->describe({1, 2, 3});
   EXPECT_NE(text.find("over_temperature"), std::string::npos) << text;
@@ -57,87 +61,87 @@ TEST(FaultPolicy, NamesAFaultWordByTheFaultWordsOwnBits) {
 }
 
 TEST(FaultPolicy, NamesStatusFaultBitsByTheStatusFramesBits) {
-  auto motors = healthy(0);
+  auto motors = healthy(at_ms(0));
   motors[1].status_faults = robstride::status_fault::under_voltage;
-  const auto fault = check_motors(motors, BusHealth::ok, kLimits, 0);
+  const auto fault = check_motors(motors, BusHealth::ok, kLimits, at_ms(0));
   ASSERT_TRUE(fault);
   const std::string text = fault->describe({1, 2, 3});
   EXPECT_NE(text.find("under_voltage"), std::string::npos) << text;
 }
 
 TEST(FaultPolicy, DeclaresAMotorSilentPastTheFeedbackTimeout) {
-  auto motors = healthy(0);
-  motors[0].last_feedback_ns = 0;
-  motors[1].last_feedback_ns = 30 * kMs;
-  motors[2].last_feedback_ns = 30 * kMs;
-  const auto fault = check_motors(motors, BusHealth::ok, kLimits, 30 * kMs);
+  auto motors = healthy(at_ms(0));
+  motors[0].last_feedback = at_ms(0);
+  motors[1].last_feedback = at_ms(30);
+  motors[2].last_feedback = at_ms(30);
+  const auto fault = check_motors(motors, BusHealth::ok, kLimits, at_ms(30));
   ASSERT_TRUE(fault);
   EXPECT_EQ(fault->kind, FaultKind::motor_silent);
   EXPECT_EQ(fault->motor, 0);
 }
 
 TEST(FaultPolicy, ToleratesFeedbackJustInsideTheTimeout) {
-  EXPECT_FALSE(check_motors(healthy(0), BusHealth::ok, kLimits, 20 * kMs));
+  EXPECT_FALSE(check_motors(healthy(at_ms(0)), BusHealth::ok, kLimits, at_ms(20)));
 }
 
 TEST(FaultPolicy, DeclaresAMotorNeverHeardFromSilent) {
-  auto motors = healthy(0);
+  auto motors = healthy(at_ms(0));
   motors[2].seen = false;
-  const auto fault = check_motors(motors, BusHealth::ok, kLimits, 0);
+  const auto fault = check_motors(motors, BusHealth::ok, kLimits, at_ms(0));
   ASSERT_TRUE(fault);
   EXPECT_EQ(fault->kind, FaultKind::motor_silent);
   EXPECT_EQ(fault->motor, 2);
 }
 
 TEST(FaultPolicy, LatchesRepliesMissingAfterTooManyInARow) {
-  auto motors = healthy(0);
+  auto motors = healthy(at_ms(0));
   for (int i = 0; i < 6; ++i) record_reply(motors[1], false);
-  const auto fault = check_motors(motors, BusHealth::ok, kLimits, 0);
+  const auto fault = check_motors(motors, BusHealth::ok, kLimits, at_ms(0));
   ASSERT_TRUE(fault);
   EXPECT_EQ(fault->kind, FaultKind::replies_missing);
   EXPECT_EQ(fault->motor, 1);
 }
 
 TEST(FaultPolicy, LatchesRepliesMissingWhenTooManyOfTheRecentWindowAreLost) {
-  auto motors = healthy(0);
+  auto motors = healthy(at_ms(0));
   // Every other reply lost: never many in a row, but half the window.
   for (int i = 0; i < 64; ++i) record_reply(motors[0], i % 2 == 0);
   EXPECT_LE(motors[0].misses_in_a_row, 1u);
-  const auto fault = check_motors(motors, BusHealth::ok, kLimits, 0);
+  const auto fault = check_motors(motors, BusHealth::ok, kLimits, at_ms(0));
   ASSERT_TRUE(fault);
   EXPECT_EQ(fault->kind, FaultKind::replies_missing);
 }
 
 TEST(FaultPolicy, LeavesAMotorThatStoppedAnsweringToTheSilenceAndInARowRules) {
-  auto motors = healthy(0);
+  auto motors = healthy(at_ms(0));
   for (int i = 0; i < 64; ++i) record_reply(motors[0], false);
-  const FaultLimits lenient{20 * kMs, 100, 16};
-  EXPECT_FALSE(check_motors(motors, BusHealth::ok, lenient, 0));
+  const FaultLimits lenient{milliseconds(20), 100, 16};
+  EXPECT_FALSE(check_motors(motors, BusHealth::ok, lenient, at_ms(0)));
 }
 
 TEST(FaultPolicy, ToleratesAnOccasionalLostReply) {
-  auto motors = healthy(0);
+  auto motors = healthy(at_ms(0));
   for (int i = 0; i < 64; ++i) record_reply(motors[0], i % 16 != 0);
-  EXPECT_FALSE(check_motors(motors, BusHealth::ok, kLimits, 0));
+  EXPECT_FALSE(check_motors(motors, BusHealth::ok, kLimits, at_ms(0)));
   EXPECT_EQ(motors[0].total_misses, 4u);
 }
 
 TEST(FaultPolicy, TreatsBusOffAsAFault) {
-  const auto fault = check_motors(healthy(0), BusHealth::bus_off, kLimits, 0);
+  const auto fault = check_motors(healthy(at_ms(0)), BusHealth::bus_off, kLimits, at_ms(0));
   ASSERT_TRUE(fault);
   EXPECT_EQ(fault->kind, FaultKind::bus_off);
 }
 
 TEST(FaultPolicy, TreatsInterfaceLossAsAFault) {
-  const auto fault = check_motors(healthy(0), BusHealth::interface_lost, kLimits, 0);
+  const auto fault = check_motors(healthy(at_ms(0)), BusHealth::interface_lost, kLimits, at_ms(0));
   ASSERT_TRUE(fault);
   EXPECT_EQ(fault->kind, FaultKind::interface_lost);
 }
 
 TEST(FaultPolicy, DetectsAMotorThatLeftRunMode) {
-  auto motors = healthy(0);
+  auto motors = healthy(at_ms(0));
   motors[2].mode = robstride::MotorMode::reset;
-  const auto fault = check_run_mode(motors, 0);
+  const auto fault = check_run_mode(motors, at_ms(0));
   ASSERT_TRUE(fault);
   EXPECT_EQ(fault->kind, FaultKind::left_run_mode);
   EXPECT_EQ(fault->motor, 2);
@@ -145,29 +149,29 @@ TEST(FaultPolicy, DetectsAMotorThatLeftRunMode) {
 
 TEST(FaultLatch, KeepsTheFirstReason) {
   FaultLatch latch;
-  EXPECT_TRUE(latch.latch(FaultReason{FaultKind::motor_silent, 0, 0, 1}));
-  EXPECT_FALSE(latch.latch(FaultReason{FaultKind::bus_off, -1, 0, 2}));
+  EXPECT_TRUE(latch.latch(FaultReason{FaultKind::motor_silent, 0, 0, at_ms(1)}));
+  EXPECT_FALSE(latch.latch(FaultReason{FaultKind::bus_off, -1, 0, at_ms(2)}));
   ASSERT_TRUE(latch.reason());
   EXPECT_EQ(latch.reason()->kind, FaultKind::motor_silent);
 }
 
 TEST(FaultLatch, RefusesToClearWhileTheCauseRemains) {
   FaultLatch latch;
-  latch.latch(FaultReason{FaultKind::motor_silent, 0, 0, 1});
-  EXPECT_FALSE(latch.clear(FaultReason{FaultKind::motor_silent, 0, 0, 5}));
+  latch.latch(FaultReason{FaultKind::motor_silent, 0, 0, at_ms(1)});
+  EXPECT_FALSE(latch.clear(FaultReason{FaultKind::motor_silent, 0, 0, at_ms(5)}));
   EXPECT_TRUE(latch.latched());
 }
 
 TEST(FaultLatch, ClearsOnceTheCauseIsGone) {
   FaultLatch latch;
-  latch.latch(FaultReason{FaultKind::motor_silent, 0, 0, 1});
+  latch.latch(FaultReason{FaultKind::motor_silent, 0, 0, at_ms(1)});
   EXPECT_TRUE(latch.clear(std::nullopt));
   EXPECT_FALSE(latch.latched());
 }
 
 TEST(FaultReason, DescribesTheMotorAndNamesItsFaultBits) {
   const FaultReason reason{FaultKind::motor_fault_bits, 1,
-                           robstride::status_fault::over_temperature, 0};
+                           robstride::status_fault::over_temperature, at_ms(0)};
   const std::string text = reason.describe({11, 12, 13});
   EXPECT_NE(text.find("motor 2 (id 12)"), std::string::npos) << text;
   EXPECT_NE(text.find("over_temperature"), std::string::npos) << text;

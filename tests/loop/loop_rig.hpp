@@ -30,7 +30,7 @@ inline config::Config rig_config() {
 }
 
 struct LoopRig {
-  static constexpr std::int64_t kPeriod = 2'000'000;  // 500 Hz
+  static constexpr std::chrono::nanoseconds kPeriod{2'000'000};  // 500 Hz
   // A request the loop has not answered after this many cycles (5 s) has failed.
   static constexpr int kRequestCycles = 2500;
 
@@ -38,8 +38,8 @@ struct LoopRig {
       : config(rig_config()),
         pair(can::SocketPair::create().value()),
         controller(*control::Controller::create(config::controller_settings(config))),
-        motors(pair.peer, config, from_ns(now)) {
-    for (int i = 0; i < 3; ++i) motors.place(i, start_positions[i], from_ns(now));
+        motors(pair.peer, config, now) {
+    for (int i = 0; i < 3; ++i) motors.place(i, start_positions[i], now);
     EXPECT_TRUE(controller.measure(
         Eigen::Vector3d(start_positions[0], start_positions[1], start_positions[2])));
     loop = std::make_unique<ControlLoop>(config, controller, pair.bus, channels, &recorder);
@@ -54,8 +54,8 @@ struct LoopRig {
     loop->cycle(now);
     return take_sent();
   }
-  void deliver_replies() { motors.send_due(from_ns(now)); }
-  std::vector<CanFrame> take_sent() { return motors.receive_sent(from_ns(now)); }
+  void deliver_replies() { motors.send_due(now); }
+  std::vector<CanFrame> take_sent() { return motors.receive_sent(now); }
 
   void run(int cycles) {
     for (int i = 0; i < cycles; ++i) step();
@@ -73,11 +73,11 @@ struct LoopRig {
   }
 
   // One bytewrist-emu injection line at the rig's time, e.g. "silent 2".
-  void inject(std::string_view line) { motors.inject(line, from_ns(now)); }
+  void inject(std::string_view line) { motors.inject(line, now); }
 
   LoopSnapshot snapshot() const { return channels.snapshot.load(); }
 
-  std::int64_t now = 1'000'000'000;
+  MonotonicTime now = MonotonicTime{} + std::chrono::seconds(1);
   config::Config config;
   can::SocketPair pair;
   control::Controller controller;

@@ -62,11 +62,11 @@ TEST(Seqlock, NeverHandsAReaderATornValueUnderConcurrentWrites) {
 
 TEST(SetpointSlot, HandsTheLoopTheNewestSetpointWithItsStamp) {
   SetpointSlot slot;
-  slot.write({0.1, 0.2, 0.3}, 100);
-  slot.write({0.4, 0.5, 0.6}, 200);
+  slot.write({0.1, 0.2, 0.3}, from_ns(100));
+  slot.write({0.4, 0.5, 0.6}, from_ns(200));
   const Setpoint sp = slot.read_or(Setpoint{});
   EXPECT_EQ(sp.rpy[0], 0.4);
-  EXPECT_EQ(sp.stamp_ns, 200);
+  EXPECT_EQ(sp.stamp, from_ns(200));
   EXPECT_EQ(sp.sequence, 2u);
 }
 
@@ -79,7 +79,7 @@ TEST(SetpointSlot, KeepsEveryWriteWholeWithSeveralWritersAndAReader) {
   SetpointSlot slot;
   std::atomic<bool> done{false};
   auto writer = [&](double value) {
-    for (int i = 0; i < 20'000; ++i) slot.write({value, value, value}, i);
+    for (int i = 0; i < 20'000; ++i) slot.write({value, value, value}, from_ns(i));
   };
   std::thread w1(writer, 1.0), w2(writer, 2.0);
   std::thread reader([&] {

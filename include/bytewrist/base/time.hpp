@@ -1,6 +1,7 @@
 // The project's one time type: a point on CLOCK_MONOTONIC (libstdc++'s steady_clock is
-// clock_gettime(CLOCK_MONOTONIC), nanosecond resolution). Wall-clock time is never used for timing.
-// Reading the clock is the rt module's job (rt/clock.hpp); the pure cores take times as arguments.
+// clock_gettime(CLOCK_MONOTONIC), nanosecond resolution), with std::chrono durations. Every module
+// boundary that carries a time uses it; wall-clock time is never used for timing. Reading the clock
+// is the rt module's job (rt/clock.hpp); the pure cores take times as arguments.
 #pragma once
 
 #include <chrono>

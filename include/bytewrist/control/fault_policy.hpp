@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "bytewrist/base/time.hpp"
 #include "bytewrist/robstride/messages.hpp"
 
 namespace bytewrist::control {
@@ -31,7 +32,7 @@ struct FaultReason {
   FaultKind kind = FaultKind::motor_fault_bits;
   int motor = -1;          // 0..2 when one motor is at fault, else -1
   std::uint32_t bits = 0;  // the fault bits (status bits, or the type-21 fault word)
-  std::int64_t at_ns = 0;  // monotonic time of latching
+  MonotonicTime at{};      // when it was found
   // The bits are a type-21 fault word rather than status-frame bits: the two number their faults
   // differently (status bit 0 is under-voltage, fault-word bit 0 over-temperature).
   bool from_fault_word = false;
@@ -43,7 +44,7 @@ struct FaultReason {
 // What the loop knows of one motor, updated from its replies.
 struct MotorObservation {
   bool seen = false;
-  std::int64_t last_feedback_ns = 0;  // monotonic time of the newest status frame
+  MonotonicTime last_feedback{};  // when the newest status frame came
   robstride::MotorMode mode = robstride::MotorMode::reset;
   std::uint8_t status_faults = 0;  // Feedback::faults of the newest status
   std::uint32_t fault_word = 0;    // newest type-21 fault word (0 once a status shows no fault)
@@ -60,7 +61,7 @@ enum class BusHealth : std::uint8_t { ok, bus_off, interface_lost };
 inline constexpr std::uint32_t kStillAnsweringMisses = 8;
 
 struct FaultLimits {
-  std::int64_t feedback_timeout_ns = 0;
+  std::chrono::nanoseconds feedback_timeout{0};
   std::uint32_t max_misses_in_a_row = 0;
   std::uint32_t max_recent_misses = 0;  // of the last 64 commands
 };
@@ -72,11 +73,11 @@ void record_reply(MotorObservation& motor, bool answered) noexcept;
 // silence, then reply misses (too many in a row, or too many of the last 64 while the motor still
 // answers now and then). Returns the first fault found, motors in stage order.
 std::optional<FaultReason> check_motors(const MotorObservations& motors, BusHealth bus,
-                                        const FaultLimits& limits, std::int64_t now_ns) noexcept;
+                                        const FaultLimits& limits, MonotonicTime now) noexcept;
 
 // Enabled only: every motor must be in run mode.
 std::optional<FaultReason> check_run_mode(const MotorObservations& motors,
-                                          std::int64_t now_ns) noexcept;
+                                          MonotonicTime now) noexcept;
 
 // The latch. latch() keeps the first reason until clear().
 class FaultLatch {

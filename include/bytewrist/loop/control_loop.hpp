@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "bytewrist/base/time.hpp"
 #include "bytewrist/can/bus.hpp"
 #include "bytewrist/config/config.hpp"
 #include "bytewrist/control/controller.hpp"
@@ -37,9 +38,9 @@ struct LoopChannels {
 class ControlLoop {
  public:
   // After a fault from enabling/enabled: this long of damping before the stop frames.
-  static constexpr std::int64_t kDampingNs = 100'000'000;
+  static constexpr std::chrono::milliseconds kDamping{100};
   // Shutdown gives up waiting for the motors to confirm reset after this long.
-  static constexpr std::int64_t kStopTimeoutNs = 2'000'000'000;
+  static constexpr std::chrono::seconds kStopTimeout{2};
   // clear_fault waits this many cycles for the replies to the clearing stop frames.
   static constexpr int kClearCycles = 3;
   // One frame outstanding per motor: while its reply is missing, the motor gets no new frame (each
@@ -50,13 +51,13 @@ class ControlLoop {
   ControlLoop(const config::Config& config, control::Controller& controller, can::CanBus& bus,
               LoopChannels& channels, FlightRecorder* recorder);
 
-  // Enters ready, with the controller's measurement from start-up. `now_ns` is CLOCK_MONOTONIC.
-  void begin(std::int64_t now_ns);
-  // One cycle at `now_ns`.
-  void cycle(std::int64_t now_ns);
-  // Waits (at most until `deadline_ns`) for the replies to this cycle's frames, so that a reply
+  // Enters ready, with the controller's measurement from start-up.
+  void begin(MonotonicTime now);
+  // One cycle at `now`.
+  void cycle(MonotonicTime now);
+  // Waits (at most until `deadline`) for the replies to this cycle's frames, so that a reply
   // counts as missed only when it did not come within the period.
-  void await_replies(std::int64_t deadline_ns);
+  void await_replies(MonotonicTime deadline);
   // Cycles at the configured rate until stopping has finished; measures the wake-up timing.
   void run();
 
@@ -67,24 +68,24 @@ class ControlLoop {
   const control::MotorObservations& observations() const noexcept { return motors_; }
 
  private:
-  void receive_replies(std::int64_t now_ns);
-  void apply(const robstride::Message& message, std::int64_t now_ns);
+  void receive_replies(MonotonicTime now);
+  void apply(const robstride::Message& message, MonotonicTime now);
   void account_replies();
   control::BusHealth bus_health() const noexcept;
   void measure();
-  void handle_request(std::int64_t now_ns);
-  void finish_clearing(std::int64_t now_ns);
-  void check_faults(std::int64_t now_ns);
-  void latch(const control::FaultReason& reason, std::int64_t now_ns);
-  void read_setpoint(std::int64_t now_ns);
-  void act(std::int64_t now_ns, double dt);
+  void handle_request(MonotonicTime now);
+  void finish_clearing(MonotonicTime now);
+  void check_faults(MonotonicTime now);
+  void latch(const control::FaultReason& reason, MonotonicTime now);
+  void read_setpoint(MonotonicTime now);
+  void act(MonotonicTime now, double dt);
   void send_operation(const std::array<robstride::OperationCommand, 3>& commands);
   void send_stop(bool clear_fault);
   void send_enable();
   void send(int motor, const CanFrame& frame, bool always = false);
-  void command(const Eigen::Vector3d& target, double dt, std::int64_t now_ns);
-  void publish(std::int64_t now_ns);
-  void record(std::int64_t now_ns, std::int64_t period_ns);
+  void command(const Eigen::Vector3d& target, double dt, MonotonicTime now);
+  void publish(MonotonicTime now);
+  void record(MonotonicTime now, std::chrono::nanoseconds period);
   void answer(std::uint64_t sequence, control::Verdict verdict,
               const std::optional<control::FaultReason>& cause);
 
@@ -97,9 +98,9 @@ class ControlLoop {
   std::array<robstride::BusMotor, 3> bus_motors_{};
   robstride::HostId host_;
   control::FaultLimits limits_{};
-  std::int64_t period_ns_;
-  std::int64_t stale_ns_;
-  std::int64_t enable_timeout_ns_;
+  std::chrono::nanoseconds period_;
+  std::chrono::nanoseconds stale_;
+  std::chrono::nanoseconds enable_timeout_;
 
   control::DaemonState state_ = control::DaemonState::starting;
   control::FaultLatch latch_;
@@ -113,7 +114,7 @@ class ControlLoop {
   std::optional<control::PlausibilityError> measure_error_;
 
   // enabling / enabled
-  std::int64_t enable_started_ns_ = 0;
+  MonotonicTime enable_started_{};
   std::array<bool, 3> enable_sent_{};
   std::uint64_t enable_sequence_ = 0;  // setpoints up to this one predate the enable: ignored
   Eigen::Vector3d hold_ = Eigen::Vector3d::Zero();
@@ -122,13 +123,13 @@ class ControlLoop {
   bool was_enabled_ = false;
 
   // fault
-  std::int64_t damping_until_ns_ = 0;
+  MonotonicTime damping_until_{};
   int clearing_cycles_ = 0;  // > 0 while a clear_fault is in progress
   std::uint64_t clearing_sequence_ = 0;
 
   // stopping
   bool stop_ramp_ = false;
-  std::int64_t stop_deadline_ns_ = 0;
+  MonotonicTime stop_deadline_{};
   int cycles_since_stop_ = 0;
   bool finished_ = false;
   bool stopped_cleanly_ = false;
@@ -137,9 +138,9 @@ class ControlLoop {
   bool setpoint_stale_ = false;
 
   // timing
-  std::int64_t last_cycle_ns_ = 0;
-  std::int64_t wake_late_ns_ = 0;
-  std::int64_t wake_late_max_ns_ = 0;
+  MonotonicTime last_cycle_{};
+  std::chrono::nanoseconds wake_late_{0};
+  std::chrono::nanoseconds wake_late_max_{0};
   std::uint64_t cycles_ = 0;
   rt::PeriodStats period_stats_;
   rt::PeriodSummary period_summary_{};

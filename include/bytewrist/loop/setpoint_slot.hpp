@@ -7,22 +7,23 @@
 #include <cstdint>
 #include <mutex>
 
+#include "bytewrist/base/time.hpp"
 #include "bytewrist/loop/seqlock.hpp"
 
 namespace bytewrist::loop {
 
 struct Setpoint {
   std::array<double, 3> rpy{};  // roll, pitch, yaw (rad), already validated as finite by the writer
-  std::int64_t stamp_ns = 0;    // CLOCK_MONOTONIC time of arrival
+  MonotonicTime stamp{};        // time of arrival
   std::uint64_t sequence = 0;   // 0 = no setpoint yet; grows by one per write
 };
 
 class SetpointSlot {
  public:
-  void write(const std::array<double, 3>& rpy, std::int64_t stamp_ns) {
+  void write(const std::array<double, 3>& rpy, MonotonicTime stamp) {
     std::lock_guard<std::mutex> lock(writers_);
     ++written_;
-    slot_.store(Setpoint{rpy, stamp_ns, written_});
+    slot_.store(Setpoint{rpy, stamp, written_});
   }
 
   // The loop's read: the newest consistent setpoint, or `previous` while a write is in progress.

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 
+#include "bytewrist/base/time.hpp"
 #include "bytewrist/control/daemon_state.hpp"
 #include "bytewrist/control/fault_policy.hpp"
 
@@ -31,7 +32,7 @@ struct LoopTiming {
 };
 
 struct LoopSnapshot {
-  std::int64_t stamp_ns = 0;    // monotonic time of the cycle that wrote it
+  MonotonicTime stamp{};        // the time of the cycle that wrote it
   std::uint64_t heartbeat = 0;  // cycles run; the watchdog checks that it moves
   control::DaemonState state = control::DaemonState::starting;
   bool fault_latched = false;

@@ -4,7 +4,10 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cstdint>
+
+#include "bytewrist/base/time.hpp"
 
 namespace bytewrist::rt {
 
@@ -13,19 +16,19 @@ namespace bytewrist::rt {
 // loop never runs two steps back to back to catch up and stays on its original phase.
 class DeadlineSchedule {
  public:
-  DeadlineSchedule(std::int64_t period_ns, std::int64_t start_ns);
+  DeadlineSchedule(std::chrono::nanoseconds period, MonotonicTime start);
 
   // Called when a cycle's work is done: the deadline to sleep until before the next cycle.
-  std::int64_t next_deadline(std::int64_t now_ns);
+  MonotonicTime next_deadline(MonotonicTime now);
 
-  std::int64_t period_ns() const { return period_ns_; }
-  std::int64_t current_deadline() const { return deadline_; }
+  std::chrono::nanoseconds period() const { return period_; }
+  MonotonicTime current_deadline() const { return deadline_; }
   std::uint64_t overruns() const { return overruns_; }          // cycles that ended too late
   std::uint64_t skipped_deadlines() const { return skipped_; }  // grid points never served
 
  private:
-  std::int64_t period_ns_;
-  std::int64_t deadline_;
+  std::chrono::nanoseconds period_;
+  MonotonicTime deadline_;
   std::uint64_t overruns_ = 0;
   std::uint64_t skipped_ = 0;
 };
@@ -43,7 +46,7 @@ class PeriodStats {
   static constexpr std::int64_t kBinNs = 10'000;
   static constexpr std::size_t kBins = 10'000;
 
-  void record(std::int64_t period_ns);
+  void record(std::chrono::nanoseconds period);
   PeriodSummary summary() const;
   void reset();
 

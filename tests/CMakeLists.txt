@@ -57,9 +57,9 @@ foreach(script IN LISTS vcan_tests)
 endforeach()
 
 # A probe of the SocketCAN transport for the vcan tests (it prints what the bus reports).
-add_executable(can_probe vcan/can_probe.cpp)
+add_executable(can_probe system/can_probe.cpp)
 target_link_libraries(can_probe PRIVATE bytewrist_can)
 # The vcan tests' check of the bus traffic against the workspace limit (decodes a candump capture).
-add_executable(bus_limit_check vcan/bus_limit_check.cpp)
+add_executable(bus_limit_check system/bus_limit_check.cpp)
 target_link_libraries(bus_limit_check PRIVATE bytewrist_config bytewrist_control bytewrist_kinematics
   bytewrist_robstride)

@@ -1,17 +1,16 @@
-// bus_limit_check: the vcan tests' independent check that no frame on the bus commanded a pose
+// bus_limit_check: the system tests' independent check that no frame on the bus commanded a pose
 // outside the workspace limit. It reads a `candump -L` capture (the bus, not the daemon's word) and
-// decodes every operation-control frame to the configured motors with the codec. The daemon sends
-// its frames of a cycle back to back; after each such burst (frames less than half a loop period
-// apart) it maps the newest commanded position of every motor (a motor that got no frame this
-// cycle holds its last command) through the config's actuation map and forward kinematics.
-// Prints how many commanded poses it checked; exit 1 at the first pose with pitch^2 + roll^2 >=
-// RADIUS^2 (or one FK cannot solve), printing the frame that ended it; exit 2 on bad usage.
-// One process for the whole capture: a `bytewristctl fk` per pose is minutes inside user-mode
-// Linux.
+// decodes every operation-control frame to the configured motors with the codec. After every such
+// frame (not only after a cycle's burst: a stall between two frames of one cycle leaves the motors
+// at the mixed command for that long) it maps the newest commanded position of every motor (a
+// motor without a new frame holds its last command) through the config's actuation map and
+// forward kinematics. Prints how many commanded poses it checked; exit 1 at the first pose with
+// pitch^2 + roll^2 >= RADIUS^2 (or one FK cannot solve), printing the frame that made it; exit 2
+// on bad usage. One process for the whole capture: a `bytewristctl fk` per pose is minutes inside
+// user-mode Linux.
 //   bus_limit_check CONFIG CANDUMP_LOG RADIUS
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <optional>
 #include <string>
@@ -57,11 +56,9 @@ int main(int argc, char** argv) {
   std::array<std::optional<double>, 3> commanded{};
   std::optional<kinematics::FkSolution> previous;
   long checked = 0;
-  const double burst_gap = 0.5 / config->loop.rate_hz;
-  double last_stamp = -1.0;
   std::string last_line;
-  // The pose the motors are commanded to once the burst that `last_line` ended has gone out.
-  const auto check_burst = [&]() -> bool {
+  // The pose the motors are commanded to once the frame `last_line` has gone out.
+  const auto check_pose = [&]() -> bool {
     if (!commanded[0] || !commanded[1] || !commanded[2]) return true;
     const Eigen::Vector3d theta =
         actuation->theta_from_motor({*commanded[0], *commanded[1], *commanded[2]});
@@ -84,14 +81,11 @@ int main(int argc, char** argv) {
       if (!message) continue;
       const auto* control = std::get_if<robstride::OperationControl>(&*message);
       if (!control) continue;
-      const double stamp = line[0] == '(' ? std::strtod(line.c_str() + 1, nullptr) : 0.0;
-      if (last_stamp >= 0 && stamp - last_stamp > burst_gap && !check_burst()) return 1;
       commanded[i] = control->command.position;
-      last_stamp = stamp;
       last_line = line;
+      if (!check_pose()) return 1;
     }
   }
-  if (!check_burst()) return 1;
   if (checked == 0) {
     std::printf("no operation-control frame to all three motors in %s\n", argv[2]);
     return 1;

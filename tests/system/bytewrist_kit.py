@@ -1,0 +1,419 @@
+"""The system kit: real bytewrist processes on a real vcan bus, each piece written once.
+
+Used by the pytest suite (tests/system/conftest.py wraps these as fixtures) and by the benches and
+the demo (`import bytewrist_kit`), which all need "emulated drives, a daemon, a capture of the bus".
+
+  Config      the shipped config with guest-safe timings and overrides, dumped with PyYAML
+  Emulator    bytewrist-emu with a control FIFO for run-time fault injection
+  Daemon      bytewristd; its shipped Python client (python/bytewrist_client.py) talks to it
+  Bus         a candump capture of the bus, decoded frame by frame by `bytewristctl decode`
+  limit_check the C++ workspace check of a capture (tests/system/bus_limit_check.cpp)
+
+Every process is started here and stopped by its own PID; every wait polls a condition with a
+bound. Timing inside user-mode Linux is slow and the host stalls now and then: the bounds are
+generous and nothing here asserts a duration.
+"""
+
+import copy
+import json
+import math
+import os
+import re
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+SRC = os.environ.get("SRC") or os.path.dirname(os.path.dirname(os.path.dirname(
+    os.path.abspath(__file__))))
+BUILD = os.environ.get("BUILD") or os.path.join(SRC, "build")
+IFACE = os.environ.get("IFACE", "vcan0")
+CTL = os.path.join(BUILD, "tools", "bytewristctl")
+EMU = os.path.join(BUILD, "tools", "bytewrist-emu")
+DAEMON = os.path.join(BUILD, "src", "bytewristd")
+LIMIT_CHECK = os.path.join(BUILD, "tests", "bus_limit_check")
+CAN_PROBE = os.path.join(BUILD, "tests", "can_probe")
+
+sys.path.insert(0, os.path.join(SRC, "python"))
+import bytewrist_client  # noqa: E402  (the shipped client, not a copy)
+
+import yaml  # noqa: E402  (Debian's python3-yaml)
+
+# The loop and its deadlines sized for user-mode Linux on a shared host (50 Hz; feedback timeout
+# 1 s = 50 cycles; the motors' canTimeout 0.5 s = 25 cycles); the loop at SCHED_FIFO 50, below the
+# emulated drives' 90 and above the test's own clients and tools on the guest's one CPU.
+GUEST_TIMINGS = {
+    "loop": {"rate_hz": 50, "rt_priority": 50, "lock_memory": False},
+    "timeouts": {"feedback": 1.0, "setpoint_stale": 0.5, "motor_can_timeout": 0.5,
+                 "startup": 2.0},
+}
+EMULATOR_PRIORITY = 90  # the drives answer whatever the guest does, ahead of the daemon's loop
+WAIT = 30.0  # seconds: the bound of any one wait for the daemon or the emulator
+
+
+def merged(base, overrides):
+    """base with overrides applied recursively (dicts merge, everything else replaces)."""
+    out = copy.deepcopy(base)
+    for key, value in overrides.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merged(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def wait_until(condition, what, timeout=WAIT, interval=0.05):
+    """Polls condition() until it returns something true (returned); AssertionError after timeout."""
+    end = time.monotonic() + timeout
+    while True:
+        value = condition()
+        if value:
+            return value
+        if time.monotonic() > end:
+            raise AssertionError("timed out after %.0f s waiting for %s" % (timeout, what))
+        time.sleep(interval)
+
+
+def tail(path, lines=30):
+    try:
+        with open(path, errors="replace") as f:
+            return "".join(f.readlines()[-lines:])
+    except OSError:
+        return "(%s not written)\n" % path
+
+
+class Workdir:
+    """Where one scenario's files go: logs and configs on disk, the capture on tmpfs (inside
+    user-mode Linux, writes to the host file system are slow enough to stall the guest)."""
+
+    def __init__(self, path=None):
+        self.path = path or tempfile.mkdtemp(prefix="bytewrist-system.")
+        shm = "/dev/shm" if os.path.isdir("/dev/shm") else self.path
+        self.fast = tempfile.mkdtemp(prefix="bytewrist-bus.", dir=shm)
+
+    def file(self, name):
+        return os.path.join(self.path, name)
+
+
+class FileMode(int):
+    """A file mode, dumped the way the config file spells it: plain octal (0660)."""
+
+
+yaml.SafeDumper.add_representer(
+    FileMode, lambda dumper, mode: dumper.represent_scalar("tag:yaml.org,2002:int", "0%o" % mode))
+
+
+class Config:
+    """A config file: the shipped one, GUEST_TIMINGS, this workdir's socket and recorder, and
+    the caller's overrides (nested dicts), written with PyYAML and checked by bytewristctl."""
+
+    def __init__(self, workdir, name="wrist.yaml", guest_timings=True, **overrides):
+        with open(os.path.join(SRC, "config", "bytewrist.yaml")) as f:
+            data = yaml.safe_load(f)
+        local = {"ipc": {"socket": workdir.file("wrist.sock")},
+                 "recorder": {"path": workdir.file("flight-recorder.csv")},
+                 "can": {"interface": IFACE}}
+        data = merged(data, GUEST_TIMINGS if guest_timings else {})
+        data = merged(merged(data, local), overrides)
+        # YAML 1.1 reads the socket mode 0660 as the number 432: write it back as chmod octal.
+        data["ipc"]["mode"] = FileMode(data["ipc"]["mode"])
+        self.data = data
+        self.path = workdir.file(name)
+        with open(self.path, "w") as f:
+            yaml.safe_dump(data, f, sort_keys=False)
+        check = subprocess.run([CTL, "check-config", self.path], capture_output=True, text=True)
+        if check.returncode != 0:
+            raise AssertionError("the test config %s is invalid: %s" % (self.path, check.stderr))
+
+    @property
+    def socket(self):
+        return self.data["ipc"]["socket"]
+
+    @property
+    def recorder(self):
+        return self.data["recorder"]["path"]
+
+    @property
+    def period(self):
+        return 1.0 / self.data["loop"]["rate_hz"]
+
+
+class Process:
+    """A started program, its stderr/stdout in a log file; stopped by its own PID."""
+
+    def __init__(self, argv, log, **popen):
+        self.argv = argv
+        self.log = log
+        self._log_file = open(log, "wb")
+        self.proc = subprocess.Popen(argv, stdout=self._log_file, stderr=subprocess.STDOUT,
+                                     stdin=subprocess.DEVNULL, **popen)
+        self.pid = self.proc.pid
+
+    def running(self):
+        return self.proc.poll() is None
+
+    def log_text(self):
+        with open(self.log, errors="replace") as f:
+            return f.read()
+
+    def send_signal(self, sig):
+        if self.running():
+            os.kill(self.pid, sig)
+
+    def wait(self, timeout=WAIT):
+        try:
+            return self.proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            raise AssertionError("%s did not exit within %.0f s" % (self.argv[0], timeout))
+
+    def stop(self, sig=signal.SIGTERM, timeout=WAIT):
+        """Signal and wait; returns the exit status (negative: killed by that signal)."""
+        self.send_signal(sig)
+        status = self.wait(timeout)
+        self._log_file.close()
+        return status
+
+    def kill(self):
+        """Cleanup: SIGTERM, then SIGKILL if it does not go."""
+        if self.running():
+            self.send_signal(signal.SIGTERM)
+            try:
+                self.proc.wait(10)
+            except subprocess.TimeoutExpired:
+                self.send_signal(signal.SIGKILL)
+                self.proc.wait()
+        self._log_file.close()
+
+
+class Emulator(Process):
+    """bytewrist-emu for a config's motors, with `inject(line)` at run time (its FIFO)."""
+
+    def __init__(self, workdir, config, inject=(), args=(), log_level="info", name="emu"):
+        self.control = workdir.file(name + ".control")
+        argv = [EMU, "--config", config.path, "--iface", IFACE, "--control", self.control,
+                "--log-level", log_level, "--rt-priority", str(EMULATOR_PRIORITY)]
+        for line in inject:
+            argv += ["--inject", line]
+        super().__init__(argv + list(args), workdir.file(name + ".log"))
+        wait_until(lambda: self._check_alive() and "emulating " in self.log_text(),
+                   "bytewrist-emu to come up")
+        # On one CPU the scenarios' timing rests on the drives' priority: never run without it.
+        policy = os.sched_getscheduler(self.pid)
+        if os.cpu_count() == 1 and policy != os.SCHED_FIFO:
+            raise AssertionError("bytewrist-emu is not at SCHED_FIFO on a single CPU")
+
+    def _check_alive(self):
+        if not self.running():
+            raise AssertionError("bytewrist-emu exited: %s" % tail(self.log))
+        return True
+
+    def inject(self, line):
+        """A fault injection (bytewrist-emu's control syntax); returns once it is applied."""
+        marker = "injected: " + line
+        before = self.log_text().count(marker)
+        with open(self.control, "w") as fifo:
+            fifo.write(line + "\n")
+        wait_until(lambda: self.log_text().count(marker) > before,
+                   "the emulator to apply '%s'" % line)
+
+    def injection_time(self, line):
+        """CLOCK_REALTIME of the last time `line` was applied (the log's local-time stamp; the
+        capture's stamps are the same kernel clock as epoch seconds)."""
+        import datetime
+        pattern = re.compile(r"^\[(\d{4}-\d\d-\d\d \d\d:\d\d:\d\d\.\d+)\].*injected: (.*)$")
+        stamp = None
+        for text in self.log_text().splitlines():
+            match = pattern.match(text)
+            if match and match.group(2) == line:
+                stamp = match.group(1)
+        assert stamp is not None, "no 'injected: %s' in the emulator's log" % line
+        return datetime.datetime.strptime(stamp, "%Y-%m-%d %H:%M:%S.%f").timestamp()
+
+
+class Daemon(Process):
+    """bytewristd with a config; `client()` is the shipped Python client on its socket."""
+
+    def __init__(self, workdir, config, args=(), name="daemon"):
+        self.config = config
+        super().__init__([DAEMON, "--config", config.path, "--socket", config.socket] +
+                         list(args), workdir.file(name + ".log"))
+
+    def client(self, timeout=20.0):
+        def connected():
+            if not self.running():
+                raise AssertionError("bytewristd exited %s: %s" % (self.proc.returncode,
+                                                                    tail(self.log)))
+            try:
+                return bytewrist_client.connect(self.config.socket, timeout)
+            except bytewrist_client.DaemonUnreachable:
+                return None
+        return wait_until(connected, "the daemon's socket", timeout=40)
+
+
+class Wrist:
+    """A held connection to the daemon with the waits every scenario needs."""
+
+    def __init__(self, daemon):
+        self.daemon = daemon
+        self.client = daemon.client()
+
+    def status(self):
+        return self.client.status()
+
+    def wait_status(self, predicate, what, timeout=WAIT):
+        last = {}
+
+        def check():
+            last["s"] = self.client.status()
+            return predicate(last["s"])
+        try:
+            wait_until(check, what, timeout)
+        except AssertionError as e:
+            raise AssertionError("%s; last status: state %s, fault %s, rpy_meas %s" % (
+                e, last["s"].get("state"), last["s"].get("fault"), last["s"].get("rpy_meas")))
+        return last["s"]
+
+    def wait_state(self, state, timeout=WAIT):
+        return self.wait_status(lambda s: s["state"] == state, "state %s" % state, timeout)
+
+    def enable(self):
+        self.client.enable()
+        return self.wait_state("enabled")
+
+    def move_to(self, roll, pitch, yaw, tolerance=0.03, timeout=60):
+        """set, then wait until the measured pose is there. Yaw compares modulo a turn: a yaw
+        setpoint is an orientation, reached the short way round; the measured yaw counts turns."""
+        reply = self.client.set(roll, pitch, yaw)
+        target = [roll, pitch, yaw]
+        return reply, self.wait_status(lambda s: pose_error(s["rpy_meas"], target) < tolerance,
+                                       "the wrist to reach %s" % target, timeout)
+
+    def stopped_motors(self, s=None):
+        s = s or self.status()
+        return sum(1 for m in s["motors"] if m["mode"] == "reset")
+
+    def close(self):
+        self.client.close()
+
+
+def pose_error(measured, target):
+    return max(abs(math.remainder(a - b, 2 * math.pi)) if i == 2 else abs(a - b)
+               for i, (a, b) in enumerate(zip(measured, target)))
+
+
+def start_wrist(workdir, config, inject=(), emu_args=(), enable=True):
+    """Emulated drives, the daemon ready, and (unless enable=False) enabled: the start every
+    scenario, bench and the demo share. Returns (emulator, daemon, wrist)."""
+    emulator = Emulator(workdir, config, inject=inject, args=emu_args)
+    daemon = Daemon(workdir, config)
+    wrist = Wrist(daemon)
+    wrist.wait_state("ready", timeout=40)
+    if enable:
+        wrist.enable()
+    return emulator, daemon, wrist
+
+
+class Frame(dict):
+    """One decoded frame of the capture (bytewristctl decode --json) with its candump time t."""
+
+
+FROM_DAEMON = (1, 3, 4)
+
+
+class Bus:
+    """candump -L of the whole bus (kept across the interface going down and up), confirmed
+    recording by a marker frame it must see; `frames()` decodes what it captured so far."""
+
+    MARKER = "123#0000000000000000"
+
+    def __init__(self, workdir):
+        self.path = os.path.join(workdir.fast, "bus.log")
+        self.workdir = workdir
+        self.process = Process(["candump", "-L", "-D", IFACE], self.path)
+
+        def recording():
+            subprocess.run(["cansend", IFACE, self.MARKER], stderr=subprocess.DEVNULL)
+            time.sleep(0.1)
+            return self.MARKER in self.text()
+        wait_until(recording, "candump to record")
+
+    def text(self):
+        with open(self.path, errors="replace") as f:
+            return f.read()
+
+    def lines(self):
+        """RobStride traffic only: 29-bit IDs (no marker, no other node's standard frames)."""
+        return [l for l in self.text().splitlines() if re.search(r" [0-9A-F]{8}#", l)]
+
+    def mark(self):
+        """A position in the capture: frames(since=mark) is what came after."""
+        return len(self.lines())
+
+    def frames(self, since=0):
+        lines = self.lines()[since:]
+        if not lines:
+            return []
+        decoded = subprocess.run([CTL, "decode", "--json"], input="\n".join(lines) + "\n",
+                                 capture_output=True, text=True)
+        objects = [json.loads(l) for l in decoded.stdout.splitlines() if l.strip()]
+        assert len(objects) == len(lines), "decode gave %d objects for %d lines" % (
+            len(objects), len(lines))
+        out = []
+        for index, (line, obj) in enumerate(zip(lines, objects), start=since):
+            stamp = re.match(r"\((\d+\.\d+)\)", line)
+            if stamp and obj.get("type") is not None:
+                frame = Frame(obj)
+                frame["t"] = float(stamp.group(1))
+                frame["line"] = index  # compares with mark()
+                out.append(frame)
+        return out
+
+    def save(self, path):
+        with open(path, "w") as f:
+            f.write("\n".join(self.lines()) + "\n")
+        return path
+
+    def stop(self):
+        self.process.kill()
+
+
+def from_daemon(f):
+    return f["type"] in FROM_DAEMON and f.get("name") != "feedback"
+
+
+def is_status(f):
+    return f["type"] in (2, 24) and "mode" in f
+
+
+def is_reaction(f):
+    """A damping (type 1, kp = 0) or stop (type 4) frame from the daemon."""
+    return from_daemon(f) and (f["type"] == 4 or (f["type"] == 1 and f.get("kp") == 0))
+
+
+def daemon_cycles_between(frames, t_from, t_to):
+    """How many loop cycles the daemon ran between two capture times, counted from its own
+    frames (type-1 commands to motor 1, one per cycle): a host stall stalls this count too, so a
+    bound on it is never a bound on wall time."""
+    return sum(1 for f in frames if f["type"] == 1 and f.get("motor") == 1 and
+               from_daemon(f) and t_from <= f["t"] < t_to)
+
+
+def limit_check(config, bus, radius=0.7):
+    """The C++ check of every commanded pose in the capture; returns how many it checked."""
+    capture = bus.save(bus.workdir.file("limit-check.log"))  # kept with the logs
+    result = subprocess.run([LIMIT_CHECK, config.path, capture, str(radius)],
+                            capture_output=True, text=True)
+    assert result.returncode == 0, "a commanded pose on the bus is outside the limit: %s%s" % (
+        result.stdout, result.stderr)
+    return int(result.stdout.split()[0])
+
+
+def ctl(*args, check=False, timeout=120):
+    """bytewristctl ARGS...; returns the CompletedProcess (text)."""
+    result = subprocess.run([CTL] + [str(a) for a in args], capture_output=True, text=True,
+                            timeout=timeout)
+    if check:
+        assert result.returncode == 0, "bytewristctl %s exited %d: %s" % (
+            " ".join(map(str, args)), result.returncode, result.stderr)
+    return result

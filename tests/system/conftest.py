@@ -1,0 +1,112 @@
+"""Fixtures of the system suite (tests/system/bytewrist_kit.py does the work). Each scenario gets its
+own workdir; everything it starts is stopped by PID when it ends; when it fails, the report shows
+the daemon's and the emulator's logs and the tail of the bus capture."""
+
+import os
+
+import pytest
+
+import bytewrist_kit as kit
+
+_ARTIFACTS = pytest.StashKey()
+
+
+def _logs_of(item):
+    return item.stash.setdefault(_ARTIFACTS, [])
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    outcome = yield
+    report = outcome.get_result()
+    if report.failed:
+        for title, path in _logs_of(item):
+            report.sections.append((title, kit.tail(path, 40)))
+
+
+def _register(request, title, path):
+    _logs_of(request.node).append((title, path))
+
+
+@pytest.fixture
+def workdir(tmp_path):
+    work = kit.Workdir(str(tmp_path))
+    yield work
+    import shutil
+    shutil.rmtree(work.fast, ignore_errors=True)
+
+
+@pytest.fixture
+def config(workdir):
+    """config(**overrides): the guest-safe test config with nested overrides, as a file."""
+    made = {}
+
+    def make(name="wrist.yaml", **overrides):
+        made[name] = kit.Config(workdir, name=name, **overrides)
+        return made[name]
+    return make
+
+
+@pytest.fixture
+def emulator(request, workdir):
+    """emulator(config, inject=[...], args=[...]): bytewrist-emu with run-time injection."""
+    started = []
+
+    def start(config, inject=(), args=(), name="emu"):
+        emu = kit.Emulator(workdir, config, inject=inject, args=args, name=name)
+        started.append(emu)
+        _register(request, "emulator log (%s)" % name, emu.log)
+        return emu
+    yield start
+    for emu in started:
+        emu.kill()
+
+
+@pytest.fixture
+def daemon(request, workdir):
+    """daemon(config): bytewristd, not waited for (daemon(...).client() waits for its socket)."""
+    started = []
+
+    def start(config, args=(), name="daemon"):
+        d = kit.Daemon(workdir, config, args=args, name=name)
+        started.append(d)
+        _register(request, "daemon log (%s)" % name, d.log)
+        return d
+    yield start
+    for d in started:
+        d.kill()
+
+
+@pytest.fixture
+def bus(request, workdir):
+    """The candump capture of this scenario, started before anything else talks on the bus."""
+    capture = kit.Bus(workdir)
+    _register(request, "bus capture (tail)", capture.path)
+    yield capture
+    capture.stop()
+
+
+@pytest.fixture
+def wrist(request, workdir, bus, emulator, daemon):
+    """wrist(config, inject=..., emu_args=..., enable=True): emulator, daemon ready (and enabled);
+    returns a kit.Wrist (its .client is the shipped Python client) with .emulator and .daemon."""
+    made = []
+
+    def start(config, inject=(), emu_args=(), enable=True):
+        emu = emulator(config, inject=inject, args=emu_args)
+        d = daemon(config)
+        w = kit.Wrist(d)
+        made.append(w)
+        w.emulator, w.config = emu, config
+        w.wait_state("ready", timeout=40)
+        if enable:
+            w.enable()
+        return w
+    yield start
+    for w in made:
+        w.close()
+
+
+def pytest_report_header(config):
+    return "bytewrist system kit: BUILD=%s, interface %s, %s CPU(s)" % (
+        kit.BUILD, kit.IFACE, os.cpu_count())

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# tests/bus_limit_check (the vcan tests' check of the bus traffic against the workspace limit):
+# tests/bus_limit_check (the system tests' check of the bus traffic against the workspace limit):
 # a capture of operation-control frames along a path inside the limit passes and prints how many
-# commanded poses it checked (one per cycle: the frames of a cycle go back to back, cycles 2 ms
-# apart at the shipped 500 Hz); a path that crosses the limit fails naming the frame; a capture
-# without operation-control frames fails (the check cannot pass on nothing).
+# commanded poses it checked (one after every frame once each motor has a command); a path that
+# crosses the limit fails naming the frame; an outside pose that lasts only between two frames of
+# one cycle (the cycle ends inside) fails too; a capture without operation-control frames fails
+# (the check cannot pass on nothing).
 set -euo pipefail
 ctl="${BUILD:?}/tools/bytewristctl"
 check="${BUILD:?}/tests/bus_limit_check"
@@ -42,7 +43,8 @@ for i in range(n + 1):
 # shellcheck disable=SC2046  # one word per number
 capture $(path 0 0.66 12) >"$tmp/inside.log"
 out=$("$check" "$config" "$tmp/inside.log" 0.7) || fail "poses inside the limit were refused: $out"
-[ "$out" = 13 ] || fail "expected 13 commanded poses (cycles) checked, got '$out'"
+# 13 poses of 3 frames; the first two frames leave motors without a command yet.
+[ "$out" = 37 ] || fail "expected 37 commanded poses (frames) checked, got '$out'"
 
 # shellcheck disable=SC2046
 capture $(path 0.6 0.76 8) >"$tmp/outside.log"
@@ -53,10 +55,20 @@ set -e
 [ "$rc" -eq 1 ] || fail "a pose beyond the limit passed (exit $rc): $out"
 grep -q "outside the limit" <<<"$out" || fail "no reason given: $out"
 
+# One cycle commands an outside pose and, in the same burst, the inside pose again: a check after
+# each cycle only would see the inside pose.
+capture 0.3 0.2 0.1 0.6 0.5 0.0 0.3 0.2 0.1 | sed 's/^(1700000000\.00[0-9]*)/(1700000000.002000)/' \
+  >"$tmp/between.log"
+set +e
+out=$("$check" "$config" "$tmp/between.log" 0.7)
+rc=$?
+set -e
+[ "$rc" -eq 1 ] || fail "an outside pose between two frames of a cycle passed (exit $rc): $out"
+
 echo "(1700000000.000000) vcan0 0200FD01#8000800080000000" >"$tmp/none.log"
 set +e
 "$check" "$config" "$tmp/none.log" 0.7 >/dev/null
 rc=$?
 set -e
 [ "$rc" -eq 1 ] || fail "a capture without operation-control frames passed (exit $rc)"
-echo "bus_limit_check: inside passes, outside and empty fail"
+echo "bus_limit_check: inside passes; outside, outside between two frames, and empty fail"

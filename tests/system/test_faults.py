@@ -1,0 +1,295 @@
+"""Faults while the wrist moves: the latched cases (the daemon names the fault, damps and stops
+every motor, refuses enable until the cause is gone and clear-fault is accepted, then runs again)
+and the tolerated ones (it stays enabled, keeps cycling and tracking). Reaction times are counted
+in the daemon's own cycles on the bus (its type-1 frames), so a host stall never makes them fail."""
+
+import csv
+import os
+import re
+import subprocess
+import time
+
+import pytest
+
+import bytewrist_client as bw
+import bytewrist_kit as kit
+
+FEEDBACK_CYCLES = 50  # timeouts.feedback 1 s at 50 Hz (kit.GUEST_TIMINGS)
+
+
+class Latched:
+    def __init__(self, injection, motor, reason, names=None, cause_stays=False, silent=False,
+                 detected_by=None, clear=None):
+        self.injection = injection
+        self.motor = motor
+        self.reason = reason  # the latched reason starts with this
+        self.names = names  # drive fault names, one of which the reason must carry
+        self.cause_stays = cause_stays  # clear-fault is refused until the emulator clears it
+        self.silent = silent  # the motor cannot answer: it cannot confirm its stop
+        self.detected_by = detected_by  # bound, in the daemon's cycles from the injection
+        self.clear = clear or "clear %d" % motor
+
+
+LATCHED = {
+    "encoder": Latched("fault 1 encoder", 1, "motor_fault_bits: motor 1 (id 1)",
+                       names=("magnetic_encoder", "position_initialization")),
+    "over_current": Latched("fault 2 over_current", 2, "motor_fault_bits: motor 2 (id 2)",
+                            names=("over_current",)),
+    "over_temperature": Latched("fault 1 over_temperature", 1, "motor_fault_bits: motor 1 (id 1)",
+                                names=("over_temperature",)),
+    "under_voltage": Latched("fault 3 under_voltage", 3, "motor_fault_bits: motor 3 (id 3)",
+                             names=("under_voltage",), cause_stays=True),
+    # Stopped while still silent: the daemon cannot confirm that motor's stop and says so.
+    "silent, unplugged": Latched("silent 2", 2, "motor_silent", silent=True, cause_stays=True,
+                                 detected_by=FEEDBACK_CYCLES + 25),
+    # Answers again: clear-fault refused while silent, accepted after; runs again.
+    "silent, back": Latched("silent 3", 3, "motor_silent", cause_stays=True,
+                            detected_by=FEEDBACK_CYCLES + 25),
+    "drop 70%": Latched("drop 2 0.7", 2, "replies_missing: motor 2", detected_by=150),
+    "late 300ms": Latched("late 1 300ms", 1, "replies_missing: motor 1", detected_by=150),
+    "jitter 400ms": Latched("jitter 3 400ms", 3, "", detected_by=150),
+}
+
+
+def reaction_on_bus(frames, t0):
+    """The daemon's first damping or stop frame after t0, and per motor its first stop frame and
+    the first reset status after it."""
+    after = [f for f in frames if f["t"] >= t0]
+    react = next((f for f in after if kit.is_reaction(f)), None)
+    stops, resets = {}, {}
+    for m in (1, 2, 3):
+        stops[m] = next((f for f in after if f["type"] == 4 and f["motor"] == m and
+                         kit.from_daemon(f)), None)
+        if stops[m]:
+            resets[m] = next((f for f in after if kit.is_status(f) and f["motor"] == m and
+                              f["t"] >= stops[m]["t"] and f["mode"] == "reset"), None)
+    return react, stops, resets
+
+
+@pytest.mark.parametrize("case", LATCHED.values(), ids=LATCHED.keys())
+def test_a_fault_while_moving_latches_stops_every_motor_and_clears_only_without_its_cause(
+        case, config, bus, wrist):
+    c = config()
+    w = wrist(c)
+    w.move_to(0.2, -0.1, 0.3)
+    w.client.set(-0.1, 0.25, -0.2)  # moving again when the fault comes
+    w.emulator.inject(case.injection)
+    s = w.wait_state("fault", timeout=60)
+    assert s["fault"].startswith(case.reason) and ("motor %d" % case.motor) in s["fault"], s["fault"]
+    if case.names:
+        assert any(n in s["fault"] for n in case.names), s["fault"]
+    reporting = 2 if case.silent or case.injection.startswith("silent") else 3
+    w.wait_status(lambda s: w.stopped_motors(s) >= reporting, "%d motors in reset" % reporting)
+
+    t0 = w.emulator.injection_time(case.injection)
+
+    def reaction_captured():  # candump runs below the drives and the loop: it may lag
+        frames = bus.frames()
+        react, stops, resets = reaction_on_bus(frames, t0)
+        return react and all(stops.values()) and sum(1 for f in resets.values() if f) >= \
+            reporting and (frames, react, stops, resets)
+    frames, react, stops, resets = kit.wait_until(
+        reaction_captured, "a damping or stop frame, stop frames to every motor and %d reset "
+        "statuses on the bus" % reporting)
+    if case.detected_by is not None:
+        cycles = kit.daemon_cycles_between(frames, t0, react["t"])
+        assert cycles <= case.detected_by, "noticed after %d cycles" % cycles
+    else:  # a drive fault: the reaction follows its first sign on the bus within a few cycles
+        sign = next(f for f in frames if f["t"] >= t0 and
+                    (f["type"] == 21 or (kit.is_status(f) and f.get("faults"))))
+        assert sign["t"] <= react["t"], "reacted before the fault was on the bus"
+        assert kit.daemon_cycles_between(frames, sign["t"], react["t"]) <= 10
+
+    # The flight recorder was written when the fault latched.
+    kit.wait_until(lambda: os.path.getsize(c.recorder) > 0 if os.path.exists(
+        c.recorder) else False, "the flight recorder")
+    rows = list(csv.reader(open(c.recorder)))
+    assert "rpy_cmd_roll" in rows[0] and len(rows) > 10, rows[:2]
+    # Latched: enable refused, still in fault.
+    with pytest.raises(bw.RequestRefused):
+        w.client.enable()
+    assert w.status()["state"] == "fault"
+
+    if case.cause_stays:
+        with pytest.raises(bw.RequestRefused) as refused:
+            w.client.clear_fault()
+        assert "still present" in refused.value.error
+        assert w.status()["state"] == "fault"
+        refusal = kit.ctl("clear-fault", "--socket", c.socket)
+        assert refusal.returncode == 4 and "still present" in refusal.stderr
+    if case.silent:
+        kit.limit_check(c, bus)
+        w.close()
+        assert w.daemon.stop() != 0, "bytewristd claimed a clean stop with a silent motor"
+        assert "no reset status confirmed the stop of" in w.daemon.log_text()
+        return
+    w.emulator.inject(case.clear)
+
+    def cleared():
+        try:
+            return w.client.clear_fault()
+        except bw.RequestRefused:
+            return None
+    kit.wait_until(cleared, "clear-fault to be accepted")
+    w.wait_state("ready")
+    w.enable()
+    w.move_to(0.1, 0.1, 0.0)
+    kit.limit_check(c, bus)
+    w.close()
+    assert w.daemon.stop() == 0
+
+
+TOLERATED = {
+    "drop 5% all": ("drop all 0.05", True),
+    "late 5ms": ("late 1 5ms", False),
+    "jitter 10ms all": ("jitter all 10ms", False),
+}
+
+
+def loop_counts(s):
+    return s["loop"]["cycles"], s["loop"]["overruns"]
+
+
+def assert_kept_cycling(before, after, what):
+    """The loop went on cycling. Its overruns are printed, not bounded: on the shared host an
+    overrun is a stall of the host as often as of the daemon."""
+    ran, late = after[0] - before[0], after[1] - before[1]
+    assert ran > 0, "the loop did not cycle during %s" % what
+    print("%s: the loop ran %d cycles, %d overruns" % (what, ran, late))
+
+
+@pytest.mark.parametrize("injection, misses_counted", TOLERATED.values(), ids=TOLERATED.keys())
+def test_a_tolerable_fault_keeps_the_wrist_enabled_and_tracking(injection, misses_counted,
+                                                                 config, bus, wrist):
+    c = config()
+    w = wrist(c)
+    w.move_to(0.2, 0.1, 0.0)
+    s = w.status()
+    misses, before = s["bus"]["reply_misses"], loop_counts(s)
+    w.emulator.inject(injection)
+    for pose in ((0.3, 0.2, 0.5), (-0.3, 0.3, -0.5), (0.1, -0.4, 1.0), (0.0, 0.0, 0.0)):
+        w.move_to(*pose)
+        assert w.status()["state"] == "enabled"
+    end = time.monotonic() + 4
+    while time.monotonic() < end:
+        s = w.status()
+        assert s["state"] == "enabled", s["fault"]
+        time.sleep(0.05)
+    assert_kept_cycling(before, loop_counts(s), injection)
+    if misses_counted:
+        assert s["bus"]["reply_misses"] > misses, "no reply miss counted"
+    kit.limit_check(c, bus)
+    w.close()
+    assert w.daemon.stop() == 0
+
+
+def test_a_flood_from_another_node_is_tolerated(config, bus, wrist):
+    c = config()
+    w = wrist(c)
+    w.move_to(0.0, 0.0, 0.0)
+    before = loop_counts(w.status())
+    # Standard frames back to back for as long as the wrist moves and a few seconds more.
+    flood = subprocess.Popen(["cangen", kit.IFACE, "-g", "0", "-i", "-L", "8"],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        w.move_to(0.3, -0.3, 0.6)
+        end = time.monotonic() + 3
+        while time.monotonic() < end:
+            assert w.status()["state"] == "enabled"
+            time.sleep(0.1)
+        assert flood.poll() is None, "cangen stopped flooding"
+    finally:
+        flood.terminate()
+        flood.wait()
+    s = w.status()
+    assert s["state"] == "enabled", s["fault"]
+    assert_kept_cycling(before, loop_counts(s), "the flood")
+    standard = [l for l in bus.text().splitlines() if re.search(r" [0-7][0-9A-F]{2}#", l)]
+    assert len(standard) > 1000, "the flood did not reach the bus"
+    kit.limit_check(c, bus)
+    w.close()
+    assert w.daemon.stop() == 0
+
+
+def test_the_bus_going_down_latches_interface_lost_and_recovers_once_it_is_back(
+        config, bus, wrist):
+    c = config()
+    w = wrist(c)
+    w.move_to(0.2, 0.1, 0.0)
+    w.client.set(-0.2, 0.3, 0.5)
+    try:
+        subprocess.run(["ip", "link", "set", "dev", kit.IFACE, "down"], check=True)
+        with open("/proc/uptime") as f:
+            down_done = float(f.read().split()[0])  # CLOCK_MONOTONIC-like: the recorder's clock
+        s = w.wait_state("fault")
+        assert s["fault"].startswith("interface_lost"), s["fault"]
+        kit.wait_until(lambda: os.path.exists(c.recorder) and
+                       os.path.getsize(c.recorder) > 0, "the flight recorder")
+        rows = list(csv.DictReader(open(c.recorder)))
+        after = [r for r in rows if float(r["t_s"]) >= down_done]
+        # The recorder freezes in the cycle that latches: its rows after the link went down are
+        # the daemon's cycles before the latch.
+        assert len(after) + 1 <= 10, "interface_lost latched %d cycles after the link was down" % (
+            len(after) + 1)
+        with pytest.raises(bw.RequestRefused):
+            w.client.clear_fault()
+        mark = bus.mark()
+        time.sleep(1.5)  # three canTimeouts without a frame: the drives drop to reset
+    finally:
+        subprocess.run(["ip", "link", "set", "dev", kit.IFACE, "up"], check=True)
+    assert w.status()["state"] == "fault", "the fault cleared itself when the bus came back"
+
+    def first_statuses_say_reset():
+        first = {}
+        for f in bus.frames(mark):
+            if f["type"] == 2 and f["motor"] not in first:
+                first[f["motor"]] = f["mode"]
+        return sorted(first) == [1, 2, 3] and set(first.values()) == {"reset"}
+
+    def cleared():
+        try:
+            return w.client.clear_fault()
+        except bw.RequestRefused:
+            return None
+    kit.wait_until(cleared, "clear-fault to be accepted once the bus is back")
+    kit.wait_until(first_statuses_say_reset, "every motor's first status after the bus is back "
+                   "to say reset")
+    w.wait_state("ready")
+    w.enable()
+    w.move_to(0.1, -0.2, 0.3)
+    kit.limit_check(c, bus)
+    w.close()
+    assert w.daemon.stop() == 0
+
+
+def test_over_temperature_building_up_under_load_latches_and_stops(config, bus, wrist):
+    c = config()
+    # Hot drives (ambient 118 degC, strong friction, copper losses scaled up): heat builds within
+    # the test until a drive crosses its 135 degC threshold on its own; nothing is injected.
+    w = wrist(c, emu_args=["--ambient", "118", "--coulomb", "0.1", "--heating", "150"])
+    start = max(m["temperature"] for m in w.status()["motors"])
+    peak = start
+    poses = ((0.4, 0.2, 0.8), (-0.3, -0.4, -0.8))
+    for i in range(240):
+        s = w.status()
+        peak = max([peak] + [m["temperature"] for m in s["motors"]])
+        if s["state"] != "enabled":
+            break
+        if i % 5 == 0:
+            w.client.set(*poses[(i // 5) % 2])
+        time.sleep(0.1)
+    s = w.wait_state("fault")
+    assert "over_temperature" in s["fault"], s["fault"]
+    assert peak - start >= 5, "the temperature did not build up in status (%s -> %s)" % (
+        start, peak)
+    w.wait_status(lambda s: w.stopped_motors(s) == 3, "every motor in reset")
+    frames = bus.frames()
+    sign = next((f for f in frames if f["type"] == 21 or (f["type"] == 2 and f.get("faults"))),
+                None)
+    assert sign is not None, "no over-temperature fault frame on the bus"
+    react = next((f for f in frames if f["t"] >= sign["t"] and kit.is_reaction(f)), None)
+    assert react is not None, "no damping or stop frame after the fault"
+    assert kit.daemon_cycles_between(frames, sign["t"], react["t"]) <= 10
+    kit.limit_check(c, bus)
+    w.close()
+    assert w.daemon.stop() == 0

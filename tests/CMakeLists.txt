@@ -36,30 +36,36 @@ foreach(script IN LISTS cli_tests)
     ENVIRONMENT "BUILD=${PROJECT_BINARY_DIR};SRC=${PROJECT_SOURCE_DIR}")
 endforeach()
 
-# Tests that need a real vcan bus: each script runs inside tools/vcan-run (natively where the kernel
-# has CAN, else in user-mode Linux). They run for real in CI.
-# tests/vcan/quarantine.txt names the scripts that do not yet pass reliably, each with its reason;
-# they stay registered but DISABLED, so every ctest run lists them as not run (never a silent skip).
-file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/vcan/quarantine.txt quarantine REGEX "^[a-z0-9_]+")
-list(TRANSFORM quarantine REPLACE " .*" "")
-file(GLOB vcan_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vcan/*.sh)
-foreach(script IN LISTS vcan_tests)
-  get_filename_component(name ${script} NAME_WE)
-  add_test(NAME vcan.${name}
-           COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan-run -- bash ${script})
-  # One bus, one test at a time (natively they would share vcan0); other tests run beside them.
-  # A plain system PATH: a version-manager shim for python3 costs seconds per call in user-mode Linux.
-  set_tests_properties(vcan.${name} PROPERTIES LABELS "vcan" TIMEOUT 300 RESOURCE_LOCK vcan_bus
-    ENVIRONMENT "BUILD=${PROJECT_BINARY_DIR};SRC=${PROJECT_SOURCE_DIR};PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin")
-  if(name IN_LIST quarantine)
-    set_tests_properties(vcan.${name} PROPERTIES DISABLED TRUE)
-  endif()
+# The system tests: real processes on a real vcan bus (tests/system, pytest), inside tools/vcan-run
+# (natively where the kernel has CAN, else in user-mode Linux). One ctest entry per test module, so
+# the guest boots once per module; pytest -v names each test in the output. They run for real in CI.
+# One bus, one entry at a time (natively they would share vcan0); other tests run beside them.
+# Debian's interpreter and a plain system PATH: a version-manager shim for python3 costs seconds
+# per call in user-mode Linux, and only Debian's python3 has python3-pytest and python3-yaml.
+set(system_env "BUILD=${PROJECT_BINARY_DIR};SRC=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
+  "PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin")
+file(GLOB system_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/system/test_*.py)
+foreach(module IN LISTS system_tests)
+  get_filename_component(name ${module} NAME_WE)
+  string(REGEX REPLACE "^test_" "" name ${name})
+  add_test(NAME system.${name}
+           COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan-run -- /usr/bin/python3 -m pytest -v
+                   -p no:cacheprovider --rootdir=${CMAKE_CURRENT_SOURCE_DIR}/system
+                   --basetemp=${PROJECT_BINARY_DIR}/system-tests/${name} ${module})
+  set_tests_properties(system.${name} PROPERTIES LABELS "vcan;system" TIMEOUT 900
+    RESOURCE_LOCK vcan_bus ENVIRONMENT "${system_env}")
 endforeach()
+# The soak (bench/soak, the kit's fixtures): 60 s streaming the circle at the guest-safe 50 Hz;
+# overruns, RSS and file descriptors must not grow against the run's own early samples.
+add_test(NAME system.soak COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan-run -- ${PROJECT_SOURCE_DIR}/bench/soak
+         60 --rate 50 --rt-priority 0 --build ${PROJECT_BINARY_DIR})
+set_tests_properties(system.soak PROPERTIES LABELS "vcan;system" TIMEOUT 300 RESOURCE_LOCK vcan_bus
+  ENVIRONMENT "${system_env}")
 
-# A probe of the SocketCAN transport for the vcan tests (it prints what the bus reports).
+# A probe of the SocketCAN transport for the system tests (it prints what the bus reports).
 add_executable(can_probe system/can_probe.cpp)
 target_link_libraries(can_probe PRIVATE bytewrist_can)
-# The vcan tests' check of the bus traffic against the workspace limit (decodes a candump capture).
+# The system tests' check of the bus traffic against the workspace limit (decodes a candump capture).
 add_executable(bus_limit_check system/bus_limit_check.cpp)
 target_link_libraries(bus_limit_check PRIVATE bytewrist_config bytewrist_control bytewrist_kinematics
   bytewrist_robstride)

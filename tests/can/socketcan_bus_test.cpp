@@ -1,5 +1,5 @@
 // What SocketCanBus does without a CAN bus: typed open errors and the RobStride filters. The rest
-// of it runs on a real vcan bus (tests/vcan/transport_*.sh).
+// of it runs on a real vcan bus (tests/system/test_emulator.py, through can_probe).
 #include <gtest/gtest.h>
 
 #include "bytewrist/can/socketcan_bus.hpp"

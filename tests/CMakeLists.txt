@@ -51,7 +51,7 @@ foreach(module IN LISTS system_tests)
   add_test(NAME system.${name}
            COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan-run -- /usr/bin/python3 -m pytest -v
                    -p no:cacheprovider --rootdir=${CMAKE_CURRENT_SOURCE_DIR}/system
-                   --basetemp=${PROJECT_BINARY_DIR}/system-tests/${name} ${module})
+                   --basetemp=${PROJECT_BINARY_DIR}/system-test-${name} ${module})
   set_tests_properties(system.${name} PROPERTIES LABELS "vcan;system" TIMEOUT 900
     RESOURCE_LOCK vcan_bus ENVIRONMENT "${system_env}")
 endforeach()

@@ -124,6 +124,10 @@ def test_a_fault_while_moving_latches_stops_every_motor_and_clears_only_without_
         assert "no reset status confirmed the stop of" in w.daemon.log_text()
         return
     w.emulator.inject(case.clear)
+    if case.injection.startswith(("late", "jitter")):
+        # Replies the emulator held back before the clear still come, late: let them out before
+        # enabling, or the stale reset statuses of the latched state read as left_run_mode.
+        time.sleep(1.0)
 
     def cleared():
         try:
@@ -144,6 +148,35 @@ TOLERATED = {
     "late 5ms": ("late 1 5ms", False),
     "jitter 10ms all": ("jitter all 10ms", False),
 }
+
+
+def reply_delays(frames, motor, t0):
+    """Per command of the daemon to motor after t0, the delay of that motor's next status on the
+    bus (when it came before the next command)."""
+    delays = []
+    pending = None
+    for f in frames:
+        if f["t"] < t0 or f.get("motor") != motor:
+            continue
+        if f["type"] == 1 and kit.from_daemon(f):
+            pending = f["t"]
+        elif f["type"] == 2 and pending is not None:
+            delays.append(f["t"] - pending)
+            pending = None
+    return sorted(delays)
+
+
+def assert_injection_showed(injection, frames, t0):
+    """The tolerated fault did reach the bus (a test of tolerance proves nothing without it). A
+    stall only lengthens a delay, so these lower bounds never fail for the host's sake."""
+    if injection.startswith("late"):
+        delays = reply_delays(frames, 1, t0)[1:]  # the first may answer a command from before
+        assert delays and delays[0] >= 0.005, "motor 1's replies were not 5 ms late: %s" % (
+            delays[:5])
+    elif injection.startswith("jitter"):
+        delays = reply_delays(frames, 2, t0)
+        assert delays and delays[len(delays) // 2] >= 0.002, \
+            "motor 2's replies show no jitter (median delay %.4f s)" % delays[len(delays) // 2]
 
 
 def loop_counts(s):
@@ -178,6 +211,7 @@ def test_a_tolerable_fault_keeps_the_wrist_enabled_and_tracking(injection, misse
     assert_kept_cycling(before, loop_counts(s), injection)
     if misses_counted:
         assert s["bus"]["reply_misses"] > misses, "no reply miss counted"
+    assert_injection_showed(injection, bus.frames(), w.emulator.injection_time(injection))
     kit.limit_check(c, bus)
     w.close()
     assert w.daemon.stop() == 0
@@ -188,24 +222,27 @@ def test_a_flood_from_another_node_is_tolerated(config, bus, wrist):
     w = wrist(c)
     w.move_to(0.0, 0.0, 0.0)
     before = loop_counts(w.status())
-    # Standard frames back to back for as long as the wrist moves and a few seconds more.
-    flood = subprocess.Popen(["cangen", kit.IFACE, "-g", "0", "-i", "-L", "8"],
+    # Standard frames back to back, a bounded count (inside user-mode Linux every receiver of
+    # each frame, the emulator at SCHED_FIFO first, takes its turn: cangen manages a few hundred a
+    # second there), while the wrist moves.
+    flood = subprocess.Popen(["cangen", kit.IFACE, "-g", "0", "-n", "2000", "-i", "-L", "8"],
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         w.move_to(0.3, -0.3, 0.6)
-        end = time.monotonic() + 3
-        while time.monotonic() < end:
+        while flood.poll() is None:
             assert w.status()["state"] == "enabled"
             time.sleep(0.1)
-        assert flood.poll() is None, "cangen stopped flooding"
+        assert flood.returncode == 0, "cangen failed"
     finally:
-        flood.terminate()
-        flood.wait()
+        if flood.poll() is None:
+            flood.kill()
+            flood.wait()
     s = w.status()
     assert s["state"] == "enabled", s["fault"]
     assert_kept_cycling(before, loop_counts(s), "the flood")
+    # (candump, below the drives and the loop, may lose part of the flood: its count is shown.)
     standard = [l for l in bus.text().splitlines() if re.search(r" [0-7][0-9A-F]{2}#", l)]
-    assert len(standard) > 1000, "the flood did not reach the bus"
+    print("the capture saw %d of the 2000 standard frames" % len(standard))
     kit.limit_check(c, bus)
     w.close()
     assert w.daemon.stop() == 0

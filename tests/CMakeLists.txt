@@ -55,8 +55,10 @@ foreach(module IN LISTS system_tests)
   set_tests_properties(system.${name} PROPERTIES LABELS "vcan;system" TIMEOUT 900
     RESOURCE_LOCK vcan_bus ENVIRONMENT "${system_env}")
 endforeach()
-# The soak (bench/soak, the kit's fixtures): 60 s streaming the circle at the guest-safe 50 Hz;
-# overruns, RSS and file descriptors must not grow against the run's own early samples.
+# The soak: bench/soak for 60 s at 50 Hz with normal scheduling (no SCHED_FIFO, no memory locking),
+# streaming the circle; its bus part (bench/soak_run.py) starts the drives and the daemon with the
+# system kit. Overruns, RSS and file descriptors must not grow against the run's own early samples.
+# bench/soak calls tools/vcan-run itself: in this entry's guest vcan0 is up, so that runs natively.
 add_test(NAME system.soak COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan-run -- ${PROJECT_SOURCE_DIR}/bench/soak
          60 --rate 50 --rt-priority 0 --build ${PROJECT_BINARY_DIR})
 set_tests_properties(system.soak PROPERTIES LABELS "vcan;system" TIMEOUT 300 RESOURCE_LOCK vcan_bus

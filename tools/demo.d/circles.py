@@ -1,0 +1,153 @@
+"""The part of tools/demo.d/run that drives the bus: the system kit's emulated drives and daemon
+(tests/system/bytewrist_kit.py: the same start as the system tests) with the shipped config, then
+the paper's circle (radius 0.68 rad) at periods 4, 2 and 1 s recorded by `bytewristctl circle`.
+
+  circles.py OUT   recordings OUT/circle-<T>s.csv; logs OUT/emu.log, OUT/daemon.log, OUT/ctl.log;
+                   the config used OUT/demo.yaml, its changes from the shipped one OUT/config-changes.txt
+DEMO_HOST_KERNEL: the host's kernel release; a different one here means user-mode Linux.
+"""
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
+    os.path.abspath(__file__)))), "tests", "system"))
+import bytewrist_kit as kit  # noqa: E402
+
+# (period s, cycles): about 8 s of circling each, the first period of which the report leaves out.
+RUNS = ((4, 3), (2, 4), (1, 8))
+# Inside user-mode Linux timing is functional, not representative (docs/PERFORMANCE.md, "Loop
+# timing and the daemon on vcan inside user-mode Linux"): a SCHED_FIFO loop on the guest's one
+# virtual CPU starves the emulator and the clients, so there the demo asks for normal scheduling,
+# no memory locking and timeouts sized for a slow guest, as the system tests do.
+SLOW_GUEST = {"loop": {"rate_hz": 50, "rt_priority": 0, "lock_memory": False},
+              "timeouts": {"feedback": 1.0, "motor_can_timeout": 1.0, "startup": 2.0}}
+
+
+class DemoFailed(Exception):
+    pass
+
+
+def say(text):
+    print("demo: " + text, file=sys.stderr, flush=True)
+
+
+def flattened(overrides, prefix=""):
+    """'section.key: value' for every leaf of nested overrides, as the report lists them."""
+    for key, value in overrides.items():
+        if isinstance(value, dict):
+            yield from flattened(value, prefix + key + ".")
+        else:
+            yield "%s%s: %s" % (prefix, key, str(value).lower() if isinstance(value, bool) else value)
+
+
+def demo_config(work, out, run):
+    overrides = {"recorder": {"path": os.path.join(out, "flight-recorder.csv")},
+                 "ipc": {"socket": os.path.join(run, "bytewrist.sock")}}
+    changes = list(flattened(overrides))
+    host_kernel = os.environ.get("DEMO_HOST_KERNEL")
+    if host_kernel and os.uname().release != host_kernel:
+        overrides = kit.merged(overrides, SLOW_GUEST)
+        changes += list(flattened(SLOW_GUEST)) + ["(user-mode Linux: functional timing only)"]
+    config = kit.Config(work, name="demo.yaml", guest_timings=False, **overrides)
+    with open(os.path.join(out, "config-changes.txt"), "w") as f:
+        f.write("\n".join(changes) + "\n")
+    say("config: %s with %s" % (os.path.join(kit.SRC, "config", "bytewrist.yaml"), " ".join(changes)))
+    return config
+
+
+def wait_ready(wrist):
+    """Ready, or fault; a fault that latches in the first seconds of ready (before anything moved)
+    is shown and cleared once, as an operator would; clear-fault is refused while the cause
+    persists, so this cannot paper over a fault that is still there."""
+    state = lambda: wrist.wait_status(lambda s: s["state"] in ("ready", "fault"),
+                                      "ready (or a fault)", timeout=60)
+    status = state()
+    try:
+        status = wrist.wait_status(lambda s: s["state"] != "ready", "a fault in ready", timeout=3)
+    except AssertionError:
+        pass  # still ready
+    if status["state"] == "fault":
+        say("bytewristd latched a fault before the first enable: %s" % status["fault"])
+        say("clearing it once, as an operator would: bytewristctl clear-fault")
+        try:
+            wrist.client.clear_fault()
+        except kit.bytewrist_client.RequestRefused:
+            raise DemoFailed("clear-fault was refused: the cause is still present")
+        status = state()
+    if status["state"] != "ready":
+        raise DemoFailed("bytewristd did not become ready (state: '%s')" % status["state"])
+
+
+def stop(process, name):
+    status = process.stop(timeout=20)
+    if status != 0:
+        raise DemoFailed("%s (pid %d) did not stop cleanly on SIGTERM: status %d" % (
+            name, process.pid, status))
+
+
+def demo(work, out, ctl_log, run):
+    config = demo_config(work, out, run)
+    emulator = daemon = None
+    try:
+        emulator = kit.Emulator(work, config)
+        say("emulated motors up (pid %d)" % emulator.pid)
+        daemon = kit.Daemon(work, config)
+        wrist = kit.Wrist(daemon)
+        wait_ready(wrist)
+        say("bytewristd ready (pid %d)" % daemon.pid)
+        try:
+            wrist.client.enable()
+        except kit.bytewrist_client.RequestRefused:
+            raise DemoFailed("enable was refused")
+        for period, cycles in RUNS:
+            say("circle: radius 0.68 rad, period %d s, %d cycles" % (period, cycles))
+            circle = subprocess.run([kit.CTL, "circle", "--socket", config.socket, "--radius", "0.68",
+                                     "--period", str(period), "--cycles", str(cycles), "--record",
+                                     os.path.join(out, "circle-%ds.csv" % period)],
+                                    stdout=subprocess.DEVNULL, stderr=ctl_log)
+            if circle.returncode != 0:
+                raise DemoFailed("circle at period %d s failed" % period)
+        wrist.client.disable()
+        s = wrist.status()
+        say("after the run: state %s, fault %s, %d cycles, %d overruns, %d reply misses" % (
+            s["state"], s["fault"], s["loop"]["cycles"], s["loop"]["overruns"],
+            s["bus"]["reply_misses"]))
+        wrist.close()
+        stop(daemon, "bytewristd")
+        stop(emulator, "bytewrist-emu")
+        say("stopped cleanly")
+    finally:
+        for process in (daemon, emulator):
+            if process is not None:
+                process.kill()
+
+
+def main(out):
+    run = tempfile.mkdtemp(prefix="bytewrist-demo.")  # the socket
+    work = kit.Workdir(out)
+    try:
+        with open(os.path.join(out, "ctl.log"), "w") as ctl_log:
+            demo(work, out, ctl_log, run)
+        return 0
+    except (DemoFailed, AssertionError, kit.bytewrist_client.BytewristError) as e:
+        say(str(e))
+        for log in ("emu", "daemon", "ctl"):
+            path = os.path.join(out, log + ".log")
+            if os.path.exists(path) and os.path.getsize(path):
+                print("--- %s (last lines)\n%s" % (path, kit.tail(path, 20)), end="", file=sys.stderr)
+        return 1
+    finally:
+        shutil.rmtree(run, ignore_errors=True)
+        shutil.rmtree(work.fast, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))  # cleanup (finally) on SIGTERM too
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    sys.exit(main(sys.argv[1]))

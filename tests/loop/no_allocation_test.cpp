@@ -8,14 +8,22 @@
 
 #include "loop/loop_rig.hpp"
 
-// These replacements pair malloc with free by design; gcc, seeing them inlined into gtest's own
-// new/delete pairs, would flag them.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
 namespace {
 std::atomic<bool> counting{false};
 std::atomic<long> allocations{0};
 }  // namespace
+
+#if defined(__SANITIZE_ADDRESS__)
+// AddressSanitizer replaces operator new and delete itself and pairs what libstdc++ allocates
+// inside its shared library with its own delete: replacements here would mismatch those pairs (and
+// abort every test of this binary). The allocation count runs in the normal build.
+constexpr bool kCountingBuild = false;
+#else
+constexpr bool kCountingBuild = true;
+
+// These replacements pair malloc with free by design; gcc, seeing them inlined into gtest's own
+// new/delete pairs, would flag them.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 
 void* operator new(std::size_t size) {
   if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1);
@@ -37,6 +45,7 @@ void operator delete(void* p, std::size_t) noexcept {
 void operator delete[](void* p, std::size_t) noexcept {
   std::free(p);
 }
+#endif
 
 namespace bytewrist::loop {
 namespace {
@@ -59,6 +68,7 @@ long allocations_over(LoopRig& rig, int cycles) {
 }
 
 TEST(NoAllocation, CountsAnAllocationWhenThereIsOne) {
+  if (!kCountingBuild) GTEST_SKIP() << "operator new is AddressSanitizer\'s in this build";
   // The counter itself works: a deliberate allocation inside the window is seen.
   allocations = 0;
   counting = true;
@@ -69,12 +79,14 @@ TEST(NoAllocation, CountsAnAllocationWhenThereIsOne) {
 }
 
 TEST(NoAllocation, LoopCyclesAllocateNothingWhileReady) {
+  if (!kCountingBuild) GTEST_SKIP() << "operator new is AddressSanitizer\'s in this build";
   LoopRig rig({0.2, -0.1, 0.1});
   rig.run(10);
   EXPECT_EQ(allocations_over(rig, 500), 0);
 }
 
 TEST(NoAllocation, LoopCyclesAllocateNothingWhileEnabledAndTracking) {
+  if (!kCountingBuild) GTEST_SKIP() << "operator new is AddressSanitizer\'s in this build";
   LoopRig rig({0.2, -0.1, 0.1});
   rig.request(control::Request::enable);
   rig.run(10);
@@ -86,6 +98,7 @@ TEST(NoAllocation, LoopCyclesAllocateNothingWhileEnabledAndTracking) {
 }
 
 TEST(NoAllocation, LoopCyclesAllocateNothingThroughAFaultAndItsSafeState) {
+  if (!kCountingBuild) GTEST_SKIP() << "operator new is AddressSanitizer\'s in this build";
   LoopRig rig;
   rig.request(control::Request::enable);
   rig.run(10);

@@ -91,10 +91,7 @@ def main(out, seconds, rate, priority):
         return 0
     except (SoakFailed, AssertionError, kit.bytewrist_client.BytewristError) as e:
         print("soak: FAIL: %s" % e, file=sys.stderr)
-        for log in ("emu", "daemon", "circle"):
-            path = os.path.join(out, log + ".log")
-            if os.path.exists(path) and os.path.getsize(path):
-                print("--- %s (tail)\n%s" % (path, kit.tail(path, 15)), end="", file=sys.stderr)
+        kit.print_log_tails(out, ("emu", "daemon", "circle"), 15)
         return 1
     finally:
         shutil.rmtree(run, ignore_errors=True)

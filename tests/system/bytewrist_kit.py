@@ -83,6 +83,14 @@ def tail(path, lines=30):
         return "(%s not written)\n" % path
 
 
+def print_log_tails(folder, names, lines, out=sys.stderr):
+    """On a failed run: the tail of each non-empty NAME.log in folder."""
+    for name in names:
+        path = os.path.join(folder, name + ".log")
+        if os.path.exists(path) and os.path.getsize(path):
+            print("--- %s (tail)\n%s" % (path, tail(path, lines)), end="", file=out)
+
+
 class Workdir:
     """Where one scenario's files go: logs and configs on disk, the capture on tmpfs (inside
     user-mode Linux, writes to the host file system are slow enough to stall the guest)."""

@@ -47,34 +47,32 @@ def config(workdir):
     return make
 
 
+def _processes(request, workdir, program, what, default_name):
+    """A starter of program (kit.Emulator, kit.Daemon) whose logs a failure prints and whose
+    processes the scenario's end kills."""
+    started = []
+
+    def start(config, name=default_name, **options):
+        process = program(workdir, config, name=name, **options)
+        started.append(process)
+        _register(request, "%s log (%s)" % (what, name), process.log)
+        return process
+    yield start
+    for process in started:
+        process.kill()
+
+
 @pytest.fixture
 def emulator(request, workdir):
     """emulator(config, inject=[...], args=[...]): bytewrist-emu with run-time injection."""
-    started = []
-
-    def start(config, inject=(), args=(), name="emu"):
-        emu = kit.Emulator(workdir, config, inject=inject, args=args, name=name)
-        started.append(emu)
-        _register(request, "emulator log (%s)" % name, emu.log)
-        return emu
-    yield start
-    for emu in started:
-        emu.kill()
+    yield from _processes(request, workdir, kit.Emulator, "emulator", "emu")
 
 
 @pytest.fixture
 def daemon(request, workdir):
-    """daemon(config): bytewristd, not waited for (daemon(...).client() waits for its socket)."""
-    started = []
-
-    def start(config, args=(), name="daemon"):
-        d = kit.Daemon(workdir, config, args=args, name=name)
-        started.append(d)
-        _register(request, "daemon log (%s)" % name, d.log)
-        return d
-    yield start
-    for d in started:
-        d.kill()
+    """daemon(config, args=[...]): bytewristd, not waited for (daemon(...).client() waits for its
+    socket)."""
+    yield from _processes(request, workdir, kit.Daemon, "daemon", "daemon")
 
 
 @pytest.fixture

@@ -136,10 +136,7 @@ def main(out):
         return 0
     except (DemoFailed, AssertionError, kit.bytewrist_client.BytewristError) as e:
         say(str(e))
-        for log in ("emu", "daemon", "ctl"):
-            path = os.path.join(out, log + ".log")
-            if os.path.exists(path) and os.path.getsize(path):
-                print("--- %s (last lines)\n%s" % (path, kit.tail(path, 20)), end="", file=sys.stderr)
+        kit.print_log_tails(out, ("emu", "daemon", "ctl"), 20)
         return 1
     finally:
         shutil.rmtree(run, ignore_errors=True)

@@ -6,6 +6,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <ctime>
@@ -26,15 +27,30 @@ timespec to_timespec(MonotonicClock::duration d) {
   return timespec{static_cast<time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
 }
 
+can_frame to_raw(const CanFrame& frame) {
+  can_frame raw{};
+  raw.can_id =
+      frame.extended ? ((frame.id & CAN_EFF_MASK) | CAN_EFF_FLAG) : (frame.id & CAN_SFF_MASK);
+  raw.len = frame.len > CAN_MAX_DLEN ? CAN_MAX_DLEN : frame.len;
+  std::memcpy(raw.data, frame.data.data(), raw.len);
+  return raw;
+}
+
 }  // namespace
 
-FdCanBus::FdCanBus(int fd) : fd_(fd) {}
+FdCanBus::FdCanBus(int fd) : fd_(fd) {
+  for (std::size_t i = 0; i < kMaxBatch; ++i) {
+    batch_iov_[i] = iovec{&batch_frames_[i], sizeof(can_frame)};
+    batch_headers_[i].msg_hdr.msg_iov = &batch_iov_[i];
+    batch_headers_[i].msg_hdr.msg_iovlen = 1;
+  }
+}
 
-FdCanBus::FdCanBus(FdCanBus&& other) noexcept
-    : fd_(std::exchange(other.fd_, -1)),
-      state_(other.state_),
-      counters_(other.counters_),
-      last_errno_(other.last_errno_) {}
+FdCanBus::FdCanBus(FdCanBus&& other) noexcept : FdCanBus(std::exchange(other.fd_, -1)) {
+  state_ = other.state_;
+  counters_ = other.counters_;
+  last_errno_ = other.last_errno_;
+}
 
 FdCanBus::~FdCanBus() {
   if (fd_ >= 0) ::close(fd_);
@@ -50,19 +66,7 @@ void FdCanBus::recheck_link() {
   if (state_ == BusState::interface_down && link_is_up()) state_ = BusState::ok;
 }
 
-Status<SendError> FdCanBus::send(const CanFrame& frame) {
-  can_frame raw{};
-  raw.can_id =
-      frame.extended ? ((frame.id & CAN_EFF_MASK) | CAN_EFF_FLAG) : (frame.id & CAN_SFF_MASK);
-  raw.len = frame.len > CAN_MAX_DLEN ? CAN_MAX_DLEN : frame.len;
-  std::memcpy(raw.data, frame.data.data(), raw.len);
-  const ssize_t n = ::send(fd_, &raw, sizeof raw, MSG_DONTWAIT | MSG_NOSIGNAL);
-  if (n == static_cast<ssize_t>(sizeof raw)) {
-    ++counters_.tx;
-    if (state_ == BusState::interface_down) state_ = BusState::ok;
-    return Ok{};
-  }
-  const int error = n < 0 ? errno : EIO;
+Unexpected<SendError> FdCanBus::send_failed(int error) {
   if (error == ENOBUFS || error == EAGAIN) {
     ++counters_.tx_dropped;
     return unexpected(SendError::queue_full);
@@ -76,28 +80,97 @@ Status<SendError> FdCanBus::send(const CanFrame& frame) {
   return unexpected(SendError::io_error);
 }
 
+Status<SendError> FdCanBus::send(const CanFrame& frame) {
+  const can_frame raw = to_raw(frame);
+  const ssize_t n = ::send(fd_, &raw, sizeof raw, MSG_DONTWAIT | MSG_NOSIGNAL);
+  if (n == static_cast<ssize_t>(sizeof raw)) {
+    ++counters_.tx;
+    if (state_ == BusState::interface_down) state_ = BusState::ok;
+    return Ok{};
+  }
+  return send_failed(n < 0 ? errno : EIO);
+}
+
+Expected<std::size_t, SendError> FdCanBus::send_batch(std::span<const CanFrame> frames) {
+  const std::size_t count = std::min(frames.size(), kMaxBatch);
+  for (std::size_t i = 0; i < count; ++i) batch_frames_[i] = to_raw(frames[i]);
+  const int n = ::sendmmsg(fd_, batch_headers_.data(), static_cast<unsigned>(count),
+                           MSG_DONTWAIT | MSG_NOSIGNAL);
+  if (n < 0) {
+    auto failed = send_failed(errno);  // counts the first frame's drop
+    if (failed.error == SendError::queue_full) counters_.tx_dropped += frames.size() - 1;
+    return failed;
+  }
+  const auto sent = static_cast<std::size_t>(n);
+  counters_.tx += sent;
+  counters_.tx_dropped += frames.size() - sent;
+  if (sent > 0 && state_ == BusState::interface_down) state_ = BusState::ok;
+  return sent;
+}
+
+bool FdCanBus::take_record(const can_frame& raw, CanFrame& out) {
+  std::array<std::uint8_t, 8> data{};
+  std::memcpy(data.data(), raw.data, sizeof raw.data);
+  if (raw.can_id & CAN_ERR_FLAG) {
+    ++counters_.error_frames;
+    state_ = apply_error_frame(state_, raw.can_id & CAN_ERR_MASK, data);
+    return false;
+  }
+  if (raw.can_id & CAN_RTR_FLAG) return false;  // RobStride never uses remote frames
+  ++counters_.rx;
+  out.extended = (raw.can_id & CAN_EFF_FLAG) != 0;
+  out.id = raw.can_id & (out.extended ? CAN_EFF_MASK : CAN_SFF_MASK);
+  out.len = raw.len > CAN_MAX_DLEN ? CAN_MAX_DLEN : raw.len;
+  out.data = data;
+  return true;
+}
+
+Expected<std::size_t, ReceiveError> FdCanBus::receive_batch(std::span<CanFrame> out) {
+  recheck_link();
+  const std::size_t want = std::min(out.size(), kMaxBatch);
+  if (want == 0) return std::size_t{0};
+  const int n = ::recvmmsg(fd_, batch_headers_.data(), static_cast<unsigned>(want), MSG_DONTWAIT,
+                           nullptr);
+  if (n < 0) {
+    const int error = errno;
+    if (error == EAGAIN || error == EINTR) {
+      if (state_ == BusState::interface_down) return unexpected(ReceiveError::interface_down);
+      return std::size_t{0};
+    }
+    if (is_interface_gone(error)) {
+      mark_interface_down(error);
+      return unexpected(ReceiveError::interface_down);
+    }
+    last_errno_ = error;
+    ++counters_.io_errors;
+    return unexpected(ReceiveError::io_error);
+  }
+  std::size_t got = 0;
+  for (int i = 0; i < n; ++i) {
+    const unsigned length = batch_headers_[i].msg_len;
+    if (length == 0) {  // end of stream: only the socketpair double has one (its peer is gone)
+      mark_interface_down(EPIPE);
+      if (got == 0) return unexpected(ReceiveError::interface_down);
+      break;
+    }
+    if (length != sizeof(can_frame)) {  // a short record is not a CAN frame
+      ++counters_.io_errors;
+      continue;
+    }
+    if (take_record(batch_frames_[i], out[got])) ++got;
+  }
+  return got;
+}
+
 Expected<ReceivedFrame, ReceiveError> FdCanBus::receive(MonotonicTime deadline) {
   recheck_link();
   for (;;) {
     can_frame raw{};
     const ssize_t n = ::recv(fd_, &raw, sizeof raw, MSG_DONTWAIT);
     if (n == static_cast<ssize_t>(sizeof raw)) {
-      const MonotonicTime now = rt::now();
-      std::array<std::uint8_t, 8> data{};
-      std::memcpy(data.data(), raw.data, sizeof raw.data);
-      if (raw.can_id & CAN_ERR_FLAG) {
-        ++counters_.error_frames;
-        state_ = apply_error_frame(state_, raw.can_id & CAN_ERR_MASK, data);
-        continue;
-      }
-      if (raw.can_id & CAN_RTR_FLAG) continue;  // RobStride never uses remote frames
-      ++counters_.rx;
       ReceivedFrame received;
-      received.frame.extended = (raw.can_id & CAN_EFF_FLAG) != 0;
-      received.frame.id = raw.can_id & (received.frame.extended ? CAN_EFF_MASK : CAN_SFF_MASK);
-      received.frame.len = raw.len > CAN_MAX_DLEN ? CAN_MAX_DLEN : raw.len;
-      received.frame.data = data;
-      received.received_at = now;
+      if (!take_record(raw, received.frame)) continue;
+      received.received_at = rt::now();
       return received;
     }
     if (n == 0) {  // end of stream: only the socketpair double has one (its peer is gone)

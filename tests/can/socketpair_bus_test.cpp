@@ -1,5 +1,6 @@
 // The FdCanBus code path, driven through the socketpair double.
 #include <gtest/gtest.h>
+#include <array>
 #include <linux/can/error.h>
 
 #include "bytewrist/can/socketpair_bus.hpp"
@@ -129,6 +130,92 @@ TEST(SocketPairBus, ClampsALengthAboveEightOntoEight) {
   const auto seen = pair.peer.next_sent(soon());
   ASSERT_TRUE(seen.has_value());
   EXPECT_EQ(seen->len, 8);
+}
+
+TEST(SocketPairBus, SendsABatchInOrderAndCountsEveryFrame) {
+  auto pair = make_pair();
+  const std::array<CanFrame, 3> batch{frame(0x017FFF01, 1), frame(0x017FFF02, 2),
+                                      frame(0x017FFF03, 3)};
+  const auto sent = pair.bus.send_batch(batch);
+  ASSERT_TRUE(sent.has_value());
+  EXPECT_EQ(*sent, 3u);
+  for (const CanFrame& expected : batch) {
+    const auto seen = pair.peer.next_sent(soon());
+    ASSERT_TRUE(seen.has_value());
+    EXPECT_EQ(*seen, expected);
+  }
+  EXPECT_EQ(pair.bus.counters().tx, 3u);
+}
+
+TEST(SocketPairBus, ReceivesEveryPendingFrameInOneBatchAndConsumesErrorFrames) {
+  auto pair = make_pair();
+  ASSERT_TRUE(pair.peer.inject(frame(0x028001FD, 1)));
+  ASSERT_TRUE(pair.peer.inject_error(CAN_ERR_CRTL, {0, CAN_ERR_CRTL_TX_PASSIVE}));
+  ASSERT_TRUE(pair.peer.inject(frame(0x028002FD, 2)));
+  ASSERT_TRUE(pair.peer.inject(frame(0x028003FD, 3)));
+  std::array<CanFrame, 8> out{};
+  const auto got = pair.bus.receive_batch(out);
+  ASSERT_TRUE(got.has_value());
+  ASSERT_EQ(*got, 3u);
+  EXPECT_EQ(out[0].id, 0x028001FDu);
+  EXPECT_EQ(out[1].data[0], 2);
+  EXPECT_EQ(out[2].id, 0x028003FDu);
+  EXPECT_EQ(pair.bus.state(), BusState::error_passive);
+  EXPECT_EQ(pair.bus.counters().rx, 3u);
+  EXPECT_EQ(pair.bus.counters().error_frames, 1u);
+}
+
+TEST(SocketPairBus, ABatchReceiveWithNothingPendingReturnsNoneWithoutWaiting) {
+  auto pair = make_pair();
+  std::array<CanFrame, 4> out{};
+  const auto got = pair.bus.receive_batch(out);
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(*got, 0u);
+}
+
+TEST(SocketPairBus, ABatchReceiveTakesNoMoreThanItsBufferAndLeavesTheRestQueued) {
+  auto pair = make_pair();
+  for (std::uint8_t i = 0; i < 3; ++i) ASSERT_TRUE(pair.peer.inject(frame(0x028001FD, i)));
+  std::array<CanFrame, 2> out{};
+  const auto first = pair.bus.receive_batch(out);
+  ASSERT_TRUE(first.has_value());
+  EXPECT_EQ(*first, 2u);
+  const auto second = pair.bus.receive_batch(out);
+  ASSERT_TRUE(second.has_value());
+  EXPECT_EQ(*second, 1u);
+  EXPECT_EQ(out[0].data[0], 2);
+}
+
+TEST(SocketPairBus, ABatchReceiveReportsTheInterfaceDownWhenThePeerVanishes) {
+  auto pair = make_pair();
+  pair.peer.disconnect();
+  std::array<CanFrame, 4> out{};
+  const auto got = pair.bus.receive_batch(out);
+  ASSERT_FALSE(got.has_value());
+  EXPECT_EQ(got.error(), ReceiveError::interface_down);
+  EXPECT_EQ(pair.bus.state(), BusState::interface_down);
+}
+
+TEST(SocketPairBus, ABatchSendToAVanishedPeerFailsAsInterfaceDown) {
+  auto pair = make_pair();
+  pair.peer.disconnect();
+  const std::array<CanFrame, 3> batch{frame(0x017FFF01), frame(0x017FFF02), frame(0x017FFF03)};
+  const auto sent = pair.bus.send_batch(batch);
+  ASSERT_FALSE(sent.has_value());
+  EXPECT_EQ(sent.error(), SendError::interface_down);
+  EXPECT_EQ(pair.bus.state(), BusState::interface_down);
+}
+
+TEST(SocketPairBus, ABatchIntoAFullTransmitQueueCountsEveryFrameNotSentAsDropped) {
+  auto pair = make_pair(1);
+  int sent = 0;
+  while (pair.bus.send(frame(0x017FFF01)).has_value() && sent < 100000) ++sent;
+  const std::uint64_t dropped_before = pair.bus.counters().tx_dropped;
+  const std::array<CanFrame, 3> batch{frame(0x017FFF01), frame(0x017FFF02), frame(0x017FFF03)};
+  const auto result = pair.bus.send_batch(batch);
+  ASSERT_FALSE(result.has_value());
+  EXPECT_EQ(result.error(), SendError::queue_full);
+  EXPECT_EQ(pair.bus.counters().tx_dropped - dropped_before, 3u);
 }
 
 }  // namespace

@@ -4,13 +4,17 @@
 // tests, SocketPairBus (socketpair_bus.hpp); both share the same non-blocking read/write/poll code
 // (FdCanBus).
 //
-// Real-time contract: send() and receive() allocate nothing and never block beyond the deadline
-// given (send never blocks: a full transmit queue is reported as SendError::queue_full and
-// counted).
+// Real-time contract: send(), receive() and the batch calls allocate nothing and never block
+// beyond the deadline given (sends never block: a full transmit queue is reported as
+// SendError::queue_full and counted). The batch calls are what a control cycle uses: all of a
+// cycle's frames in one system call out, everything that arrived in one system call in (the
+// FdCanBus implementation: sendmmsg and recvmmsg).
 #pragma once
 
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string_view>
 
 #include "bytewrist/base/can_frame.hpp"
@@ -69,6 +73,32 @@ class CanBus {
   virtual Status<SendError> send(const CanFrame& frame) = 0;
   // The next data frame, waiting at most until `deadline` (a deadline in the past polls once).
   virtual Expected<ReceivedFrame, ReceiveError> receive(MonotonicTime deadline) = 0;
+  // Hands `frames` to the transmit queue in order, never blocking; the number handed over (the
+  // rest were dropped: counted in tx_dropped, and state() tells an interface that went down), or
+  // an error when none was.
+  virtual Expected<std::size_t, SendError> send_batch(std::span<const CanFrame> frames) {
+    std::size_t sent = 0;
+    for (const CanFrame& frame : frames) {
+      auto status = send(frame);
+      if (!status && sent == 0) return unexpected(status.error());
+      if (status) ++sent;
+    }
+    return sent;
+  }
+  // The data frames already received, without waiting, up to out.size() (error frames are
+  // consumed into state()); 0 when none is pending.
+  virtual Expected<std::size_t, ReceiveError> receive_batch(std::span<CanFrame> out) {
+    std::size_t got = 0;
+    while (got < out.size()) {
+      auto received = receive(MonotonicTime{});
+      if (!received) {
+        if (received.error() == ReceiveError::timed_out || got > 0) break;
+        return unexpected(received.error());
+      }
+      out[got++] = received->frame;
+    }
+    return got;
+  }
   // Readable when a frame (data or error) or an error condition is pending; for poll/epoll loops.
   virtual int fd() const = 0;
 

@@ -5,6 +5,11 @@
 // opened and how they tell whether the link is back up.
 #pragma once
 
+#include <linux/can.h>
+#include <sys/socket.h>
+
+#include <array>
+
 #include "bytewrist/can/bus.hpp"
 
 namespace bytewrist::can {
@@ -17,6 +22,10 @@ class FdCanBus : public CanBus {
 
   Status<SendError> send(const CanFrame& frame) override;
   Expected<ReceivedFrame, ReceiveError> receive(MonotonicTime deadline) override;
+  // One sendmmsg / one recvmmsg of at most kMaxBatch frames.
+  Expected<std::size_t, SendError> send_batch(std::span<const CanFrame> frames) override;
+  Expected<std::size_t, ReceiveError> receive_batch(std::span<CanFrame> out) override;
+  static constexpr std::size_t kMaxBatch = 16;
   int fd() const override { return fd_; }
   BusState state() const override { return state_; }
   const BusCounters& counters() const override { return counters_; }
@@ -35,6 +44,15 @@ class FdCanBus : public CanBus {
  private:
   void mark_interface_down(int error);
   void recheck_link();
+  Unexpected<SendError> send_failed(int error);
+  // A raw record read from the socket: a data frame into `out` (true), or an error or remote
+  // frame consumed (false).
+  bool take_record(const can_frame& raw, CanFrame& out);
+
+  // The batch calls' message headers, set up once (no allocation per call).
+  std::array<can_frame, kMaxBatch> batch_frames_{};
+  std::array<iovec, kMaxBatch> batch_iov_{};
+  std::array<mmsghdr, kMaxBatch> batch_headers_{};
 
   int fd_ = -1;
   BusState state_ = BusState::ok;

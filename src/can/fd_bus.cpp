@@ -129,8 +129,8 @@ Expected<std::size_t, ReceiveError> FdCanBus::receive_batch(std::span<CanFrame> 
   recheck_link();
   const std::size_t want = std::min(out.size(), kMaxBatch);
   if (want == 0) return std::size_t{0};
-  const int n = ::recvmmsg(fd_, batch_headers_.data(), static_cast<unsigned>(want), MSG_DONTWAIT,
-                           nullptr);
+  const int n =
+      ::recvmmsg(fd_, batch_headers_.data(), static_cast<unsigned>(want), MSG_DONTWAIT, nullptr);
   if (n < 0) {
     const int error = errno;
     if (error == EAGAIN || error == EINTR) {

@@ -1,7 +1,7 @@
 // The FdCanBus code path, driven through the socketpair double.
 #include <gtest/gtest.h>
-#include <array>
 #include <linux/can/error.h>
+#include <array>
 
 #include "bytewrist/can/socketpair_bus.hpp"
 

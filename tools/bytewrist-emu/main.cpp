@@ -9,8 +9,10 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <array>
 #include <cerrno>
 #include <cstring>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -208,33 +210,45 @@ int main(int argc, char** argv) {
 
   spdlog::info("emulating {} motor(s) on {}", setups.size(), iface);
   bytewrist::can::BusState last_state = bus->state();
+  // One turn per batch of frames, four system calls for a cycle's three: wait (ppoll), take
+  // everything that arrived (recvmmsg), one clock read, send every reply now due (sendmmsg).
+  std::array<bytewrist::CanFrame, bytewrist::can::FdCanBus::kMaxBatch> received{};
+  MonotonicTime now = start;
+  bool more_pending = false;
   while (!stop_requested) {
-    MonotonicTime now = bytewrist::rt::now();
-    emulator.tick(now);
-    for (const auto& frame : emulator.take_due(now)) {
-      spdlog::debug("send {}", bytewrist::robstride::format_cansend(frame).view());
-      if (auto sent = bus->send(frame); !sent) {
-        spdlog::warn("send {}: {}", bytewrist::robstride::format_cansend(frame).view(),
-                     bytewrist::can::to_string(sent.error()));
-      }
-    }
-    const MonotonicTime wake = emulator.next_wake(now);
-    pollfd fds[2] = {{bus->fd(), POLLIN, 0}, {control.fd(), POLLIN, 0}};
-    const auto wait = std::max(wake - now, MonotonicClock::duration::zero());
+    const auto wait =
+        more_pending ? MonotonicClock::duration::zero()
+                     : std::max(emulator.next_wake(now) - now, MonotonicClock::duration::zero());
     const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(wait).count();
     const timespec timeout{static_cast<time_t>(ns / 1'000'000'000), ns % 1'000'000'000};
+    pollfd fds[2] = {{bus->fd(), POLLIN, 0}, {control.fd(), POLLIN, 0}};
     ::ppoll(fds, control.fd() >= 0 ? 2 : 1, &timeout, &wait_mask);
     if (stop_requested) break;
-
+    const auto got = bus->receive_batch(received);
+    const std::size_t count = got ? *got : 0;
+    more_pending = count == received.size();
+    now = bytewrist::rt::now();
     if (control.fd() >= 0 && (fds[1].revents & POLLIN)) {
-      for (const std::string& line : control.read_lines())
-        apply(emulator, line, bytewrist::rt::now());
+      for (const std::string& line : control.read_lines()) apply(emulator, line, now);
     }
-    for (;;) {  // drain what arrived, without waiting
-      auto received = bus->receive(bytewrist::rt::now() - std::chrono::seconds(1));
-      if (!received) break;
-      spdlog::debug("recv {}", bytewrist::robstride::format_cansend(received->frame).view());
-      emulator.on_frame(received->frame, received->received_at);
+    for (std::size_t i = 0; i < count; ++i) {
+      spdlog::debug("recv {}", bytewrist::robstride::format_cansend(received[i]).view());
+      emulator.on_frame(received[i], now);
+    }
+    emulator.tick(now);
+    const std::vector<bytewrist::CanFrame> due = emulator.take_due(now);
+    for (const auto& frame : due)
+      spdlog::debug("send {}", bytewrist::robstride::format_cansend(frame).view());
+    for (std::size_t first = 0; first < due.size();) {
+      const std::span<const bytewrist::CanFrame> batch(
+          due.data() + first, std::min(due.size() - first, bytewrist::can::FdCanBus::kMaxBatch));
+      const auto sent = bus->send_batch(batch);
+      if (!sent || *sent < batch.size()) {
+        spdlog::warn("send: {} of {} replies not sent ({})", batch.size() - (sent ? *sent : 0),
+                     batch.size(),
+                     sent ? "transmit queue full" : bytewrist::can::to_string(sent.error()));
+      }
+      first += batch.size();
     }
     log_changes();
     if (bus->state() != last_state) {

@@ -8,7 +8,7 @@ bytewrist_module(robstride DEPS base
   SOURCES decode.cpp encode.cpp faults.cpp frame_text.cpp messages.cpp models.cpp params.cpp
           scaling.cpp)
 bytewrist_module(control DEPS base kinematics robstride
-  SOURCES controller.cpp daemon_state.cpp fault_policy.cpp shaping.cpp)
+  SOURCES controller.cpp daemon_state.cpp fault_policy.cpp shaping.cpp supervisor.cpp)
 bytewrist_module(emu DEPS base robstride
   SOURCES emulated_motor.cpp emulator.cpp fault_injection.cpp motor_physics.cpp)
 

@@ -22,8 +22,6 @@ std::string_view to_string(DaemonState state) {
 
 std::string_view to_string(Request request) {
   switch (request) {
-    case Request::none:
-      return "none";
     case Request::enable:
       return "enable";
     case Request::disable:
@@ -40,11 +38,10 @@ std::string_view to_string(Request request) {
 
 Verdict judge(DaemonState state, Request request) noexcept {
   using S = DaemonState;
-  if (request == Request::none) return Verdict::already;
   if (state == S::stopping)
     return request == Request::shutdown ? Verdict::already : Verdict::refused;
-  if (request == Request::shutdown) return Verdict::accepted;
-  if (state == S::starting) return Verdict::refused;
+  if (state == S::starting)
+    return request == Request::shutdown ? Verdict::accepted : Verdict::refused;
   switch (request) {
     case Request::enable:
       if (state == S::ready) return Verdict::accepted;
@@ -57,9 +54,10 @@ Verdict judge(DaemonState state, Request request) noexcept {
     case Request::set:
       // Stored in ready too (applied after the next enable only if newer than it); never in fault.
       return state == S::fault ? Verdict::refused : Verdict::accepted;
-    default:
-      return Verdict::refused;
+    case Request::shutdown:
+      return Verdict::accepted;
   }
+  return Verdict::refused;  // not a Request value
 }
 
 std::string_view refusal_reason(DaemonState state, Request request) noexcept {

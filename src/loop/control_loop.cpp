@@ -30,6 +30,23 @@ std::array<double, 3> to_array(const Eigen::Vector3d& v) {
   return {v[0], v[1], v[2]};
 }
 
+control::FaultLimits fault_limits(const config::Config& config) {
+  control::FaultLimits limits;
+  limits.feedback_timeout = from_seconds(config.timeouts.feedback);
+  // In a row: as many cycles as the feedback timeout spans (at least 3); in the window of the last
+  // 64 commands: more than half (losing most replies; an occasional stall of a slow host is not).
+  limits.max_misses_in_a_row = std::max<std::uint32_t>(
+      3, static_cast<std::uint32_t>(config.timeouts.feedback * config.loop.rate_hz));
+  limits.max_recent_misses = 32;
+  return limits;
+}
+
+control::SupervisorTiming supervisor_timing(const config::Config& config) {
+  control::SupervisorTiming timing;
+  timing.enable_timeout = from_seconds(config.timeouts.startup);
+  return timing;
+}
+
 }  // namespace
 
 ControlLoop::ControlLoop(const config::Config& config, control::Controller& controller,
@@ -42,21 +59,16 @@ ControlLoop::ControlLoop(const config::Config& config, control::Controller& cont
       host_(static_cast<robstride::HostId>(config.can.host_id)),
       period_(from_seconds(1.0 / config.loop.rate_hz)),
       stale_(from_seconds(config.timeouts.setpoint_stale)),
-      enable_timeout_(from_seconds(config.timeouts.startup)) {
+      supervisor_(fault_limits(config), supervisor_timing(config)) {
   for (int i = 0; i < 3; ++i) {
     bus_motors_[i].id = static_cast<robstride::MotorId>(config.motors[i].id);
     bus_motors_[i].ranges = *robstride::find_model(config.motors[i].model);
   }
-  limits_.feedback_timeout = from_seconds(config.timeouts.feedback);
-  // In a row: as many cycles as the feedback timeout spans (at least 3); in the window of the last
-  // 64 commands: more than half (losing most replies; an occasional stall of a slow host is not).
-  limits_.max_misses_in_a_row = std::max<std::uint32_t>(
-      3, static_cast<std::uint32_t>(config.timeouts.feedback * config.loop.rate_hz));
-  limits_.max_recent_misses = 32;
 }
 
 void ControlLoop::begin(MonotonicTime now) {
-  state_ = control::DaemonState::ready;
+  supervisor_.begin();
+  state_ = supervisor_.state();
   measured_ok_ = controller_.measured().has_value();
   if (measured_ok_) hold_ = controller_.measured()->fk.rpy;
   // Start-up has just heard every motor: that is their first feedback (and their positions, so the
@@ -79,43 +91,45 @@ void ControlLoop::cycle(MonotonicTime now) {
   last_cycle_ = now;
   ++cycles_;
 
-  receive_replies(now);
-  account_replies();
+  read(now);
   measure();
-  if (channels_.shutdown.load(std::memory_order_acquire) &&
-      state_ != control::DaemonState::stopping) {
-    was_enabled_ =
-        state_ == control::DaemonState::enabled || state_ == control::DaemonState::enabling;
-    state_ = control::DaemonState::stopping;
-    stop_ramp_ = was_enabled_ && last_command_.has_value();
-    if (stop_ramp_) target_ = controller_.stopping_pose();
-    stop_deadline_ = now + kStopTimeout;
+  control::CycleInputs inputs;
+  inputs.now = now;
+  inputs.motors = &motors_;
+  inputs.bus = bus_health();
+  inputs.measured_ok = measured_ok_;
+  inputs.shutdown = channels_.shutdown.load(std::memory_order_acquire);
+  control::Request request{};
+  std::uint64_t sequence = 0;
+  if (channels_.requests.take(request, sequence)) {
+    inputs.request = control::PendingRequest{request, sequence};
   }
-  handle_request(now);
-  check_faults(now);
+  const control::Decision decision = supervisor_.cycle(inputs);
+  take_decision(decision, now);
   read_setpoint(now);
-  act(now, dt);
+  write(decision.drive, dt, now);
+  state_ = supervisor_.state();
   publish(now);
   record(now, period);
 }
 
-void ControlLoop::receive_replies(MonotonicTime now) {
-  const MonotonicTime past{};  // a deadline in the past: poll once per frame
-  for (int budget = 64; budget > 0; --budget) {
-    auto received = bus_.receive(past);
-    if (!received) {
-      if (received.error() == can::ReceiveError::interface_down) interface_lost_ = true;
-      break;
-    }
-    interface_lost_ = false;
-    auto message = robstride::decode_reply(received->frame, host_, bus_motors_);
+void ControlLoop::read(MonotonicTime now) {
+  // Replies arrive stamped with this cycle's time: the cycle is when the loop learns of them, and
+  // a stall of the loop itself then never looks like a silent motor.
+  const auto received = bus_.receive_batch(received_);
+  const std::size_t count = received ? *received : 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    auto message = robstride::decode_reply(received_[i], host_, bus_motors_);
     if (!message) {
       ++unexpected_frames_;
       continue;
     }
     apply(*message, now);
   }
-  if (bus_.state() != can::BusState::interface_down) interface_lost_ = false;
+  for (int i = 0; i < 3; ++i) {
+    if (sent_[i]) control::record_reply(motors_[i], answered_[i]);
+    answered_[i] = false;
+  }
 }
 
 void ControlLoop::apply(const robstride::Message& message, MonotonicTime now) {
@@ -147,37 +161,8 @@ void ControlLoop::apply(const robstride::Message& message, MonotonicTime now) {
              message);
 }
 
-void ControlLoop::await_replies(MonotonicTime deadline) {
-  for (int budget = 64; budget > 0; --budget) {
-    bool waiting = false;
-    for (int i = 0; i < 3; ++i) waiting = waiting || (outstanding_[i] > 0 && !answered_[i]);
-    if (!waiting) return;
-    auto received = bus_.receive(deadline);
-    if (!received) return;  // the deadline came (or the interface went: the next cycle sees it)
-    auto message = robstride::decode_reply(received->frame, host_, bus_motors_);
-    if (!message) {
-      ++unexpected_frames_;
-      continue;
-    }
-    apply(*message, rt::now());
-  }
-}
-
-void ControlLoop::account_replies() {
-  for (int i = 0; i < 3; ++i) {
-    if (outstanding_[i] > 0) {
-      control::record_reply(motors_[i], answered_[i]);
-      outstanding_[i] =
-          answered_[i] || outstanding_[i] >= kReplyExpiryCycles ? 0 : outstanding_[i] + 1;
-    }
-    answered_[i] = false;
-  }
-}
-
 control::BusHealth ControlLoop::bus_health() const noexcept {
-  if (interface_lost_ || bus_.state() == can::BusState::interface_down) {
-    return control::BusHealth::interface_lost;
-  }
+  if (bus_.state() == can::BusState::interface_down) return control::BusHealth::interface_lost;
   if (bus_.state() == can::BusState::bus_off) return control::BusHealth::bus_off;
   return control::BusHealth::ok;
 }
@@ -199,121 +184,41 @@ void ControlLoop::measure() {
   }
 }
 
-void ControlLoop::answer(std::uint64_t sequence, control::Verdict verdict,
-                         const std::optional<control::FaultReason>& cause) {
+void ControlLoop::answer(const control::Answer& a) {
   RequestResult result;
-  result.sequence = sequence;
-  result.verdict = verdict;
-  result.state = state_;
-  result.has_cause = cause.has_value();
-  if (cause) result.cause = *cause;
+  result.sequence = a.sequence;
+  result.verdict = a.verdict;
+  result.state = a.state;
+  result.has_cause = a.cause.has_value();
+  if (a.cause) result.cause = *a.cause;
   channels_.requests.answer(result);
 }
 
-void ControlLoop::handle_request(MonotonicTime now) {
-  if (clearing_cycles_ > 0 && --clearing_cycles_ == 0) finish_clearing(now);
-  control::Request request = control::Request::none;
-  std::uint64_t sequence = 0;
-  if (!channels_.requests.take(request, sequence)) return;
-  control::Verdict verdict = control::judge(state_, request);
-  if (verdict != control::Verdict::accepted) {
-    answer(sequence, verdict, std::nullopt);
-    return;
+void ControlLoop::take_decision(const control::Decision& decision, MonotonicTime now) {
+  if (decision.forget_fault_words) {
+    for (auto& m : motors_) m.fault_word = 0;
   }
-  switch (request) {
-    case control::Request::enable:
-      if (!measured_ok_ || !controller_.start_from_measured()) {
-        answer(sequence, control::Verdict::refused,
-               control::FaultReason{control::FaultKind::kinematic_inconsistency, -1, 0, now});
-        return;
-      }
-      state_ = control::DaemonState::enabling;
-      enable_started_ = now;
-      enable_sent_ = {false, false, false};
-      enable_sequence_ = channels_.setpoints.read_or(setpoint_).sequence;
-      hold_ = controller_.shaped_pose();
-      target_ = hold_;
-      last_command_.reset();
-      break;
-    case control::Request::disable:
-      state_ = control::DaemonState::ready;
-      last_command_.reset();
-      break;
-    case control::Request::clear_fault:
-      // Clear the drives' own latches first; judge the cause once their replies are in.
-      clearing_cycles_ = kClearCycles;
-      clearing_sequence_ = sequence;
-      for (auto& m : motors_) m.fault_word = 0;
-      return;  // answered by finish_clearing()
-    default:
-      break;
-  }
-  answer(sequence, control::Verdict::accepted, std::nullopt);
-}
-
-void ControlLoop::finish_clearing(MonotonicTime now) {
-  std::optional<control::FaultReason> still =
-      control::check_motors(motors_, bus_health(), limits_, now);
-  if (!still && !measured_ok_)
-    still = control::FaultReason{control::FaultKind::kinematic_inconsistency, -1, 0, now};
-  if (state_ == control::DaemonState::fault && latch_.clear(still)) {
-    state_ = control::DaemonState::ready;
+  if (decision.entered_enabling) {
+    enable_sequence_ = channels_.setpoints.read_or(setpoint_).sequence;
     last_command_.reset();
-    answer(clearing_sequence_, control::Verdict::accepted, std::nullopt);
-  } else {
-    answer(clearing_sequence_, control::Verdict::refused, still);
-  }
-}
-
-void ControlLoop::latch(const control::FaultReason& reason, MonotonicTime now) {
-  if (!latch_.latch(reason)) return;
-  const bool moving =
-      state_ == control::DaemonState::enabled || state_ == control::DaemonState::enabling;
-  damping_until_ = moving && last_command_ ? now + kDamping : now;
-  state_ = control::DaemonState::fault;
-  clearing_cycles_ = 0;
-  if (recorder_) recorder_->request_dump();
-}
-
-void ControlLoop::check_faults(MonotonicTime now) {
-  if (state_ == control::DaemonState::starting || state_ == control::DaemonState::stopping ||
-      state_ == control::DaemonState::fault) {
-    return;
-  }
-  if (auto fault = control::check_motors(motors_, bus_health(), limits_, now)) {
-    latch(*fault, now);
-    return;
-  }
-  if (state_ == control::DaemonState::enabled) {
-    if (auto fault = control::check_run_mode(motors_, now)) {
-      latch(*fault, now);
-      return;
+    // The supervisor accepted the enable on a valid measurement, so there is one to start from;
+    // were there not, nothing may move.
+    if (!controller_.start_from_measured() && supervisor_.command_failed(-1, now) && recorder_) {
+      recorder_->request_dump();
     }
+    hold_ = controller_.shaped_pose();
+    target_ = hold_;
   }
-  if ((state_ == control::DaemonState::enabled || state_ == control::DaemonState::enabling) &&
-      !measured_ok_) {
-    latch(control::FaultReason{control::FaultKind::kinematic_inconsistency, -1, 0, now}, now);
-    return;
-  }
-  if (state_ == control::DaemonState::enabling) {
-    bool all_run = true;
-    for (const auto& m : motors_) all_run = all_run && m.mode == robstride::MotorMode::run;
-    if (all_run && enable_sent_[0] && enable_sent_[1] && enable_sent_[2]) {
-      state_ = control::DaemonState::enabled;
-    } else if (now - enable_started_ > enable_timeout_) {
-      int laggard = -1;
-      for (int i = 0; i < 3 && laggard < 0; ++i) {
-        if (motors_[i].mode != robstride::MotorMode::run) laggard = i;
-      }
-      latch(control::FaultReason{control::FaultKind::enable_failed, laggard, 0, now}, now);
-    }
-  }
+  if (decision.state == control::DaemonState::ready) last_command_.reset();
+  if (decision.start_ramp) target_ = controller_.stopping_pose();
+  if (decision.fault_latched && recorder_) recorder_->request_dump();
+  if (decision.answer) answer(*decision.answer);
 }
 
 void ControlLoop::read_setpoint(MonotonicTime now) {
   setpoint_ = channels_.setpoints.read_or(setpoint_);
   setpoint_stale_ = setpoint_.sequence == 0 || now - setpoint_.stamp > stale_;
-  if (state_ != control::DaemonState::enabled) return;
+  if (supervisor_.state() != control::DaemonState::enabled) return;
   // Only setpoints that arrived after the enable move the wrist; a stale one is held (its pose
   // stays the target), which is not a fault.
   if (setpoint_.sequence > enable_sequence_) {
@@ -323,97 +228,73 @@ void ControlLoop::read_setpoint(MonotonicTime now) {
   }
 }
 
-void ControlLoop::act(MonotonicTime now, double dt) {
-  switch (state_) {
-    case control::DaemonState::starting:
-    case control::DaemonState::ready:
-      send_stop(false);
-      break;
-    case control::DaemonState::enabling:
-      if (!(enable_sent_[0] && enable_sent_[1] && enable_sent_[2])) {
-        send_enable();
-      } else {
-        command(hold_, dt, now);
-      }
-      break;
-    case control::DaemonState::enabled:
-      command(target_, dt, now);
-      break;
-    case control::DaemonState::fault:
-      if (now < damping_until_) {
-        send_operation(controller_.damping_command());
-      } else {
-        send_stop(clearing_cycles_ == kClearCycles);
-      }
-      break;
-    case control::DaemonState::stopping:
-      if (stop_ramp_) {
-        const auto c = controller_.step(target_, dt);
-        if (c && !controller_.at_rest()) {
-          send_operation(c->motors);
-          break;
-        }
-        stop_ramp_ = false;
-      }
-      send_stop(false);
-      {
-        bool all_reset = true;
-        for (const auto& m : motors_) all_reset = all_reset && m.mode != robstride::MotorMode::run;
-        // Confirmation needs a reply to a stop frame: wait for one cycle of replies at least.
-        if (all_reset && cycles_since_stop_ >= 2) {
-          finished_ = true;
-          stopped_cleanly_ = true;
-        } else if (now > stop_deadline_) {
-          finished_ = true;
-        }
-        ++cycles_since_stop_;
-      }
-      break;
-  }
+void ControlLoop::write(control::Drive drive, double dt, MonotonicTime now) {
+  const control::Drive encoded = encode(drive, dt, now);
+  const auto sent = bus_.send_batch(frames_);
+  const std::size_t count = sent ? *sent : 0;
+  for (std::size_t i = 0; i < 3; ++i) sent_[i] = i < count;
+  supervisor_.sent(encoded, count == frames_.size());
 }
 
-void ControlLoop::command(const Eigen::Vector3d& target, double dt, MonotonicTime now) {
+control::Drive ControlLoop::encode(control::Drive drive, double dt, MonotonicTime now) {
+  using control::Drive;
+  switch (drive) {
+    case Drive::stop:
+    case Drive::stop_clearing:
+      encode_stop(drive == Drive::stop_clearing);
+      return drive;
+    case Drive::enable:
+      encode_enable();
+      return drive;
+    case Drive::hold:
+    case Drive::track:
+      if (encode_command(drive == Drive::hold ? hold_ : target_, dt, now)) return drive;
+      break;
+    case Drive::damp:
+      encode_operation(controller_.damping_command());
+      return drive;
+    case Drive::ramp: {
+      const auto c = controller_.step(target_, dt);
+      if (c && !controller_.at_rest()) {
+        last_command_ = *c;
+        encode_operation(c->motors);
+        return drive;
+      }
+      supervisor_.ramp_ended();
+      break;
+    }
+  }
+  encode_stop(false);
+  return Drive::stop;
+}
+
+bool ControlLoop::encode_command(const Eigen::Vector3d& target, double dt, MonotonicTime now) {
   auto c = controller_.step(target, dt);
   if (!c) {
-    // Nothing unguarded is ever sent: this cycle sends no operation frame at all.
-    latch(control::FaultReason{control::FaultKind::command_guard, c.error().motor, 0, now}, now);
-    send_stop(false);
-    return;
+    // Nothing unguarded is ever sent: this cycle sends stop frames instead.
+    if (supervisor_.command_failed(c.error().motor, now) && recorder_) recorder_->request_dump();
+    return false;
   }
   last_command_ = *c;
-  send_operation(c->motors);
+  encode_operation(c->motors);
+  return true;
 }
 
-void ControlLoop::send(int motor, const CanFrame& frame, bool always) {
-  if (outstanding_[motor] > 0 && !always) return;  // still waiting for its reply
-  const auto sent = bus_.send(frame);
-  if (sent) outstanding_[motor] = 1;
-  if (!sent && sent.error() == can::SendError::interface_down) interface_lost_ = true;
-}
-
-void ControlLoop::send_operation(const std::array<robstride::OperationCommand, 3>& commands) {
+void ControlLoop::encode_operation(const std::array<robstride::OperationCommand, 3>& commands) {
   for (int i = 0; i < 3; ++i) {
     auto encoded =
         robstride::encode_operation_control(bus_motors_[i].id, commands[i], bus_motors_[i].ranges);
-    if (encoded) {
-      send(i, encoded->frame);
-    } else {
-      send(i, robstride::encode_stop(host_, bus_motors_[i].id));
-    }
+    frames_[i] = encoded ? encoded->frame : robstride::encode_stop(host_, bus_motors_[i].id);
   }
 }
 
-void ControlLoop::send_stop(bool clear_fault) {
+void ControlLoop::encode_stop(bool clear_fault) {
   for (int i = 0; i < 3; ++i)
-    send(i, robstride::encode_stop(host_, bus_motors_[i].id, clear_fault));
+    frames_[i] = robstride::encode_stop(host_, bus_motors_[i].id, clear_fault);
 }
 
-void ControlLoop::send_enable() {
-  for (int i = 0; i < 3; ++i) {
-    if (enable_sent_[i]) continue;
-    send(i, robstride::encode_enable(host_, bus_motors_[i].id), true);
-    enable_sent_[i] = outstanding_[i] > 0;
-  }
+void ControlLoop::encode_enable() {
+  for (int i = 0; i < 3; ++i) frames_[i] = robstride::encode_enable(host_, bus_motors_[i].id);
 }
 
 void ControlLoop::publish(MonotonicTime now) {
@@ -501,18 +382,19 @@ void ControlLoop::record(MonotonicTime now, nanoseconds period) {
 void ControlLoop::run() {
   rt::DeadlineSchedule schedule(period_, rt::now());
   std::optional<MonotonicTime> previous_wake;
-  while (!finished_) {
+  while (!finished()) {
+    rt::sleep_until(schedule.current_deadline());
+    // The cycle's one clock read: its time, the wake-up latency, and whether the loop woke after
+    // the next deadline already (an overrun: the schedule skips to the grid point ahead).
     const MonotonicTime wake = rt::now();
     wake_late_ = wake - schedule.current_deadline();
     wake_late_max_ = std::max(wake_late_max_, wake_late_);
     if (previous_wake) period_stats_.record(wake - *previous_wake);
     previous_wake = wake;
-    cycle(wake);
-    const MonotonicTime deadline = schedule.next_deadline(rt::now());
+    schedule.next_deadline(wake);
     overruns_ = schedule.overruns();
     skipped_ = schedule.skipped_deadlines();
-    await_replies(deadline);
-    rt::sleep_until(deadline);
+    cycle(wake);
   }
 }
 

@@ -152,14 +152,29 @@ TEST(ControlLoop, ClearsAFaultOnceTheCauseIsGoneAndEnablesAgain) {
   EXPECT_EQ(rig.snapshot().state, control::DaemonState::enabled);
 }
 
-TEST(ControlLoop, CountsLateRepliesAsMissesAndLatchesRepliesMissing) {
+TEST(ControlLoop, SendsEveryMotorAFrameEveryCycleWhileItsRepliesComeLate) {
   LoopRig rig;
   rig.request(control::Request::enable);
   rig.run(5);
-  // Motor 1's replies come three cycles (6 ms) late: fresh enough for the feedback timeout, but
-  // each command waits cycles for its answer.
+  // Motor 1's replies come three cycles (6 ms) late: each still answers a frame, so the motor
+  // keeps getting one every cycle and nothing is missing once they flow.
   rig.inject("late 1 6ms");
-  for (int i = 0; i < 200 && rig.snapshot().state != control::DaemonState::fault; ++i) rig.step();
+  rig.run(10);
+  const std::uint64_t misses = rig.snapshot().motors[0].reply_misses;
+  for (int i = 0; i < 200; ++i) {
+    const std::vector<CanFrame> sent = rig.step();
+    ASSERT_EQ(sent.size(), 3u) << "cycle " << i;
+  }
+  EXPECT_EQ(rig.snapshot().state, control::DaemonState::enabled);
+  EXPECT_EQ(rig.snapshot().motors[0].reply_misses, misses);
+}
+
+TEST(ControlLoop, LatchesRepliesMissingWhenAMotorDropsMostOfItsReplies) {
+  LoopRig rig;
+  rig.request(control::Request::enable);
+  rig.run(5);
+  rig.inject("drop 1 0.7");
+  for (int i = 0; i < 500 && rig.snapshot().state != control::DaemonState::fault; ++i) rig.step();
   EXPECT_EQ(rig.snapshot().fault.kind, control::FaultKind::replies_missing);
   EXPECT_EQ(rig.snapshot().fault.motor, 0);
 }

@@ -1,6 +1,6 @@
-// The daemon's states and which requests each accepts (pure). The loop owns the state; requests
-// from the socket are checked against it here, so the same table answers the client and drives the
-// loop.
+// The daemon's states and which requests each accepts (pure). control::Supervisor owns the state
+// and takes every transition through judge(); the socket side asks the same table before it
+// forwards a setpoint, so one table answers the client and drives the loop.
 //
 //   starting ──► ready ──enable──► enabling ──all motors in run──► enabled
 //                  ▲  ◄──disable──────┴──────────────────disable────────┘
@@ -16,7 +16,8 @@ namespace bytewrist::control {
 enum class DaemonState : std::uint8_t { starting, ready, enabling, enabled, fault, stopping };
 std::string_view to_string(DaemonState state);
 
-enum class Request : std::uint8_t { none, enable, disable, clear_fault, set, shutdown };
+// shutdown comes from SIGTERM/SIGINT, the others from clients.
+enum class Request : std::uint8_t { enable, disable, clear_fault, set, shutdown };
 std::string_view to_string(Request request);
 
 enum class Verdict : std::uint8_t {

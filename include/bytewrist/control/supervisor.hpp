@@ -1,0 +1,128 @@
+// The daemon's state machine, pure: it owns every transition of DaemonState (the table of
+// daemon_state.hpp, judge() included), answers the requests, and decides what the three motors are
+// sent each cycle. The loop tells it what it observed and what it managed to send; it does no I/O
+// and reads no clock (time comes in), so every path through it is tested without a bus or thread.
+//
+// One cycle: cycle(inputs) → Decision (state, what to send, what changed, an answer), then the
+// loop acts and reports back with sent() or command_failed().
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+#include "bytewrist/base/time.hpp"
+#include "bytewrist/control/daemon_state.hpp"
+#include "bytewrist/control/fault_policy.hpp"
+
+namespace bytewrist::control {
+
+// What the three motors get this cycle.
+enum class Drive : std::uint8_t {
+  stop,           // reset frames (starting, ready, fault after damping, stopping after the ramp)
+  stop_clearing,  // reset frames that also clear the drives' fault latches (clear_fault)
+  enable,         // enable frames (enabling, until they have gone out)
+  hold,           // operation control to the pose held at the enable (enabling)
+  track,          // operation control to the newest setpoint (enabled)
+  damp,           // the damping command: the first moments of a fault while moving
+  ramp,           // operation control braking to rest (a shutdown while moving)
+};
+std::string_view to_string(Drive drive);
+
+struct SupervisorTiming {
+  std::chrono::nanoseconds enable_timeout{std::chrono::milliseconds(500)};
+  // After a fault while moving: this long of damping before the stop frames.
+  std::chrono::nanoseconds damping{std::chrono::milliseconds(100)};
+  // Shutdown gives up waiting for the motors to confirm reset after this long.
+  std::chrono::nanoseconds stop_timeout{std::chrono::seconds(2)};
+  // clear_fault judges the cause this many cycles after its clearing stop frames went out.
+  int clear_cycles = 3;
+};
+
+struct PendingRequest {
+  Request request = Request::enable;
+  std::uint64_t sequence = 0;
+};
+
+struct Answer {
+  std::uint64_t sequence = 0;
+  Verdict verdict = Verdict::refused;
+  DaemonState state = DaemonState::starting;  // after the request
+  std::optional<FaultReason> cause;           // refused because of this fault
+};
+
+// What the loop knows this cycle.
+struct CycleInputs {
+  MonotonicTime now{};
+  const MotorObservations* motors = nullptr;  // never null
+  BusHealth bus = BusHealth::ok;
+  bool measured_ok = false;  // the measured positions give a valid pose
+  bool shutdown = false;     // SIGTERM/SIGINT asked for it (a Request::shutdown)
+  std::optional<PendingRequest> request;
+};
+
+struct Decision {
+  DaemonState state = DaemonState::starting;
+  Drive drive = Drive::stop;
+  bool entered_enabling = false;    // restart the command path at the measured pose
+  bool start_ramp = false;          // head for the stopping pose (the shutdown ramp begins)
+  bool fault_latched = false;       // a fault latched this cycle (dump the flight recorder)
+  bool forget_fault_words = false;  // clear_fault began: the motors' type-21 words are stale
+  std::optional<Answer> answer;     // for the request of this or an earlier cycle
+};
+
+class Supervisor {
+ public:
+  Supervisor(const FaultLimits& limits, const SupervisorTiming& timing)
+      : limits_(limits), timing_(timing) {}
+
+  // Start-up has heard every motor: starting → ready.
+  void begin() noexcept;
+  Decision cycle(const CycleInputs& in) noexcept;
+
+  // The loop's report after acting on a Decision. `drive` went out (all three frames handed to
+  // the bus: ok) or not.
+  void sent(Drive drive, bool ok) noexcept;
+  // The controller could not give a guarded command (nothing unguarded was sent): latches
+  // command_guard while moving (true: it latched now); during the shutdown ramp it ends the ramp.
+  bool command_failed(int motor, MonotonicTime now) noexcept;
+  // The shutdown ramp came to rest.
+  void ramp_ended() noexcept { ramping_ = false; }
+
+  DaemonState state() const noexcept { return state_; }
+  const FaultLatch& latch() const noexcept { return latch_; }
+  bool finished() const noexcept { return finished_; }
+  // Shutdown ended with every motor confirmed out of run mode.
+  bool stopped_cleanly() const noexcept { return stopped_cleanly_; }
+
+ private:
+  std::optional<Answer> take(const PendingRequest& request, const CycleInputs& in,
+                             Decision& out) noexcept;
+  void check_faults(const CycleInputs& in, Decision& out) noexcept;
+  std::optional<Answer> finish_clearing(const CycleInputs& in) noexcept;
+  void latch(const FaultReason& reason, MonotonicTime now, Decision* out) noexcept;
+  void enter_stopping(MonotonicTime now, Decision& out) noexcept;
+  Drive choose_drive(const CycleInputs& in) noexcept;
+  Answer answer(std::uint64_t sequence, Verdict verdict,
+                std::optional<FaultReason> cause = std::nullopt) const noexcept;
+
+  FaultLimits limits_;
+  SupervisorTiming timing_;
+  DaemonState state_ = DaemonState::starting;
+  FaultLatch latch_;
+
+  MonotonicTime enable_started_{};
+  bool enable_sent_ = false;
+  bool commanded_ = false;  // an operation-control command went out since the enable
+  MonotonicTime damping_until_{};
+  int clearing_cycles_ = 0;  // > 0 while a clear_fault is in progress
+  std::uint64_t clearing_sequence_ = 0;
+  bool ramping_ = false;
+  MonotonicTime stop_deadline_{};
+  int stop_cycles_ = 0;  // cycles of stop frames sent while stopping
+  bool finished_ = false;
+  bool stopped_cleanly_ = false;
+};
+
+}  // namespace bytewrist::control

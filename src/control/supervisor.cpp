@@ -1,0 +1,203 @@
+#include "bytewrist/control/supervisor.hpp"
+
+namespace bytewrist::control {
+
+namespace {
+
+bool moving(DaemonState state) {
+  return state == DaemonState::enabling || state == DaemonState::enabled;
+}
+
+bool any_in(const MotorObservations& motors, robstride::MotorMode mode) {
+  for (const auto& m : motors) {
+    if (m.mode == mode) return true;
+  }
+  return false;
+}
+
+FaultReason inconsistent(MonotonicTime now) {
+  return FaultReason{FaultKind::kinematic_inconsistency, -1, 0, now};
+}
+
+}  // namespace
+
+std::string_view to_string(Drive drive) {
+  switch (drive) {
+    case Drive::stop:
+      return "stop";
+    case Drive::stop_clearing:
+      return "stop_clearing";
+    case Drive::enable:
+      return "enable";
+    case Drive::hold:
+      return "hold";
+    case Drive::track:
+      return "track";
+    case Drive::damp:
+      return "damp";
+    case Drive::ramp:
+      return "ramp";
+  }
+  return "unknown";
+}
+
+void Supervisor::begin() noexcept {
+  if (state_ == DaemonState::starting) state_ = DaemonState::ready;
+}
+
+Answer Supervisor::answer(std::uint64_t sequence, Verdict verdict,
+                          std::optional<FaultReason> cause) const noexcept {
+  return Answer{sequence, verdict, state_, cause};
+}
+
+Decision Supervisor::cycle(const CycleInputs& in) noexcept {
+  Decision out;
+  if (clearing_cycles_ > 0 && --clearing_cycles_ == 0) out.answer = finish_clearing(in);
+  if (in.shutdown) take(PendingRequest{Request::shutdown, 0}, in, out);
+  if (in.request) {
+    if (auto answered = take(*in.request, in, out)) out.answer = answered;
+  }
+  check_faults(in, out);
+  out.drive = choose_drive(in);
+  out.state = state_;
+  return out;
+}
+
+std::optional<Answer> Supervisor::take(const PendingRequest& pending, const CycleInputs& in,
+                                       Decision& out) noexcept {
+  const Verdict verdict = judge(state_, pending.request);
+  if (verdict != Verdict::accepted) return answer(pending.sequence, verdict);
+  switch (pending.request) {
+    case Request::enable:
+      if (!in.measured_ok) return answer(pending.sequence, Verdict::refused, inconsistent(in.now));
+      state_ = DaemonState::enabling;
+      enable_started_ = in.now;
+      enable_sent_ = false;
+      commanded_ = false;
+      out.entered_enabling = true;
+      break;
+    case Request::disable:
+      state_ = DaemonState::ready;
+      commanded_ = false;
+      break;
+    case Request::clear_fault:
+      // The drives' own latches are cleared first (stop frames with the clear flag); the cause
+      // is judged once their replies are in, and the request answered then.
+      clearing_cycles_ = timing_.clear_cycles;
+      clearing_sequence_ = pending.sequence;
+      out.forget_fault_words = true;
+      return std::nullopt;
+    case Request::shutdown:
+      enter_stopping(in.now, out);
+      break;
+    case Request::set:  // setpoints go through the setpoint slot, judged by the socket side
+      break;
+  }
+  return answer(pending.sequence, Verdict::accepted);
+}
+
+void Supervisor::enter_stopping(MonotonicTime now, Decision& out) noexcept {
+  ramping_ = moving(state_) && commanded_;
+  out.start_ramp = ramping_;
+  state_ = DaemonState::stopping;
+  stop_deadline_ = now + timing_.stop_timeout;
+  stop_cycles_ = 0;
+}
+
+std::optional<Answer> Supervisor::finish_clearing(const CycleInputs& in) noexcept {
+  std::optional<FaultReason> still = check_motors(*in.motors, in.bus, limits_, in.now);
+  if (!still && !in.measured_ok) still = inconsistent(in.now);
+  if (state_ == DaemonState::fault && latch_.clear(still)) {
+    state_ = DaemonState::ready;
+    commanded_ = false;
+    return answer(clearing_sequence_, Verdict::accepted);
+  }
+  return answer(clearing_sequence_, Verdict::refused, still);
+}
+
+void Supervisor::latch(const FaultReason& reason, MonotonicTime now, Decision* out) noexcept {
+  if (!latch_.latch(reason)) return;
+  damping_until_ = moving(state_) && commanded_ ? now + timing_.damping : now;
+  state_ = DaemonState::fault;
+  clearing_cycles_ = 0;
+  if (out) out->fault_latched = true;
+}
+
+void Supervisor::check_faults(const CycleInputs& in, Decision& out) noexcept {
+  if (state_ == DaemonState::starting || state_ == DaemonState::stopping ||
+      state_ == DaemonState::fault) {
+    return;
+  }
+  if (auto fault = check_motors(*in.motors, in.bus, limits_, in.now)) {
+    latch(*fault, in.now, &out);
+    return;
+  }
+  if (state_ == DaemonState::enabled) {
+    if (auto fault = check_run_mode(*in.motors, in.now)) {
+      latch(*fault, in.now, &out);
+      return;
+    }
+  }
+  if (moving(state_) && !in.measured_ok) {
+    latch(inconsistent(in.now), in.now, &out);
+    return;
+  }
+  if (state_ != DaemonState::enabling) return;
+  bool all_run = true;
+  for (const auto& m : *in.motors) all_run = all_run && m.mode == robstride::MotorMode::run;
+  if (all_run && enable_sent_) {
+    state_ = DaemonState::enabled;
+  } else if (in.now - enable_started_ > timing_.enable_timeout) {
+    int laggard = -1;
+    for (int i = 0; i < 3 && laggard < 0; ++i) {
+      if ((*in.motors)[i].mode != robstride::MotorMode::run) laggard = i;
+    }
+    latch(FaultReason{FaultKind::enable_failed, laggard, 0, in.now}, in.now, &out);
+  }
+}
+
+Drive Supervisor::choose_drive(const CycleInputs& in) noexcept {
+  switch (state_) {
+    case DaemonState::starting:
+    case DaemonState::ready:
+      return Drive::stop;
+    case DaemonState::enabling:
+      return enable_sent_ ? Drive::hold : Drive::enable;
+    case DaemonState::enabled:
+      return Drive::track;
+    case DaemonState::fault:
+      if (in.now < damping_until_) return Drive::damp;
+      return clearing_cycles_ == timing_.clear_cycles ? Drive::stop_clearing : Drive::stop;
+    case DaemonState::stopping:
+      if (ramping_ && in.now <= stop_deadline_) return Drive::ramp;
+      ramping_ = false;
+      // Confirmation needs a reply to a stop frame: two cycles of stop frames at least.
+      if (!any_in(*in.motors, robstride::MotorMode::run) && stop_cycles_ >= 2) {
+        finished_ = true;
+        stopped_cleanly_ = true;
+      } else if (in.now > stop_deadline_) {
+        finished_ = true;
+      }
+      ++stop_cycles_;
+      return Drive::stop;
+  }
+  return Drive::stop;
+}
+
+void Supervisor::sent(Drive drive, bool ok) noexcept {
+  if (!ok) return;
+  if (drive == Drive::enable) enable_sent_ = true;
+  if (drive == Drive::hold || drive == Drive::track || drive == Drive::ramp) commanded_ = true;
+}
+
+bool Supervisor::command_failed(int motor, MonotonicTime now) noexcept {
+  if (state_ == DaemonState::stopping) {
+    ramping_ = false;
+    return false;
+  }
+  const bool was_latched = latch_.latched();
+  latch(FaultReason{FaultKind::command_guard, motor, 0, now}, now, nullptr);
+  return !was_latched && latch_.latched();
+}
+
+}  // namespace bytewrist::control

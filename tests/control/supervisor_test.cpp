@@ -1,0 +1,325 @@
+// The supervisor on its own: every transition of the state table, driven cycle by cycle with
+// made-up observations and injected time (no bus, no thread, no clock).
+#include "bytewrist/control/supervisor.hpp"
+
+#include <gtest/gtest.h>
+
+namespace bytewrist::control {
+namespace {
+
+using std::chrono::milliseconds;
+using Mode = robstride::MotorMode;
+
+class SupervisorTest : public ::testing::Test {
+ protected:
+  static constexpr milliseconds kPeriod{2};
+
+  SupervisorTest() : supervisor(limits(), SupervisorTiming{}) {
+    for (auto& m : motors) {
+      m.seen = true;
+      m.last_feedback = now;
+    }
+  }
+
+  static FaultLimits limits() {
+    FaultLimits l;
+    l.feedback_timeout = milliseconds(20);
+    l.max_misses_in_a_row = 10;
+    l.max_recent_misses = 32;
+    return l;
+  }
+
+  // One cycle at the next period: the motors answered (fresh feedback) unless told otherwise.
+  Decision step(std::optional<Request> request = std::nullopt, bool shutdown = false) {
+    now += kPeriod;
+    for (auto& m : motors) {
+      if (answering) m.last_feedback = now;
+    }
+    CycleInputs in;
+    in.now = now;
+    in.motors = &motors;
+    in.bus = bus;
+    in.measured_ok = measured_ok;
+    in.shutdown = shutdown;
+    if (request) in.request = PendingRequest{*request, ++sequence};
+    Decision d = supervisor.cycle(in);
+    supervisor.sent(d.drive, true);
+    return d;
+  }
+
+  void set_modes(Mode mode) {
+    for (auto& m : motors) m.mode = mode;
+  }
+
+  // ready → enabled, the motors following the enable.
+  void enable() {
+    supervisor.begin();
+    ASSERT_EQ(step(Request::enable).state, DaemonState::enabling);
+    set_modes(Mode::run);
+    step();
+    ASSERT_EQ(step().state, DaemonState::enabled);
+  }
+
+  MonotonicTime now = MonotonicTime{} + std::chrono::seconds(1);
+  MotorObservations motors{};
+  BusHealth bus = BusHealth::ok;
+  bool measured_ok = true;
+  bool answering = true;
+  std::uint64_t sequence = 0;
+  Supervisor supervisor;
+};
+
+TEST_F(SupervisorTest, StartsInStartingRefusingRequestsAndSendsStopFrames) {
+  const Decision d = step(Request::enable);
+  EXPECT_EQ(d.state, DaemonState::starting);
+  EXPECT_EQ(d.drive, Drive::stop);
+  ASSERT_TRUE(d.answer.has_value());
+  EXPECT_EQ(d.answer->verdict, Verdict::refused);
+}
+
+TEST_F(SupervisorTest, BeginEntersReadyWithTheMotorsStopped) {
+  supervisor.begin();
+  const Decision d = step();
+  EXPECT_EQ(d.state, DaemonState::ready);
+  EXPECT_EQ(d.drive, Drive::stop);
+}
+
+TEST_F(SupervisorTest, EnableSendsEnableFramesThenHoldsUntilEveryMotorRunsThenTracks) {
+  supervisor.begin();
+  Decision d = step(Request::enable);
+  EXPECT_EQ(d.state, DaemonState::enabling);
+  EXPECT_TRUE(d.entered_enabling);
+  EXPECT_EQ(d.drive, Drive::enable);
+  ASSERT_TRUE(d.answer.has_value());
+  EXPECT_EQ(d.answer->verdict, Verdict::accepted);
+  EXPECT_EQ(d.answer->sequence, sequence);
+  d = step();
+  EXPECT_EQ(d.drive, Drive::hold);
+  EXPECT_EQ(d.state, DaemonState::enabling);  // no motor in run yet
+  set_modes(Mode::run);
+  d = step();
+  EXPECT_EQ(d.state, DaemonState::enabled);
+  EXPECT_EQ(d.drive, Drive::track);
+}
+
+TEST_F(SupervisorTest, RepeatsTheEnableFramesWhileTheyCouldNotBeSent) {
+  supervisor.begin();
+  CycleInputs in;
+  in.motors = &motors;
+  in.measured_ok = true;
+  in.now = now;
+  in.request = PendingRequest{Request::enable, 1};
+  Decision d = supervisor.cycle(in);
+  supervisor.sent(d.drive, false);
+  in.request.reset();
+  d = supervisor.cycle(in);
+  EXPECT_EQ(d.drive, Drive::enable);
+}
+
+TEST_F(SupervisorTest, RefusesEnableWithoutAValidMeasurementNamingTheInconsistency) {
+  supervisor.begin();
+  measured_ok = false;
+  const Decision d = step(Request::enable);
+  EXPECT_EQ(d.state, DaemonState::ready);
+  ASSERT_TRUE(d.answer && d.answer->cause);
+  EXPECT_EQ(d.answer->verdict, Verdict::refused);
+  EXPECT_EQ(d.answer->cause->kind, FaultKind::kinematic_inconsistency);
+}
+
+TEST_F(SupervisorTest, AnEnableWhileEnabledIsAlreadyDone) {
+  enable();
+  const Decision d = step(Request::enable);
+  ASSERT_TRUE(d.answer.has_value());
+  EXPECT_EQ(d.answer->verdict, Verdict::already);
+  EXPECT_EQ(d.state, DaemonState::enabled);
+}
+
+TEST_F(SupervisorTest, AnEnableThatNoMotorFollowsFailsNamingTheFirstLaggard) {
+  supervisor.begin();
+  step(Request::enable);
+  motors[0].mode = Mode::run;
+  Decision d;
+  for (int i = 0; i < 300 && d.state != DaemonState::fault; ++i) d = step();
+  EXPECT_EQ(d.state, DaemonState::fault);
+  EXPECT_TRUE(d.fault_latched);
+  ASSERT_TRUE(supervisor.latch().reason());
+  EXPECT_EQ(supervisor.latch().reason()->kind, FaultKind::enable_failed);
+  EXPECT_EQ(supervisor.latch().reason()->motor, 1);
+}
+
+TEST_F(SupervisorTest, DisableReturnsToReadyAndStopsTheMotors) {
+  enable();
+  const Decision d = step(Request::disable);
+  EXPECT_EQ(d.state, DaemonState::ready);
+  EXPECT_EQ(d.drive, Drive::stop);
+  EXPECT_EQ(d.answer->verdict, Verdict::accepted);
+}
+
+TEST_F(SupervisorTest, AFaultWhileMovingDampsForTheDampingTimeThenStops) {
+  enable();
+  motors[1].status_faults = 0x01;
+  Decision d = step();
+  EXPECT_EQ(d.state, DaemonState::fault);
+  EXPECT_TRUE(d.fault_latched);
+  EXPECT_EQ(d.drive, Drive::damp);
+  const MonotonicTime latched = now;
+  while (now - latched < SupervisorTiming{}.damping) {
+    EXPECT_EQ(d.drive, Drive::damp);
+    d = step();
+  }
+  EXPECT_EQ(d.drive, Drive::stop);
+  EXPECT_FALSE(d.fault_latched);  // only the cycle that latched says so
+}
+
+TEST_F(SupervisorTest, ASilentMotorInReadyLatchesAndStopsAtOnce) {
+  supervisor.begin();
+  answering = false;
+  Decision d;
+  for (int i = 0; i < 20 && d.state != DaemonState::fault; ++i) d = step();
+  EXPECT_EQ(d.state, DaemonState::fault);
+  EXPECT_EQ(d.drive, Drive::stop);
+  EXPECT_EQ(supervisor.latch().reason()->kind, FaultKind::motor_silent);
+}
+
+TEST_F(SupervisorTest, AMotorLeavingRunModeWhileEnabledLatchesLeftRunMode) {
+  enable();
+  motors[2].mode = Mode::reset;
+  EXPECT_EQ(step().state, DaemonState::fault);
+  EXPECT_EQ(supervisor.latch().reason()->kind, FaultKind::left_run_mode);
+  EXPECT_EQ(supervisor.latch().reason()->motor, 2);
+}
+
+TEST_F(SupervisorTest, AnInvalidMeasurementWhileEnabledLatchesAKinematicInconsistency) {
+  enable();
+  measured_ok = false;
+  EXPECT_EQ(step().state, DaemonState::fault);
+  EXPECT_EQ(supervisor.latch().reason()->kind, FaultKind::kinematic_inconsistency);
+}
+
+TEST_F(SupervisorTest, ClearFaultSendsClearingStopFramesOnceAndAnswersWhenTheCauseIsGone) {
+  enable();
+  motors[0].status_faults = 0x01;
+  step();
+  motors[0].status_faults = 0;
+  for (int i = 0; i < 60; ++i) step();  // past the damping
+  Decision d = step(Request::clear_fault);
+  EXPECT_FALSE(d.answer.has_value());
+  EXPECT_TRUE(d.forget_fault_words);
+  EXPECT_EQ(d.drive, Drive::stop_clearing);
+  d = step();
+  EXPECT_EQ(d.drive, Drive::stop);
+  EXPECT_FALSE(d.answer.has_value());
+  step();
+  d = step();
+  ASSERT_TRUE(d.answer.has_value());
+  EXPECT_EQ(d.answer->verdict, Verdict::accepted);
+  EXPECT_EQ(d.answer->sequence, sequence);  // the clear_fault's own
+  EXPECT_EQ(d.state, DaemonState::ready);
+  EXPECT_FALSE(supervisor.latch().latched());
+}
+
+TEST_F(SupervisorTest, ClearFaultIsRefusedWithTheCauseWhileItIsStillPresent) {
+  supervisor.begin();
+  motors[2].status_faults = 0x01;
+  step();
+  step(Request::clear_fault);
+  Decision d;
+  for (int i = 0; i < 3; ++i) d = step();
+  ASSERT_TRUE(d.answer && d.answer->cause);
+  EXPECT_EQ(d.answer->verdict, Verdict::refused);
+  EXPECT_EQ(d.answer->cause->motor, 2);
+  EXPECT_EQ(d.state, DaemonState::fault);
+}
+
+TEST_F(SupervisorTest, RefusesEnableWhileAFaultIsLatched) {
+  supervisor.begin();
+  motors[0].status_faults = 0x01;
+  step();
+  const Decision d = step(Request::enable);
+  EXPECT_EQ(d.answer->verdict, Verdict::refused);
+  EXPECT_EQ(d.state, DaemonState::fault);
+}
+
+TEST_F(SupervisorTest, AShutdownWhileMovingRampsToRestThenStopsAndFinishesCleanly) {
+  enable();
+  step();
+  Decision d = step(std::nullopt, true);
+  EXPECT_EQ(d.state, DaemonState::stopping);
+  EXPECT_TRUE(d.start_ramp);
+  EXPECT_EQ(d.drive, Drive::ramp);
+  supervisor.ramp_ended();
+  set_modes(Mode::reset);
+  for (int i = 0; i < 3; ++i) {
+    d = step();
+    EXPECT_EQ(d.drive, Drive::stop);
+  }
+  EXPECT_TRUE(supervisor.finished());
+  EXPECT_TRUE(supervisor.stopped_cleanly());
+}
+
+TEST_F(SupervisorTest, AShutdownWithAMotorStillInRunGivesUpAfterTheStopTimeoutUncleanly) {
+  enable();
+  step(std::nullopt, true);
+  supervisor.ramp_ended();
+  motors[0].mode = Mode::reset;
+  motors[1].mode = Mode::reset;  // motor 3 never confirms
+  const MonotonicTime asked = now;
+  while (!supervisor.finished() && now - asked < std::chrono::seconds(3)) step();
+  EXPECT_TRUE(supervisor.finished());
+  EXPECT_FALSE(supervisor.stopped_cleanly());
+  EXPECT_GT(now - asked, SupervisorTiming{}.stop_timeout);
+}
+
+TEST_F(SupervisorTest, AShutdownFromReadyStopsWithoutARamp) {
+  supervisor.begin();
+  const Decision d = step(std::nullopt, true);
+  EXPECT_EQ(d.state, DaemonState::stopping);
+  EXPECT_FALSE(d.start_ramp);
+  EXPECT_EQ(d.drive, Drive::stop);
+}
+
+TEST_F(SupervisorTest, AShutdownDuringAFaultStopsWithoutARamp) {
+  enable();
+  motors[0].status_faults = 0x01;
+  step();
+  const Decision d = step(std::nullopt, true);
+  EXPECT_EQ(d.state, DaemonState::stopping);
+  EXPECT_FALSE(d.start_ramp);
+}
+
+TEST_F(SupervisorTest, RefusesClientRequestsWhileStopping) {
+  supervisor.begin();
+  step(std::nullopt, true);
+  for (Request r : {Request::enable, Request::disable, Request::clear_fault}) {
+    const Decision d = step(r, true);  // the signal thread keeps asking too
+    ASSERT_TRUE(d.answer.has_value());
+    EXPECT_EQ(d.answer->verdict, Verdict::refused) << to_string(r);
+    EXPECT_EQ(d.state, DaemonState::stopping);
+  }
+}
+
+TEST_F(SupervisorTest, AFailedCommandWhileEnabledLatchesTheCommandGuard) {
+  enable();
+  EXPECT_TRUE(supervisor.command_failed(1, now));
+  EXPECT_EQ(supervisor.state(), DaemonState::fault);
+  EXPECT_EQ(supervisor.latch().reason()->kind, FaultKind::command_guard);
+  EXPECT_EQ(step().drive, Drive::damp);
+}
+
+TEST_F(SupervisorTest, AFailedCommandDuringTheShutdownRampEndsTheRampWithoutAFault) {
+  enable();
+  step(std::nullopt, true);
+  EXPECT_FALSE(supervisor.command_failed(0, now));
+  EXPECT_EQ(supervisor.state(), DaemonState::stopping);
+  EXPECT_EQ(step().drive, Drive::stop);
+}
+
+TEST_F(SupervisorTest, TheBusGoingOffLatchesBusOffInEveryPolledState) {
+  supervisor.begin();
+  bus = BusHealth::bus_off;
+  EXPECT_EQ(step().state, DaemonState::fault);
+  EXPECT_EQ(supervisor.latch().reason()->kind, FaultKind::bus_off);
+}
+
+}  // namespace
+}  // namespace bytewrist::control

@@ -22,7 +22,7 @@ bytewrist_module(config DEPS base kinematics robstride control LIBS yaml-cpp
 bytewrist_module(ipc DEPS base rt LIBS nlohmann_json::nlohmann_json Threads::Threads
   SOURCES client.cpp reply.cpp request.cpp server.cpp status.cpp status_csv.cpp unix_listener.cpp)
 bytewrist_module(loop DEPS base rt can robstride control config
-  SOURCES control_loop.cpp flight_recorder.cpp request_mailbox.cpp)
+  SOURCES assembly.cpp control_loop.cpp flight_recorder.cpp request_mailbox.cpp)
 bytewrist_module(daemon DEPS base rt can robstride control config ipc loop
   LIBS spdlog::spdlog PkgConfig::SYSTEMD Threads::Threads
   SOURCES daemon.cpp startup.cpp status.cpp)

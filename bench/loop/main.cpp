@@ -18,12 +18,11 @@
 
 #include "bytewrist/can/socketcan_bus.hpp"
 #include "bytewrist/can/socketpair_bus.hpp"
-#include "bytewrist/config/controller_settings.hpp"
 #include "bytewrist/config/loader.hpp"
 #include "bytewrist/control/controller.hpp"
 #include "bytewrist/daemon/startup.hpp"
 #include "bytewrist/emu/emulator.hpp"
-#include "bytewrist/loop/control_loop.hpp"
+#include "bytewrist/loop/assembly.hpp"
 #include "bytewrist/robstride/models.hpp"
 #include "bytewrist/rt/clock.hpp"
 #include "bytewrist/rt/setup.hpp"
@@ -130,11 +129,8 @@ int main(int argc, char** argv) {
   config.loop.rate_hz = rate;
   config.loop.rt_priority = priority;
   config.loop.cpu = cpu;
-  auto controller = control::Controller::create(config::controller_settings(config));
-  if (!controller) {
-    std::fprintf(stderr, "config: %s\n", controller.error().message().c_str());
-    return 78;
-  }
+  // The flight recorder keeps the whole run: the statistics are read from it.
+  config.recorder.seconds = seconds + warmup + 5.0;
 
   // The bus: the socketpair double with the drives in a thread, or a real interface.
   std::unique_ptr<can::CanBus> bus;
@@ -175,33 +171,36 @@ int main(int argc, char** argv) {
     if (peer_thread.joinable()) peer_thread.join();
   };
 
-  auto started = daemon::start_up_motors(*bus, config, *controller);
+  auto assembled = loop::assemble(config, *bus);
+  if (!assembled) {
+    std::fprintf(stderr, "config: %s\n", assembled.error().message().c_str());
+    stop_peer_thread();
+    return 78;
+  }
+  loop::Assembly& wrist = **assembled;
+  loop::LoopChannels& channels = wrist.channels;
+  auto started = daemon::start_up_motors(*bus, config, wrist.controller);
   if (!started) {
     std::fprintf(stderr, "start-up refused: %s\n", started.error().message().c_str());
     stop_peer_thread();
     return 1;
   }
 
-  const auto cycles = static_cast<std::size_t>((seconds + warmup + 5.0) * rate);
-  auto channels = std::make_unique<loop::LoopChannels>();
-  loop::FlightRecorder recorder(cycles);
-  loop::ControlLoop loop(config, *controller, *bus, *channels, &recorder);
   std::atomic<bool> fifo{false};
   std::int64_t loop_cpu_ns = 0;  // written by the loop thread before it ends (read after join)
   std::thread loop_thread([&] {
-    const rt::RtOutcome rt =
-        rt::apply_rt_setup(rt::RtRequest{priority, cpu, config.loop.lock_memory});
+    const rt::RtOutcome rt = rt::apply_rt_setup(loop::loop_rt_request(config));
     for (const std::string& warning : rt.warnings)
       std::fprintf(stderr, "rt: %s\n", warning.c_str());
     fifo = rt.fifo;
-    loop.begin(rt::now());
+    wrist.loop.begin(rt::now());
     const std::int64_t cpu_start = thread_cpu_ns();
-    loop.run();
+    wrist.loop.run();
     loop_cpu_ns = thread_cpu_ns() - cpu_start;
   });
 
   // Enable, then stream the circle (the socket thread's job in the daemon) at 200 setpoints/s.
-  const auto enabled = channels->requests.submit(control::Request::enable, 5000);
+  const auto enabled = channels.requests.submit(control::Request::enable, 5000);
   const bool enable_ok = enabled && enabled->verdict == control::Verdict::accepted;
   if (!enable_ok) std::fprintf(stderr, "the loop did not accept the enable\n");
   const std::int64_t t0 = to_ns(rt::now());
@@ -211,17 +210,17 @@ int main(int argc, char** argv) {
     const double phase = 2.0 * M_PI * static_cast<double>(now - t0) / 1e9 / circle_period;
     // Start at the home pose and widen to the radius over the first second: no jump.
     const double r = radius * std::min(1.0, static_cast<double>(now - t0) / 1e9);
-    channels->setpoints.write({r * std::sin(phase), r * std::cos(phase), 0.0}, from_ns(now));
+    channels.setpoints.write({r * std::sin(phase), r * std::cos(phase), 0.0}, from_ns(now));
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  const loop::LoopSnapshot last = channels->snapshot.load();
-  channels->shutdown = true;
+  const loop::LoopSnapshot last = channels.snapshot.load();
+  channels.shutdown = true;
   loop_thread.join();
   stop_peer_thread();
 
   std::vector<double> late_us, jitter_us;
   const double nominal_ns = 1e9 / rate;
-  for (const loop::RecorderSample& s : recorder.copy()) {
+  for (const loop::RecorderSample& s : wrist.recorder.copy()) {
     if (s.t_ns < measure_from || s.t_ns >= end) continue;
     late_us.push_back(static_cast<double>(s.wake_late_ns) / 1e3);
     jitter_us.push_back(std::abs(static_cast<double>(s.period_ns) - nominal_ns) / 1e3);
@@ -254,7 +253,7 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(misses), static_cast<unsigned long long>(last.tx),
               static_cast<unsigned long long>(last.rx));
   // Over the whole run (start to the end of the stop): every recorded cycle.
-  const std::size_t all_cycles = recorder.size();
+  const std::size_t all_cycles = wrist.recorder.size();
   std::printf("loop_cpu_us_per_cycle %.2f\n",
               all_cycles > 0
                   ? static_cast<double>(loop_cpu_ns) / 1e3 / static_cast<double>(all_cycles)

@@ -12,13 +12,12 @@
 #include <thread>
 
 #include "bytewrist/can/socketcan_bus.hpp"
-#include "bytewrist/config/controller_settings.hpp"
 #include "bytewrist/config/loader.hpp"
 #include "bytewrist/control/controller.hpp"
 #include "bytewrist/daemon/startup.hpp"
 #include "bytewrist/daemon/status.hpp"
 #include "bytewrist/ipc/server.hpp"
-#include "bytewrist/loop/control_loop.hpp"
+#include "bytewrist/loop/assembly.hpp"
 #include "bytewrist/robstride/params.hpp"
 #include "bytewrist/rt/clock.hpp"
 #include "bytewrist/rt/setup.hpp"
@@ -285,12 +284,6 @@ int run_daemon(const DaemonOptions& options) {
   if (options.socket_path) config.ipc.socket = *options.socket_path;
   set_up_logging(config.log_level);
 
-  auto controller = control::Controller::create(config::controller_settings(config));
-  if (!controller) {
-    log(spdlog::level::err, "config {}: {}", options.config_path, controller.error().message());
-    return kExitConfig;
-  }
-
   std::array<int, 3> ids{config.motors[0].id, config.motors[1].id, config.motors[2].id};
   can::SocketCanOptions bus_options;
   bus_options.interface = config.can.interface;
@@ -300,10 +293,16 @@ int run_daemon(const DaemonOptions& options) {
     log(spdlog::level::err, "cannot open the CAN bus: {}", bus.error().message);
     return kExitUnavailable;
   }
+  auto assembled = loop::assemble(config, *bus);
+  if (!assembled) {
+    log(spdlog::level::err, "config {}: {}", options.config_path, assembled.error().message());
+    return kExitConfig;
+  }
+  loop::Assembly& wrist = **assembled;
   sd_notify(0, "STATUS=starting: finding the motors");
   log(spdlog::level::info, "starting on {}: motors {}, {}, {} at {} Hz", config.can.interface,
       ids[0], ids[1], ids[2], config.loop.rate_hz);
-  auto started = start_up_motors(*bus, config, *controller);
+  auto started = start_up_motors(*bus, config, wrist.controller);
   if (!started) {
     const std::string why = started.error().message();
     log(spdlog::level::err, "start-up refused: {}", why);
@@ -318,13 +317,11 @@ int run_daemon(const DaemonOptions& options) {
       started->rpy[0], started->rpy[1], started->rpy[2],
       robstride::can_timeout_ticks(config.timeouts.motor_can_timeout));
 
-  auto channels = std::make_unique<loop::LoopChannels>();
-  loop::FlightRecorder recorder(
-      static_cast<std::size_t>(config.recorder.seconds * config.loop.rate_hz));
-  auto loop = std::make_unique<loop::ControlLoop>(config, *controller, *bus, *channels, &recorder);
+  loop::LoopChannels& channels = wrist.channels;
+  loop::ControlLoop& control_loop = wrist.loop;
 
   std::atomic<bool> realtime{false};
-  Handler handler(*channels, controller->workspace(), realtime);
+  Handler handler(channels, wrist.controller.workspace(), realtime);
   ipc::ServerOptions server_options;
   server_options.path = config.ipc.socket;
   server_options.mode = config.ipc.mode;
@@ -337,25 +334,24 @@ int run_daemon(const DaemonOptions& options) {
   }
   log(spdlog::level::info, "listening on {}", config.ipc.socket);
 
-  Supervisor supervisor(config, *channels, recorder);
+  Supervisor supervisor(config, channels, wrist.recorder);
   supervisor.start();
-  SignalWatcher signals(channels->shutdown);
+  SignalWatcher signals(channels.shutdown);
 
   std::thread loop_thread([&] {
-    const rt::RtOutcome rt = rt::apply_rt_setup(
-        rt::RtRequest{config.loop.rt_priority, config.loop.cpu, config.loop.lock_memory});
+    const rt::RtOutcome rt = rt::apply_rt_setup(loop::loop_rt_request(config));
     for (const std::string& warning : rt.warnings) log(spdlog::level::warn, "{}", warning);
     realtime = rt.fifo;
     // The feedback ages start here, after the (possibly slow) memory locking.
-    loop->begin(rt::now());
-    loop->run();
+    control_loop.begin(rt::now());
+    control_loop.run();
   });
   if (config.enable_on_start) {
-    for (int i = 0; i < 500 && channels->snapshot.load().state == control::DaemonState::starting;
+    for (int i = 0; i < 500 && channels.snapshot.load().state == control::DaemonState::starting;
          ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    const auto result = channels->requests.submit(control::Request::enable, 5000);
+    const auto result = channels.requests.submit(control::Request::enable, 5000);
     if (!result || result->verdict == control::Verdict::refused) {
       log(spdlog::level::err, "enable_on_start: the loop refused to enable");
     }
@@ -363,11 +359,11 @@ int run_daemon(const DaemonOptions& options) {
   loop_thread.join();
   (*server)->stop();
   supervisor.stop();
-  if (!loop->stopped_cleanly()) {
+  if (!control_loop.stopped_cleanly()) {
     std::string which;
     for (int i = 0; i < 3; ++i) {
-      if (loop->observations()[i].mode == robstride::MotorMode::run ||
-          loop->observations()[i].misses_in_a_row > 0) {
+      if (control_loop.observations()[i].mode == robstride::MotorMode::run ||
+          control_loop.observations()[i].misses_in_a_row > 0) {
         which += (which.empty() ? "" : ", ") + std::string("motor ") + std::to_string(i + 1) +
                  " (id " + std::to_string(ids[i]) + ")";
       }

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "bytewrist/config/controller_settings.hpp"
 #include "loop/emulated_motors.hpp"
 #include "loop/loop_rig.hpp"
 

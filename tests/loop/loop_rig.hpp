@@ -13,8 +13,7 @@
 #include <memory>
 #include <string_view>
 
-#include "bytewrist/config/controller_settings.hpp"
-#include "bytewrist/loop/control_loop.hpp"
+#include "bytewrist/loop/assembly.hpp"
 #include "loop/emulated_motors.hpp"
 
 namespace bytewrist::loop::testing {
@@ -26,6 +25,7 @@ inline config::Config rig_config() {
     config.motors[i].kp = 20.0;
     config.motors[i].kd = 0.4;
   }
+  config.recorder.seconds = 2.0;  // 1000 samples at 500 Hz
   return config;
 }
 
@@ -37,12 +37,15 @@ struct LoopRig {
   explicit LoopRig(const std::array<double, 3>& start_positions = {0, 0, 0})
       : config(rig_config()),
         pair(can::SocketPair::create().value()),
-        controller(*control::Controller::create(config::controller_settings(config))),
+        wrist(assemble(config, pair.bus).value()),
+        controller(wrist->controller),
+        channels(wrist->channels),
+        recorder(wrist->recorder),
+        loop(&wrist->loop),
         motors(pair.peer, config, now) {
     for (int i = 0; i < 3; ++i) motors.place(i, start_positions[i], now);
     EXPECT_TRUE(controller.measure(
         Eigen::Vector3d(start_positions[0], start_positions[1], start_positions[2])));
-    loop = std::make_unique<ControlLoop>(config, controller, pair.bus, channels, &recorder);
     loop->begin(now);
   }
 
@@ -80,11 +83,12 @@ struct LoopRig {
   MonotonicTime now = MonotonicTime{} + std::chrono::seconds(1);
   config::Config config;
   can::SocketPair pair;
-  control::Controller controller;
-  LoopChannels channels;
-  FlightRecorder recorder{1000};
+  std::unique_ptr<Assembly> wrist;  // the daemon's own assembly, over the socketpair
+  control::Controller& controller;
+  LoopChannels& channels;
+  FlightRecorder& recorder;
+  ControlLoop* loop;
   EmulatedMotors motors;
-  std::unique_ptr<ControlLoop> loop;
 };
 
 inline std::optional<robstride::Message> decode_request_of(const CanFrame& frame, int motor) {

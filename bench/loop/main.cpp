@@ -214,17 +214,17 @@ int main(int argc, char** argv) {
     channels->setpoints.write({r * std::sin(phase), r * std::cos(phase), 0.0}, from_ns(now));
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  const loop::LoopSnapshot last = channels->snapshot.load();
+  const loop::StatusRecord last = channels->snapshot.load();
   channels->shutdown = true;
   loop_thread.join();
   stop_peer_thread();
 
   std::vector<double> late_us, jitter_us;
   const double nominal_ns = 1e9 / rate;
-  for (const loop::RecorderSample& s : recorder.copy()) {
-    if (s.t_ns < measure_from || s.t_ns >= end) continue;
-    late_us.push_back(static_cast<double>(s.wake_late_ns) / 1e3);
-    jitter_us.push_back(std::abs(static_cast<double>(s.period_ns) - nominal_ns) / 1e3);
+  for (const loop::StatusRecord& s : recorder.copy()) {
+    if (to_ns(s.stamp) < measure_from || to_ns(s.stamp) >= end) continue;
+    late_us.push_back(static_cast<double>(s.loop.wake_late.count()) / 1e3);
+    jitter_us.push_back(std::abs(static_cast<double>(s.loop.period.count()) - nominal_ns) / 1e3);
   }
   if (!samples_path.empty()) {
     std::ofstream out(samples_path);
@@ -233,8 +233,6 @@ int main(int argc, char** argv) {
   }
   const Percentiles late = percentiles(late_us);
   const Percentiles jitter = percentiles(jitter_us);
-  std::uint64_t misses = 0;
-  for (const auto& m : last.motors) misses += m.reply_misses;
   const std::string_view state = to_string(last.state);
   std::printf("bus %s rate %.0f priority %d fifo %d enabled %d state %.*s\n", bus_name.c_str(),
               rate, priority, fifo.load() ? 1 : 0, enable_ok ? 1 : 0,
@@ -251,8 +249,9 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(last.loop.cycles),
               static_cast<unsigned long long>(last.loop.overruns),
               static_cast<unsigned long long>(last.loop.skipped_deadlines),
-              static_cast<unsigned long long>(misses), static_cast<unsigned long long>(last.tx),
-              static_cast<unsigned long long>(last.rx));
+              static_cast<unsigned long long>(last.bus.reply_misses),
+              static_cast<unsigned long long>(last.bus.tx),
+              static_cast<unsigned long long>(last.bus.rx));
   // Over the whole run (start to the end of the stop): every recorded cycle.
   const std::size_t all_cycles = recorder.size();
   std::printf("loop_cpu_us_per_cycle %.2f\n",

@@ -69,7 +69,7 @@ class Handler final : public ipc::RequestHandler {
       : channels_(channels), workspace_(workspace), realtime_(realtime) {}
 
   ipc::Reply handle(const ipc::Request& request) override {
-    const loop::LoopSnapshot now = channels_.snapshot.load();
+    const loop::StatusRecord now = channels_.snapshot.load();
     switch (request.command) {
       case ipc::Command::set:
         return set(request, now);
@@ -84,12 +84,12 @@ class Handler final : public ipc::RequestHandler {
     }
   }
 
-  ipc::StatusSnapshot snapshot() override {
+  nlohmann::json snapshot() override {
     return to_status(channels_.snapshot.load(), realtime_.load());
   }
 
  private:
-  ipc::Reply set(const ipc::Request& request, const loop::LoopSnapshot& now) {
+  ipc::Reply set(const ipc::Request& request, const loop::StatusRecord& now) {
     if (control::judge(now.state, control::Request::set) == control::Verdict::refused) {
       return refused(control::Request::set, now.state, nullptr, now);
     }
@@ -117,7 +117,7 @@ class Handler final : public ipc::RequestHandler {
   }
 
   static ipc::Reply refused(control::Request request, control::DaemonState state,
-                            const control::FaultReason* cause, const loop::LoopSnapshot& now) {
+                            const control::FaultReason* cause, const loop::StatusRecord& now) {
     std::string why = std::string(to_string(request)) + " refused in state " +
                       std::string(to_string(state)) + ": ";
     const std::array<int, 3> ids{now.motors[0].id, now.motors[1].id, now.motors[2].id};
@@ -167,7 +167,7 @@ class Supervisor {
   }
 
   void poll() {
-    const loop::LoopSnapshot s = channels_.snapshot.load();
+    const loop::StatusRecord s = channels_.snapshot.load();
     const std::array<int, 3> ids{s.motors[0].id, s.motors[1].id, s.motors[2].id};
     if (s.fault_latched && (!fault_logged_ || s.fault.at != logged_fault_at_)) {
       log(spdlog::level::err, "fault latched: {}; all motors to damping, then stop",
@@ -196,13 +196,13 @@ class Supervisor {
     watchdog(s);
   }
 
-  void watchdog(const loop::LoopSnapshot& s) {
+  void watchdog(const loop::StatusRecord& s) {
     if (watchdog_ns_ <= 0) return;
     const std::int64_t now = to_ns(rt::now());
     if (now - last_check_ns_ < watchdog_ns_ / 2) return;
     const double expected_cycles =
         static_cast<double>(now - last_check_ns_) / 1e9 * config_.loop.rate_hz;
-    const std::uint64_t cycles = s.heartbeat - last_heartbeat_;
+    const std::uint64_t cycles = s.loop.cycles - last_heartbeat_;
     const std::uint64_t overruns = s.loop.overruns - last_overruns_;
     // The loop is alive and keeps its deadlines: at least half the cycles ran, and at most one in
     // ten ended late.
@@ -211,7 +211,7 @@ class Supervisor {
       sd_notify(0, "WATCHDOG=1");
     }
     last_check_ns_ = now;
-    last_heartbeat_ = s.heartbeat;
+    last_heartbeat_ = s.loop.cycles;
     last_overruns_ = s.loop.overruns;
   }
 

@@ -41,8 +41,8 @@ std::string error_line(const RequestError& error) {
   return line_of(object);
 }
 
-std::string status_line(const StatusSnapshot& status, const std::string& id) {
-  json object = to_json(status);
+std::string status_line(const json& status, const std::string& id) {
+  json object = status;
   object["ok"] = true;
   add_id(object, id);
   return line_of(object);

@@ -68,7 +68,7 @@ void ControlLoop::begin(MonotonicTime now) {
   }
   last_cycle_ = now;
   setpoint_ = channels_.setpoints.read_or(setpoint_);
-  publish(now);
+  publish(now, nanoseconds(0));
 }
 
 void ControlLoop::cycle(MonotonicTime now) {
@@ -95,8 +95,8 @@ void ControlLoop::cycle(MonotonicTime now) {
   check_faults(now);
   read_setpoint(now);
   act(now, dt);
-  publish(now);
-  record(now, period);
+  publish(now, period);
+  record();
 }
 
 void ControlLoop::receive_replies(MonotonicTime now) {
@@ -416,10 +416,10 @@ void ControlLoop::send_enable() {
   }
 }
 
-void ControlLoop::publish(MonotonicTime now) {
-  LoopSnapshot s;
+void ControlLoop::publish(MonotonicTime now, nanoseconds period) {
+  StatusRecord& s = status_;
+  s = StatusRecord{};
   s.stamp = now;
-  s.heartbeat = cycles_;
   s.state = state_;
   s.fault_latched = latch_.latched();
   if (latch_.reason()) s.fault = *latch_.reason();
@@ -434,12 +434,14 @@ void ControlLoop::publish(MonotonicTime now) {
                                             state_ == control::DaemonState::stopping);
   s.rpy_cmd = commanding ? to_array(last_command_->rpy) : s.rpy_meas;
   s.rpy_target = state_ == control::DaemonState::enabled ? to_array(target_) : s.rpy_cmd;
+  s.rpy_goal = to_array(target_);
+  s.rpy_setpoint = setpoint_.rpy;
   s.setpoint_seen = setpoint_.sequence != 0;
   s.setpoint_stale = setpoint_stale_;
   s.setpoint_age_ms = s.setpoint_seen ? milliseconds_between(setpoint_.stamp, now) : -1.0;
   for (int i = 0; i < 3; ++i) {
     const control::MotorObservation& m = motors_[i];
-    MotorSnapshot& out = s.motors[i];
+    MotorRecord& out = s.motors[i];
     out.id = bus_motors_[i].id;
     out.seen = m.seen;
     out.mode = m.mode;
@@ -451,6 +453,11 @@ void ControlLoop::publish(MonotonicTime now) {
     out.temperature = m.temperature;
     out.age_ms = m.seen ? milliseconds_between(m.last_feedback, now) : -1.0;
     out.reply_misses = m.total_misses;
+    if (last_command_) {
+      out.cmd_position = last_command_->motors[i].position;
+      out.cmd_velocity = last_command_->motors[i].velocity;
+    }
+    s.bus.reply_misses += m.total_misses;
   }
   if (cycles_ % 64 == 1) period_summary_ = period_stats_.summary();
   s.loop.rate_hz = config_.loop.rate_hz;
@@ -461,41 +468,20 @@ void ControlLoop::publish(MonotonicTime now) {
   s.loop.period_p99_us = period_summary_.p99_us;
   s.loop.period_max_us = period_summary_.max_us;
   s.loop.wake_late_max_us = std::chrono::duration<double, std::micro>(wake_late_max_).count();
-  s.bus_state = static_cast<std::uint8_t>(bus_.state());
+  s.loop.period = period;
+  s.loop.wake_late = wake_late_;
+  s.bus.state = bus_.state();
   const auto& counters = bus_.counters();
-  s.tx = counters.tx;
-  s.rx = counters.rx;
-  s.tx_dropped = counters.tx_dropped;
-  s.error_frames = counters.error_frames;
-  s.unexpected_frames = unexpected_frames_;
+  s.bus.tx = counters.tx;
+  s.bus.rx = counters.rx;
+  s.bus.tx_dropped = counters.tx_dropped;
+  s.bus.error_frames = counters.error_frames;
+  s.bus.unexpected_frames = unexpected_frames_;
   channels_.snapshot.store(s);
 }
 
-void ControlLoop::record(MonotonicTime now, nanoseconds period) {
-  if (!recorder_) return;
-  RecorderSample r;
-  r.t_ns = to_ns(now);
-  r.period_ns = period.count();
-  r.wake_late_ns = wake_late_.count();
-  r.state = static_cast<std::uint8_t>(state_);
-  r.setpoint = setpoint_.rpy;
-  r.target = to_array(target_);
-  if (last_command_) {
-    r.rpy_cmd = to_array(last_command_->rpy);
-    for (int i = 0; i < 3; ++i) {
-      r.cmd_position[i] = last_command_->motors[i].position;
-      r.cmd_velocity[i] = last_command_->motors[i].velocity;
-    }
-  }
-  if (controller_.measured()) r.rpy_meas = to_array(controller_.measured()->fk.rpy);
-  for (int i = 0; i < 3; ++i) {
-    r.position[i] = motors_[i].position;
-    r.velocity[i] = motors_[i].velocity;
-    r.torque[i] = motors_[i].torque;
-    r.mode[i] = static_cast<std::uint8_t>(motors_[i].mode);
-    r.faults[i] = motors_[i].status_faults;
-  }
-  recorder_->record(r);
+void ControlLoop::record() noexcept {
+  if (recorder_) recorder_->record(status_);
 }
 
 void ControlLoop::run() {

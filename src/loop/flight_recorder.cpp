@@ -4,14 +4,15 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <string_view>
 
 namespace bytewrist::loop {
 
 FlightRecorder::FlightRecorder(std::size_t capacity) : ring_(capacity > 0 ? capacity : 1) {}
 
-void FlightRecorder::record(const RecorderSample& sample) noexcept {
+void FlightRecorder::record(const StatusRecord& record) noexcept {
   if (frozen_.load(std::memory_order_acquire)) return;
-  ring_[head_] = sample;
+  ring_[head_] = record;
   head_ = (head_ + 1) % ring_.size();
   if (count_ < ring_.size()) ++count_;
 }
@@ -22,8 +23,8 @@ void FlightRecorder::request_dump() noexcept {
   dump_requested_.store(true, std::memory_order_release);
 }
 
-std::vector<RecorderSample> FlightRecorder::copy() const {
-  std::vector<RecorderSample> out;
+std::vector<StatusRecord> FlightRecorder::copy() const {
+  std::vector<StatusRecord> out;
   out.reserve(count_);
   const std::size_t start = (head_ + ring_.size() - count_) % ring_.size();
   for (std::size_t i = 0; i < count_; ++i) out.push_back(ring_[(start + i) % ring_.size()]);
@@ -35,6 +36,72 @@ namespace {
 std::string partial_path(const std::string& path) {
   return path + ".tmp";
 }
+
+// One CSV line from visit_fields(): the header's column names or a row's cells, from the same
+// calls, so the two cannot disagree.
+class CsvLine {
+ public:
+  enum class Kind : std::uint8_t { header, row };
+  explicit CsvLine(Kind kind) : kind_(kind) {}
+
+  void operator()(const FieldName& f, double v) { cell(f, "", "%.9g", v); }
+  void operator()(const FieldName& f, std::uint64_t v) {
+    cell(f, "", "%llu", static_cast<unsigned long long>(v));
+  }
+  void operator()(const FieldName& f, int v) { cell(f, "", "%d", v); }
+  void operator()(const FieldName& f, bool v) { cell(f, "", "%d", v ? 1 : 0); }
+  void operator()(const FieldName& f, const std::array<double, 3>& v) {
+    for (int i = 0; i < 3; ++i) cell(f, f.parts[i], "%.9g", v[i]);
+  }
+  void operator()(const FieldName& f, MonotonicTime t) {
+    const std::int64_t ns = to_ns(t);  // seconds with every nanosecond, however long the uptime
+    cell(f, "", "%lld.%09lld", static_cast<long long>(ns / 1'000'000'000),
+         static_cast<long long>(ns % 1'000'000'000));
+  }
+  void operator()(const FieldName& f, std::chrono::nanoseconds d) {
+    cell(f, "", "%.9g", static_cast<double>(d.count()) / 1e3);
+  }
+  void operator()(const FieldName& f, control::DaemonState v) { code(f, v); }
+  void operator()(const FieldName& f, can::BusState v) { code(f, v); }
+  void operator()(const FieldName& f, AgeMs v) { cell(f, "", "%.9g", v.ms); }
+  void operator()(const FieldName& f, ReportedMode v) { code(f, v.mode); }
+  void operator()(const FieldName& f, MotorFaults v) {
+    cell(f, "", "%u", static_cast<unsigned>(v.status_faults));
+    cell(FieldName{f.group, "fault_word", "", f.motor}, "", "%u",
+         static_cast<unsigned>(v.fault_word));
+  }
+  void operator()(const FieldName& f, const LatchedFault& v) {
+    // Kind names are identifiers: nothing in them can break the CSV structure.
+    const std::string kind(v.latched ? control::to_string(v.reason.kind) : std::string_view());
+    cell(f, "", "%s", kind.c_str());
+  }
+
+  const std::string& text() const noexcept { return text_; }
+
+ private:
+  template <class Enum>
+  void code(const FieldName& f, Enum v) {
+    cell(f, "", "%d", static_cast<int>(v));
+  }
+
+  template <class... Args>
+  void cell(const FieldName& f, std::string_view part, const char* format, Args... args) {
+    if (cells_++ > 0) text_ += ',';
+    if (kind_ == Kind::header) {
+      text_ += f.column.empty() ? f.key : f.column;
+      text_ += part;
+      if (f.motor >= 0) text_ += std::to_string(f.motor + 1);
+      return;
+    }
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, format, args...);
+    text_ += buffer;
+  }
+
+  Kind kind_;
+  std::size_t cells_ = 0;
+  std::string text_;
+};
 
 }  // namespace
 
@@ -53,7 +120,7 @@ std::string DumpError::message() const {
 
 Expected<bool, DumpError> FlightRecorder::dump_if_requested(const std::string& path) {
   if (!dump_requested_.exchange(false, std::memory_order_acq_rel)) return false;
-  const std::vector<RecorderSample> samples = copy();
+  const std::vector<StatusRecord> samples = copy();
   frozen_.store(false, std::memory_order_release);
 
   const std::string partial = partial_path(path);
@@ -62,7 +129,7 @@ Expected<bool, DumpError> FlightRecorder::dump_if_requested(const std::string& p
     if (!out)
       return unexpected(DumpError{.code = DumpErrc::kCannotOpen, .path = path, .sys_errno = errno});
     out << csv_header();
-    for (const RecorderSample& s : samples) out << csv_row(s);
+    for (const StatusRecord& s : samples) out << csv_row(s);
     if (!out.flush()) return unexpected(DumpError{.code = DumpErrc::kWriteFailed, .path = path});
   }
   if (std::rename(partial.c_str(), path.c_str()) != 0) {
@@ -72,35 +139,15 @@ Expected<bool, DumpError> FlightRecorder::dump_if_requested(const std::string& p
 }
 
 std::string FlightRecorder::csv_header() {
-  std::string h = "t_s,period_us,wake_late_us,state";
-  for (const char* group : {"setpoint", "target", "rpy_cmd", "rpy_meas"}) {
-    for (const char* axis : {"roll", "pitch", "yaw"}) h += std::string(",") + group + "_" + axis;
-  }
-  for (const char* field :
-       {"cmd_position", "cmd_velocity", "position", "velocity", "torque", "mode", "faults"}) {
-    for (int m = 1; m <= 3; ++m) h += "," + std::string(field) + std::to_string(m);
-  }
-  return h + "\n";
+  CsvLine line(CsvLine::Kind::header);
+  visit_fields(StatusRecord{}, line);
+  return line.text() + "\n";
 }
 
-std::string FlightRecorder::csv_row(const RecorderSample& s) {
-  char buffer[64];
-  std::string row;
-  auto add = [&](double v) {
-    std::snprintf(buffer, sizeof buffer, row.empty() ? "%.9g" : ",%.9g", v);
-    row += buffer;
-  };
-  add(static_cast<double>(s.t_ns) / 1e9);
-  add(static_cast<double>(s.period_ns) / 1e3);
-  add(static_cast<double>(s.wake_late_ns) / 1e3);
-  add(s.state);
-  for (const auto* group : {&s.setpoint, &s.target, &s.rpy_cmd, &s.rpy_meas, &s.cmd_position,
-                            &s.cmd_velocity, &s.position, &s.velocity, &s.torque}) {
-    for (double v : *group) add(v);
-  }
-  for (std::uint8_t v : s.mode) add(v);
-  for (std::uint8_t v : s.faults) add(v);
-  return row + "\n";
+std::string FlightRecorder::csv_row(const StatusRecord& record) {
+  CsvLine line(CsvLine::Kind::row);
+  visit_fields(record, line);
+  return line.text() + "\n";
 }
 
 }  // namespace bytewrist::loop

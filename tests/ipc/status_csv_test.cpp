@@ -3,7 +3,6 @@
 
 #include <algorithm>
 
-#include "bytewrist/ipc/status.hpp"
 #include "bytewrist/ipc/status_csv.hpp"
 
 namespace bytewrist::ipc {
@@ -17,19 +16,21 @@ TEST(StatusCsv, HeaderNamesTimeCommandedAndMeasuredRpy) {
 }
 
 TEST(StatusCsv, WritesOneCellPerHeaderColumn) {
-  const std::string row = status_csv_row(to_json(StatusSnapshot{}), 0.0);
+  const std::string row = status_csv_row(nlohmann::json::object(), 0.0);
   const auto commas = [](const std::string& s) { return std::count(s.begin(), s.end(), ','); };
   EXPECT_EQ(commas(row), commas(status_csv_header()));
 }
 
 TEST(StatusCsv, WritesTheValuesWithTimeRelativeToTheStart) {
-  StatusSnapshot status;
-  status.time_s = 12.5;
-  status.state = "enabled";
-  status.rpy_cmd = {0.68, 0.0, 0.0};
-  status.rpy_meas = {0.5, -0.25, 0.0};
-  status.loop.cycles = 42;
-  const std::string row = status_csv_row(to_json(status), 10.0);
+  const nlohmann::json status = {{"t", 12.5},
+                                 {"state", "enabled"},
+                                 {"rpy_cmd", {0.68, 0.0, 0.0}},
+                                 {"rpy_meas", {0.5, -0.25, 0.0}},
+                                 {"rpy_target", {0.0, 0.0, 0.0}},
+                                 {"theta_meas", {0.0, 0.0, 0.0}},
+                                 {"loop", {{"cycles", 42}}},
+                                 {"setpoint_stale", false}};
+  const std::string row = status_csv_row(status, 10.0);
   EXPECT_EQ(row.rfind("2.5,enabled,0.68,0,0,0.5,-0.25,0,", 0), 0u) << row;
   EXPECT_NE(row.find(",42,0"), std::string::npos) << row;
 }

@@ -49,13 +49,13 @@ class FakeDaemon : public RequestHandler {
     reply.state = "ready";
     return reply;
   }
-  StatusSnapshot snapshot() override {
-    StatusSnapshot status;
-    status.state = "ready";
-    status.loop.cycles = ++snapshots;
-    status.time_s =
+  nlohmann::json snapshot() override {
+    const double t =
         std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-    return status;
+    return {{"t", t},
+            {"state", "ready"},
+            {"motors", nlohmann::json::array()},
+            {"loop", {{"cycles", ++snapshots}}}};
   }
   std::vector<Request> requests() {
     std::lock_guard<std::mutex> lock(mutex_);

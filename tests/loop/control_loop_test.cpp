@@ -57,7 +57,7 @@ TEST(ControlLoop, TracksASetpointSentAfterTheEnable) {
   rig.run(5);
   rig.channels.setpoints.write({0.3, -0.1, 0.5}, rig.now);
   rig.run(500);
-  const LoopSnapshot s = rig.snapshot();
+  const StatusRecord s = rig.snapshot();
   EXPECT_NEAR(s.rpy_cmd[0], 0.3, 1e-6);
   EXPECT_NEAR(s.rpy_meas[0], 0.3, 1e-3);
   EXPECT_NEAR(s.rpy_meas[2], 0.5, 1e-3);
@@ -68,7 +68,7 @@ TEST(ControlLoop, ReportsAStaleSetpointAndHoldsItsPoseWithoutAFault) {
   rig.request(control::Request::enable);
   rig.channels.setpoints.write({0.2, 0.0, 0.0}, rig.now);
   rig.run(400);  // 0.8 s > setpoint_stale 0.5 s
-  const LoopSnapshot s = rig.snapshot();
+  const StatusRecord s = rig.snapshot();
   EXPECT_TRUE(s.setpoint_stale);
   EXPECT_EQ(s.state, control::DaemonState::enabled);
   EXPECT_NEAR(s.rpy_cmd[0], 0.2, 1e-9);
@@ -80,7 +80,7 @@ TEST(ControlLoop, LatchesMotorSilentAndStopsEveryMotor) {
   rig.run(5);
   rig.inject("silent 2");
   rig.run(30);  // 60 ms > feedback timeout 20 ms
-  const LoopSnapshot s = rig.snapshot();
+  const StatusRecord s = rig.snapshot();
   ASSERT_EQ(s.state, control::DaemonState::fault);
   EXPECT_EQ(s.fault.kind, control::FaultKind::motor_silent);
   EXPECT_EQ(s.fault.motor, 1);

@@ -12,9 +12,9 @@
 namespace bytewrist::loop {
 namespace {
 
-RecorderSample sample_at(std::int64_t t) {
-  RecorderSample s;
-  s.t_ns = t;
+StatusRecord sample_at(std::int64_t t_ns) {
+  StatusRecord s;
+  s.stamp = from_ns(t_ns);
   return s;
 }
 
@@ -23,8 +23,8 @@ TEST(FlightRecorder, KeepsTheNewestSamplesOldestFirstWhenTheRingWraps) {
   for (int t = 1; t <= 6; ++t) recorder.record(sample_at(t));
   const auto samples = recorder.copy();
   ASSERT_EQ(samples.size(), 4u);
-  EXPECT_EQ(samples.front().t_ns, 3);
-  EXPECT_EQ(samples.back().t_ns, 6);
+  EXPECT_EQ(to_ns(samples.front().stamp), 3);
+  EXPECT_EQ(to_ns(samples.back().stamp), 6);
 }
 
 TEST(FlightRecorder, WritesNothingUntilADumpIsRequested) {

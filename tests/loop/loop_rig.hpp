@@ -75,7 +75,7 @@ struct LoopRig {
   // One bytewrist-emu injection line at the rig's time, e.g. "silent 2".
   void inject(std::string_view line) { motors.inject(line, now); }
 
-  LoopSnapshot snapshot() const { return channels.snapshot.load(); }
+  StatusRecord snapshot() const { return channels.snapshot.load(); }
 
   MonotonicTime now = MonotonicTime{} + std::chrono::seconds(1);
   config::Config config;

@@ -3,12 +3,12 @@
 #pragma once
 
 #include <array>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 
 #include "bytewrist/ipc/request.hpp"
-#include "bytewrist/ipc/status.hpp"
 
 namespace bytewrist::ipc {
 
@@ -33,7 +33,7 @@ std::string reply_line(const Reply& reply, const std::string& id);
 // {"ok":false,"error":"...","code":"malformed_json"}\n
 std::string error_line(const RequestError& error);
 // The status object with "ok":true (status replies and subscription stream alike).
-std::string status_line(const StatusSnapshot& status, const std::string& id);
+std::string status_line(const nlohmann::json& status, const std::string& id);
 // {"ok":true,"subscribed":true,"hz":50}\n
 std::string subscribed_line(double hz, const std::string& id);
 // A refusal the server itself gives (too many clients, line too long): {"ok":false,"error":...}\n

@@ -8,12 +8,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "bytewrist/base/expected.hpp"
 #include "bytewrist/ipc/reply.hpp"
 #include "bytewrist/ipc/request.hpp"
-#include "bytewrist/ipc/status.hpp"
 
 namespace bytewrist::ipc {
 
@@ -24,8 +24,8 @@ class RequestHandler {
   virtual ~RequestHandler() = default;
   // set, enable, disable, clear_fault (status and subscribe are answered from snapshot()).
   virtual Reply handle(const Request& request) = 0;
-  // The newest state, for status replies and subscriptions.
-  virtual StatusSnapshot snapshot() = 0;
+  // The newest status object, for status replies and subscriptions.
+  virtual nlohmann::json snapshot() = 0;
 };
 
 struct ServerOptions {

@@ -21,7 +21,7 @@
 #include "bytewrist/loop/request_mailbox.hpp"
 #include "bytewrist/loop/seqlock.hpp"
 #include "bytewrist/loop/setpoint_slot.hpp"
-#include "bytewrist/loop/snapshot.hpp"
+#include "bytewrist/loop/status_record.hpp"
 #include "bytewrist/robstride/protocol.hpp"
 #include "bytewrist/rt/schedule.hpp"
 
@@ -31,7 +31,7 @@ namespace bytewrist::loop {
 struct LoopChannels {
   SetpointSlot setpoints;
   RequestMailbox requests;
-  Seqlock<LoopSnapshot> snapshot;
+  Seqlock<StatusRecord> snapshot;
   std::atomic<bool> shutdown{false};  // set by the signal thread
 };
 
@@ -84,8 +84,9 @@ class ControlLoop {
   void send_enable();
   void send(int motor, const CanFrame& frame, bool always = false);
   void command(const Eigen::Vector3d& target, double dt, MonotonicTime now);
-  void publish(MonotonicTime now);
-  void record(MonotonicTime now, std::chrono::nanoseconds period);
+  // Fills status_ for this cycle and publishes it; record() puts the same record in the recorder.
+  void publish(MonotonicTime now, std::chrono::nanoseconds period);
+  void record() noexcept;
   void answer(std::uint64_t sequence, control::Verdict verdict,
               const std::optional<control::FaultReason>& cause);
 
@@ -145,6 +146,8 @@ class ControlLoop {
   rt::PeriodStats period_stats_;
   rt::PeriodSummary period_summary_{};
   std::uint64_t overruns_ = 0, skipped_ = 0;
+
+  StatusRecord status_{};  // this cycle's, published and recorded
 };
 
 }  // namespace bytewrist::loop

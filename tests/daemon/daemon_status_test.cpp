@@ -110,5 +110,76 @@ TEST(DaemonStatus, ShowsAMotorWithoutFeedbackYetAsUnknownWithANullAge) {
   EXPECT_TRUE(status["setpoint_age_ms"].is_null());
 }
 
+// The status object as it was before the record existed, byte for byte (the keys it names keep
+// their names, nesting, types and values); the record adds the keys erased here.
+TEST(DaemonStatus, KeepsTheKeysItHadBeforeByteForByte) {
+  loop::StatusRecord s;
+  s.stamp = from_ns(1234567891234LL);
+  s.state = control::DaemonState::fault;
+  s.fault_latched = true;
+  s.fault =
+      control::FaultReason{.kind = control::FaultKind::motor_fault_bits, .motor = 1, .bits = 3};
+  s.rpy_meas = {0.1, -0.2, std::numeric_limits<double>::quiet_NaN()};
+  s.theta_meas = {1.5, 2.25, -3.125};
+  s.rpy_cmd = {0.3, 0.4, 0.5};
+  s.rpy_target = {0.6, 0.7, 0.8};
+  s.setpoint_seen = true;
+  s.setpoint_stale = true;
+  s.setpoint_age_ms = 12.75;
+  for (int i = 0; i < 3; ++i) {
+    loop::MotorRecord& m = s.motors[i];
+    m.id = 11 + i;
+    m.seen = i != 2;
+    m.mode = robstride::MotorMode::run;
+    m.status_faults = i == 1 ? 0x5 : 0;
+    m.fault_word = i == 1 ? 0x9 : 0;
+    m.position = 0.125 * (i + 1);
+    m.velocity = -0.5 * (i + 1);
+    m.torque = i == 0 ? std::numeric_limits<double>::infinity() : 0.0625 * i;
+    m.temperature = 30.5 + i;
+    m.age_ms = i == 2 ? -1.0 : 1.5 + i;
+  }
+  s.loop = loop::LoopTiming{.rate_hz = 500,
+                            .cycles = 123456789012ULL,
+                            .overruns = 17,
+                            .period_mean_us = 2000.5,
+                            .period_p99_us = 2100.25,
+                            .period_max_us = 2500.75,
+                            .wake_late_max_us = 55.5};
+  s.bus = loop::BusRecord{.state = can::BusState::error_passive,
+                          .tx = 1000,
+                          .rx = 2000,
+                          .tx_dropped = 3,
+                          .error_frames = 4,
+                          .reply_misses = 42};
+  json status = to_status(s, false);
+  for (const char* key : {"measured_valid", "rpy_goal", "rpy_setpoint", "setpoint_seen"}) {
+    status.erase(key);
+  }
+  for (const char* key : {"skipped_deadlines", "period_us", "wake_late_us"}) {
+    status["loop"].erase(key);
+  }
+  status["bus"].erase("unexpected_frames");
+  for (json& motor : status["motors"]) {
+    for (const char* key : {"seen", "reply_misses", "cmd_position", "cmd_velocity"}) {
+      motor.erase(key);
+    }
+  }
+  EXPECT_EQ(
+      status.dump(),
+      R"({"bus":{"error_frames":4,"reply_misses":42,"rx_frames":2000,"state":"passive","tx_er)"
+      R"(rors":3,"tx_frames":1000},"fault":"motor_fault_bits: motor 2 (id 12) status faults u)"
+      R"(nder_voltage,over_current","loop":{"cycles":123456789012,"overruns":17,"period_max_u)"
+      R"(s":2500.75,"period_mean_us":2000.5,"period_p99_us":2100.25,"rate_hz":500.0,"realtime)"
+      R"(":false,"wake_latency_max_us":55.5},"motors":[{"age_ms":1.5,"faults":[],"id":11,"mod)"
+      R"(e":"run","position":0.125,"temperature":30.5,"torque":null,"velocity":-0.5},{"age_ms)"
+      R"(":2.5,"faults":["under_voltage","over_temperature","over_temperature","over_voltage")"
+      R"(],"id":12,"mode":"run","position":0.25,"temperature":31.5,"torque":0.0625,"velocity")"
+      R"(:-1.0},{"age_ms":null,"faults":[],"id":13,"mode":"unknown","position":0.375,"tempera)"
+      R"(ture":32.5,"torque":0.125,"velocity":-1.5}],"rpy_cmd":[0.3,0.4,0.5],"rpy_meas":[0.1,)"
+      R"(-0.2,null],"rpy_target":[0.6,0.7,0.8],"setpoint_age_ms":12.75,"setpoint_stale":true,)"
+      R"("state":"fault","t":1234.567891234,"theta_meas":[1.5,2.25,-3.125]})");
+}
+
 }  // namespace
 }  // namespace bytewrist::daemon

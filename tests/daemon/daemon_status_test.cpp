@@ -165,20 +165,22 @@ TEST(DaemonStatus, KeepsTheKeysItHadBeforeByteForByte) {
       motor.erase(key);
     }
   }
-  EXPECT_EQ(
-      status.dump(),
-      R"({"bus":{"error_frames":4,"reply_misses":42,"rx_frames":2000,"state":"passive","tx_er)"
-      R"(rors":3,"tx_frames":1000},"fault":"motor_fault_bits: motor 2 (id 12) status faults u)"
-      R"(nder_voltage,over_current","loop":{"cycles":123456789012,"overruns":17,"period_max_u)"
-      R"(s":2500.75,"period_mean_us":2000.5,"period_p99_us":2100.25,"rate_hz":500.0,"realtime)"
-      R"(":false,"wake_latency_max_us":55.5},"motors":[{"age_ms":1.5,"faults":[],"id":11,"mod)"
-      R"(e":"run","position":0.125,"temperature":30.5,"torque":null,"velocity":-0.5},{"age_ms)"
-      R"(":2.5,"faults":["under_voltage","over_temperature","over_temperature","over_voltage")"
-      R"(],"id":12,"mode":"run","position":0.25,"temperature":31.5,"torque":0.0625,"velocity")"
-      R"(:-1.0},{"age_ms":null,"faults":[],"id":13,"mode":"unknown","position":0.375,"tempera)"
-      R"(ture":32.5,"torque":0.125,"velocity":-1.5}],"rpy_cmd":[0.3,0.4,0.5],"rpy_meas":[0.1,)"
-      R"(-0.2,null],"rpy_target":[0.6,0.7,0.8],"setpoint_age_ms":12.75,"setpoint_stale":true,)"
-      R"("state":"fault","t":1234.567891234,"theta_meas":[1.5,2.25,-3.125]})");
+  EXPECT_EQ(status.dump(),
+            R"({"bus":{"error_frames":4,"reply_misses":42,"rx_frames":2000,"state":"passive",)"
+            R"("tx_errors":3,"tx_frames":1000},)"
+            R"("fault":"motor_fault_bits: motor 2 (id 12) status faults under_voltage,)"
+            R"(over_current","loop":{"cycles":123456789012,"overruns":17,)"
+            R"("period_max_us":2500.75,"period_mean_us":2000.5,"period_p99_us":2100.25,)"
+            R"("rate_hz":500.0,"realtime":false,"wake_latency_max_us":55.5},)"
+            R"("motors":[{"age_ms":1.5,"faults":[],"id":11,"mode":"run","position":0.125,)"
+            R"("temperature":30.5,"torque":null,"velocity":-0.5},{"age_ms":2.5,)"
+            R"("faults":["under_voltage","over_temperature","over_temperature","over_voltage"],)"
+            R"("id":12,"mode":"run","position":0.25,"temperature":31.5,"torque":0.0625,)"
+            R"("velocity":-1.0},{"age_ms":null,"faults":[],"id":13,"mode":"unknown",)"
+            R"("position":0.375,"temperature":32.5,"torque":0.125,"velocity":-1.5}],)"
+            R"("rpy_cmd":[0.3,0.4,0.5],"rpy_meas":[0.1,-0.2,null],"rpy_target":[0.6,0.7,0.8],)"
+            R"("setpoint_age_ms":12.75,"setpoint_stale":true,"state":"fault",)"
+            R"("t":1234.567891234,"theta_meas":[1.5,2.25,-3.125]})");
 }
 
 }  // namespace

@@ -26,7 +26,7 @@
 #include "bytewrist/loop/request_mailbox.hpp"
 #include "bytewrist/loop/seqlock.hpp"
 #include "bytewrist/loop/setpoint_slot.hpp"
-#include "bytewrist/loop/snapshot.hpp"
+#include "bytewrist/loop/status_record.hpp"
 #include "bytewrist/robstride/protocol.hpp"
 #include "bytewrist/rt/schedule.hpp"
 
@@ -36,7 +36,7 @@ namespace bytewrist::loop {
 struct LoopChannels {
   SetpointSlot setpoints;
   RequestMailbox requests;
-  Seqlock<LoopSnapshot> snapshot;
+  Seqlock<StatusRecord> snapshot;
   std::atomic<bool> shutdown{false};  // set by the signal thread
 };
 
@@ -73,8 +73,9 @@ class ControlLoop {
   void encode_operation(const std::array<robstride::OperationCommand, 3>& commands);
   void encode_stop(bool clear_fault);
   void encode_enable();
-  void publish(MonotonicTime now);
-  void record(MonotonicTime now, std::chrono::nanoseconds period);
+  // Fills status_ for this cycle and publishes it; record() puts the same record in the recorder.
+  void publish(MonotonicTime now, std::chrono::nanoseconds period);
+  void record() noexcept;
   void answer(const control::Answer& answer);
 
   const config::Config& config_;
@@ -117,6 +118,8 @@ class ControlLoop {
   rt::PeriodStats period_stats_;
   rt::PeriodSummary period_summary_{};
   std::uint64_t overruns_ = 0, skipped_ = 0;
+
+  StatusRecord status_{};  // this cycle's, published and recorded
 };
 
 }  // namespace bytewrist::loop

@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cstring>
 #include <ctime>
+#include <optional>
 #include <utility>
 
 #include "error_frame.hpp"
@@ -50,6 +51,8 @@ FdCanBus::FdCanBus(FdCanBus&& other) noexcept : FdCanBus(std::exchange(other.fd_
   state_ = other.state_;
   counters_ = other.counters_;
   last_errno_ = other.last_errno_;
+  stamping_ = other.stamping_;
+  realtime_offset_ = other.realtime_offset_;
 }
 
 FdCanBus::~FdCanBus() {
@@ -125,28 +128,39 @@ bool FdCanBus::take_record(const can_frame& raw, CanFrame& out) {
   return true;
 }
 
-Expected<std::size_t, ReceiveError> FdCanBus::receive_batch(std::span<CanFrame> out) {
+Expected<int, ReceiveError> FdCanBus::read_batch(std::size_t want) {
   recheck_link();
-  const std::size_t want = std::min(out.size(), kMaxBatch);
-  if (want == 0) return std::size_t{0};
+  want = std::min(want, kMaxBatch);
+  if (want == 0) return 0;
+  if (stamping_) {
+    for (std::size_t i = 0; i < want; ++i) {
+      batch_headers_[i].msg_hdr.msg_control = batch_stamps_[i].bytes;
+      batch_headers_[i].msg_hdr.msg_controllen = sizeof batch_stamps_[i].bytes;
+    }
+  }
   const int n =
       ::recvmmsg(fd_, batch_headers_.data(), static_cast<unsigned>(want), MSG_DONTWAIT, nullptr);
-  if (n < 0) {
-    const int error = errno;
-    if (error == EAGAIN || error == EINTR) {
-      if (state_ == BusState::interface_down) return unexpected(ReceiveError::interface_down);
-      return std::size_t{0};
-    }
-    if (is_interface_gone(error)) {
-      mark_interface_down(error);
-      return unexpected(ReceiveError::interface_down);
-    }
-    last_errno_ = error;
-    ++counters_.io_errors;
-    return unexpected(ReceiveError::io_error);
+  if (n >= 0) return n;
+  const int error = errno;
+  if (error == EAGAIN || error == EINTR) {
+    if (state_ == BusState::interface_down) return unexpected(ReceiveError::interface_down);
+    return 0;
   }
+  if (is_interface_gone(error)) {
+    mark_interface_down(error);
+    return unexpected(ReceiveError::interface_down);
+  }
+  last_errno_ = error;
+  ++counters_.io_errors;
+  return unexpected(ReceiveError::io_error);
+}
+
+template <class Keep>
+Expected<std::size_t, ReceiveError> FdCanBus::read_frames(std::size_t want, Keep&& keep) {
+  const auto read = read_batch(want);
+  if (!read) return unexpected(read.error());
   std::size_t got = 0;
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < *read; ++i) {
     const unsigned length = batch_headers_[i].msg_len;
     if (length == 0) {  // end of stream: only the socketpair double has one (its peer is gone)
       mark_interface_down(EPIPE);
@@ -157,9 +171,58 @@ Expected<std::size_t, ReceiveError> FdCanBus::receive_batch(std::span<CanFrame> 
       ++counters_.io_errors;
       continue;
     }
-    if (take_record(batch_frames_[i], out[got])) ++got;
+    if (keep(static_cast<std::size_t>(i), got)) ++got;
   }
   return got;
+}
+
+Expected<std::size_t, ReceiveError> FdCanBus::receive_batch(std::span<CanFrame> out) {
+  return read_frames(out.size(), [&](std::size_t slot, std::size_t index) {
+    return take_record(batch_frames_[slot], out[index]);
+  });
+}
+
+Status<int> FdCanBus::stamp_receptions() {
+  const int on = 1;
+  if (::setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) < 0) return unexpected(errno);
+  stamping_ = true;
+  realtime_offset_ = rt::realtime_minus_monotonic();
+  batches_since_offset_ = 0;
+  return Ok{};
+}
+
+std::optional<MonotonicTime> FdCanBus::arrival_of(const mmsghdr& header) {
+  for (cmsghdr* c = CMSG_FIRSTHDR(&header.msg_hdr); c != nullptr;
+       c = CMSG_NXTHDR(const_cast<msghdr*>(&header.msg_hdr), c)) {
+    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
+      timespec stamp{};
+      std::memcpy(&stamp, CMSG_DATA(c), sizeof stamp);
+      const std::int64_t ns = static_cast<std::int64_t>(stamp.tv_sec) * 1'000'000'000 +
+                              stamp.tv_nsec - realtime_offset_.count();
+      return from_ns(ns);
+    }
+  }
+  return std::nullopt;
+}
+
+Expected<std::size_t, ReceiveError> FdCanBus::receive_stamped(std::span<ReceivedFrame> out) {
+  // The wall clock can be stepped (NTP): the offset is measured again every 1024 batches.
+  if (stamping_ && ++batches_since_offset_ >= 1024) {
+    realtime_offset_ = rt::realtime_minus_monotonic();
+    batches_since_offset_ = 0;
+  }
+  std::optional<MonotonicTime> read_at;  // without kernel stamps: one clock read per batch
+  return read_frames(out.size(), [&](std::size_t slot, std::size_t index) {
+    if (!take_record(batch_frames_[slot], out[index].frame)) return false;
+    std::optional<MonotonicTime> arrival;
+    if (stamping_) arrival = arrival_of(batch_headers_[slot]);
+    if (!arrival) {
+      if (!read_at) read_at = rt::now();
+      arrival = read_at;
+    }
+    out[index].received_at = *arrival;
+    return true;
+  });
 }
 
 Expected<ReceivedFrame, ReceiveError> FdCanBus::receive(MonotonicTime deadline) {

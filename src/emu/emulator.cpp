@@ -42,6 +42,14 @@ std::vector<CanFrame> Emulator::take_due(MonotonicTime now) {
   return due;
 }
 
+std::optional<MonotonicTime> Emulator::next_reply_due() const {
+  std::optional<MonotonicTime> first;
+  for (const Outgoing& o : pending_) {
+    if (!first || o.due < *first) first = o.due;
+  }
+  return first;
+}
+
 MonotonicTime Emulator::next_wake(MonotonicTime now) const {
   MonotonicTime next = now + std::chrono::milliseconds(20);
   for (const EmulatedMotor& motor : motors_) next = std::min(next, motor.next_event(now));

@@ -2,8 +2,10 @@
 #include <gtest/gtest.h>
 #include <linux/can/error.h>
 #include <array>
+#include <thread>
 
 #include "bytewrist/can/socketpair_bus.hpp"
+#include "bytewrist/rt/clock.hpp"
 
 namespace bytewrist::can {
 namespace {
@@ -216,6 +218,37 @@ TEST(SocketPairBus, ABatchIntoAFullTransmitQueueCountsEveryFrameNotSentAsDropped
   ASSERT_FALSE(result.has_value());
   EXPECT_EQ(result.error(), SendError::queue_full);
   EXPECT_EQ(pair.bus.counters().tx_dropped - dropped_before, 3u);
+}
+
+TEST(SocketPairBus, AStampedReceiveGivesEachFrameItsArrivalNotTheTimeOfTheRead) {
+  auto pair = make_pair();
+  ASSERT_TRUE(pair.bus.stamp_receptions().has_value());
+  const MonotonicTime before = rt::now();
+  ASSERT_TRUE(pair.peer.inject(frame(0x028001FD, 1)));
+  const MonotonicTime injected = rt::now();
+  std::this_thread::sleep_for(milliseconds(30));
+  const MonotonicTime read_from = rt::now();
+  std::array<ReceivedFrame, 4> out{};
+  const auto got = pair.bus.receive_stamped(out);
+  ASSERT_TRUE(got.has_value());
+  ASSERT_EQ(*got, 1u);
+  EXPECT_EQ(out[0].frame.id, 0x028001FDu);
+  // The kernel stamped it when it arrived, 30 ms before the read (the realtime-to-monotonic
+  // conversion is good to microseconds, far inside that gap).
+  EXPECT_LT(out[0].received_at, read_from);
+  EXPECT_GT(out[0].received_at, before - milliseconds(5));
+  EXPECT_LT(out[0].received_at, injected + milliseconds(5));
+}
+
+TEST(SocketPairBus, AStampedReceiveWithoutKernelStampsGivesTheTimeOfTheRead) {
+  auto pair = make_pair();
+  ASSERT_TRUE(pair.peer.inject(frame(0x028001FD, 1)));
+  const MonotonicTime before_read = rt::now();
+  std::array<ReceivedFrame, 4> out{};
+  const auto got = pair.bus.receive_stamped(out);
+  ASSERT_TRUE(got.has_value());
+  ASSERT_EQ(*got, 1u);
+  EXPECT_GE(out[0].received_at, before_read);
 }
 
 }  // namespace

@@ -210,32 +210,19 @@ int main(int argc, char** argv) {
 
   spdlog::info("emulating {} motor(s) on {}", setups.size(), iface);
   bytewrist::can::BusState last_state = bus->state();
-  // One turn per batch of frames, four system calls for a cycle's three: wait (ppoll), take
-  // everything that arrived (recvmmsg), one clock read, send every reply now due (sendmmsg).
-  std::array<bytewrist::CanFrame, bytewrist::can::FdCanBus::kMaxBatch> received{};
+  // The kernel stamps each frame's arrival, so the drives know when a command came without
+  // reading the clock; a reply due within kShortWait is waited for with one absolute sleep. A
+  // cycle's three frames then cost four system calls: wait (ppoll), take them all (recvmmsg),
+  // sleep to the replies' due time (clock_nanosleep), send them all (sendmmsg).
+  constexpr auto kShortWait = std::chrono::milliseconds(1);
+  if (auto stamped = bus->stamp_receptions(); !stamped) {
+    spdlog::warn("no kernel receive timestamps ({}): the clock is read after each batch",
+                 std::strerror(stamped.error()));
+  }
+  std::array<bytewrist::can::ReceivedFrame, bytewrist::can::FdCanBus::kMaxBatch> received{};
   MonotonicTime now = start;
   bool more_pending = false;
-  while (!stop_requested) {
-    const auto wait =
-        more_pending ? MonotonicClock::duration::zero()
-                     : std::max(emulator.next_wake(now) - now, MonotonicClock::duration::zero());
-    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(wait).count();
-    const timespec timeout{static_cast<time_t>(ns / 1'000'000'000), ns % 1'000'000'000};
-    pollfd fds[2] = {{bus->fd(), POLLIN, 0}, {control.fd(), POLLIN, 0}};
-    ::ppoll(fds, control.fd() >= 0 ? 2 : 1, &timeout, &wait_mask);
-    if (stop_requested) break;
-    const auto got = bus->receive_batch(received);
-    const std::size_t count = got ? *got : 0;
-    more_pending = count == received.size();
-    now = bytewrist::rt::now();
-    if (control.fd() >= 0 && (fds[1].revents & POLLIN)) {
-      for (const std::string& line : control.read_lines()) apply(emulator, line, now);
-    }
-    for (std::size_t i = 0; i < count; ++i) {
-      spdlog::debug("recv {}", bytewrist::robstride::format_cansend(received[i]).view());
-      emulator.on_frame(received[i], now);
-    }
-    emulator.tick(now);
+  const auto send_due = [&] {
     const std::vector<bytewrist::CanFrame> due = emulator.take_due(now);
     for (const auto& frame : due)
       spdlog::debug("send {}", bytewrist::robstride::format_cansend(frame).view());
@@ -250,6 +237,40 @@ int main(int argc, char** argv) {
       }
       first += batch.size();
     }
+  };
+  while (!stop_requested) {
+    const MonotonicTime wake = emulator.next_wake(now);
+    const std::optional<MonotonicTime> reply = emulator.next_reply_due();
+    if (!more_pending && reply && *reply <= wake && *reply - now <= kShortWait) {
+      bytewrist::rt::sleep_until(*reply);
+      now = std::max(now, *reply);
+      emulator.tick(now);
+      send_due();
+      continue;
+    }
+    const auto wait = more_pending ? MonotonicClock::duration::zero()
+                                   : std::max(wake - now, MonotonicClock::duration::zero());
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(wait).count();
+    const timespec timeout{static_cast<time_t>(ns / 1'000'000'000), ns % 1'000'000'000};
+    pollfd fds[2] = {{bus->fd(), POLLIN, 0}, {control.fd(), POLLIN, 0}};
+    ::ppoll(fds, control.fd() >= 0 ? 2 : 1, &timeout, &wait_mask);
+    if (stop_requested) break;
+    const auto got = (fds[0].revents != 0 || more_pending)
+                         ? bus->receive_stamped(received)
+                         : decltype(bus->receive_stamped(received))(std::size_t{0});
+    const std::size_t count = got ? *got : 0;
+    more_pending = count == received.size();
+    if (count == 0) now = std::max(now, bytewrist::rt::now());  // a timed wake, or the FIFO
+    if (control.fd() >= 0 && (fds[1].revents & POLLIN)) {
+      for (const std::string& line : control.read_lines()) apply(emulator, line, now);
+    }
+    for (std::size_t i = 0; i < count; ++i) {
+      spdlog::debug("recv {}", bytewrist::robstride::format_cansend(received[i].frame).view());
+      now = std::max(now, received[i].received_at);
+      emulator.on_frame(received[i].frame, now);
+    }
+    emulator.tick(now);
+    send_due();
     log_changes();
     if (bus->state() != last_state) {
       last_state = bus->state();

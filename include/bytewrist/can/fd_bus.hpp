@@ -9,6 +9,8 @@
 #include <sys/socket.h>
 
 #include <array>
+#include <ctime>
+#include <optional>
 
 #include "bytewrist/can/bus.hpp"
 
@@ -26,6 +28,13 @@ class FdCanBus : public CanBus {
   Expected<std::size_t, SendError> send_batch(std::span<const CanFrame> frames) override;
   Expected<std::size_t, ReceiveError> receive_batch(std::span<CanFrame> out) override;
   static constexpr std::size_t kMaxBatch = 16;
+
+  // Asks the kernel to stamp every frame as it reaches the socket (SO_TIMESTAMPNS); returns the
+  // errno when it cannot. receive_stamped() then knows each frame's arrival without a clock read.
+  Status<int> stamp_receptions();
+  // As receive_batch, with each frame's arrival time on the monotonic clock: the kernel's stamp
+  // when stamp_receptions() is on, else the time of the read (one clock read per batch).
+  Expected<std::size_t, ReceiveError> receive_stamped(std::span<ReceivedFrame> out);
   int fd() const override { return fd_; }
   BusState state() const override { return state_; }
   const BusCounters& counters() const override { return counters_; }
@@ -48,11 +57,29 @@ class FdCanBus : public CanBus {
   // A raw record read from the socket: a data frame into `out` (true), or an error or remote
   // frame consumed (false).
   bool take_record(const can_frame& raw, CanFrame& out);
+  // One recvmmsg of up to `want` records into the batch buffers: how many came (0 when none).
+  Expected<int, ReceiveError> read_batch(std::size_t want);
+  // One read_batch; keep(slot, index) turns batch slot `slot` into the caller's out[index] and
+  // says whether it was a data frame. Returns how many were kept.
+  template <class Keep>
+  Expected<std::size_t, ReceiveError> read_frames(std::size_t want, Keep&& keep);
+  // The kernel's SO_TIMESTAMPNS stamp of a received record, on the monotonic clock.
+  std::optional<MonotonicTime> arrival_of(const mmsghdr& header);
+
+  // Room for one SO_TIMESTAMPNS control message per batch slot.
+  struct alignas(cmsghdr) StampSpace {
+    char bytes[CMSG_SPACE(sizeof(timespec))];
+  };
 
   // The batch calls' message headers, set up once (no allocation per call).
   std::array<can_frame, kMaxBatch> batch_frames_{};
   std::array<iovec, kMaxBatch> batch_iov_{};
   std::array<mmsghdr, kMaxBatch> batch_headers_{};
+  std::array<StampSpace, kMaxBatch> batch_stamps_{};
+  bool stamping_ = false;
+  // CLOCK_REALTIME − CLOCK_MONOTONIC, measured now and then: the kernel stamps wall-clock time.
+  std::chrono::nanoseconds realtime_offset_{0};
+  std::uint32_t batches_since_offset_ = 0;
 
   int fd_ = -1;
   BusState state_ = BusState::ok;

@@ -2,6 +2,7 @@
 // motors: the caller (main.cpp) owns the bus, the clock and the waiting.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,8 @@ class Emulator {
   std::vector<CanFrame> take_due(MonotonicTime now);
   // When the next frame is due or a motor next needs a tick.
   MonotonicTime next_wake(MonotonicTime now) const;
+  // When the first queued reply is due; empty when none is queued.
+  std::optional<MonotonicTime> next_reply_due() const;
 
   const std::vector<EmulatedMotor>& motors() const { return motors_; }
 

@@ -11,6 +11,10 @@ namespace bytewrist::rt {
 // control loop reads it once per cycle.
 MonotonicTime now() noexcept;
 
+// CLOCK_REALTIME − CLOCK_MONOTONIC now (the realtime read between two monotonic ones): turns a
+// kernel receive timestamp, which is wall-clock time, into monotonic time. Never used as a time.
+std::chrono::nanoseconds realtime_minus_monotonic() noexcept;
+
 // clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME), resumed after signals until the deadline.
 void sleep_until(MonotonicTime deadline) noexcept;
 

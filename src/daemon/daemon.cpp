@@ -1,5 +1,6 @@
 #include "bytewrist/daemon/daemon.hpp"
 
+#include <malloc.h>
 #include <signal.h>
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
@@ -9,6 +10,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "bytewrist/can/socketcan_bus.hpp"
@@ -17,11 +19,13 @@
 #include "bytewrist/control/controller.hpp"
 #include "bytewrist/daemon/startup.hpp"
 #include "bytewrist/daemon/status.hpp"
+#include "bytewrist/daemon/thread_stack.hpp"
 #include "bytewrist/ipc/server.hpp"
 #include "bytewrist/loop/control_loop.hpp"
 #include "bytewrist/robstride/params.hpp"
 #include "bytewrist/rt/clock.hpp"
 #include "bytewrist/rt/setup.hpp"
+#include "thread_stacks.hpp"
 
 namespace bytewrist::daemon {
 
@@ -150,11 +154,11 @@ class Supervisor {
   }
 
   void start() {
-    thread_ = std::thread([this] { run(); });
+    thread_.emplace(kSupervisorStack, [this] { run(); });
   }
   void stop() {
     done_ = true;
-    if (thread_.joinable()) thread_.join();
+    if (thread_) thread_->join();
     poll();  // a last dump or state line
   }
 
@@ -218,7 +222,7 @@ class Supervisor {
   const config::Config& config_;
   loop::LoopChannels& channels_;
   loop::FlightRecorder& recorder_;
-  std::thread thread_;
+  std::optional<SizedThread> thread_;
   std::atomic<bool> done_{false};
   control::DaemonState last_state_ = control::DaemonState::starting;
   bool ready_sent_ = false;
@@ -232,9 +236,7 @@ class Supervisor {
 // SIGTERM/SIGINT, blocked in every thread, are taken here and turned into a shutdown request.
 class SignalWatcher {
  public:
-  explicit SignalWatcher(std::atomic<bool>& shutdown) : shutdown_(shutdown) {
-    thread_ = std::thread([this] { run(); });
-  }
+  explicit SignalWatcher(std::atomic<bool>& shutdown) : shutdown_(shutdown) {}
   ~SignalWatcher() {
     done_ = true;
     thread_.join();
@@ -259,7 +261,7 @@ class SignalWatcher {
 
   std::atomic<bool>& shutdown_;
   std::atomic<bool> done_{false};
-  std::thread thread_;
+  SizedThread thread_{kSignalWatcherStack, [this] { run(); }};  // last: it uses the members above
 };
 
 void block_signals() {
@@ -271,10 +273,20 @@ void block_signals() {
   signal(SIGPIPE, SIG_IGN);
 }
 
+// Before any thread starts. With memory locked, every thread's stack and malloc arena is faulted
+// in and locked whole: one arena for the process instead of one per thread (64 MB reserved each;
+// the loop does not allocate once running, so it never waits for the arena's lock), and a small
+// default stack for the threads started outside this file (the socket server's).
+void size_thread_memory() {
+  mallopt(M_ARENA_MAX, 1);
+  set_default_thread_stack(kDefaultStack);
+}
+
 }  // namespace
 
 int run_daemon(const DaemonOptions& options) {
   block_signals();
+  size_thread_memory();
   auto loaded = config::load_config_file(options.config_path);
   if (!loaded) {
     set_up_logging("info");
@@ -341,7 +353,8 @@ int run_daemon(const DaemonOptions& options) {
   supervisor.start();
   SignalWatcher signals(channels->shutdown);
 
-  std::thread loop_thread([&] {
+  SizedThread loop_thread(kLoopStack, [&] {
+    prefault_stack();  // resident before the first cycle, whether or not memory is locked
     const rt::RtOutcome rt = rt::apply_rt_setup(
         rt::RtRequest{config.loop.rt_priority, config.loop.cpu, config.loop.lock_memory});
     for (const std::string& warning : rt.warnings) log(spdlog::level::warn, "{}", warning);

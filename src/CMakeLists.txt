@@ -25,7 +25,7 @@ bytewrist_module(loop DEPS base rt can robstride control config
   SOURCES control_loop.cpp flight_recorder.cpp request_mailbox.cpp)
 bytewrist_module(daemon DEPS base rt can robstride control config ipc loop
   LIBS spdlog::spdlog PkgConfig::SYSTEMD Threads::Threads
-  SOURCES daemon.cpp startup.cpp status.cpp thread_stack.cpp)
+  SOURCES daemon.cpp startup.cpp status.cpp thread_stack.cpp watchdog_rule.cpp)
 
 # bytewristd: the control daemon, a small main over the daemon module.
 add_executable(bytewristd bytewristd.cpp)

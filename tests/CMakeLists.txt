@@ -21,7 +21,7 @@ bytewrist_test(ipc SOURCES client_test.cpp request_test.cpp server_test.cpp stat
 bytewrist_test(loop SOURCES control_loop_test.cpp flight_recorder_test.cpp no_allocation_test.cpp
   seqlock_test.cpp HELPERS bytewrist_emu)
 bytewrist_test(daemon SOURCES daemon_status_test.cpp startup_test.cpp thread_stack_test.cpp
-  HELPERS bytewrist_emu)
+  watchdog_rule_test.cpp HELPERS bytewrist_emu)
 
 # The link check's manifest (tests/cli/test_links.sh): one line per test binary.
 get_property(test_links GLOBAL PROPERTY BYTEWRIST_TEST_LINKS)

@@ -20,6 +20,7 @@
 #include "bytewrist/daemon/startup.hpp"
 #include "bytewrist/daemon/status.hpp"
 #include "bytewrist/daemon/thread_stack.hpp"
+#include "bytewrist/daemon/watchdog_rule.hpp"
 #include "bytewrist/ipc/server.hpp"
 #include "bytewrist/loop/control_loop.hpp"
 #include "bytewrist/robstride/params.hpp"
@@ -143,18 +144,18 @@ class Handler final : public ipc::RequestHandler {
 };
 
 // Off the real-time path: logs state changes and faults, writes flight-recorder dumps, tells
-// systemd the state, and pings the watchdog only while the loop keeps its deadlines.
-class Supervisor {
+// systemd the state, and feeds the watchdog only while the loop keeps its deadlines.
+class ServiceMonitor {
  public:
-  Supervisor(const config::Config& config, loop::LoopChannels& channels,
-             loop::FlightRecorder& recorder)
+  ServiceMonitor(const config::Config& config, loop::LoopChannels& channels,
+                 loop::FlightRecorder& recorder)
       : config_(config), channels_(channels), recorder_(recorder) {
     std::uint64_t usec = 0;
     if (sd_watchdog_enabled(0, &usec) > 0) watchdog_ns_ = static_cast<std::int64_t>(usec) * 1000;
   }
 
   void start() {
-    thread_.emplace(kSupervisorStack, [this] { run(); });
+    thread_.emplace(kServiceMonitorStack, [this] { run(); });
   }
   void stop() {
     done_ = true;
@@ -202,21 +203,26 @@ class Supervisor {
 
   void watchdog(const loop::LoopSnapshot& s) {
     if (watchdog_ns_ <= 0) return;
-    const std::int64_t now = to_ns(rt::now());
-    if (now - last_check_ns_ < watchdog_ns_ / 2) return;
-    const double expected_cycles =
-        static_cast<double>(now - last_check_ns_) / 1e9 * config_.loop.rate_hz;
-    const std::uint64_t cycles = s.heartbeat - last_heartbeat_;
-    const std::uint64_t overruns = s.loop.overruns - last_overruns_;
-    // The loop is alive and keeps its deadlines: at least half the cycles ran, and at most one in
-    // ten ended late.
-    if (last_check_ns_ != 0 && static_cast<double>(cycles) >= 0.5 * expected_cycles &&
-        overruns * 10 <= cycles) {
-      sd_notify(0, "WATCHDOG=1");
+    const LoopSample now{to_ns(rt::now()), s.heartbeat, s.loop.overruns};
+    if (last_check_ && now.at_ns - last_check_->at_ns < watchdog_ns_ / 2) return;
+    const WatchdogDecision decision = decide_watchdog(last_check_, now, config_.loop.rate_hz);
+    if (decision.feed()) sd_notify(0, "WATCHDOG=1");
+    log_watchdog_change(decision);
+    last_check_ = now;
+  }
+
+  // Once per change, not every check: why the watchdog stopped being fed, and when it is again.
+  void log_watchdog_change(const WatchdogDecision& decision) {
+    const WatchdogVerdict was = last_verdict_;
+    last_verdict_ = decision.verdict;
+    if (decision.verdict == was || decision.verdict == WatchdogVerdict::first_check) return;
+    if (decision.feed()) {
+      if (was != WatchdogVerdict::first_check) log(spdlog::level::info, "watchdog fed again");
+      return;
     }
-    last_check_ns_ = now;
-    last_heartbeat_ = s.heartbeat;
-    last_overruns_ = s.loop.overruns;
+    log(spdlog::level::warn,
+        "watchdog not fed: {} ({} cycles, {} overruns since the last check; {:.0f} expected)",
+        describe(decision.verdict), decision.cycles, decision.overruns, decision.expected_cycles);
   }
 
   const config::Config& config_;
@@ -229,8 +235,8 @@ class Supervisor {
   bool fault_logged_ = false;
   MonotonicTime logged_fault_at_{};
   std::int64_t watchdog_ns_ = 0;
-  std::int64_t last_check_ns_ = 0;
-  std::uint64_t last_heartbeat_ = 0, last_overruns_ = 0;
+  std::optional<LoopSample> last_check_;
+  WatchdogVerdict last_verdict_ = WatchdogVerdict::first_check;
 };
 
 // SIGTERM/SIGINT, blocked in every thread, are taken here and turned into a shutdown request.
@@ -349,8 +355,8 @@ int run_daemon(const DaemonOptions& options) {
   }
   log(spdlog::level::info, "listening on {}", config.ipc.socket);
 
-  Supervisor supervisor(config, *channels, recorder);
-  supervisor.start();
+  ServiceMonitor monitor(config, *channels, recorder);
+  monitor.start();
   SignalWatcher signals(channels->shutdown);
 
   SizedThread loop_thread(kLoopStack, [&] {
@@ -375,7 +381,7 @@ int run_daemon(const DaemonOptions& options) {
   }
   loop_thread.join();
   (*server)->stop();
-  supervisor.stop();
+  monitor.stop();
   if (!loop->stopped_cleanly()) {
     std::string which;
     for (int i = 0; i < 3; ++i) {

@@ -1,7 +1,7 @@
 // bytewristd as a library call: load and check the config, open the bus, start the motors up (fail
-// closed), then run the real-time loop, the socket server, the supervisor (logging, flight-recorder
-// dumps, systemd notifications) and the signal handling until SIGTERM/SIGINT has stopped the
-// motors.
+// closed), then run the real-time loop, the socket server, the service monitor (logging,
+// flight-recorder dumps, systemd notifications) and the signal handling until SIGTERM/SIGINT has
+// stopped the motors.
 #pragma once
 
 #include <optional>

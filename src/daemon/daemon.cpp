@@ -1,5 +1,6 @@
 #include "bytewrist/daemon/daemon.hpp"
 
+#include <malloc.h>
 #include <signal.h>
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
@@ -9,6 +10,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "bytewrist/can/socketcan_bus.hpp"
@@ -16,11 +18,14 @@
 #include "bytewrist/control/controller.hpp"
 #include "bytewrist/daemon/startup.hpp"
 #include "bytewrist/daemon/status.hpp"
+#include "bytewrist/daemon/thread_stack.hpp"
+#include "bytewrist/daemon/watchdog_rule.hpp"
 #include "bytewrist/ipc/server.hpp"
 #include "bytewrist/loop/assembly.hpp"
 #include "bytewrist/robstride/params.hpp"
 #include "bytewrist/rt/clock.hpp"
 #include "bytewrist/rt/setup.hpp"
+#include "thread_stacks.hpp"
 
 namespace bytewrist::daemon {
 
@@ -138,22 +143,22 @@ class Handler final : public ipc::RequestHandler {
 };
 
 // Off the real-time path: logs state changes and faults, writes flight-recorder dumps, tells
-// systemd the state, and pings the watchdog only while the loop keeps its deadlines.
-class Supervisor {
+// systemd the state, and feeds the watchdog only while the loop keeps its deadlines.
+class ServiceMonitor {
  public:
-  Supervisor(const config::Config& config, loop::LoopChannels& channels,
-             loop::FlightRecorder& recorder)
+  ServiceMonitor(const config::Config& config, loop::LoopChannels& channels,
+                 loop::FlightRecorder& recorder)
       : config_(config), channels_(channels), recorder_(recorder) {
     std::uint64_t usec = 0;
     if (sd_watchdog_enabled(0, &usec) > 0) watchdog_ns_ = static_cast<std::int64_t>(usec) * 1000;
   }
 
   void start() {
-    thread_ = std::thread([this] { run(); });
+    thread_.emplace(kServiceMonitorStack, [this] { run(); });
   }
   void stop() {
     done_ = true;
-    if (thread_.joinable()) thread_.join();
+    if (thread_) thread_->join();
     poll();  // a last dump or state line
   }
 
@@ -197,43 +202,46 @@ class Supervisor {
 
   void watchdog(const loop::StatusRecord& s) {
     if (watchdog_ns_ <= 0) return;
-    const std::int64_t now = to_ns(rt::now());
-    if (now - last_check_ns_ < watchdog_ns_ / 2) return;
-    const double expected_cycles =
-        static_cast<double>(now - last_check_ns_) / 1e9 * config_.loop.rate_hz;
-    const std::uint64_t cycles = s.loop.cycles - last_heartbeat_;
-    const std::uint64_t overruns = s.loop.overruns - last_overruns_;
-    // The loop is alive and keeps its deadlines: at least half the cycles ran, and at most one in
-    // ten ended late.
-    if (last_check_ns_ != 0 && static_cast<double>(cycles) >= 0.5 * expected_cycles &&
-        overruns * 10 <= cycles) {
-      sd_notify(0, "WATCHDOG=1");
+    const LoopSample now{to_ns(rt::now()), s.loop.cycles, s.loop.overruns};
+    if (last_check_ && now.at_ns - last_check_->at_ns < watchdog_ns_ / 2) return;
+    const WatchdogDecision decision = decide_watchdog(last_check_, now, config_.loop.rate_hz);
+    if (decision.feed()) sd_notify(0, "WATCHDOG=1");
+    log_watchdog_change(decision);
+    last_check_ = now;
+  }
+
+  // Once per change, not every check: why the watchdog stopped being fed, and when it is again.
+  void log_watchdog_change(const WatchdogDecision& decision) {
+    const WatchdogVerdict was = last_verdict_;
+    last_verdict_ = decision.verdict;
+    if (decision.verdict == was || decision.verdict == WatchdogVerdict::first_check) return;
+    if (decision.feed()) {
+      if (was != WatchdogVerdict::first_check) log(spdlog::level::info, "watchdog fed again");
+      return;
     }
-    last_check_ns_ = now;
-    last_heartbeat_ = s.loop.cycles;
-    last_overruns_ = s.loop.overruns;
+    log(spdlog::level::warn,
+        "watchdog not fed: {} ({} cycles, {} overruns since the last check; {:.0f} expected)",
+        describe(decision.verdict), decision.cycles, decision.overruns, decision.expected_cycles);
   }
 
   const config::Config& config_;
   loop::LoopChannels& channels_;
   loop::FlightRecorder& recorder_;
-  std::thread thread_;
+  std::optional<SizedThread> thread_;
   std::atomic<bool> done_{false};
   control::DaemonState last_state_ = control::DaemonState::starting;
   bool ready_sent_ = false;
   bool fault_logged_ = false;
   MonotonicTime logged_fault_at_{};
   std::int64_t watchdog_ns_ = 0;
-  std::int64_t last_check_ns_ = 0;
-  std::uint64_t last_heartbeat_ = 0, last_overruns_ = 0;
+  std::optional<LoopSample> last_check_;
+  WatchdogVerdict last_verdict_ = WatchdogVerdict::first_check;
 };
 
 // SIGTERM/SIGINT, blocked in every thread, are taken here and turned into a shutdown request.
 class SignalWatcher {
  public:
-  explicit SignalWatcher(std::atomic<bool>& shutdown) : shutdown_(shutdown) {
-    thread_ = std::thread([this] { run(); });
-  }
+  explicit SignalWatcher(std::atomic<bool>& shutdown) : shutdown_(shutdown) {}
   ~SignalWatcher() {
     done_ = true;
     thread_.join();
@@ -258,7 +266,7 @@ class SignalWatcher {
 
   std::atomic<bool>& shutdown_;
   std::atomic<bool> done_{false};
-  std::thread thread_;
+  SizedThread thread_{kSignalWatcherStack, [this] { run(); }};  // last: it uses the members above
 };
 
 void block_signals() {
@@ -270,10 +278,20 @@ void block_signals() {
   signal(SIGPIPE, SIG_IGN);
 }
 
+// Before any thread starts. With memory locked, every thread's stack and malloc arena is faulted
+// in and locked whole: one arena for the process instead of one per thread (64 MB reserved each;
+// the loop does not allocate once running, so it never waits for the arena's lock), and a small
+// default stack for the threads started outside this file (the socket server's).
+void size_thread_memory() {
+  mallopt(M_ARENA_MAX, 1);
+  set_default_thread_stack(kDefaultStack);
+}
+
 }  // namespace
 
 int run_daemon(const DaemonOptions& options) {
   block_signals();
+  size_thread_memory();
   auto loaded = config::load_config_file(options.config_path);
   if (!loaded) {
     set_up_logging("info");
@@ -334,11 +352,12 @@ int run_daemon(const DaemonOptions& options) {
   }
   log(spdlog::level::info, "listening on {}", config.ipc.socket);
 
-  Supervisor supervisor(config, channels, wrist.recorder);
-  supervisor.start();
+  ServiceMonitor monitor(config, channels, wrist.recorder);
+  monitor.start();
   SignalWatcher signals(channels.shutdown);
 
-  std::thread loop_thread([&] {
+  SizedThread loop_thread(kLoopStack, [&] {
+    prefault_stack();  // resident before the first cycle, whether or not memory is locked
     const rt::RtOutcome rt = rt::apply_rt_setup(loop::loop_rt_request(config));
     for (const std::string& warning : rt.warnings) log(spdlog::level::warn, "{}", warning);
     realtime = rt.fifo;
@@ -358,7 +377,7 @@ int run_daemon(const DaemonOptions& options) {
   }
   loop_thread.join();
   (*server)->stop();
-  supervisor.stop();
+  monitor.stop();
   if (!control_loop.stopped_cleanly()) {
     std::string which;
     for (int i = 0; i < 3; ++i) {

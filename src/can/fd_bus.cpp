@@ -96,7 +96,12 @@ Status<SendError> FdCanBus::send(const CanFrame& frame) {
 
 Expected<std::size_t, SendError> FdCanBus::send_batch(std::span<const CanFrame> frames) {
   const std::size_t count = std::min(frames.size(), kMaxBatch);
-  for (std::size_t i = 0; i < count; ++i) batch_frames_[i] = to_raw(frames[i]);
+  for (std::size_t i = 0; i < count; ++i) {
+    batch_frames_[i] = to_raw(frames[i]);
+    // The headers are shared with the receive side, whose timestamp buffers must not go out.
+    batch_headers_[i].msg_hdr.msg_control = nullptr;
+    batch_headers_[i].msg_hdr.msg_controllen = 0;
+  }
   const int n = ::sendmmsg(fd_, batch_headers_.data(), static_cast<unsigned>(count),
                            MSG_DONTWAIT | MSG_NOSIGNAL);
   if (n < 0) {

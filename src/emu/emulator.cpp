@@ -50,6 +50,14 @@ std::optional<MonotonicTime> Emulator::next_reply_due() const {
   return first;
 }
 
+MonotonicTime Emulator::last_reply_due_before(MonotonicTime limit) const {
+  std::optional<MonotonicTime> last;
+  for (const Outgoing& o : pending_) {
+    if (o.due < limit && (!last || o.due > *last)) last = o.due;
+  }
+  return last.value_or(limit);
+}
+
 MonotonicTime Emulator::next_wake(MonotonicTime now) const {
   MonotonicTime next = now + std::chrono::milliseconds(20);
   for (const EmulatedMotor& motor : motors_) next = std::min(next, motor.next_event(now));

@@ -90,6 +90,7 @@ void ControlLoop::cycle(MonotonicTime now) {
       std::chrono::duration<double>(std::clamp(period, nanoseconds(0), 4 * period_)).count();
   last_cycle_ = now;
   ++cycles_;
+  discount_own_stall(period);
 
   read(now);
   measure();
@@ -111,6 +112,18 @@ void ControlLoop::cycle(MonotonicTime now) {
   state_ = supervisor_.state();
   publish(now, period);
   record();
+}
+
+void ControlLoop::discount_own_stall(nanoseconds period) {
+  // A cycle a whole period late or more: this process or the host did not run the loop. The gap
+  // is the loop's stall, not the motors' silence: it does not count towards their feedback ages
+  // (their replies to the frames sent before it may only just be coming), so a motor is silent
+  // only when it did not answer through feedback_timeout of the loop actually running.
+  if (cycles_ <= 1 || period < 2 * period_) return;
+  const nanoseconds stall = period - period_;
+  for (auto& m : motors_) m.last_feedback += stall;
+  ++stalls_;
+  longest_stall_ = std::max(longest_stall_, period);
 }
 
 void ControlLoop::read(MonotonicTime now) {
@@ -345,6 +358,8 @@ void ControlLoop::publish(MonotonicTime now, nanoseconds period) {
   s.loop.cycles = cycles_;
   s.loop.overruns = overruns_;
   s.loop.skipped_deadlines = skipped_;
+  s.loop.stalls = stalls_;
+  s.loop.longest_stall_ms = std::chrono::duration<double, std::milli>(longest_stall_).count();
   s.loop.period_mean_us = period_summary_.mean_us;
   s.loop.period_p99_us = period_summary_.p99_us;
   s.loop.period_max_us = period_summary_.max_us;

@@ -240,6 +240,19 @@ TEST(SocketPairBus, AStampedReceiveGivesEachFrameItsArrivalNotTheTimeOfTheRead) 
   EXPECT_LT(out[0].received_at, injected + milliseconds(5));
 }
 
+TEST(SocketPairBus, SendsABatchAfterAStampedReceive) {
+  auto pair = make_pair();
+  ASSERT_TRUE(pair.bus.stamp_receptions().has_value());
+  ASSERT_TRUE(pair.peer.inject(frame(0x028001FD, 1)));
+  std::array<ReceivedFrame, 4> out{};
+  ASSERT_TRUE(pair.bus.receive_stamped(out).has_value());
+  const std::array<CanFrame, 2> batch{frame(0x017FFF01, 1), frame(0x017FFF02, 2)};
+  const auto sent = pair.bus.send_batch(batch);
+  ASSERT_TRUE(sent.has_value());
+  EXPECT_EQ(*sent, 2u);
+  EXPECT_EQ(pair.peer.next_sent(soon()), batch[0]);
+}
+
 TEST(SocketPairBus, AStampedReceiveWithoutKernelStampsGivesTheTimeOfTheRead) {
   auto pair = make_pair();
   ASSERT_TRUE(pair.peer.inject(frame(0x028001FD, 1)));

@@ -156,7 +156,8 @@ TEST(DaemonStatus, KeepsTheKeysItHadBeforeByteForByte) {
   for (const char* key : {"measured_valid", "rpy_goal", "rpy_setpoint", "setpoint_seen"}) {
     status.erase(key);
   }
-  for (const char* key : {"skipped_deadlines", "period_us", "wake_late_us"}) {
+  for (const char* key :
+       {"skipped_deadlines", "period_us", "wake_late_us", "stalls", "longest_stall_ms"}) {
     status["loop"].erase(key);
   }
   status["bus"].erase("unexpected_frames");

@@ -62,6 +62,8 @@ loop::StatusRecord distinct_record() {
   r.loop.cycles = count();
   r.loop.overruns = count();
   r.loop.skipped_deadlines = count();
+  r.loop.stalls = count();
+  r.loop.longest_stall_ms = real();
   r.loop.period_mean_us = real();
   r.loop.period_p99_us = real();
   r.loop.period_max_us = real();

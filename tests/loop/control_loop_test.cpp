@@ -200,5 +200,41 @@ TEST(ControlLoop, ShutdownRampsToHoldStopsEveryMotorAndFinishesCleanly) {
   for (int i = 0; i < 3; ++i) EXPECT_EQ(rig.motors.motor(i).mode(), robstride::MotorMode::reset);
 }
 
+TEST(ControlLoop, TellsItsOwnStallFromASilentMotor) {
+  LoopRig rig;
+  rig.request(control::Request::enable);
+  rig.run(5);
+  // The loop is not run for 60 ms (a stall of the process or the host) and wakes before the
+  // drives' replies to its last frames are on the wire: that gap is the loop's, not the motors'.
+  rig.now += std::chrono::milliseconds(60);
+  rig.loop->cycle(rig.now);
+  rig.take_sent();
+  rig.run(20);
+  const auto s = rig.snapshot();
+  EXPECT_EQ(s.state, control::DaemonState::enabled);
+  EXPECT_EQ(s.loop.stalls, 1u);
+  EXPECT_GE(s.loop.longest_stall_ms, 60.0);
+}
+
+TEST(ControlLoop, StillFindsASilentMotorThatStaysSilentAfterAStall) {
+  LoopRig rig;
+  rig.request(control::Request::enable);
+  rig.run(5);
+  rig.inject("silent 2");
+  rig.now += std::chrono::milliseconds(60);
+  rig.loop->cycle(rig.now);
+  rig.take_sent();
+  int cycles = 0;
+  while (rig.snapshot().state != control::DaemonState::fault && cycles < 100) {
+    rig.step();
+    ++cycles;
+  }
+  EXPECT_EQ(rig.snapshot().fault.kind, control::FaultKind::motor_silent);
+  EXPECT_EQ(rig.snapshot().fault.motor, 1);
+  // Within the feedback timeout (20 ms = 10 cycles) of the loop running again, and not before.
+  EXPECT_GE(cycles, 9);
+  EXPECT_LE(cycles, 12);
+}
+
 }  // namespace
 }  // namespace bytewrist::loop

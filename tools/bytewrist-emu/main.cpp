@@ -215,6 +215,14 @@ int main(int argc, char** argv) {
   // cycle's three frames then cost four system calls: wait (ppoll), take them all (recvmmsg),
   // sleep to the replies' due time (clock_nanosleep), send them all (sendmmsg).
   constexpr auto kShortWait = std::chrono::milliseconds(1);
+  // Replies due this close together (a cycle's frames arrive microseconds apart on vcan) go out
+  // in one batch, at the latest one's due time.
+  constexpr auto kCoalesce = std::chrono::microseconds(50);
+  // The system calls of the main loop, counted where they are made, for the log at exit.
+  struct Calls {
+    std::uint64_t ppoll = 0, recvmmsg = 0, clock_gettime = 0, clock_nanosleep = 0, sendmmsg = 0;
+    std::uint64_t frames = 0;
+  } calls;
   if (auto stamped = bus->stamp_receptions(); !stamped) {
     spdlog::warn("no kernel receive timestamps ({}): the clock is read after each batch",
                  std::strerror(stamped.error()));
@@ -230,6 +238,7 @@ int main(int argc, char** argv) {
       const std::span<const bytewrist::CanFrame> batch(
           due.data() + first, std::min(due.size() - first, bytewrist::can::FdCanBus::kMaxBatch));
       const auto sent = bus->send_batch(batch);
+      ++calls.sendmmsg;
       if (!sent || *sent < batch.size()) {
         spdlog::warn("send: {} of {} replies not sent ({})", batch.size() - (sent ? *sent : 0),
                      batch.size(),
@@ -242,8 +251,10 @@ int main(int argc, char** argv) {
     const MonotonicTime wake = emulator.next_wake(now);
     const std::optional<MonotonicTime> reply = emulator.next_reply_due();
     if (!more_pending && reply && *reply <= wake && *reply - now <= kShortWait) {
-      bytewrist::rt::sleep_until(*reply);
-      now = std::max(now, *reply);
+      const MonotonicTime until = emulator.last_reply_due_before(*reply + kCoalesce);
+      bytewrist::rt::sleep_until(until);
+      ++calls.clock_nanosleep;
+      now = std::max(now, until);
       emulator.tick(now);
       send_due();
       continue;
@@ -254,13 +265,19 @@ int main(int argc, char** argv) {
     const timespec timeout{static_cast<time_t>(ns / 1'000'000'000), ns % 1'000'000'000};
     pollfd fds[2] = {{bus->fd(), POLLIN, 0}, {control.fd(), POLLIN, 0}};
     ::ppoll(fds, control.fd() >= 0 ? 2 : 1, &timeout, &wait_mask);
+    ++calls.ppoll;
     if (stop_requested) break;
     const auto got = (fds[0].revents != 0 || more_pending)
                          ? bus->receive_stamped(received)
                          : decltype(bus->receive_stamped(received))(std::size_t{0});
     const std::size_t count = got ? *got : 0;
+    if (fds[0].revents != 0 || more_pending) ++calls.recvmmsg;
+    calls.frames += count;
     more_pending = count == received.size();
-    if (count == 0) now = std::max(now, bytewrist::rt::now());  // a timed wake, or the FIFO
+    if (count == 0) {  // a timed wake, or the FIFO
+      now = std::max(now, bytewrist::rt::now());
+      ++calls.clock_gettime;
+    }
     if (control.fd() >= 0 && (fds[1].revents & POLLIN)) {
       for (const std::string& line : control.read_lines()) apply(emulator, line, now);
     }
@@ -277,6 +294,14 @@ int main(int argc, char** argv) {
       spdlog::warn("bus state: {}", bytewrist::can::to_string(last_state));
     }
   }
-  spdlog::info("stopping");
+  const std::uint64_t total =
+      calls.ppoll + calls.recvmmsg + calls.clock_gettime + calls.clock_nanosleep + calls.sendmmsg;
+  spdlog::info(
+      "stopping: {} frames in; system calls of the main loop: {} ppoll, {} recvmmsg, {} "
+      "clock_gettime, {} clock_nanosleep, {} sendmmsg = {:.2f} per three frames",
+      calls.frames, calls.ppoll, calls.recvmmsg, calls.clock_gettime, calls.clock_nanosleep,
+      calls.sendmmsg,
+      calls.frames > 0 ? 3.0 * static_cast<double>(total) / static_cast<double>(calls.frames)
+                       : 0.0);
   return 0;
 }

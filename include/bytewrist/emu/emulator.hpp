@@ -25,6 +25,8 @@ class Emulator {
   MonotonicTime next_wake(MonotonicTime now) const;
   // When the first queued reply is due; empty when none is queued.
   std::optional<MonotonicTime> next_reply_due() const;
+  // The latest due time of the queued replies due before `limit` (`limit` itself when none is).
+  MonotonicTime last_reply_due_before(MonotonicTime limit) const;
 
   const std::vector<EmulatedMotor>& motors() const { return motors_; }
 

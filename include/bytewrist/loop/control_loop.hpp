@@ -59,6 +59,7 @@ class ControlLoop {
   const control::MotorObservations& observations() const noexcept { return motors_; }
 
  private:
+  void discount_own_stall(std::chrono::nanoseconds period);
   void read(MonotonicTime now);
   void apply(const robstride::Message& message, MonotonicTime now);
   control::BusHealth bus_health() const noexcept;
@@ -118,6 +119,8 @@ class ControlLoop {
   rt::PeriodStats period_stats_;
   rt::PeriodSummary period_summary_{};
   std::uint64_t overruns_ = 0, skipped_ = 0;
+  std::uint64_t stalls_ = 0;
+  std::chrono::nanoseconds longest_stall_{0};
 
   StatusRecord status_{};  // this cycle's, published and recorded
 };

@@ -37,6 +37,8 @@ struct LoopTiming {
   std::uint64_t skipped_deadlines = 0;
   double period_mean_us = 0, period_p99_us = 0, period_max_us = 0;
   double wake_late_max_us = 0;            // worst wake-up latency after a deadline
+  std::uint64_t stalls = 0;               // cycles that came a whole period or more late
+  double longest_stall_ms = 0;            // the longest such gap between two cycles
   std::chrono::nanoseconds period{0};     // this cycle since the previous one
   std::chrono::nanoseconds wake_late{0};  // how late this cycle woke after its deadline
 };
@@ -143,6 +145,8 @@ void visit_fields(const StatusRecord& r, Visitor&& visit) {
   visit(FieldName{"loop", "period_p99_us"}, r.loop.period_p99_us);
   visit(FieldName{"loop", "period_max_us"}, r.loop.period_max_us);
   visit(FieldName{"loop", "wake_latency_max_us"}, r.loop.wake_late_max_us);
+  visit(FieldName{"loop", "stalls"}, r.loop.stalls);
+  visit(FieldName{"loop", "longest_stall_ms"}, r.loop.longest_stall_ms);
   visit(FieldName{"bus", "state", "bus_state"}, r.bus.state);
   visit(FieldName{"bus", "tx_frames"}, r.bus.tx);
   visit(FieldName{"bus", "rx_frames"}, r.bus.rx);

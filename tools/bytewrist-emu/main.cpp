@@ -1,7 +1,6 @@
 // bytewrist-emu --config FILE [--iface IF]: one emulated RobStride motor for each motor of the
 // config, on a SocketCAN interface, in the foreground until SIGTERM/SIGINT; logs to stderr.
 #include <fcntl.h>
-#include <poll.h>
 #include <signal.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -9,10 +8,8 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
-#include <array>
 #include <cerrno>
 #include <cstring>
-#include <span>
 #include <string>
 #include <vector>
 
@@ -23,6 +20,7 @@
 #include "bytewrist/robstride/models.hpp"
 #include "bytewrist/rt/clock.hpp"
 #include "bytewrist/rt/setup.hpp"
+#include "drive_loop.hpp"
 
 namespace {
 
@@ -31,8 +29,12 @@ using bytewrist::MonotonicTime;
 namespace emu = bytewrist::emu;
 
 volatile sig_atomic_t stop_requested = 0;
+volatile sig_atomic_t report_requested = 0;  // SIGUSR1: log the drive loop's system calls
 void on_stop_signal(int) {
   stop_requested = 1;
+}
+void on_report_signal(int) {
+  report_requested = 1;
 }
 
 // The control FIFO: lines of fault-injection commands. Opened read-write so that writers coming
@@ -180,15 +182,20 @@ int main(int argc, char** argv) {
   action.sa_handler = on_stop_signal;
   sigaction(SIGTERM, &action, nullptr);
   sigaction(SIGINT, &action, nullptr);
+  struct sigaction report_action {};
+  report_action.sa_handler = on_report_signal;
+  sigaction(SIGUSR1, &report_action, nullptr);
   sigset_t stop_signals;
   sigemptyset(&stop_signals);
   sigaddset(&stop_signals, SIGTERM);
   sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGUSR1);
   sigset_t wait_mask;
   sigprocmask(SIG_BLOCK, &stop_signals,
               &wait_mask);  // delivered only inside ppoll: no lost wake-up
   sigdelset(&wait_mask, SIGTERM);
   sigdelset(&wait_mask, SIGINT);
+  sigdelset(&wait_mask, SIGUSR1);
 
   // What each motor does, as it changes: mode and latched faults.
   struct Seen {
@@ -210,98 +217,20 @@ int main(int argc, char** argv) {
 
   spdlog::info("emulating {} motor(s) on {}", setups.size(), iface);
   bytewrist::can::BusState last_state = bus->state();
-  // The kernel stamps each frame's arrival, so the drives know when a command came without
-  // reading the clock; a reply due within kShortWait is waited for with one absolute sleep. A
-  // cycle's three frames then cost four system calls: wait (ppoll), take them all (recvmmsg),
-  // sleep to the replies' due time (clock_nanosleep), send them all (sendmmsg).
-  constexpr auto kShortWait = std::chrono::milliseconds(1);
-  // Replies due this close together (a cycle's frames arrive microseconds apart on vcan) go out
-  // in one batch, at the latest one's due time.
-  constexpr auto kCoalesce = std::chrono::microseconds(50);
-  // The system calls of the main loop, counted where they are made, for the log at exit.
-  struct Calls {
-    std::uint64_t ppoll = 0, recvmmsg = 0, clock_gettime = 0, clock_nanosleep = 0, sendmmsg = 0;
-    std::uint64_t frames = 0;
-  } calls;
-  if (auto stamped = bus->stamp_receptions(); !stamped) {
-    spdlog::warn("no kernel receive timestamps ({}): the clock is read after each batch",
-                 std::strerror(stamped.error()));
-  }
-  std::array<bytewrist::can::ReceivedFrame, bytewrist::can::FdCanBus::kMaxBatch> received{};
-  MonotonicTime now = start;
-  bool more_pending = false;
-  const auto send_due = [&] {
-    const std::vector<bytewrist::CanFrame> due = emulator.take_due(now);
-    for (const auto& frame : due)
-      spdlog::debug("send {}", bytewrist::robstride::format_cansend(frame).view());
-    for (std::size_t first = 0; first < due.size();) {
-      const std::span<const bytewrist::CanFrame> batch(
-          due.data() + first, std::min(due.size() - first, bytewrist::can::FdCanBus::kMaxBatch));
-      const auto sent = bus->send_batch(batch);
-      ++calls.sendmmsg;
-      if (!sent || *sent < batch.size()) {
-        spdlog::warn("send: {} of {} replies not sent ({})", batch.size() - (sent ? *sent : 0),
-                     batch.size(),
-                     sent ? "transmit queue full" : bytewrist::can::to_string(sent.error()));
-      }
-      first += batch.size();
-    }
-  };
-  while (!stop_requested) {
-    const MonotonicTime wake = emulator.next_wake(now);
-    const std::optional<MonotonicTime> reply = emulator.next_reply_due();
-    if (!more_pending && reply && *reply <= wake && *reply - now <= kShortWait) {
-      const MonotonicTime until = emulator.last_reply_due_before(*reply + kCoalesce);
-      bytewrist::rt::sleep_until(until);
-      ++calls.clock_nanosleep;
-      now = std::max(now, until);
-      emulator.tick(now);
-      send_due();
-      continue;
-    }
-    const auto wait = more_pending ? MonotonicClock::duration::zero()
-                                   : std::max(wake - now, MonotonicClock::duration::zero());
-    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(wait).count();
-    const timespec timeout{static_cast<time_t>(ns / 1'000'000'000), ns % 1'000'000'000};
-    pollfd fds[2] = {{bus->fd(), POLLIN, 0}, {control.fd(), POLLIN, 0}};
-    ::ppoll(fds, control.fd() >= 0 ? 2 : 1, &timeout, &wait_mask);
-    ++calls.ppoll;
-    if (stop_requested) break;
-    const auto got = (fds[0].revents != 0 || more_pending)
-                         ? bus->receive_stamped(received)
-                         : decltype(bus->receive_stamped(received))(std::size_t{0});
-    const std::size_t count = got ? *got : 0;
-    if (fds[0].revents != 0 || more_pending) ++calls.recvmmsg;
-    calls.frames += count;
-    more_pending = count == received.size();
-    if (count == 0) {  // a timed wake, or the FIFO
-      now = std::max(now, bytewrist::rt::now());
-      ++calls.clock_gettime;
-    }
-    if (control.fd() >= 0 && (fds[1].revents & POLLIN)) {
-      for (const std::string& line : control.read_lines()) apply(emulator, line, now);
-    }
-    for (std::size_t i = 0; i < count; ++i) {
-      spdlog::debug("recv {}", bytewrist::robstride::format_cansend(received[i].frame).view());
-      now = std::max(now, received[i].received_at);
-      emulator.on_frame(received[i].frame, now);
-    }
-    emulator.tick(now);
-    send_due();
-    log_changes();
-    if (bus->state() != last_state) {
-      last_state = bus->state();
-      spdlog::warn("bus state: {}", bytewrist::can::to_string(last_state));
-    }
-  }
-  const std::uint64_t total =
-      calls.ppoll + calls.recvmmsg + calls.clock_gettime + calls.clock_nanosleep + calls.sendmmsg;
-  spdlog::info(
-      "stopping: {} frames in; system calls of the main loop: {} ppoll, {} recvmmsg, {} "
-      "clock_gettime, {} clock_nanosleep, {} sendmmsg = {:.2f} per three frames",
-      calls.frames, calls.ppoll, calls.recvmmsg, calls.clock_gettime, calls.clock_nanosleep,
-      calls.sendmmsg,
-      calls.frames > 0 ? 3.0 * static_cast<double>(total) / static_cast<double>(calls.frames)
-                       : 0.0);
+  bytewrist::emu_program::DriveLoop drives(
+      emulator, *bus, control.fd(),
+      [&](MonotonicTime now) {
+        for (const std::string& line : control.read_lines()) apply(emulator, line, now);
+      },
+      [&] {
+        log_changes();
+        if (bus->state() != last_state) {
+          last_state = bus->state();
+          spdlog::warn("bus state: {}", bytewrist::can::to_string(last_state));
+        }
+      },
+      wait_mask, start);
+  drives.run(stop_requested, report_requested);
+  spdlog::info("stopping: drive loop over the whole run: {}", drives.calls().describe());
   return 0;
 }

@@ -26,6 +26,8 @@ std::string_view to_string(FaultKind kind) {
       return "bus_off";
     case FaultKind::interface_lost:
       return "interface_lost";
+    case FaultKind::loop_stalled:
+      return "loop_stalled";
   }
   return "unknown";
 }
@@ -41,6 +43,11 @@ std::string FaultReason::describe(const std::array<int, 3>& motor_ids) const {
     out += status ? " status faults " : " fault word ";
     out += robstride::bit_names(
         status ? robstride::status_fault_names() : robstride::fault_word_names(), bits);
+  }
+  if (kind == FaultKind::loop_stalled) {
+    out += ": the control loop was not run for " + std::to_string(bits) +
+           " ms (a stall of this process or the host, not of the motors), longer than the "
+           "motors' canTimeout: they dropped to reset by themselves";
   }
   return out;
 }

@@ -128,6 +128,15 @@ void Supervisor::check_faults(const CycleInputs& in, Decision& out) noexcept {
       state_ == DaemonState::fault) {
     return;
   }
+  // A stall past the motors' canTimeout has stopped them (they will say left_run_mode next):
+  // named for what it is, first.
+  if (moving(state_) && timing_.motor_can_timeout > std::chrono::nanoseconds(0) &&
+      in.own_stall >= timing_.motor_can_timeout) {
+    const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(in.own_stall).count();
+    latch(FaultReason{FaultKind::loop_stalled, -1, static_cast<std::uint32_t>(ms), in.now}, in.now,
+          &out);
+    return;
+  }
   if (auto fault = check_motors(*in.motors, in.bus, limits_, in.now)) {
     latch(*fault, in.now, &out);
     return;

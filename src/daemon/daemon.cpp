@@ -180,6 +180,7 @@ class ServiceMonitor {
       logged_fault_at_ = s.fault.at;
     }
     if (!s.fault_latched) fault_logged_ = false;
+    log_stalls(s);
     if (s.state != last_state_) {
       log(spdlog::level::info, "state {} -> {}", to_string(last_state_), to_string(s.state));
       std::string status = "STATUS=" + std::string(to_string(s.state));
@@ -198,6 +199,19 @@ class ServiceMonitor {
       log(spdlog::level::info, "flight recorder written to {}", config_.recorder.path);
     }
     watchdog(s);
+  }
+
+  // The loop's own stalls, named as such (at most once a second): the motors are not at fault.
+  void log_stalls(const loop::StatusRecord& s) {
+    if (s.loop.stalls == stalls_logged_) return;
+    const std::int64_t now = to_ns(rt::now());
+    if (stalls_logged_ != 0 && now - stalls_logged_at_ns_ < 1'000'000'000) return;
+    log(spdlog::level::warn,
+        "the control loop was not run for a period or more {} time(s) since the last report "
+        "(longest so far {:.1f} ms): a stall of this process or the host, not of the motors",
+        s.loop.stalls - stalls_logged_, s.loop.longest_stall_ms);
+    stalls_logged_ = s.loop.stalls;
+    stalls_logged_at_ns_ = now;
   }
 
   void watchdog(const loop::StatusRecord& s) {
@@ -232,6 +246,8 @@ class ServiceMonitor {
   control::DaemonState last_state_ = control::DaemonState::starting;
   bool ready_sent_ = false;
   bool fault_logged_ = false;
+  std::uint64_t stalls_logged_ = 0;
+  std::int64_t stalls_logged_at_ns_ = 0;
   MonotonicTime logged_fault_at_{};
   std::int64_t watchdog_ns_ = 0;
   std::optional<LoopSample> last_check_;

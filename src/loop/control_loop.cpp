@@ -44,6 +44,7 @@ control::FaultLimits fault_limits(const config::Config& config) {
 control::SupervisorTiming supervisor_timing(const config::Config& config) {
   control::SupervisorTiming timing;
   timing.enable_timeout = from_seconds(config.timeouts.startup);
+  timing.motor_can_timeout = from_seconds(config.timeouts.motor_can_timeout);
   return timing;
 }
 
@@ -90,7 +91,7 @@ void ControlLoop::cycle(MonotonicTime now) {
       std::chrono::duration<double>(std::clamp(period, nanoseconds(0), 4 * period_)).count();
   last_cycle_ = now;
   ++cycles_;
-  discount_own_stall(period);
+  const nanoseconds stall = discount_own_stall(period);
 
   read(now);
   measure();
@@ -100,6 +101,7 @@ void ControlLoop::cycle(MonotonicTime now) {
   inputs.bus = bus_health();
   inputs.measured_ok = measured_ok_;
   inputs.shutdown = channels_.shutdown.load(std::memory_order_acquire);
+  inputs.own_stall = stall;
   control::Request request{};
   std::uint64_t sequence = 0;
   if (channels_.requests.take(request, sequence)) {
@@ -114,16 +116,16 @@ void ControlLoop::cycle(MonotonicTime now) {
   record();
 }
 
-void ControlLoop::discount_own_stall(nanoseconds period) {
+nanoseconds ControlLoop::discount_own_stall(nanoseconds period) {
   // A cycle a whole period late or more: this process or the host did not run the loop. The gap
   // is the loop's stall, not the motors' silence: it does not count towards their feedback ages
   // (their replies to the frames sent before it may only just be coming), so a motor is silent
   // only when it did not answer through feedback_timeout of the loop actually running.
-  if (cycles_ <= 1 || period < 2 * period_) return;
-  const nanoseconds stall = period - period_;
-  for (auto& m : motors_) m.last_feedback += stall;
+  if (cycles_ <= 1 || period < 2 * period_) return nanoseconds(0);
+  for (auto& m : motors_) m.last_feedback += period - period_;
   ++stalls_;
   longest_stall_ = std::max(longest_stall_, period);
+  return period;
 }
 
 void ControlLoop::read(MonotonicTime now) {

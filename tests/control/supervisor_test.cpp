@@ -14,11 +14,17 @@ class SupervisorTest : public ::testing::Test {
  protected:
   static constexpr milliseconds kPeriod{2};
 
-  SupervisorTest() : supervisor(limits(), SupervisorTiming{}) {
+  SupervisorTest() : supervisor(limits(), timing()) {
     for (auto& m : motors) {
       m.seen = true;
       m.last_feedback = now;
     }
+  }
+
+  static SupervisorTiming timing() {
+    SupervisorTiming t;
+    t.motor_can_timeout = milliseconds(100);
+    return t;
   }
 
   static FaultLimits limits() {
@@ -30,8 +36,9 @@ class SupervisorTest : public ::testing::Test {
   }
 
   // One cycle at the next period: the motors answered (fresh feedback) unless told otherwise.
-  Decision step(std::optional<Request> request = std::nullopt, bool shutdown = false) {
-    now += kPeriod;
+  Decision step(std::optional<Request> request = std::nullopt, bool shutdown = false,
+                std::chrono::nanoseconds stall = std::chrono::nanoseconds(0)) {
+    now += stall > kPeriod ? stall : std::chrono::nanoseconds(kPeriod);
     for (auto& m : motors) {
       if (answering) m.last_feedback = now;
     }
@@ -41,6 +48,7 @@ class SupervisorTest : public ::testing::Test {
     in.bus = bus;
     in.measured_ok = measured_ok;
     in.shutdown = shutdown;
+    in.own_stall = stall;
     if (request) in.request = PendingRequest{*request, ++sequence};
     Decision d = supervisor.cycle(in);
     supervisor.sent(d.drive, true);
@@ -319,6 +327,26 @@ TEST_F(SupervisorTest, TheBusGoingOffLatchesBusOffInEveryPolledState) {
   bus = BusHealth::bus_off;
   EXPECT_EQ(step().state, DaemonState::fault);
   EXPECT_EQ(supervisor.latch().reason()->kind, FaultKind::bus_off);
+}
+
+TEST_F(SupervisorTest, ALoopStallPastTheMotorsCanTimeoutWhileMovingLatchesLoopStalled) {
+  enable();
+  const Decision d = step(std::nullopt, false, milliseconds(130));
+  EXPECT_EQ(d.state, DaemonState::fault);
+  ASSERT_TRUE(supervisor.latch().reason());
+  EXPECT_EQ(supervisor.latch().reason()->kind, FaultKind::loop_stalled);
+  EXPECT_EQ(supervisor.latch().reason()->bits, 130u);
+  EXPECT_NE(supervisor.latch().reason()->describe({1, 2, 3}).find("130 ms"), std::string::npos);
+}
+
+TEST_F(SupervisorTest, AShorterLoopStallIsNoFault) {
+  enable();
+  EXPECT_EQ(step(std::nullopt, false, milliseconds(60)).state, DaemonState::enabled);
+}
+
+TEST_F(SupervisorTest, ALoopStallWhileReadyIsNoFault) {
+  supervisor.begin();
+  EXPECT_EQ(step(std::nullopt, false, milliseconds(300)).state, DaemonState::ready);
 }
 
 }  // namespace

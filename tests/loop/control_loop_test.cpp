@@ -236,5 +236,16 @@ TEST(ControlLoop, StillFindsASilentMotorThatStaysSilentAfterAStall) {
   EXPECT_LE(cycles, 12);
 }
 
+TEST(ControlLoop, NamesAStallLongerThanTheMotorsCanTimeoutLoopStalled) {
+  LoopRig rig;
+  rig.request(control::Request::enable);
+  rig.run(5);
+  rig.now += std::chrono::milliseconds(150);  // canTimeout 0.1 s: the drives have stopped
+  rig.loop->cycle(rig.now);
+  const auto s = rig.snapshot();
+  EXPECT_EQ(s.state, control::DaemonState::fault);
+  EXPECT_EQ(s.fault.kind, control::FaultKind::loop_stalled);
+}
+
 }  // namespace
 }  // namespace bytewrist::loop

@@ -25,6 +25,7 @@ enum class FaultKind : std::uint8_t {
   command_guard,            // a computed command failed the last check before encoding
   bus_off,                  // the CAN controller went bus-off
   interface_lost,           // the CAN interface went down or vanished
+  loop_stalled,  // the loop itself was not run for longer than the motors' canTimeout (bits: ms)
 };
 std::string_view to_string(FaultKind kind);
 

@@ -38,6 +38,8 @@ struct SupervisorTiming {
   std::chrono::nanoseconds stop_timeout{std::chrono::seconds(2)};
   // clear_fault judges the cause this many cycles after its clearing stop frames went out.
   int clear_cycles = 3;
+  // The motors' own canTimeout (0: off): a loop stall this long has stopped them.
+  std::chrono::nanoseconds motor_can_timeout{0};
 };
 
 struct PendingRequest {
@@ -59,6 +61,9 @@ struct CycleInputs {
   BusHealth bus = BusHealth::ok;
   bool measured_ok = false;  // the measured positions give a valid pose
   bool shutdown = false;     // SIGTERM/SIGINT asked for it (a Request::shutdown)
+  // The time since the previous cycle when the loop itself was not run for a period or more
+  // (0: it ran on time): the motors heard nothing from it for that long.
+  std::chrono::nanoseconds own_stall{0};
   std::optional<PendingRequest> request;
 };
 

@@ -59,7 +59,8 @@ class ControlLoop {
   const control::MotorObservations& observations() const noexcept { return motors_; }
 
  private:
-  void discount_own_stall(std::chrono::nanoseconds period);
+  // The gap since the last cycle when it was the loop's own stall (else 0).
+  std::chrono::nanoseconds discount_own_stall(std::chrono::nanoseconds period);
   void read(MonotonicTime now);
   void apply(const robstride::Message& message, MonotonicTime now);
   control::BusHealth bus_health() const noexcept;

@@ -29,7 +29,7 @@ def say(text):
 
 
 def perf_config(work, out, name, rate=500, **overrides):
-    return kit.Config(work, name=name, guest_timings=False, **kit.merged({
+    return kit.Config(work, name=name, **kit.merged({
         "loop": {"rate_hz": rate},
         "timeouts": {"feedback": 0.1, "motor_can_timeout": 0.5, "startup": 2.0},
         "recorder": {"path": os.path.join(out, "flight-recorder.csv")}}, overrides))

@@ -25,7 +25,7 @@ def run(out, rate):
         work = kit.Workdir(directory)
         overrides = kit.merged(guest, {"control": {"velocity_feedforward": ff == "on"},
                                        "timeouts": {"startup": 2.0}})
-        config = kit.Config(work, guest_timings=False, **overrides)
+        config = kit.Config(work, **overrides)
         emulator, daemon, wrist = kit.start_wrist(work, config)
         try:
             for period, cycles in ((4, 3), (2, 4), (1, 8)):

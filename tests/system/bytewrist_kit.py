@@ -3,18 +3,21 @@
 Used by the pytest suite (tests/system/conftest.py wraps these as fixtures) and by the benches and
 the demo (`import bytewrist_kit`), which all need "emulated drives, a daemon, a capture of the bus".
 
-  Config      the shipped config with guest-safe timings and overrides, dumped with PyYAML
+  Config      the shipped config (its timing unchanged) with this workdir's paths, dumped with PyYAML
   Emulator    bytewrist-emu with a control FIFO for run-time fault injection
   Daemon      bytewristd; its shipped Python client (python/bytewrist_client.py) talks to it
   Bus         a candump capture of the bus, decoded frame by frame by `bytewristctl decode`
   limit_check the C++ workspace check of a capture (tests/system/bus_limit_check.cpp)
 
 Every process is started here and stopped by its own PID; every wait polls a condition with a
-bound. Timing inside user-mode Linux is slow and the host stalls now and then: the bounds are
-generous and nothing here asserts a duration.
+bound. The daemon runs at the shipped timing (500 Hz, feedback timeout 20 ms, the motors'
+canTimeout 100 ms) inside user-mode Linux, whose shared host stalls the whole guest now and then:
+the bounds are generous, nothing here asserts a duration, and a fault that follows such a stall is
+told apart from one the test did not ask for (stall_behind_fault), never hidden.
 """
 
 import copy
+import csv
 import json
 import math
 import os
@@ -24,6 +27,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import warnings
 
 SRC = os.environ.get("SRC") or os.path.dirname(os.path.dirname(os.path.dirname(
     os.path.abspath(__file__))))
@@ -40,15 +44,9 @@ import bytewrist_client  # noqa: E402  (the shipped client, not a copy)
 
 import yaml  # noqa: E402  (Debian's python3-yaml)
 
-# The loop and its deadlines sized for user-mode Linux on a shared host (50 Hz; feedback timeout
-# 1 s = 50 cycles; the motors' canTimeout 0.5 s = 25 cycles); the loop at SCHED_FIFO 50, below the
-# emulated drives' 90 and above the test's own clients and tools on the guest's one CPU.
-GUEST_TIMINGS = {
-    "loop": {"rate_hz": 50, "rt_priority": 50, "lock_memory": False},
-    "timeouts": {"feedback": 1.0, "setpoint_stale": 0.5, "motor_can_timeout": 0.5,
-                 "startup": 2.0},
-}
-EMULATOR_PRIORITY = 90  # the drives answer whatever the guest does, ahead of the daemon's loop
+# The drives answer whatever the guest does: above the daemon's loop (the shipped SCHED_FIFO 80)
+# and the test's own clients and tools on the guest's one CPU. Not a daemon timing.
+EMULATOR_PRIORITY = 90
 WAIT = 30.0  # seconds: the bound of any one wait for the daemon or the emulator
 
 
@@ -113,16 +111,16 @@ yaml.SafeDumper.add_representer(
 
 
 class Config:
-    """A config file: the shipped one, GUEST_TIMINGS, this workdir's socket and recorder, and
-    the caller's overrides (nested dicts), written with PyYAML and checked by bytewristctl."""
+    """A config file: the shipped one, this workdir's socket and recorder, and the caller's
+    overrides (nested dicts: the keys a test is about), written with PyYAML and checked by
+    bytewristctl."""
 
-    def __init__(self, workdir, name="wrist.yaml", guest_timings=True, **overrides):
+    def __init__(self, workdir, name="wrist.yaml", **overrides):
         with open(os.path.join(SRC, "config", "bytewrist.yaml")) as f:
             data = yaml.safe_load(f)
         local = {"ipc": {"socket": workdir.file("wrist.sock")},
                  "recorder": {"path": workdir.file("flight-recorder.csv")},
                  "can": {"interface": IFACE}}
-        data = merged(data, GUEST_TIMINGS if guest_timings else {})
         data = merged(merged(data, local), overrides)
         # YAML 1.1 reads the socket mode 0660 as the number 432: write it back as chmod octal.
         data["ipc"]["mode"] = FileMode(data["ipc"]["mode"])
@@ -259,21 +257,122 @@ class Daemon(Process):
         return wait_until(connected, "the daemon's socket", timeout=40)
 
 
+def recorder_rows(config):
+    """The flight recorder's rows (dicts by column), once the daemon has written it."""
+    wait_until(lambda: os.path.exists(config.recorder) and os.path.getsize(config.recorder) > 0,
+               "the flight recorder")
+    with open(config.recorder, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+class StallWarning(UserWarning):
+    """A fault no test asked for, latched after a stall of the whole guest (stall_behind_fault)."""
+
+
+# A stall of the whole guest explains a fault only if it is longer than the timeout the fault
+# rests on: the drives' canTimeout (they drop to reset by themselves: left_run_mode) or the feedback
+# timeout (a reply the stall caught between command and answer: motor_silent). Replies are stamped
+# with the cycle that reads them, so a stall alone never makes a motor look silent for longer.
+STALL_EXPLAINS = {"left_run_mode": "motor_can_timeout", "motor_silent": "feedback"}
+
+
+def stall_behind_fault(config, status):
+    """For a fault the test did not ask for: a sentence naming the loop stall longer than the
+    timeout the fault rests on that preceded the latch, or None when there was none (a real fault).
+    The flight recorder freezes before the latching cycle is recorded: its rows give the periods of
+    the feedback timeout's cycles before it, and the deadlines skipped since its last row (this
+    status, read as the fault was first seen) the latching cycle's own stall."""
+    kind = (status.get("fault") or "").split(":")[0]
+    if kind not in STALL_EXPLAINS:
+        return None
+    limit = config.data["timeouts"][STALL_EXPLAINS[kind]]
+    cycles, rate = status["loop"]["cycles"], config.data["loop"]["rate_hz"]
+
+    def this_latch():  # not the dump of an earlier fault of the same scenario
+        rows = recorder_rows(config)
+        return rows and 0 < cycles - int(rows[-1]["cycles"]) <= rate and rows
+    rows = wait_until(this_latch, "the flight recorder of this fault")
+    window = rows[-(max(3, round(config.data["timeouts"]["feedback"] * rate)) + 1):]
+    stall = max(window, key=lambda r: float(r["period_us"] or 0))
+    before = float(stall["period_us"] or 0) / 1e6
+    skipped = status["loop"]["skipped_deadlines"] - int(rows[-1]["skipped_deadlines"])
+    latching = (skipped + 1) / rate
+    if max(before, latching) <= limit:
+        return None
+    if latching > before:
+        where = ("the latching cycle: %d deadlines skipped after the recorder's last row, a "
+                 "stall of at least %.0f ms" % (skipped, latching * 1e3))
+    else:
+        where = ("%d cycle(s) before the latch: a cycle of %.0f ms in the flight recorder (woke "
+                 "%.0f ms late)" % (len(window) - window.index(stall), before * 1e3,
+                                    float(stall["wake_late_us"] or 0) / 1e3))
+    return "'%s' latched after a loop stall longer than timeouts.%s (%.0f ms): %s" % (
+        status["fault"], STALL_EXPLAINS[kind], limit * 1e3, where)
+
+
 class Wrist:
-    """A held connection to the daemon with the waits every scenario needs."""
+    """A held connection to the daemon with the waits every scenario needs.
+
+    A fault seen in any wait that is not one the scenario expects (expect_faults: the reasons'
+    beginnings) is checked with stall_behind_fault: a real fault fails the test at once; one a
+    host stall explains is reported (printed and a StallWarning), cleared, and the wrist put back
+    as it was (enabled and at its last setpoint) so the scenario goes on checking what it is
+    about."""
+
+    MAX_STALLS = 3  # more than this in one scenario is no longer "now and then"
 
     def __init__(self, daemon):
         self.daemon = daemon
         self.client = daemon.client()
+        self.expect_faults = ()
+        self.want_enabled = False
+        self.setpoint = None
+        self.stalls = []
 
     def status(self):
+        return self.client.status()
+
+    def set(self, roll, pitch, yaw):
+        """The shipped client's set, remembered for a recovery after a stall."""
+        self.setpoint = (roll, pitch, yaw)
+        return self.client.set(roll, pitch, yaw)
+
+    def checked(self, s):
+        """s, after an unexpected fault in it was failed or (stall) recovered from."""
+        if s["state"] != "fault" or (s["fault"] or "").startswith(tuple(self.expect_faults)):
+            return s
+        reason = stall_behind_fault(self.daemon.config, s)
+        if reason is None:
+            raise AssertionError("a fault latched that the test did not ask for: %s" % s["fault"])
+        if len(self.stalls) >= self.MAX_STALLS:
+            raise AssertionError("a %d-th stall-caused fault in one scenario: %s" % (
+                len(self.stalls) + 1, reason))
+        self.stalls.append(reason)
+        report = "host stall, not a daemon fault: %s; cleared and %s" % (
+            reason, "re-enabled" if self.want_enabled else "left ready")
+        print("kit: " + report)
+        warnings.warn(report, StallWarning)
+
+        def cleared():
+            try:
+                return self.client.clear_fault() or True
+            except bytewrist_client.RequestRefused:
+                return None
+        wait_until(cleared, "clear-fault to be accepted after the stall")
+        wait_until(lambda: self.client.status()["state"] == "ready", "ready after the stall")
+        if self.want_enabled:
+            self.client.enable()
+            wait_until(lambda: self.checked(self.client.status())["state"] == "enabled",
+                       "enabled again after the stall")
+            if self.setpoint is not None:
+                self.client.set(*self.setpoint)
         return self.client.status()
 
     def wait_status(self, predicate, what, timeout=WAIT):
         last = {}
 
         def check():
-            last["s"] = self.client.status()
+            last["s"] = self.checked(self.client.status())
             return predicate(last["s"])
         try:
             wait_until(check, what, timeout)
@@ -286,13 +385,25 @@ class Wrist:
         return self.wait_status(lambda s: s["state"] == state, "state %s" % state, timeout)
 
     def enable(self):
+        self.want_enabled = True
         self.client.enable()
         return self.wait_state("enabled")
+
+    def disable(self):
+        self.want_enabled = False
+        self.client.disable()
+        return self.wait_state("ready")
+
+    def assert_enabled(self, s=None):
+        """Enabled (after a stall-caused fault: enabled again); the status."""
+        s = self.checked(s or self.status())
+        assert s["state"] == "enabled", "state %s, fault %s" % (s["state"], s["fault"])
+        return s
 
     def move_to(self, roll, pitch, yaw, tolerance=0.03, timeout=60):
         """set, then wait until the measured pose is there. Yaw compares modulo a turn: a yaw
         setpoint is an orientation, reached the short way round; the measured yaw counts turns."""
-        reply = self.client.set(roll, pitch, yaw)
+        reply = self.set(roll, pitch, yaw)
         target = [roll, pitch, yaw]
         return reply, self.wait_status(lambda s: pose_error(s["rpy_meas"], target) < tolerance,
                                        "the wrist to reach %s" % target, timeout)
@@ -301,7 +412,22 @@ class Wrist:
         s = s or self.status()
         return sum(1 for m in s["motors"] if m["mode"] == "reset")
 
+    def timing(self, s=None):
+        """The loop's and the bus's figures of a status, as the scenarios print them."""
+        s = s or self.status()
+        loop = s["loop"]
+        return ("%d cycles at %g Hz, %d overruns (%.2f %%), %d skipped deadlines, wake latency "
+                "max %.1f ms, %d reply misses, %d stall-caused faults" % (
+                    loop["cycles"], loop["rate_hz"], loop["overruns"],
+                    100.0 * loop["overruns"] / max(1, loop["cycles"]), loop["skipped_deadlines"],
+                    loop["wake_latency_max_us"] / 1e3, s["bus"]["reply_misses"],
+                    len(self.stalls)))
+
     def close(self):
+        try:
+            print("kit: the daemon's loop: " + self.timing())
+        except (bytewrist_client.BytewristError, OSError, KeyError):
+            pass  # already gone: nothing to report
         self.client.close()
 
 
@@ -339,6 +465,7 @@ class Bus:
         self.path = os.path.join(workdir.fast, "bus.log")
         self.workdir = workdir
         self.process = Process(["candump", "-L", "-D", IFACE], self.path)
+        self._decoded = []  # per line of lines(): its Frame, or None (not a RobStride frame)
 
         def recording():
             subprocess.run(["cansend", IFACE, self.MARKER], stderr=subprocess.DEVNULL)
@@ -351,31 +478,37 @@ class Bus:
             return f.read()
 
     def lines(self):
-        """RobStride traffic only: 29-bit IDs (no marker, no other node's standard frames)."""
-        return [l for l in self.text().splitlines() if re.search(r" [0-9A-F]{8}#", l)]
+        """RobStride traffic only: 29-bit IDs (no marker, no other node's standard frames); whole
+        lines only (candump may be writing the last one)."""
+        text = self.text()
+        return [l for l in text[:text.rfind("\n") + 1].splitlines()
+                if re.search(r" [0-9A-F]{8}#", l)]
 
     def mark(self):
         """A position in the capture: frames(since=mark) is what came after."""
         return len(self.lines())
 
     def frames(self, since=0):
-        lines = self.lines()[since:]
-        if not lines:
-            return []
-        decoded = subprocess.run([CTL, "decode", "--json"], input="\n".join(lines) + "\n",
-                                 capture_output=True, text=True)
-        objects = [json.loads(l) for l in decoded.stdout.splitlines() if l.strip()]
-        assert len(objects) == len(lines), "decode gave %d objects for %d lines" % (
-            len(objects), len(lines))
-        out = []
-        for index, (line, obj) in enumerate(zip(lines, objects), start=since):
-            stamp = re.match(r"\((\d+\.\d+)\)", line)
-            if stamp and obj.get("type") is not None:
-                frame = Frame(obj)
-                frame["t"] = float(stamp.group(1))
-                frame["line"] = index  # compares with mark()
-                out.append(frame)
-        return out
+        """The decoded frames from line `since` on. Each line is decoded once (at 500 Hz the
+        capture grows by 1 500 frames a second, and decoding it whole on every poll would load
+        the guest's one CPU the daemon runs on)."""
+        lines = self.lines()
+        new = lines[len(self._decoded):]
+        if new:
+            decoded = subprocess.run([CTL, "decode", "--json"], input="\n".join(new) + "\n",
+                                     capture_output=True, text=True)
+            objects = [json.loads(l) for l in decoded.stdout.splitlines() if l.strip()]
+            assert len(objects) == len(new), "decode gave %d objects for %d lines" % (
+                len(objects), len(new))
+            for index, (line, obj) in enumerate(zip(new, objects), start=len(self._decoded)):
+                stamp = re.match(r"\((\d+\.\d+)\)", line)
+                frame = None
+                if stamp and obj.get("type") is not None:
+                    frame = Frame(obj)
+                    frame["t"] = float(stamp.group(1))
+                    frame["line"] = index  # compares with mark()
+                self._decoded.append(frame)
+        return [f for f in self._decoded[since:] if f is not None]
 
     def save(self, path):
         with open(path, "w") as f:

@@ -38,7 +38,8 @@ def workdir(tmp_path):
 
 @pytest.fixture
 def config(workdir):
-    """config(**overrides): the guest-safe test config with nested overrides, as a file."""
+    """config(**overrides): the shipped config with this test's paths and nested overrides, as a
+    file."""
     made = {}
 
     def make(name="wrist.yaml", **overrides):

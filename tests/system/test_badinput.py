@@ -125,8 +125,7 @@ def moving_wrist(config, bus, wrist):
     w.move_to(0.0, 0.0, 0.0)
     before = loop_counts(w.status())
     yield w
-    s = w.status()
-    assert s["state"] == "enabled", "left enabled: %s" % s["fault"]
+    s = w.assert_enabled()
     ran, late = [a - b for a, b in zip(loop_counts(s), before)]
     assert ran > 0, "the loop did not cycle"
     # Overruns printed, not bounded: on the shared host one is as often the host's stall.
@@ -160,12 +159,13 @@ def test_each_bad_request_gets_its_specific_answer_on_a_connection_that_stays_se
         assert reply is not None and reply.get("code") == "too_long" and closed, reply
     assert is_status(client.ask(b'{"cmd":"status"}\n'))
     client.close()
+    moving_wrist.setpoint = (0.0, 0.3, 0.2)  # the last set above, for a recovery after a stall
     moving_wrist.wait_status(lambda s: kit.pose_error(s["rpy_meas"], [0.0, 0.3, 0.2]) < 0.03,
                              "the last (inside) setpoint to be reached", 60)
 
 
 def test_a_setpoint_beyond_the_limit_is_clamped_onto_it_and_held(moving_wrist):
-    reply = moving_wrist.client.set(2.0, 2.0, 0.0)
+    reply = moving_wrist.set(2.0, 2.0, 0.0)
     assert reply["clamped"] is True and math.hypot(*reply["rpy"][:2]) <= LIMIT + 1e-9
     moving_wrist.wait_status(lambda s: abs(math.hypot(*s["rpy_meas"][:2]) - LIMIT) < 0.02,
                              "the wrist to reach the clamped setpoint", 60)
@@ -271,6 +271,7 @@ def test_a_setpoint_flood_is_answered_in_full_while_another_client_is_served(mov
     assert replies == sent and wrong == 0, (sent, replies, wrong)
     assert len(answers) >= 5 and all(answers), "the other client was not served meanwhile"
     flooder.ask(b'{"cmd":"set","rpy":[0.1,0.2,0.0]}\n')
+    moving_wrist.setpoint = (0.1, 0.2, 0.0)  # for a recovery after a stall
     flooder.close()
     moving_wrist.wait_status(lambda s: kit.pose_error(s["rpy_meas"], [0.1, 0.2, 0.0]) < 0.03,
                              "the flood's last setpoint to be reached", 60)

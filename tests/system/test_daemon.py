@@ -52,7 +52,7 @@ def test_startup_finds_sets_up_each_motor_in_order_and_reaches_ready(config, bus
         assert [(t, i) for t, i, _ in steps][:3] == [(0, None), (17, "0x7005"), (4, None)], steps
         writes = [(i, v) for t, i, v in steps if t == 18]
         assert ("0x7005", 0) in writes, writes  # operation control
-        assert ("0x7028", 10000) in writes, writes  # canTimeout 0.5 s in 50 us ticks
+        assert ("0x7028", 2000) in writes, writes  # canTimeout 0.1 s in 50 us ticks
         assert not any(t == 3 for t, _, _ in steps), "enabled without being asked"
     assert w.daemon.stop() == 0
 
@@ -82,7 +82,7 @@ def test_setpoints_are_tracked_and_yaw_crosses_pi_the_short_way(config, bus, wri
     assert reply["clamped"] is False, reply
     w.move_to(0.1, 0.2, 3.0)
     # -3.0 is 0.28 rad further on across pi: the measured (multi-turn) yaw goes to 2 pi - 3.
-    w.client.set(0.1, 0.2, -3.0)
+    w.set(0.1, 0.2, -3.0)
     w.wait_status(lambda s: abs(s["rpy_meas"][2] - (2 * math.pi - 3.0)) < 0.03,
                   "the measured yaw to cross pi the short way", 60)
     assert kit.limit_check(c, bus) > 0
@@ -92,7 +92,7 @@ def test_setpoints_are_tracked_and_yaw_crosses_pi_the_short_way(config, bus, wri
 def test_sigterm_while_moving_stops_every_motor_and_exits_0(config, bus, wrist):
     c = config()
     w = wrist(c)
-    w.client.set(0.0, 0.0, 2.5)
+    w.set(0.0, 0.0, 2.5)
     w.wait_status(lambda s: abs(s["rpy_meas"][2]) > 0.2, "the wrist to start moving")
     assert w.daemon.stop() == 0
     assert "all motors stopped" in w.daemon.log_text()
@@ -169,7 +169,7 @@ def test_the_python_client_drives_the_daemon(config, wrist):
     assert reply["clamped"] is False
     with w.client.subscribe(hz=50) as statuses:
         received = [next(statuses) for _ in range(5)]
-        assert w.client.status()["state"] == "enabled"  # this connection stays usable
+        w.assert_enabled()  # this connection stays usable
     assert all(s["state"] == "enabled" for s in received)
     times = [s["t"] for s in received]
     assert times == sorted(times)
@@ -180,9 +180,8 @@ def test_the_python_client_drives_the_daemon(config, wrist):
         raise AssertionError("an unknown command was accepted")
     except bw.RequestRefused as refused:
         assert refused.reply.get("code") == "unknown_command"
-    w.client.set(0.0, 0.0, 0.0)
-    w.client.disable()
-    w.wait_state("ready")
+    w.set(0.0, 0.0, 0.0)
+    w.disable()
     assert w.daemon.stop() == 0
 
 

@@ -14,7 +14,12 @@ import pytest
 import bytewrist_client as bw
 import bytewrist_kit as kit
 
-FEEDBACK_CYCLES = 50  # timeouts.feedback 1 s at 50 Hz (kit.GUEST_TIMINGS)
+FEEDBACK_CYCLES = 10  # the shipped timeouts.feedback 20 ms at 500 Hz (checked in each test)
+# A bound on a reaction, beyond the cycles its rule needs: the emulator logs an injection (t0) a
+# little after it applies it, and candump, below the drives and the loop, stamps frames late.
+SLACK_CYCLES = 10
+# The window rule of replies_missing: more than 32 of the last 64 commands unanswered.
+WINDOW_CYCLES = 64
 
 
 class Latched:
@@ -22,7 +27,8 @@ class Latched:
                  detected_by=None, clear=None):
         self.injection = injection
         self.motor = motor
-        self.reason = reason  # the latched reason starts with this
+        # the latched reason starts with this (or with one of these)
+        self.reason = reason if isinstance(reason, tuple) else (reason,)
         self.names = names  # drive fault names, one of which the reason must carry
         self.cause_stays = cause_stays  # clear-fault is refused until the emulator clears it
         self.silent = silent  # the motor cannot answer: it cannot confirm its stop
@@ -41,13 +47,23 @@ LATCHED = {
                              names=("under_voltage",), cause_stays=True),
     # Stopped while still silent: the daemon cannot confirm that motor's stop and says so.
     "silent, unplugged": Latched("silent 2", 2, "motor_silent", silent=True, cause_stays=True,
-                                 detected_by=FEEDBACK_CYCLES + 25),
+                                 detected_by=FEEDBACK_CYCLES + SLACK_CYCLES),
     # Answers again: clear-fault refused while silent, accepted after; runs again.
     "silent, back": Latched("silent 3", 3, "motor_silent", cause_stays=True,
-                            detected_by=FEEDBACK_CYCLES + 25),
-    "drop 70%": Latched("drop 2 0.7", 2, "replies_missing: motor 2", detected_by=150),
-    "late 300ms": Latched("late 1 300ms", 1, "replies_missing: motor 1", detected_by=150),
-    "jitter 400ms": Latched("jitter 3 400ms", 3, "", detected_by=150),
+                            detected_by=FEEDBACK_CYCLES + SLACK_CYCLES),
+    # The in-a-row rule (more than feedback-timeout cycles) and the silence rule (no reply for
+    # 20 ms) fall on the same cycle and silence is checked first, so a 70 % loss latches through
+    # the window rule (more than 32 of 64 lost) or, after 11 losses in a row, as a silent motor.
+    "drop 70%": Latched("drop 2 0.7", 2, ("replies_missing: motor 2", "motor_silent: motor 2"),
+                        detected_by=WINDOW_CYCLES + SLACK_CYCLES),
+    # 300 ms late is 150 cycles: no reply at all for 300 ms, i.e. a silent motor after the
+    # feedback timeout (silence is checked before the misses in a row, which count as long).
+    "late 300ms": Latched("late 1 300ms", 1, ("motor_silent: motor 1", "replies_missing: motor 1"),
+                          detected_by=FEEDBACK_CYCLES + SLACK_CYCLES),
+    # Up to 400 ms late, in any order: silences of more than 20 ms within the first cycles.
+    "jitter 400ms": Latched("jitter 3 400ms", 3, ("motor_silent: motor 3",
+                                                   "replies_missing: motor 3"),
+                            detected_by=FEEDBACK_CYCLES + SLACK_CYCLES),
 }
 
 
@@ -70,12 +86,16 @@ def reaction_on_bus(frames, t0):
 def test_a_fault_while_moving_latches_stops_every_motor_and_clears_only_without_its_cause(
         case, config, bus, wrist):
     c = config()
+    assert round(c.data["timeouts"]["feedback"] / c.period) == FEEDBACK_CYCLES
     w = wrist(c)
     w.move_to(0.2, -0.1, 0.3)
-    w.client.set(-0.1, 0.25, -0.2)  # moving again when the fault comes
+    w.set(-0.1, 0.25, -0.2)  # moving again when the fault comes
+    w.assert_enabled()
+    w.expect_faults = case.reason
     w.emulator.inject(case.injection)
     s = w.wait_state("fault", timeout=60)
     assert s["fault"].startswith(case.reason) and ("motor %d" % case.motor) in s["fault"], s["fault"]
+    print("latched: %s" % s["fault"])
     if case.names:
         assert any(n in s["fault"] for n in case.names), s["fault"]
     reporting = 2 if case.silent or case.injection.startswith("silent") else 3
@@ -93,6 +113,7 @@ def test_a_fault_while_moving_latches_stops_every_motor_and_clears_only_without_
         "statuses on the bus" % reporting)
     if case.detected_by is not None:
         cycles = kit.daemon_cycles_between(frames, t0, react["t"])
+        print("reacted %d cycles after the injection (bound %d)" % (cycles, case.detected_by))
         assert cycles <= case.detected_by, "noticed after %d cycles" % cycles
     else:  # a drive fault: the reaction follows its first sign on the bus within a few cycles
         sign = next(f for f in frames if f["t"] >= t0 and
@@ -136,6 +157,7 @@ def test_a_fault_while_moving_latches_stops_every_motor_and_clears_only_without_
             return None
     kit.wait_until(cleared, "clear-fault to be accepted")
     w.wait_state("ready")
+    w.expect_faults = ()
     w.enable()
     w.move_to(0.1, 0.1, 0.0)
     kit.limit_check(c, bus)
@@ -143,6 +165,10 @@ def test_a_fault_while_moving_latches_stops_every_motor_and_clears_only_without_
     assert w.daemon.stop() == 0
 
 
+# (injection, misses counted). A reply counts for a cycle when it is in by that cycle's read, and
+# every motor gets a command every cycle: a reply that is constantly 5 ms late (2.5 cycles) is
+# answered every cycle once the replies flow again, so only the first cycles after the injection
+# miss and no miss is required; jitter of 10 ms (five cycles) likewise; 5 % drops are misses.
 TOLERATED = {
     "drop 5% all": ("drop all 0.05", True),
     "late 5ms": ("late 1 5ms", False),
@@ -151,18 +177,26 @@ TOLERATED = {
 
 
 def reply_delays(frames, motor, t0):
-    """Per command of the daemon to motor after t0, the delay of that motor's next status on the
-    bus (when it came before the next command)."""
-    delays = []
-    pending = None
-    for f in frames:
-        if f["t"] < t0 or f.get("motor") != motor:
-            continue
-        if f["type"] == 1 and kit.from_daemon(f):
-            pending = f["t"]
-        elif f["type"] == 2 and pending is not None:
-            delays.append(f["t"] - pending)
-            pending = None
+    """The delay of each of motor's statuses after t0 behind the daemon's command it answers. A
+    drive answers each command with one status, in order when the delay is constant: from the
+    last command before t0 that was answered before the next one went out, the n-th status
+    answers the n-th command (a jitter that reorders only swaps which delay is whose)."""
+    mine = [f for f in frames if f.get("motor") == motor and
+            ((f["type"] == 1 and kit.from_daemon(f)) or f["type"] == 2)]
+    start = 0
+    for i in range(len(mine) - 2):
+        if mine[i]["t"] >= t0:
+            break
+        if mine[i]["type"] == 1 and mine[i + 1]["type"] == 2 and mine[i + 2]["type"] == 1:
+            start = i
+    outstanding, delays = [], []
+    for f in mine[start:]:
+        if f["type"] == 1:
+            outstanding.append(f["t"])
+        elif outstanding:
+            sent = outstanding.pop(0)
+            if sent >= t0:
+                delays.append(f["t"] - sent)
     return sorted(delays)
 
 
@@ -170,9 +204,9 @@ def assert_injection_showed(injection, frames, t0):
     """The tolerated fault did reach the bus (a test of tolerance proves nothing without it). A
     stall only lengthens a delay, so these lower bounds never fail for the host's sake."""
     if injection.startswith("late"):
-        delays = reply_delays(frames, 1, t0)[1:]  # the first may answer a command from before
-        assert delays and delays[0] >= 0.005, "motor 1's replies were not 5 ms late: %s" % (
-            delays[:5])
+        delays = reply_delays(frames, 1, t0)
+        assert delays and delays[len(delays) // 2] >= 0.005, \
+            "motor 1's replies were not 5 ms late (median delay %.4f s)" % delays[len(delays) // 2]
     elif injection.startswith("jitter"):
         delays = reply_delays(frames, 2, t0)
         assert delays and delays[len(delays) // 2] >= 0.002, \
@@ -202,13 +236,14 @@ def test_a_tolerable_fault_keeps_the_wrist_enabled_and_tracking(injection, misse
     w.emulator.inject(injection)
     for pose in ((0.3, 0.2, 0.5), (-0.3, 0.3, -0.5), (0.1, -0.4, 1.0), (0.0, 0.0, 0.0)):
         w.move_to(*pose)
-        assert w.status()["state"] == "enabled"
+        w.assert_enabled()
     end = time.monotonic() + 4
     while time.monotonic() < end:
-        s = w.status()
-        assert s["state"] == "enabled", s["fault"]
+        s = w.assert_enabled()
         time.sleep(0.05)
     assert_kept_cycling(before, loop_counts(s), injection)
+    print("%s: %d reply misses after the injection" % (injection,
+                                                       s["bus"]["reply_misses"] - misses))
     if misses_counted:
         assert s["bus"]["reply_misses"] > misses, "no reply miss counted"
     assert_injection_showed(injection, bus.frames(), w.emulator.injection_time(injection))
@@ -230,15 +265,14 @@ def test_a_flood_from_another_node_is_tolerated(config, bus, wrist):
     try:
         w.move_to(0.3, -0.3, 0.6)
         while flood.poll() is None:
-            assert w.status()["state"] == "enabled"
+            w.assert_enabled()
             time.sleep(0.1)
         assert flood.returncode == 0, "cangen failed"
     finally:
         if flood.poll() is None:
             flood.kill()
             flood.wait()
-    s = w.status()
-    assert s["state"] == "enabled", s["fault"]
+    s = w.assert_enabled()
     assert_kept_cycling(before, loop_counts(s), "the flood")
     # (candump, below the drives and the loop, may lose part of the flood: its count is shown.)
     standard = [l for l in bus.text().splitlines() if re.search(r" [0-7][0-9A-F]{2}#", l)]
@@ -253,7 +287,9 @@ def test_the_bus_going_down_latches_interface_lost_and_recovers_once_it_is_back(
     c = config()
     w = wrist(c)
     w.move_to(0.2, 0.1, 0.0)
-    w.client.set(-0.2, 0.3, 0.5)
+    w.set(-0.2, 0.3, 0.5)
+    w.assert_enabled()
+    w.expect_faults = ("interface_lost",)
     try:
         subprocess.run(["ip", "link", "set", "dev", kit.IFACE, "down"], check=True)
         with open("/proc/uptime") as f:
@@ -271,7 +307,7 @@ def test_the_bus_going_down_latches_interface_lost_and_recovers_once_it_is_back(
         with pytest.raises(bw.RequestRefused):
             w.client.clear_fault()
         mark = bus.mark()
-        time.sleep(1.5)  # three canTimeouts without a frame: the drives drop to reset
+        time.sleep(0.5)  # five canTimeouts (0.1 s) without a frame: the drives drop to reset
     finally:
         subprocess.run(["ip", "link", "set", "dev", kit.IFACE, "up"], check=True)
     assert w.status()["state"] == "fault", "the fault cleared itself when the bus came back"
@@ -292,6 +328,7 @@ def test_the_bus_going_down_latches_interface_lost_and_recovers_once_it_is_back(
     kit.wait_until(first_statuses_say_reset, "every motor's first status after the bus is back "
                    "to say reset")
     w.wait_state("ready")
+    w.expect_faults = ()
     w.enable()
     w.move_to(0.1, -0.2, 0.3)
     kit.limit_check(c, bus)
@@ -304,6 +341,7 @@ def test_over_temperature_building_up_under_load_latches_and_stops(config, bus, 
     # Hot drives (ambient 118 degC, strong friction, copper losses scaled up): heat builds within
     # the test until a drive crosses its 135 degC threshold on its own; nothing is injected.
     w = wrist(c, emu_args=["--ambient", "118", "--coulomb", "0.1", "--heating", "150"])
+    w.expect_faults = ("motor_fault_bits",)  # the fault this test is about: at any moment
     start = max(m["temperature"] for m in w.status()["motors"])
     peak = start
     poses = ((0.4, 0.2, 0.8), (-0.3, -0.4, -0.8))
@@ -313,7 +351,7 @@ def test_over_temperature_building_up_under_load_latches_and_stops(config, bus, 
         if s["state"] != "enabled":
             break
         if i % 5 == 0:
-            w.client.set(*poses[(i // 5) % 2])
+            w.set(*poses[(i // 5) % 2])
         time.sleep(0.1)
     s = w.wait_state("fault")
     assert "over_temperature" in s["fault"], s["fault"]

@@ -42,21 +42,28 @@ def soak(work, config, out, seconds, rate):
     try:
         # Revolutions enough to outlast the soak even where sampling is slow (each status call
         # takes seconds inside a loaded user-mode Linux); stopped by its PID at the end.
-        circle = kit.Process([kit.CTL, "circle", "--socket", config.socket, "--radius", "0.5",
-                              "--period", "4", "--rate", "200", "--approach", "1",
-                              "--cycles", str(seconds + 4)], os.path.join(out, "circle.log"))
+        def stream():
+            return kit.Process([kit.CTL, "circle", "--socket", config.socket, "--radius", "0.5",
+                                "--period", "4", "--rate", "200", "--approach", "1",
+                                "--cycles", str(seconds + 4)], os.path.join(out, "circle.log"))
+        circle = stream()
+        stalls = 0
         # Paced by the daemon's own cycle count (its monotonic clock): inside user-mode Linux the
         # guest's wall clock and /proc/uptime were seen to fall far behind it.
         start = wrist.status()["loop"]["cycles"]
         with open(os.path.join(out, "soak.csv"), "w") as csv:
             print(COLUMNS, file=csv, flush=True)
             for t in range(5, seconds + 1, 5):
-                while wrist.status()["loop"]["cycles"] - start < t * rate:
+                while wrist.checked(wrist.status())["loop"]["cycles"] - start < t * rate:
                     time.sleep(0.5)
+                if not circle.running() and len(wrist.stalls) > stalls:
+                    circle.kill()  # refused during the stall's fault: streamed again
+                    circle = stream()
+                    stalls = len(wrist.stalls)
                 if not circle.running():
                     raise SoakFailed("the setpoint stream (bytewristctl circle) ended early")
                 rss, fds, cpu = process_sample(daemon.pid)
-                s = wrist.status()
+                s = wrist.checked(wrist.status())
                 print("%d,%s,%d,%d,%d,%d,%d,%d" % (
                     t, s["state"], s["loop"]["cycles"], s["loop"]["overruns"],
                     s["bus"]["reply_misses"], rss, fds, cpu), file=csv, flush=True)
@@ -64,6 +71,7 @@ def soak(work, config, out, seconds, rate):
                     raise SoakFailed("the daemon left 'enabled' at %ds: state %s, fault %s" % (
                         t, s["state"], s.get("fault")))
         circle.kill()
+        print("soak: the daemon's loop: %s" % wrist.timing(), file=sys.stderr)
         wrist.close()
         status = daemon.stop()
         if status != 0:
@@ -78,12 +86,11 @@ def soak(work, config, out, seconds, rate):
 def main(out, seconds, rate, priority):
     run = tempfile.mkdtemp(prefix="bytewrist-soak-run.")  # the socket and the recorder
     work = kit.Workdir(out)
-    # The feedback and motor timeouts sized for a slow shared host: a missed reply is counted and
-    # reported, not a fault, unless a motor falls silent for 1 s, as in the system tests.
-    config = kit.Config(work, guest_timings=False,
+    # The shipped timeouts, as in the system tests; a fault that a stall of the whole guest
+    # explains is reported, cleared and the run goes on (kit.Wrist), any other fails the soak.
+    config = kit.Config(work,
                         loop={"rate_hz": rate, "rt_priority": priority,
                               "lock_memory": priority > 0},
-                        timeouts={"feedback": 1.0, "motor_can_timeout": 0.5, "startup": 2.0},
                         ipc={"socket": os.path.join(run, "wrist.sock")},
                         recorder={"path": os.path.join(run, "flight-recorder.csv")})
     try:

@@ -39,7 +39,8 @@ endforeach()
 
 # The system tests: real processes on a real vcan bus (tests/system, pytest), inside tools/vcan-run
 # (natively where the kernel has CAN, else in user-mode Linux). One ctest entry per test module, so
-# the guest boots once per module; pytest -v names each test in the output. They run for real in CI.
+# the guest boots once per module; pytest -v names each test in the output, -rP shows what passing
+# tests printed (the loop's overruns and misses, a fault a host stall explains). They run in CI.
 # One bus, one entry at a time (natively they would share vcan0); other tests run beside them.
 # Debian's interpreter and a plain system PATH: a version-manager shim for python3 costs seconds
 # per call in user-mode Linux, and only Debian's python3 has python3-pytest and python3-yaml.
@@ -50,18 +51,18 @@ foreach(module IN LISTS system_tests)
   get_filename_component(name ${module} NAME_WE)
   string(REGEX REPLACE "^test_" "" name ${name})
   add_test(NAME system.${name}
-           COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan-run -- /usr/bin/python3 -m pytest -v
+           COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan-run -- /usr/bin/python3 -m pytest -v -rP
                    -p no:cacheprovider --rootdir=${CMAKE_CURRENT_SOURCE_DIR}/system
                    --basetemp=${PROJECT_BINARY_DIR}/system-test-${name} ${module})
   set_tests_properties(system.${name} PROPERTIES LABELS "vcan;system" TIMEOUT 900
     RESOURCE_LOCK vcan_bus ENVIRONMENT "${system_env}")
 endforeach()
-# The soak: bench/soak for 60 s at 50 Hz with normal scheduling (no SCHED_FIFO, no memory locking),
-# streaming the circle; its bus part (bench/soak_run.py) starts the drives and the daemon with the
+# The soak: bench/soak for 60 s at the shipped 500 Hz, SCHED_FIFO 80 and memory locked, streaming
+# the circle; its bus part (bench/soak_run.py) starts the drives and the daemon with the
 # system kit. Overruns, RSS and file descriptors must not grow against the run's own early samples.
 # bench/soak calls tools/vcan-run itself: in this entry's guest vcan0 is up, so that runs natively.
 add_test(NAME system.soak COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan-run -- ${PROJECT_SOURCE_DIR}/bench/soak
-         60 --rate 50 --rt-priority 0 --build ${PROJECT_BINARY_DIR})
+         60 --rate 500 --rt-priority 80 --build ${PROJECT_BINARY_DIR})
 set_tests_properties(system.soak PROPERTIES LABELS "vcan;system" TIMEOUT 300 RESOURCE_LOCK vcan_bus
   ENVIRONMENT "${system_env}")
 

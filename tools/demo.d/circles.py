@@ -4,7 +4,7 @@ the paper's circle (radius 0.68 rad) at periods 4, 2 and 1 s recorded by `bytewr
 
   circles.py OUT   recordings OUT/circle-<T>s.csv; logs OUT/emu.log, OUT/daemon.log, OUT/ctl.log;
                    the config used OUT/demo.yaml, its changes from the shipped one OUT/config-changes.txt
-DEMO_HOST_KERNEL: the host's kernel release; a different one here means user-mode Linux.
+The shipped config's timing unchanged, natively and inside user-mode Linux alike.
 """
 
 import os
@@ -20,12 +20,9 @@ import bytewrist_kit as kit  # noqa: E402
 
 # (period s, cycles): about 8 s of circling each, the first period of which the report leaves out.
 RUNS = ((4, 3), (2, 4), (1, 8))
-# Inside user-mode Linux timing is functional, not representative (docs/PERFORMANCE.md, "Loop
-# timing and the daemon on vcan inside user-mode Linux"): a SCHED_FIFO loop on the guest's one
-# virtual CPU starves the emulator and the clients, so there the demo asks for normal scheduling,
-# no memory locking and timeouts sized for a slow guest, as the system tests do.
-SLOW_GUEST = {"loop": {"rate_hz": 50, "rt_priority": 0, "lock_memory": False},
-              "timeouts": {"feedback": 1.0, "motor_can_timeout": 1.0, "startup": 2.0}}
+# A circle is run again after a fault that a stall of the whole host explains (kit.Wrist reports
+# and clears it); more attempts than this are a failure.
+ATTEMPTS = 3
 
 
 class DemoFailed(Exception):
@@ -49,11 +46,7 @@ def demo_config(work, out, run):
     overrides = {"recorder": {"path": os.path.join(out, "flight-recorder.csv")},
                  "ipc": {"socket": os.path.join(run, "bytewrist.sock")}}
     changes = list(flattened(overrides))
-    host_kernel = os.environ.get("DEMO_HOST_KERNEL")
-    if host_kernel and os.uname().release != host_kernel:
-        overrides = kit.merged(overrides, SLOW_GUEST)
-        changes += list(flattened(SLOW_GUEST)) + ["(user-mode Linux: functional timing only)"]
-    config = kit.Config(work, name="demo.yaml", guest_timings=False, **overrides)
+    config = kit.Config(work, name="demo.yaml", **overrides)
     with open(os.path.join(out, "config-changes.txt"), "w") as f:
         f.write("\n".join(changes) + "\n")
     say("config: %s with %s" % (os.path.join(kit.SRC, "config", "bytewrist.yaml"), " ".join(changes)))
@@ -101,22 +94,28 @@ def demo(work, out, ctl_log, run):
         wait_ready(wrist)
         say("bytewristd ready (pid %d)" % daemon.pid)
         try:
-            wrist.client.enable()
+            wrist.enable()
         except kit.bytewrist_client.RequestRefused:
             raise DemoFailed("enable was refused")
         for period, cycles in RUNS:
-            say("circle: radius 0.68 rad, period %d s, %d cycles" % (period, cycles))
-            circle = subprocess.run([kit.CTL, "circle", "--socket", config.socket, "--radius", "0.68",
-                                     "--period", str(period), "--cycles", str(cycles), "--record",
-                                     os.path.join(out, "circle-%ds.csv" % period)],
-                                    stdout=subprocess.DEVNULL, stderr=ctl_log)
-            if circle.returncode != 0:
-                raise DemoFailed("circle at period %d s failed" % period)
-        wrist.client.disable()
+            for attempt in range(1, ATTEMPTS + 1):
+                say("circle: radius 0.68 rad, period %d s, %d cycles" % (period, cycles))
+                circle = subprocess.run([kit.CTL, "circle", "--socket", config.socket, "--radius",
+                                         "0.68", "--period", str(period), "--cycles", str(cycles),
+                                         "--record", os.path.join(out, "circle-%ds.csv" % period)],
+                                        stdout=subprocess.DEVNULL, stderr=ctl_log)
+                stalls = len(wrist.stalls)
+                wrist.assert_enabled()  # a real fault fails here; a stall's is cleared
+                if len(wrist.stalls) > stalls:
+                    say(wrist.stalls[-1])
+                if circle.returncode == 0 and len(wrist.stalls) == stalls:
+                    break
+                if attempt == ATTEMPTS:
+                    raise DemoFailed("circle at period %d s failed" % period)
+                say("running the circle at period %d s again" % period)
+        wrist.disable()
         s = wrist.status()
-        say("after the run: state %s, fault %s, %d cycles, %d overruns, %d reply misses" % (
-            s["state"], s["fault"], s["loop"]["cycles"], s["loop"]["overruns"],
-            s["bus"]["reply_misses"]))
+        say("after the run: state %s, fault %s; %s" % (s["state"], s["fault"], wrist.timing(s)))
         wrist.close()
         stop(daemon, "bytewristd")
         stop(emulator, "bytewrist-emu")

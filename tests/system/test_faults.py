@@ -116,8 +116,10 @@ def test_a_fault_while_moving_latches_stops_every_motor_and_clears_only_without_
         print("reacted %d cycles after the injection (bound %d)" % (cycles, case.detected_by))
         assert cycles <= case.detected_by, "noticed after %d cycles" % cycles
     else:  # a drive fault: the reaction follows its first sign on the bus within a few cycles
-        sign = next(f for f in frames if f["t"] >= t0 and
-                    (f["type"] == 21 or (kit.is_status(f) and f.get("faults"))))
+        # (the first in the capture: nothing else raises fault bits here; the emulator logs t0 a
+        # little after the fault is on the bus, which at 2 ms a cycle may be after the reaction)
+        sign = next(f for f in frames if f["type"] == 21 or (kit.is_status(f) and f.get("faults")))
+        react = next(f for f in frames if f["t"] >= sign["t"] - 0.05 and kit.is_reaction(f))
         assert sign["t"] <= react["t"], "reacted before the fault was on the bus"
         assert kit.daemon_cycles_between(frames, sign["t"], react["t"]) <= 10
 
@@ -176,41 +178,14 @@ TOLERATED = {
 }
 
 
-def reply_delays(frames, motor, t0):
-    """The delay of each of motor's statuses after t0 behind the daemon's command it answers. A
-    drive answers each command with one status, in order when the delay is constant: from the
-    last command before t0 that was answered before the next one went out, the n-th status
-    answers the n-th command (a jitter that reorders only swaps which delay is whose)."""
-    mine = [f for f in frames if f.get("motor") == motor and
-            ((f["type"] == 1 and kit.from_daemon(f)) or f["type"] == 2)]
-    start = 0
-    for i in range(len(mine) - 2):
-        if mine[i]["t"] >= t0:
-            break
-        if mine[i]["type"] == 1 and mine[i + 1]["type"] == 2 and mine[i + 2]["type"] == 1:
-            start = i
-    outstanding, delays = [], []
-    for f in mine[start:]:
-        if f["type"] == 1:
-            outstanding.append(f["t"])
-        elif outstanding:
-            sent = outstanding.pop(0)
-            if sent >= t0:
-                delays.append(f["t"] - sent)
-    return sorted(delays)
-
-
-def assert_injection_showed(injection, frames, t0):
-    """The tolerated fault did reach the bus (a test of tolerance proves nothing without it). A
-    stall only lengthens a delay, so these lower bounds never fail for the host's sake."""
-    if injection.startswith("late"):
-        delays = reply_delays(frames, 1, t0)
-        assert delays and delays[len(delays) // 2] >= 0.005, \
-            "motor 1's replies were not 5 ms late (median delay %.4f s)" % delays[len(delays) // 2]
-    elif injection.startswith("jitter"):
-        delays = reply_delays(frames, 2, t0)
-        assert delays and delays[len(delays) // 2] >= 0.002, \
-            "motor 2's replies show no jitter (median delay %.4f s)" % delays[len(delays) // 2]
+def assert_injection_showed(injection, before, after):
+    """The tolerated fault did reach the daemon (a test of tolerance proves nothing without it):
+    the motor it delays missed replies after the injection (late: the first cycles, until the
+    late replies flow; jitter: now and then)."""
+    motor = 1 if injection.startswith("late") else 2
+    missed = (after["motors"][motor - 1]["reply_misses"] -
+              before["motors"][motor - 1]["reply_misses"])
+    assert missed > 0, "motor %d missed no reply after '%s'" % (motor, injection)
 
 
 def loop_counts(s):
@@ -232,7 +207,7 @@ def test_a_tolerable_fault_keeps_the_wrist_enabled_and_tracking(injection, misse
     w = wrist(c)
     w.move_to(0.2, 0.1, 0.0)
     s = w.status()
-    misses, before = s["bus"]["reply_misses"], loop_counts(s)
+    misses, before, before_status = s["bus"]["reply_misses"], loop_counts(s), s
     w.emulator.inject(injection)
     for pose in ((0.3, 0.2, 0.5), (-0.3, 0.3, -0.5), (0.1, -0.4, 1.0), (0.0, 0.0, 0.0)):
         w.move_to(*pose)
@@ -246,7 +221,7 @@ def test_a_tolerable_fault_keeps_the_wrist_enabled_and_tracking(injection, misse
                                                        s["bus"]["reply_misses"] - misses))
     if misses_counted:
         assert s["bus"]["reply_misses"] > misses, "no reply miss counted"
-    assert_injection_showed(injection, bus.frames(), w.emulator.injection_time(injection))
+    assert_injection_showed(injection, before_status, s)
     kit.limit_check(c, bus)
     w.close()
     assert w.daemon.stop() == 0

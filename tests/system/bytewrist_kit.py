@@ -12,12 +12,12 @@ the demo (`import bytewrist_kit`), which all need "emulated drives, a daemon, a 
 Every process is started here and stopped by its own PID; every wait polls a condition with a
 bound. The daemon runs at the shipped timing (500 Hz, feedback timeout 20 ms, the motors'
 canTimeout 100 ms) inside user-mode Linux, whose shared host stalls the whole guest now and then:
-the bounds are generous, nothing here asserts a duration, and a fault that follows such a stall is
-told apart from one the test did not ask for (stall_behind_fault), never hidden.
+the bounds are generous, nothing here asserts a duration, and the daemon's own account of a stall
+(`loop_stalled`, held to its status) is told apart from a fault the test did not ask for
+(stall_behind_fault), never hidden.
 """
 
 import copy
-import csv
 import json
 import math
 import os
@@ -257,57 +257,26 @@ class Daemon(Process):
         return wait_until(connected, "the daemon's socket", timeout=40)
 
 
-def recorder_rows(config):
-    """The flight recorder's rows (dicts by column), once the daemon has written it."""
-    wait_until(lambda: os.path.exists(config.recorder) and os.path.getsize(config.recorder) > 0,
-               "the flight recorder")
-    with open(config.recorder, newline="") as f:
-        return list(csv.DictReader(f))
-
-
 class StallWarning(UserWarning):
     """A fault no test asked for, latched after a stall of the whole guest (stall_behind_fault)."""
 
 
-# A stall of the whole guest explains a fault only if it is longer than the timeout the fault
-# rests on: the drives' canTimeout (they drop to reset by themselves: left_run_mode) or the feedback
-# timeout (a reply the stall caught between command and answer: motor_silent). Replies are stamped
-# with the cycle that reads them, so a stall alone never makes a motor look silent for longer.
-STALL_EXPLAINS = {"left_run_mode": "motor_can_timeout", "motor_silent": "feedback"}
-
-
 def stall_behind_fault(config, status):
-    """For a fault the test did not ask for: a sentence naming the loop stall longer than the
-    timeout the fault rests on that preceded the latch, or None when there was none (a real fault).
-    The flight recorder freezes before the latching cycle is recorded: its rows give the periods of
-    the feedback timeout's cycles before it, and the deadlines skipped since its last row (this
-    status, read as the fault was first seen) the latching cycle's own stall."""
-    kind = (status.get("fault") or "").split(":")[0]
-    if kind not in STALL_EXPLAINS:
+    """For a fault the test did not ask for: a sentence when it is the daemon's own account of a
+    stall of the whole guest, or None (a real fault). The daemon tells its own stall from a silent
+    motor (the gap does not count towards the motors' feedback ages), and names a stall longer than
+    the motors' canTimeout while moving `loop_stalled` (the drives have stopped by themselves).
+    That claim is held to the status: its stall counters must show a stall that long."""
+    fault = status.get("fault") or ""
+    if not fault.startswith("loop_stalled"):
         return None
-    limit = config.data["timeouts"][STALL_EXPLAINS[kind]]
-    cycles, rate = status["loop"]["cycles"], config.data["loop"]["rate_hz"]
-
-    def this_latch():  # not the dump of an earlier fault of the same scenario
-        rows = recorder_rows(config)
-        return rows and 0 < cycles - int(rows[-1]["cycles"]) <= rate and rows
-    rows = wait_until(this_latch, "the flight recorder of this fault")
-    window = rows[-(max(3, round(config.data["timeouts"]["feedback"] * rate)) + 1):]
-    stall = max(window, key=lambda r: float(r["period_us"] or 0))
-    before = float(stall["period_us"] or 0) / 1e6
-    skipped = status["loop"]["skipped_deadlines"] - int(rows[-1]["skipped_deadlines"])
-    latching = (skipped + 1) / rate
-    if max(before, latching) <= limit:
-        return None
-    if latching > before:
-        where = ("the latching cycle: %d deadlines skipped after the recorder's last row, a "
-                 "stall of at least %.0f ms" % (skipped, latching * 1e3))
-    else:
-        where = ("%d cycle(s) before the latch: a cycle of %.0f ms in the flight recorder (woke "
-                 "%.0f ms late)" % (len(window) - window.index(stall), before * 1e3,
-                                    float(stall["wake_late_us"] or 0) / 1e3))
-    return "'%s' latched after a loop stall longer than timeouts.%s (%.0f ms): %s" % (
-        status["fault"], STALL_EXPLAINS[kind], limit * 1e3, where)
+    limit_ms = config.data["timeouts"]["motor_can_timeout"] * 1e3
+    longest = status["loop"].get("longest_stall_ms", 0.0)
+    assert status["loop"].get("stalls", 0) > 0 and longest >= limit_ms, (
+        "the daemon latched '%s' but its status shows no stall that long (stalls %s, longest "
+        "%.1f ms)" % (fault, status["loop"].get("stalls"), longest))
+    return "'%s' (longest loop stall so far %.0f ms, canTimeout %.0f ms)" % (
+        fault, longest, limit_ms)
 
 
 class Wrist:

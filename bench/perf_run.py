@@ -118,7 +118,10 @@ def daemon_run(work, out, rate, steps):
         "cycles1 %d" % s1["loop"]["cycles"],
         "misses0 %d" % s0["bus"]["reply_misses"],
         "misses1 %d" % s1["bus"]["reply_misses"],
+        "overruns0 %d" % s0["loop"]["overruns"],
         "overruns1 %d" % s1["loop"]["overruns"],
+        "stalls0 %d" % s0["loop"].get("stalls", 0),
+        "stalls1 %d" % s1["loop"].get("stalls", 0),
         "cpu_ticks %d clk_tck %d" % (cpu1 - cpu0, os.sysconf("SC_CLK_TCK")),
         "rss_kb %s fds %d loop_tid %s" % (rss, fds, tid or "none"),
         "malloc0 %s" % m0.get(tid, ""),
@@ -132,6 +135,12 @@ def daemon_run(work, out, rate, steps):
 
 def vcan(out, seconds, rates):
     work = kit.Workdir(out)
+    bus_floor = os.environ.get("BUS_FLOOR")
+    if bus_floor:  # the bus baseline first, in this same guest
+        with open(os.path.join(out, "vcan-bus-floor.txt"), "w") as f:
+            for rate in rates:
+                say("bus-floor at %d Hz, %d s" % (rate, seconds))
+                f.write(kit.bus_floor_run(bus_floor, rate, seconds, out) + "\n")
     try:
         config = perf_config(work, out, "vcan.yaml")
         emulator = kit.Emulator(work, config, name="vcan-emu")

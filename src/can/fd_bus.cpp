@@ -145,6 +145,7 @@ Expected<int, ReceiveError> FdCanBus::read_batch(std::size_t want) {
   }
   const int n =
       ::recvmmsg(fd_, batch_headers_.data(), static_cast<unsigned>(want), MSG_DONTWAIT, nullptr);
+  last_batch_full_ = n == static_cast<int>(want);
   if (n >= 0) return n;
   const int error = errno;
   if (error == EAGAIN || error == EINTR) {
@@ -211,8 +212,9 @@ std::optional<MonotonicTime> FdCanBus::arrival_of(const mmsghdr& header) {
 }
 
 Expected<std::size_t, ReceiveError> FdCanBus::receive_stamped(std::span<ReceivedFrame> out) {
-  // The wall clock can be stepped (NTP): the offset is measured again every 1024 batches.
-  if (stamping_ && ++batches_since_offset_ >= 1024) {
+  // The wall clock can be stepped (NTP): the offset is measured again every 256 batches (each
+  // measurement is three clock reads, system calls where there is no vDSO).
+  if (stamping_ && ++batches_since_offset_ >= 256) {
     realtime_offset_ = rt::realtime_minus_monotonic();
     batches_since_offset_ = 0;
   }

@@ -52,6 +52,7 @@ Answer Supervisor::answer(std::uint64_t sequence, Verdict verdict,
 
 Decision Supervisor::cycle(const CycleInputs& in) noexcept {
   Decision out;
+  check_own_stall(in, out);
   if (clearing_cycles_ > 0 && --clearing_cycles_ == 0) out.answer = finish_clearing(in);
   if (in.shutdown) take(PendingRequest{Request::shutdown, 0}, in, out);
   if (in.request) {
@@ -96,12 +97,31 @@ std::optional<Answer> Supervisor::take(const PendingRequest& pending, const Cycl
   return answer(pending.sequence, Verdict::accepted);
 }
 
+void Supervisor::check_own_stall(const CycleInputs& in, Decision& out) noexcept {
+  // A stall past the motors' canTimeout, while they could be running (enabled, or enabling with
+  // the enable frames out), has stopped them (they will say left_run_mode next): named for what
+  // it is, first, against the state the cycle began in.
+  const bool running =
+      state_ == DaemonState::enabled || (state_ == DaemonState::enabling && enable_sent_);
+  if (!running || timing_.motor_can_timeout <= std::chrono::nanoseconds(0) ||
+      in.own_stall < timing_.motor_can_timeout) {
+    return;
+  }
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(in.own_stall).count();
+  latch(FaultReason{FaultKind::loop_stalled, -1, static_cast<std::uint32_t>(ms), in.now}, in.now,
+        &out);
+}
+
 void Supervisor::enter_stopping(MonotonicTime now, Decision& out) noexcept {
   ramping_ = moving(state_) && commanded_;
   out.start_ramp = ramping_;
   state_ = DaemonState::stopping;
   stop_deadline_ = now + timing_.stop_timeout;
   stop_cycles_ = 0;
+  if (clearing_cycles_ > 0) {  // a clear_fault in progress is answered now, not never
+    clearing_cycles_ = 0;
+    out.answer = answer(clearing_sequence_, Verdict::refused);
+  }
 }
 
 std::optional<Answer> Supervisor::finish_clearing(const CycleInputs& in) noexcept {
@@ -119,22 +139,12 @@ void Supervisor::latch(const FaultReason& reason, MonotonicTime now, Decision* o
   if (!latch_.latch(reason)) return;
   damping_until_ = moving(state_) && commanded_ ? now + timing_.damping : now;
   state_ = DaemonState::fault;
-  clearing_cycles_ = 0;
   if (out) out->fault_latched = true;
 }
 
 void Supervisor::check_faults(const CycleInputs& in, Decision& out) noexcept {
   if (state_ == DaemonState::starting || state_ == DaemonState::stopping ||
       state_ == DaemonState::fault) {
-    return;
-  }
-  // A stall past the motors' canTimeout has stopped them (they will say left_run_mode next):
-  // named for what it is, first.
-  if (moving(state_) && timing_.motor_can_timeout > std::chrono::nanoseconds(0) &&
-      in.own_stall >= timing_.motor_can_timeout) {
-    const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(in.own_stall).count();
-    latch(FaultReason{FaultKind::loop_stalled, -1, static_cast<std::uint32_t>(ms), in.now}, in.now,
-          &out);
     return;
   }
   if (auto fault = check_motors(*in.motors, in.bus, limits_, in.now)) {
@@ -184,8 +194,8 @@ Drive Supervisor::choose_drive(const CycleInputs& in) noexcept {
       if (!any_in(*in.motors, robstride::MotorMode::run) && stop_cycles_ >= 2) {
         finished_ = true;
         stopped_cleanly_ = true;
-      } else if (in.now > stop_deadline_) {
-        finished_ = true;
+      } else if (in.now > stop_deadline_ && stop_cycles_ >= 2) {
+        finished_ = true;  // given up; stop frames went out twice at least
       }
       ++stop_cycles_;
       return Drive::stop;
@@ -193,10 +203,12 @@ Drive Supervisor::choose_drive(const CycleInputs& in) noexcept {
   return Drive::stop;
 }
 
-void Supervisor::sent(Drive drive, bool ok) noexcept {
-  if (!ok) return;
-  if (drive == Drive::enable) enable_sent_ = true;
-  if (drive == Drive::hold || drive == Drive::track || drive == Drive::ramp) commanded_ = true;
+void Supervisor::sent(Drive drive, int frames) noexcept {
+  if (drive == Drive::enable && frames == 3) enable_sent_ = true;
+  // One motor that got a command may be moving: damping and the ramp apply from then on.
+  if ((drive == Drive::hold || drive == Drive::track || drive == Drive::ramp) && frames > 0) {
+    commanded_ = true;
+  }
 }
 
 bool Supervisor::command_failed(int motor, MonotonicTime now) noexcept {

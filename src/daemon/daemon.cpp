@@ -159,6 +159,7 @@ class ServiceMonitor {
   void stop() {
     done_ = true;
     if (thread_) thread_->join();
+    final_poll_ = true;
     poll();  // a last dump or state line
   }
 
@@ -205,7 +206,7 @@ class ServiceMonitor {
   void log_stalls(const loop::StatusRecord& s) {
     if (s.loop.stalls == stalls_logged_) return;
     const std::int64_t now = to_ns(rt::now());
-    if (stalls_logged_ != 0 && now - stalls_logged_at_ns_ < 1'000'000'000) return;
+    if (!final_poll_ && stalls_logged_ != 0 && now - stalls_logged_at_ns_ < 1'000'000'000) return;
     log(spdlog::level::warn,
         "the control loop was not run for a period or more {} time(s) since the last report "
         "(longest so far {:.1f} ms): a stall of this process or the host, not of the motors",
@@ -246,6 +247,7 @@ class ServiceMonitor {
   control::DaemonState last_state_ = control::DaemonState::starting;
   bool ready_sent_ = false;
   bool fault_logged_ = false;
+  bool final_poll_ = false;  // the last poll at stop logs what the rate limit held back
   std::uint64_t stalls_logged_ = 0;
   std::int64_t stalls_logged_at_ns_ = 0;
   MonotonicTime logged_fault_at_{};

@@ -86,9 +86,10 @@ void ControlLoop::begin(MonotonicTime now) {
 
 void ControlLoop::cycle(MonotonicTime now) {
   const nanoseconds period = cycles_ == 0 ? period_ : now - last_cycle_;
-  // A stall is not a reason to take one big step: dt is bounded by four periods.
+  // A stall never turns into a jump: the shaper advances at most one period per cycle, so one
+  // cycle's step (and any mix of two cycles' positions on the bus) stays what the rate allows.
   const double dt =
-      std::chrono::duration<double>(std::clamp(period, nanoseconds(0), 4 * period_)).count();
+      std::chrono::duration<double>(std::clamp(period, nanoseconds(0), period_)).count();
   last_cycle_ = now;
   ++cycles_;
   const nanoseconds stall = discount_own_stall(period);
@@ -131,15 +132,20 @@ nanoseconds ControlLoop::discount_own_stall(nanoseconds period) {
 void ControlLoop::read(MonotonicTime now) {
   // Replies arrive stamped with this cycle's time: the cycle is when the loop learns of them, and
   // a stall of the loop itself then never looks like a silent motor.
-  const auto received = bus_.receive_batch(received_);
-  const std::size_t count = received ? *received : 0;
-  for (std::size_t i = 0; i < count; ++i) {
-    auto message = robstride::decode_reply(received_[i], host_, bus_motors_);
-    if (!message) {
-      ++unexpected_frames_;
-      continue;
+  // Normally one batch; a burst (error frames count towards a batch) is drained a few batches
+  // deep, so that the replies never queue behind it.
+  for (int batch = 0; batch < kMaxReadBatches; ++batch) {
+    const auto received = bus_.receive_batch(received_);
+    const std::size_t count = received ? *received : 0;
+    for (std::size_t i = 0; i < count; ++i) {
+      auto message = robstride::decode_reply(received_[i], host_, bus_motors_);
+      if (!message) {
+        ++unexpected_frames_;
+        continue;
+      }
+      apply(*message, now);
     }
-    apply(*message, now);
+    if (!bus_.last_batch_full()) break;
   }
   for (int i = 0; i < 3; ++i) {
     if (sent_[i]) control::record_reply(motors_[i], answered_[i]);
@@ -248,7 +254,7 @@ void ControlLoop::write(control::Drive drive, double dt, MonotonicTime now) {
   const auto sent = bus_.send_batch(frames_);
   const std::size_t count = sent ? *sent : 0;
   for (std::size_t i = 0; i < 3; ++i) sent_[i] = i < count;
-  supervisor_.sent(encoded, count == frames_.size());
+  supervisor_.sent(encoded, static_cast<int>(count));
 }
 
 control::Drive ControlLoop::encode(control::Drive drive, double dt, MonotonicTime now) {

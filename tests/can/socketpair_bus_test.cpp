@@ -233,11 +233,11 @@ TEST(SocketPairBus, AStampedReceiveGivesEachFrameItsArrivalNotTheTimeOfTheRead) 
   ASSERT_TRUE(got.has_value());
   ASSERT_EQ(*got, 1u);
   EXPECT_EQ(out[0].frame.id, 0x028001FDu);
-  // The kernel stamped it when it arrived, 30 ms before the read (the realtime-to-monotonic
-  // conversion is good to microseconds, far inside that gap).
+  // The kernel stamped it when it arrived, before the read: between the two clock reads around
+  // the write, to the realtime-to-monotonic conversion's microseconds.
   EXPECT_LT(out[0].received_at, read_from);
-  EXPECT_GT(out[0].received_at, before - milliseconds(5));
-  EXPECT_LT(out[0].received_at, injected + milliseconds(5));
+  EXPECT_GT(out[0].received_at, before - milliseconds(1));
+  EXPECT_LT(out[0].received_at, injected + milliseconds(1));
 }
 
 TEST(SocketPairBus, SendsABatchAfterAStampedReceive) {

@@ -51,7 +51,7 @@ class SupervisorTest : public ::testing::Test {
     in.own_stall = stall;
     if (request) in.request = PendingRequest{*request, ++sequence};
     Decision d = supervisor.cycle(in);
-    supervisor.sent(d.drive, true);
+    supervisor.sent(d.drive, 3);
     return d;
   }
 
@@ -118,7 +118,7 @@ TEST_F(SupervisorTest, RepeatsTheEnableFramesWhileTheyCouldNotBeSent) {
   in.now = now;
   in.request = PendingRequest{Request::enable, 1};
   Decision d = supervisor.cycle(in);
-  supervisor.sent(d.drive, false);
+  supervisor.sent(d.drive, 0);
   in.request.reset();
   d = supervisor.cycle(in);
   EXPECT_EQ(d.drive, Drive::enable);
@@ -347,6 +347,54 @@ TEST_F(SupervisorTest, AShorterLoopStallIsNoFault) {
 TEST_F(SupervisorTest, ALoopStallWhileReadyIsNoFault) {
   supervisor.begin();
   EXPECT_EQ(step(std::nullopt, false, milliseconds(300)).state, DaemonState::ready);
+}
+
+TEST_F(SupervisorTest, AnEnableTakenAfterALongStallIsNoLoopStall) {
+  supervisor.begin();
+  const Decision d = step(Request::enable, false, milliseconds(130));
+  EXPECT_EQ(d.state, DaemonState::enabling);
+  EXPECT_FALSE(supervisor.latch().latched());
+}
+
+TEST_F(SupervisorTest, AStallBeforeTheEnableFramesWentOutIsNoLoopStall) {
+  supervisor.begin();
+  CycleInputs in;
+  in.motors = &motors;
+  in.measured_ok = true;
+  in.now = now;
+  in.request = PendingRequest{Request::enable, 1};
+  supervisor.sent(supervisor.cycle(in).drive, 0);  // the enable frames did not go out
+  in.request.reset();
+  in.now += milliseconds(130);
+  in.own_stall = milliseconds(130);
+  for (auto& m : motors) m.last_feedback = in.now;  // the loop discounts its stall from the ages
+  EXPECT_EQ(supervisor.cycle(in).state, DaemonState::enabling);
+  EXPECT_FALSE(supervisor.latch().latched());
+}
+
+TEST_F(SupervisorTest, ACommandThatReachedOnlySomeMotorsStillDampsOnAFault) {
+  enable();
+  CycleInputs in;
+  in.motors = &motors;
+  in.measured_ok = true;
+  in.now = now + kPeriod;
+  supervisor.sent(supervisor.cycle(in).drive, 1);  // the track frames reached motor 1 only
+  motors[0].status_faults = 0x01;
+  in.now += kPeriod;
+  EXPECT_EQ(supervisor.cycle(in).drive, Drive::damp);
+}
+
+TEST_F(SupervisorTest, AShutdownDuringAClearFaultAnswersTheClear) {
+  supervisor.begin();
+  motors[0].status_faults = 0x01;
+  step();
+  step(Request::clear_fault);
+  const std::uint64_t clear = sequence;
+  const Decision d = step(std::nullopt, true);
+  EXPECT_EQ(d.state, DaemonState::stopping);
+  ASSERT_TRUE(d.answer.has_value());
+  EXPECT_EQ(d.answer->sequence, clear);
+  EXPECT_EQ(d.answer->verdict, Verdict::refused);
 }
 
 }  // namespace

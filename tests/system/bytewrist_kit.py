@@ -527,3 +527,20 @@ def ctl(*args, check=False, timeout=120):
         assert result.returncode == 0, "bytewristctl %s exited %d: %s" % (
             " ".join(map(str, args)), result.returncode, result.stderr)
     return result
+
+
+def bus_floor_run(path, rate, seconds, out):
+    """The bus baseline (a bus-floor binary, not part of the project: the least a 4-call cycle
+    against batched drives costs here): `bus-floor drives` and `bus-floor loop RATE SECONDS` on
+    vcan0; its one result line. Run where the daemon runs, in the same session, before it."""
+    with open(os.path.join(out, "bus-floor-drives-%g.log" % rate), "wb") as log:
+        drives = subprocess.Popen([path, "drives"], stdout=log, stderr=subprocess.STDOUT,
+                                  stdin=subprocess.DEVNULL)
+    try:
+        time.sleep(0.5)
+        loop = subprocess.run([path, "loop", "%g" % rate, str(seconds)], capture_output=True,
+                              text=True, timeout=seconds * 10 + 30)
+        return (loop.stdout + loop.stderr).strip()
+    finally:
+        drives.send_signal(signal.SIGTERM)
+        drives.wait()

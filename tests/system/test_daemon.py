@@ -185,14 +185,12 @@ def test_the_python_client_drives_the_daemon(config, wrist):
     assert w.daemon.stop() == 0
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "the daemon sends a cycle's three type-1 frames one system call each; with nested actuation "
-    "the mixed command after the first one or two, at 50 Hz along the clamp radius (0.68), is a "
-    "pose beyond the 0.7 limit (seen: tilt 0.706-0.730). A host stall between two sends holds it."))
 def test_every_frame_of_the_circle_at_the_clamp_radius_commands_a_pose_inside_the_limit(
         config, bus, wrist):
     c = config()
     w = wrist(c)
+    # The bus check computes the pose the motors are commanded to after each frame, mixes of two
+    # cycles' positions included: at the shipped rate one cycle's step keeps every mix inside.
     kit.ctl("circle", "--period", 2, "--cycles", 1, "--socket", c.socket, check=True)
     w.close()
     assert w.daemon.stop() == 0

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -118,18 +119,27 @@ void DriveLoop::wait_and_read(const volatile sig_atomic_t& stop) {
   calls_.frames += count;
   more_pending_ = count == received.size();
   if (count == 0) {  // a timed wake, or the FIFO: the one place the clock is read
-    now_ = std::max(now_, rt::now());
+    const MonotonicTime real = rt::now();
     ++calls_.clock_gettime;
+    // Ahead of the real time by more than a turn can explain: the wall clock the kernel's
+    // stamps are converted from was stepped. Back to the real time (the bus measures its offset
+    // anew at its next batches).
+    now_ = now_ > real + kShortWait ? real : std::max(now_, real);
   }
   if (control_fd_ >= 0 && (fds[1].revents & POLLIN)) on_control_(now_);
   MonotonicTime frame_time = now_;
+  std::optional<MonotonicTime> first_arrival;
   for (std::size_t i = 0; i < count; ++i) {
     spdlog::debug("recv {}", robstride::format_cansend(received[i].frame).view());
     frame_time = std::max(frame_time, received[i].received_at);
+    first_arrival =
+        std::min(first_arrival.value_or(received[i].received_at), received[i].received_at);
     emulator_.on_frame(received[i].frame, frame_time);
   }
-  // Having slept kGather after the first frame came, it is at least that late now.
-  now_ = std::max(frame_time, gathered && count > 0 ? received[0].received_at + kGather : now_);
+  // With the kernel's stamps, having slept kGather after the first frame came, it is at least
+  // that late now (without them the times are of the read, after the gather, already).
+  now_ = frame_time;
+  if (gathered && first_arrival && bus_.stamping()) now_ = std::max(now_, *first_arrival + kGather);
   emulator_.tick(now_);
   send_due(now_);
 }

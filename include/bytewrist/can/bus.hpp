@@ -80,13 +80,17 @@ class CanBus {
     std::size_t sent = 0;
     for (const CanFrame& frame : frames) {
       auto status = send(frame);
-      if (!status && sent == 0) return unexpected(status.error());
-      if (status) ++sent;
+      if (!status) {
+        if (sent == 0) return unexpected(status.error());
+        break;  // as sendmmsg: the frames after the first failure are not sent
+      }
+      ++sent;
     }
     return sent;
   }
   // The data frames already received, without waiting, up to out.size() (error frames are
-  // consumed into state()); 0 when none is pending.
+  // consumed into state()); 0 when none is pending. last_batch_full() then says whether the read
+  // took as many records as it could, so that more may be waiting.
   virtual Expected<std::size_t, ReceiveError> receive_batch(std::span<CanFrame> out) {
     std::size_t got = 0;
     while (got < out.size()) {
@@ -99,6 +103,7 @@ class CanBus {
     }
     return got;
   }
+  virtual bool last_batch_full() const { return false; }
   // Readable when a frame (data or error) or an error condition is pending; for poll/epoll loops.
   virtual int fd() const = 0;
 

@@ -35,6 +35,9 @@ class FdCanBus : public CanBus {
   // As receive_batch, with each frame's arrival time on the monotonic clock: the kernel's stamp
   // when stamp_receptions() is on, else the time of the read (one clock read per batch).
   Expected<std::size_t, ReceiveError> receive_stamped(std::span<ReceivedFrame> out);
+  bool last_batch_full() const override { return last_batch_full_; }
+  // Whether receive_stamped's times are the kernel's arrival stamps (else the time of the read).
+  bool stamping() const { return stamping_; }
   int fd() const override { return fd_; }
   BusState state() const override { return state_; }
   const BusCounters& counters() const override { return counters_; }
@@ -77,6 +80,7 @@ class FdCanBus : public CanBus {
   std::array<mmsghdr, kMaxBatch> batch_headers_{};
   std::array<StampSpace, kMaxBatch> batch_stamps_{};
   bool stamping_ = false;
+  bool last_batch_full_ = false;
   // CLOCK_REALTIME − CLOCK_MONOTONIC, measured now and then: the kernel stamps wall-clock time.
   std::chrono::nanoseconds realtime_offset_{0};
   std::uint32_t batches_since_offset_ = 0;

@@ -86,9 +86,9 @@ class Supervisor {
   void begin() noexcept;
   Decision cycle(const CycleInputs& in) noexcept;
 
-  // The loop's report after acting on a Decision. `drive` went out (all three frames handed to
-  // the bus: ok) or not.
-  void sent(Drive drive, bool ok) noexcept;
+  // The loop's report after acting on a Decision: how many of the drive's three frames the bus
+  // took (in motor order: a partial send reached the first motors).
+  void sent(Drive drive, int frames) noexcept;
   // The controller could not give a guarded command (nothing unguarded was sent): latches
   // command_guard while moving (true: it latched now); during the shutdown ramp it ends the ramp.
   bool command_failed(int motor, MonotonicTime now) noexcept;
@@ -104,6 +104,7 @@ class Supervisor {
  private:
   std::optional<Answer> take(const PendingRequest& request, const CycleInputs& in,
                              Decision& out) noexcept;
+  void check_own_stall(const CycleInputs& in, Decision& out) noexcept;
   void check_faults(const CycleInputs& in, Decision& out) noexcept;
   std::optional<Answer> finish_clearing(const CycleInputs& in) noexcept;
   void latch(const FaultReason& reason, MonotonicTime now, Decision* out) noexcept;

@@ -97,6 +97,7 @@ class ControlLoop {
   control::MotorObservations motors_{};
   std::array<bool, 3> sent_{};      // the motor got a frame last cycle: a reply is due
   std::array<bool, 3> answered_{};  // a status reply from it came in this cycle's read
+  static constexpr int kMaxReadBatches = 4;
   std::array<CanFrame, 16> received_{};
   std::array<CanFrame, 3> frames_{};
   std::uint64_t unexpected_frames_ = 0;

@@ -18,12 +18,13 @@ class DeadlineSchedule {
  public:
   DeadlineSchedule(std::chrono::nanoseconds period, MonotonicTime start);
 
-  // Called when a cycle's work is done: the deadline to sleep until before the next cycle.
+  // Called when the loop wakes, with its wake time: the deadline to sleep until after this cycle.
+  // Woken at or after that next deadline already, the loop has overrun (a whole period late).
   MonotonicTime next_deadline(MonotonicTime now);
 
   std::chrono::nanoseconds period() const { return period_; }
   MonotonicTime current_deadline() const { return deadline_; }
-  std::uint64_t overruns() const { return overruns_; }          // cycles that ended too late
+  std::uint64_t overruns() const { return overruns_; }          // wakes a period or more late
   std::uint64_t skipped_deadlines() const { return skipped_; }  // grid points never served
 
  private:

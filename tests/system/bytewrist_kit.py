@@ -18,6 +18,7 @@ the bounds are generous, nothing here asserts a duration, and the daemon's own a
 """
 
 import copy
+import csv
 import json
 import math
 import os
@@ -47,6 +48,7 @@ import yaml  # noqa: E402  (Debian's python3-yaml)
 # The drives answer whatever the guest does: above the daemon's loop (the shipped SCHED_FIFO 80)
 # and the test's own clients and tools on the guest's one CPU. Not a daemon timing.
 EMULATOR_PRIORITY = 90
+CAPTURE_PRIORITY = 70  # the bus capture: below the daemon's loop (80), above the clients
 WAIT = 30.0  # seconds: the bound of any one wait for the daemon or the emulator
 
 
@@ -257,6 +259,25 @@ class Daemon(Process):
         return wait_until(connected, "the daemon's socket", timeout=40)
 
 
+def recorder_tail(config, rows=12):
+    """The flight recorder's last cycles before a fault, the columns that tell a silent motor from
+    a late loop: period, wake-up lateness, each motor's feedback age and reply misses."""
+    deadline = time.monotonic() + 5
+    while time.monotonic() < deadline and not (
+            os.path.exists(config.recorder) and os.path.getsize(config.recorder) > 0):
+        time.sleep(0.1)
+    try:
+        with open(config.recorder, newline="") as f:
+            table = list(csv.DictReader(f))[-rows:]
+    except OSError as e:
+        return "(no flight recorder: %s)" % e
+    columns = ["period_us", "wake_late_us", "age_ms1", "age_ms2", "age_ms3", "reply_misses1",
+               "reply_misses2", "reply_misses3", "mode1", "mode2", "mode3"]
+    lines = ["flight recorder, last %d cycles: %s" % (len(table), " ".join(columns))]
+    lines += [" ".join(r.get(c, "?") for c in columns) for r in table]
+    return "\n".join(lines)
+
+
 class StallWarning(UserWarning):
     """A fault no test asked for, latched after a stall of the whole guest (stall_behind_fault)."""
 
@@ -312,7 +333,8 @@ class Wrist:
             return s
         reason = stall_behind_fault(self.daemon.config, s)
         if reason is None:
-            raise AssertionError("a fault latched that the test did not ask for: %s" % s["fault"])
+            raise AssertionError("a fault latched that the test did not ask for: %s\n%s" % (
+                s["fault"], recorder_tail(self.daemon.config)))
         if len(self.stalls) >= self.MAX_STALLS:
             raise AssertionError("a %d-th stall-caused fault in one scenario: %s" % (
                 len(self.stalls) + 1, reason))
@@ -433,7 +455,11 @@ class Bus:
     def __init__(self, workdir):
         self.path = os.path.join(workdir.fast, "bus.log")
         self.workdir = workdir
-        self.process = Process(["candump", "-L", "-D", IFACE], self.path)
+        # At 500 Hz the bus carries 3 000 frames a second: the capture runs real-time (below the
+        # drives and the loop, above every client), with a receive buffer for seconds of them, and
+        # reports any frame it lost (-d), which voids what a test would conclude from it.
+        self.process = Process(["chrt", "-f", str(CAPTURE_PRIORITY), "candump", "-L", "-D", "-d",
+                                "-r", str(8 << 20), IFACE], self.path)
         self._decoded = []  # per line of lines(): its Frame, or None (not a RobStride frame)
 
         def recording():
@@ -461,6 +487,8 @@ class Bus:
         """The decoded frames from line `since` on. Each line is decoded once (at 500 Hz the
         capture grows by 1 500 frames a second, and decoding it whole on every poll would load
         the guest's one CPU the daemon runs on)."""
+        lost = re.findall(r"DROPCOUNT: .*", self.text())
+        assert not lost, "the bus capture lost frames (%s): what it shows is not the bus" % lost[-1]
         lines = self.lines()
         new = lines[len(self._decoded):]
         if new:

@@ -170,22 +170,45 @@ def test_a_fault_while_moving_latches_stops_every_motor_and_clears_only_without_
 # (injection, misses counted). A reply counts for a cycle when it is in by that cycle's read, and
 # every motor gets a command every cycle: a reply that is constantly 5 ms late (2.5 cycles) is
 # answered every cycle once the replies flow again, so only the first cycles after the injection
-# miss and no miss is required; jitter of 10 ms (five cycles) likewise; 5 % drops are misses.
+# miss and no miss is required; jitter within a period likewise; 5 % drops are misses.
 TOLERATED = {
     "drop 5% all": ("drop all 0.05", True),
     "late 5ms": ("late 1 5ms", False),
-    "jitter 10ms all": ("jitter all 10ms", False),
+    # Half a period at the shipped 500 Hz (the bench drives: p95 0.25 ms, max about 5 ms); a
+    # jitter of several periods is a motor whose replies go missing, not a tolerable one.
+    "jitter 1ms all": ("jitter all 1ms", False),
 }
 
 
-def assert_injection_showed(injection, before, after):
-    """The tolerated fault did reach the daemon (a test of tolerance proves nothing without it):
-    the motor it delays missed replies after the injection (late: the first cycles, until the
-    late replies flow; jitter: now and then)."""
-    motor = 1 if injection.startswith("late") else 2
-    missed = (after["motors"][motor - 1]["reply_misses"] -
-              before["motors"][motor - 1]["reply_misses"])
-    assert missed > 0, "motor %d missed no reply after '%s'" % (motor, injection)
+def reply_delays(frames, motor):
+    """Per command of the daemon to `motor`, the delay of that motor's next status on the bus
+    (when it came before the next command), in order of the commands."""
+    delays, pending = [], None
+    for f in frames:
+        if f.get("motor") != motor:
+            continue
+        if f["type"] == 1 and kit.from_daemon(f):
+            pending = f["t"]
+        elif kit.is_status(f) and pending is not None:
+            delays.append(f["t"] - pending)
+            pending = None
+    return delays
+
+
+def assert_injection_showed(injection, before, after, bus, mark):
+    """The tolerated fault did reach the daemon (a test of tolerance proves nothing without it).
+    late: motor 1 missed replies after the injection (the first cycles, until the late replies
+    flow). jitter: motor 2's reply delays on the bus (the capture's kernel timestamps) spread over
+    at least half the 1 ms. A stall only lengthens a delay, so this never fails for the host's
+    sake."""
+    if injection.startswith("late"):
+        missed = after["motors"][0]["reply_misses"] - before["motors"][0]["reply_misses"]
+        assert missed > 0, "motor 1 missed no reply after '%s'" % injection
+    elif injection.startswith("jitter"):
+        delays = sorted(reply_delays(bus.frames(since=mark), 2))
+        assert len(delays) > 10, "too few of motor 2's replies on the bus: %d" % len(delays)
+        spread = delays[len(delays) * 9 // 10] - delays[len(delays) // 10]
+        assert spread >= 0.0005, "motor 2's replies show no jitter (10-90 %% spread %.4f s)" % spread
 
 
 def loop_counts(s):
@@ -209,6 +232,7 @@ def test_a_tolerable_fault_keeps_the_wrist_enabled_and_tracking(injection, misse
     s = w.status()
     misses, before, before_status = s["bus"]["reply_misses"], loop_counts(s), s
     w.emulator.inject(injection)
+    mark = bus.mark()
     for pose in ((0.3, 0.2, 0.5), (-0.3, 0.3, -0.5), (0.1, -0.4, 1.0), (0.0, 0.0, 0.0)):
         w.move_to(*pose)
         w.assert_enabled()
@@ -221,7 +245,7 @@ def test_a_tolerable_fault_keeps_the_wrist_enabled_and_tracking(injection, misse
                                                        s["bus"]["reply_misses"] - misses))
     if misses_counted:
         assert s["bus"]["reply_misses"] > misses, "no reply miss counted"
-    assert_injection_showed(injection, before_status, s)
+    assert_injection_showed(injection, before_status, s, bus, mark)
     kit.limit_check(c, bus)
     w.close()
     assert w.daemon.stop() == 0

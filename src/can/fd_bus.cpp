@@ -192,7 +192,7 @@ Status<int> FdCanBus::stamp_receptions() {
   const int on = 1;
   if (::setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) < 0) return unexpected(errno);
   stamping_ = true;
-  realtime_offset_ = rt::realtime_minus_monotonic();
+  realtime_offset_ = rt::realtime_minus_monotonic(8).offset;
   batches_since_offset_ = 0;
   return Ok{};
 }
@@ -215,7 +215,10 @@ Expected<std::size_t, ReceiveError> FdCanBus::receive_stamped(std::span<Received
   // The wall clock can be stepped (NTP): the offset is measured again every 256 batches (each
   // measurement is three clock reads, system calls where there is no vDSO).
   if (stamping_ && ++batches_since_offset_ >= 256) {
-    realtime_offset_ = rt::realtime_minus_monotonic();
+    // A reading that a stall widened would skew every arrival by half its width: kept only when
+    // narrow (a real step of the wall clock shows in a narrow reading just as well).
+    const rt::ClockOffset reading = rt::realtime_minus_monotonic();
+    if (reading.uncertainty <= kMaxOffsetUncertainty) realtime_offset_ = reading.offset;
     batches_since_offset_ = 0;
   }
   std::optional<MonotonicTime> read_at;  // without kernel stamps: one clock read per batch

@@ -2,6 +2,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 
@@ -17,11 +18,18 @@ std::int64_t read_ns(clockid_t clock) noexcept {
 
 }  // namespace
 
-std::chrono::nanoseconds realtime_minus_monotonic() noexcept {
-  const std::int64_t before = read_ns(CLOCK_MONOTONIC);
-  const std::int64_t real = read_ns(CLOCK_REALTIME);
-  const std::int64_t after = read_ns(CLOCK_MONOTONIC);
-  return std::chrono::nanoseconds(real - before - (after - before) / 2);
+ClockOffset realtime_minus_monotonic(int tries) noexcept {
+  ClockOffset best{std::chrono::nanoseconds(0), std::chrono::nanoseconds::max()};
+  for (int i = 0; i < std::max(tries, 1); ++i) {
+    const std::int64_t before = read_ns(CLOCK_MONOTONIC);
+    const std::int64_t real = read_ns(CLOCK_REALTIME);
+    const std::int64_t after = read_ns(CLOCK_MONOTONIC);
+    const std::chrono::nanoseconds width(after - before);
+    if (width < best.uncertainty) {
+      best = ClockOffset{std::chrono::nanoseconds(real - before - (after - before) / 2), width};
+    }
+  }
+  return best;
 }
 
 MonotonicTime now() noexcept {

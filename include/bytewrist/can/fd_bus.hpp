@@ -83,6 +83,7 @@ class FdCanBus : public CanBus {
   bool last_batch_full_ = false;
   // CLOCK_REALTIME − CLOCK_MONOTONIC, measured now and then: the kernel stamps wall-clock time.
   std::chrono::nanoseconds realtime_offset_{0};
+  static constexpr std::chrono::microseconds kMaxOffsetUncertainty{100};
   std::uint32_t batches_since_offset_ = 0;
 
   int fd_ = -1;

@@ -11,9 +11,15 @@ namespace bytewrist::rt {
 // control loop reads it once per cycle.
 MonotonicTime now() noexcept;
 
-// CLOCK_REALTIME − CLOCK_MONOTONIC now (the realtime read between two monotonic ones): turns a
-// kernel receive timestamp, which is wall-clock time, into monotonic time. Never used as a time.
-std::chrono::nanoseconds realtime_minus_monotonic() noexcept;
+// CLOCK_REALTIME − CLOCK_MONOTONIC now: turns a kernel receive timestamp, which is wall-clock
+// time, into monotonic time. Never used as a time. Each reading takes the realtime between two
+// monotonic reads; the narrowest of `tries` readings is kept, and `uncertainty` is its width (a
+// stall of the process between the reads widens one, and would skew the offset by half of it).
+struct ClockOffset {
+  std::chrono::nanoseconds offset{0};
+  std::chrono::nanoseconds uncertainty{0};
+};
+ClockOffset realtime_minus_monotonic(int tries = 3) noexcept;
 
 // clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME), resumed after signals until the deadline.
 void sleep_until(MonotonicTime deadline) noexcept;

@@ -67,6 +67,9 @@ set_tests_properties(system.soak PROPERTIES LABELS "vcan;system" TIMEOUT 300 RES
   ENVIRONMENT "${system_env}")
 
 # A probe of the SocketCAN transport for the system tests (it prints what the bus reports).
+# The bus capture of the system kit: candump's log format at a cost a 500 Hz bus can afford.
+add_executable(bus_capture system/bus_capture.cpp)
+
 add_executable(can_probe system/can_probe.cpp)
 target_link_libraries(can_probe PRIVATE bytewrist_can)
 # The system tests' check of the bus traffic against the workspace limit (decodes a candump capture).

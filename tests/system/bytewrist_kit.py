@@ -6,7 +6,7 @@ the demo (`import bytewrist_kit`), which all need "emulated drives, a daemon, a 
   Config      the shipped config (its timing unchanged) with this workdir's paths, dumped with PyYAML
   Emulator    bytewrist-emu with a control FIFO for run-time fault injection
   Daemon      bytewristd; its shipped Python client (python/bytewrist_client.py) talks to it
-  Bus         a candump capture of the bus, decoded frame by frame by `bytewristctl decode`
+  Bus         a capture of the whole bus (bus_capture, candump's log format), decoded frame by frame by `bytewristctl decode`
   limit_check the C++ workspace check of a capture (tests/system/bus_limit_check.cpp)
 
 Every process is started here and stopped by its own PID; every wait polls a condition with a
@@ -39,6 +39,7 @@ EMU = os.path.join(BUILD, "tools", "bytewrist-emu")
 DAEMON = os.path.join(BUILD, "src", "bytewristd")
 LIMIT_CHECK = os.path.join(BUILD, "tests", "bus_limit_check")
 CAN_PROBE = os.path.join(BUILD, "tests", "can_probe")
+BUS_CAPTURE = os.path.join(BUILD, "tests", "bus_capture")
 
 sys.path.insert(0, os.path.join(SRC, "python"))
 import bytewrist_client  # noqa: E402  (the shipped client, not a copy)
@@ -48,7 +49,6 @@ import yaml  # noqa: E402  (Debian's python3-yaml)
 # The drives answer whatever the guest does: above the daemon's loop (the shipped SCHED_FIFO 80)
 # and the test's own clients and tools on the guest's one CPU. Not a daemon timing.
 EMULATOR_PRIORITY = 90
-CAPTURE_PRIORITY = 70  # the bus capture: below the daemon's loop (80), above the clients
 WAIT = 30.0  # seconds: the bound of any one wait for the daemon or the emulator
 
 
@@ -447,7 +447,8 @@ FROM_DAEMON = (1, 3, 4)
 
 
 class Bus:
-    """candump -L of the whole bus (kept across the interface going down and up), confirmed
+    """The whole bus in candump's log format (tests/system/bus_capture.cpp; kept across the
+    interface going down and up), confirmed
     recording by a marker frame it must see; `frames()` decodes what it captured so far."""
 
     MARKER = "123#0000000000000000"
@@ -455,18 +456,17 @@ class Bus:
     def __init__(self, workdir):
         self.path = os.path.join(workdir.fast, "bus.log")
         self.workdir = workdir
-        # At 500 Hz the bus carries 3 000 frames a second: the capture runs real-time (below the
-        # drives and the loop, above every client), with a receive buffer for seconds of them, and
-        # reports any frame it lost (-d), which voids what a test would conclude from it.
-        self.process = Process(["chrt", "-f", str(CAPTURE_PRIORITY), "candump", "-L", "-D", "-d",
-                                "-r", str(8 << 20), IFACE], self.path)
+        # At 500 Hz the bus carries 3 000 frames a second, more than candump (two system calls a
+        # frame) follows in the guest: bus_capture takes them in batches, with a receive buffer for
+        # seconds of them, and reports any frame it lost, which voids what a test concludes.
+        self.process = Process([BUS_CAPTURE, IFACE], self.path)
         self._decoded = []  # per line of lines(): its Frame, or None (not a RobStride frame)
 
         def recording():
             subprocess.run(["cansend", IFACE, self.MARKER], stderr=subprocess.DEVNULL)
             time.sleep(0.1)
             return self.MARKER in self.text()
-        wait_until(recording, "candump to record")
+        wait_until(recording, "the bus capture to record")
 
     def text(self):
         with open(self.path, errors="replace") as f:

@@ -78,7 +78,7 @@ def daemon(request, workdir):
 
 @pytest.fixture
 def bus(request, workdir):
-    """The candump capture of this scenario, started before anything else talks on the bus."""
+    """The bus capture of this scenario, started before anything else talks on the bus."""
     capture = kit.Bus(workdir)
     _register(request, "bus capture (tail)", capture.path)
     yield capture

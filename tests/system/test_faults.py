@@ -180,17 +180,24 @@ TOLERATED = {
 }
 
 
-def reply_delays(frames, motor):
-    """Per command of the daemon to `motor`, the delay of that motor's next status on the bus
-    (when it came before the next command), in order of the commands."""
+LINE = re.compile(r"^\((\d+\.\d+)\) \S+ ([0-9A-F]{8})#")
+
+
+def reply_delays(lines, motor):
+    """Per command of the daemon to `motor` (type 1, ID ...FF<motor>), the delay of that motor's
+    next status (type 2 to the host) on the bus, when it came before the next command. Read from
+    the capture's lines directly: decoding a whole capture at 500 Hz costs the guest minutes."""
     delays, pending = [], None
-    for f in frames:
-        if f.get("motor") != motor:
+    for line in lines:
+        m = LINE.match(line)
+        if not m:
             continue
-        if f["type"] == 1 and kit.from_daemon(f):
-            pending = f["t"]
-        elif kit.is_status(f) and pending is not None:
-            delays.append(f["t"] - pending)
+        t, can_id = float(m.group(1)), int(m.group(2), 16)
+        kind = can_id >> 24
+        if kind == 1 and can_id & 0xFF == motor:
+            pending = t
+        elif kind == 2 and (can_id >> 8) & 0xFF == motor and pending is not None:
+            delays.append(t - pending)
             pending = None
     return delays
 
@@ -205,7 +212,7 @@ def assert_injection_showed(injection, before, after, bus, mark):
         missed = after["motors"][0]["reply_misses"] - before["motors"][0]["reply_misses"]
         assert missed > 0, "motor 1 missed no reply after '%s'" % injection
     elif injection.startswith("jitter"):
-        delays = sorted(reply_delays(bus.frames(since=mark), 2))
+        delays = sorted(reply_delays(bus.lines()[mark:], 2))
         assert len(delays) > 10, "too few of motor 2's replies on the bus: %d" % len(delays)
         spread = delays[len(delays) * 9 // 10] - delays[len(delays) // 10]
         assert spread >= 0.0005, "motor 2's replies show no jitter (10-90 %% spread %.4f s)" % spread

@@ -55,6 +55,15 @@ class SupervisorTest : public ::testing::Test {
     return d;
   }
 
+  // Inputs of a cycle at `now` that the test drives by hand (sent() reported by the test).
+  CycleInputs inputs_now() {
+    CycleInputs in;
+    in.motors = &motors;
+    in.measured_ok = true;
+    in.now = now;
+    return in;
+  }
+
   void set_modes(Mode mode) {
     for (auto& m : motors) m.mode = mode;
   }
@@ -112,10 +121,7 @@ TEST_F(SupervisorTest, EnableSendsEnableFramesThenHoldsUntilEveryMotorRunsThenTr
 
 TEST_F(SupervisorTest, RepeatsTheEnableFramesWhileTheyCouldNotBeSent) {
   supervisor.begin();
-  CycleInputs in;
-  in.motors = &motors;
-  in.measured_ok = true;
-  in.now = now;
+  CycleInputs in = inputs_now();
   in.request = PendingRequest{Request::enable, 1};
   Decision d = supervisor.cycle(in);
   supervisor.sent(d.drive, 0);
@@ -358,10 +364,7 @@ TEST_F(SupervisorTest, AnEnableTakenAfterALongStallIsNoLoopStall) {
 
 TEST_F(SupervisorTest, AStallBeforeTheEnableFramesWentOutIsNoLoopStall) {
   supervisor.begin();
-  CycleInputs in;
-  in.motors = &motors;
-  in.measured_ok = true;
-  in.now = now;
+  CycleInputs in = inputs_now();
   in.request = PendingRequest{Request::enable, 1};
   supervisor.sent(supervisor.cycle(in).drive, 0);  // the enable frames did not go out
   in.request.reset();
@@ -374,10 +377,8 @@ TEST_F(SupervisorTest, AStallBeforeTheEnableFramesWentOutIsNoLoopStall) {
 
 TEST_F(SupervisorTest, ACommandThatReachedOnlySomeMotorsStillDampsOnAFault) {
   enable();
-  CycleInputs in;
-  in.motors = &motors;
-  in.measured_ok = true;
-  in.now = now + kPeriod;
+  CycleInputs in = inputs_now();
+  in.now += kPeriod;
   supervisor.sent(supervisor.cycle(in).drive, 1);  // the track frames reached motor 1 only
   motors[0].status_faults = 0x01;
   in.now += kPeriod;

@@ -198,6 +198,9 @@ class ServiceMonitor {
       log(spdlog::level::warn, "flight recorder: {}", dumped.error().message());
     } else if (*dumped) {
       log(spdlog::level::info, "flight recorder written to {}", config_.recorder.path);
+      // The dump's copy of the ring (seconds of records, megabytes) is freed into the heap, where
+      // glibc keeps it; with memory locked that stays resident: give it back.
+      malloc_trim(0);
     }
     watchdog(s);
   }

@@ -53,7 +53,10 @@ TEST(SizedThread, HasTheStackSizeItAskedFor) {
   std::size_t size = 0;
   SizedThread thread(kMeasured, [&] { size = this_threads_stack().size; });
   thread.join();
-  EXPECT_EQ(size, kMeasured);
+  // At least what it asked for, and not the 8 MiB default (a sanitizer's pthread_create may hand
+  // out a cached larger stack: ThreadSanitizer gave 900 KiB for 192 KiB).
+  EXPECT_GE(size, kMeasured);
+  EXPECT_LT(size, std::size_t{8} << 20);
 }
 
 TEST(SizedThread, RunsItsBodyOnceOnAnotherThreadAndIsJoinedOnDestruction) {

@@ -69,7 +69,6 @@ ControlLoop::ControlLoop(const config::Config& config, control::Controller& cont
 
 void ControlLoop::begin(MonotonicTime now) {
   supervisor_.begin();
-  state_ = supervisor_.state();
   measured_ok_ = controller_.measured().has_value();
   if (measured_ok_) hold_ = controller_.measured()->fk.rpy;
   // Start-up has just heard every motor: that is their first feedback (and their positions, so the
@@ -112,7 +111,6 @@ void ControlLoop::cycle(MonotonicTime now) {
   take_decision(decision, now);
   read_setpoint(now);
   write(decision.drive, dt, now);
-  state_ = supervisor_.state();
   publish(now, period);
   record();
 }
@@ -195,14 +193,10 @@ void ControlLoop::measure() {
       return;
     }
   }
-  auto pose = controller_.measure(
-      Eigen::Vector3d(motors_[0].position, motors_[1].position, motors_[2].position));
-  measured_ok_ = pose.has_value();
-  if (pose) {
-    measure_error_.reset();
-  } else {
-    measure_error_ = pose.error();
-  }
+  measured_ok_ =
+      controller_
+          .measure(Eigen::Vector3d(motors_[0].position, motors_[1].position, motors_[2].position))
+          .has_value();
 }
 
 void ControlLoop::answer(const control::Answer& a) {
@@ -322,20 +316,21 @@ void ControlLoop::publish(MonotonicTime now, nanoseconds period) {
   StatusRecord& s = status_;
   s = StatusRecord{};
   s.stamp = now;
-  s.state = state_;
-  s.fault_latched = latch_.latched();
-  if (latch_.reason()) s.fault = *latch_.reason();
+  const control::DaemonState state = supervisor_.state();
+  s.state = state;
+  s.fault_latched = supervisor_.latch().latched();
+  if (supervisor_.latch().reason()) s.fault = *supervisor_.latch().reason();
   const auto& measured = controller_.measured();
   s.measured_valid = measured_ok_;
   if (measured) {
     s.rpy_meas = to_array(measured->fk.rpy);
     s.theta_meas = to_array(measured->theta);
   }
-  const bool commanding = last_command_ && (state_ == control::DaemonState::enabled ||
-                                            state_ == control::DaemonState::enabling ||
-                                            state_ == control::DaemonState::stopping);
+  const bool commanding = last_command_ && (state == control::DaemonState::enabled ||
+                                            state == control::DaemonState::enabling ||
+                                            state == control::DaemonState::stopping);
   s.rpy_cmd = commanding ? to_array(last_command_->rpy) : s.rpy_meas;
-  s.rpy_target = state_ == control::DaemonState::enabled ? to_array(target_) : s.rpy_cmd;
+  s.rpy_target = state == control::DaemonState::enabled ? to_array(target_) : s.rpy_cmd;
   s.rpy_goal = to_array(target_);
   s.rpy_setpoint = setpoint_.rpy;
   s.setpoint_seen = setpoint_.sequence != 0;

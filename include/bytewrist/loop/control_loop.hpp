@@ -92,8 +92,6 @@ class ControlLoop {
   std::chrono::nanoseconds stale_;
 
   control::Supervisor supervisor_;
-  const control::FaultLatch& latch_ = supervisor_.latch();
-  control::DaemonState state_ = control::DaemonState::starting;  // after this cycle
   control::MotorObservations motors_{};
   std::array<bool, 3> sent_{};      // the motor got a frame last cycle: a reply is due
   std::array<bool, 3> answered_{};  // a status reply from it came in this cycle's read
@@ -103,7 +101,6 @@ class ControlLoop {
   std::uint64_t unexpected_frames_ = 0;
 
   bool measured_ok_ = false;
-  std::optional<control::PlausibilityError> measure_error_;
 
   std::uint64_t enable_sequence_ = 0;  // setpoints up to this one predate the enable: ignored
   Eigen::Vector3d hold_ = Eigen::Vector3d::Zero();

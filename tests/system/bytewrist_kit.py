@@ -440,7 +440,7 @@ def start_wrist(workdir, config, inject=(), emu_args=(), enable=True):
 
 
 class Frame(dict):
-    """One decoded frame of the capture (bytewristctl decode --json) with its candump time t."""
+    """One decoded frame of the capture (bytewristctl decode --json) with its capture time t (the kernel's receive stamp)."""
 
 
 FROM_DAEMON = (1, 3, 4)
@@ -474,7 +474,7 @@ class Bus:
 
     def lines(self):
         """RobStride traffic only: 29-bit IDs (no marker, no other node's standard frames); whole
-        lines only (candump may be writing the last one)."""
+        lines only (the capture may be writing the last one)."""
         text = self.text()
         return [l for l in text[:text.rfind("\n") + 1].splitlines()
                 if re.search(r" [0-9A-F]{8}#", l)]

@@ -16,7 +16,8 @@ import bytewrist_kit as kit
 
 FEEDBACK_CYCLES = 10  # the shipped timeouts.feedback 20 ms at 500 Hz (checked in each test)
 # A bound on a reaction, beyond the cycles its rule needs: the emulator logs an injection (t0) a
-# little after it applies it, and candump, below the drives and the loop, stamps frames late.
+# little after it applies it, and the capture, below the drives and the loop, may write its lines late (its times are the
+# kernel's receive stamps).
 SLACK_CYCLES = 10
 # The window rule of replies_missing: more than 32 of the last 64 commands unanswered.
 WINDOW_CYCLES = 64
@@ -103,7 +104,7 @@ def test_a_fault_while_moving_latches_stops_every_motor_and_clears_only_without_
 
     t0 = w.emulator.injection_time(case.injection)
 
-    def reaction_captured():  # candump runs below the drives and the loop: it may lag
+    def reaction_captured():  # the capture runs below the drives and the loop: it may lag
         frames = bus.frames()
         react, stops, resets = reaction_on_bus(frames, t0)
         return react and all(stops.values()) and sum(1 for f in resets.values() if f) >= \
@@ -280,7 +281,7 @@ def test_a_flood_from_another_node_is_tolerated(config, bus, wrist):
             flood.wait()
     s = w.assert_enabled()
     assert_kept_cycling(before, loop_counts(s), "the flood")
-    # (candump, below the drives and the loop, may lose part of the flood: its count is shown.)
+    # (Shown, not bounded: a capture that lost frames fails the limit check below.)
     standard = [l for l in bus.text().splitlines() if re.search(r" [0-7][0-9A-F]{2}#", l)]
     print("the capture saw %d of the 2000 standard frames" % len(standard))
     kit.limit_check(c, bus)

@@ -16,8 +16,8 @@ import bytewrist_kit as kit
 
 FEEDBACK_CYCLES = 10  # the shipped timeouts.feedback 20 ms at 500 Hz (checked in each test)
 # A bound on a reaction, beyond the cycles its rule needs: the emulator logs an injection (t0) a
-# little after it applies it, and the capture, below the drives and the loop, may write its lines late (its times are the
-# kernel's receive stamps).
+# little after it applies it, and the capture, below the drives and the loop, may write its lines
+# late (its times are the kernel's receive stamps).
 SLACK_CYCLES = 10
 # The window rule of replies_missing: more than 32 of the last 64 commands unanswered.
 WINDOW_CYCLES = 64

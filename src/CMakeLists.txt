@@ -8,7 +8,8 @@ bytewrist_module(robstride DEPS base
   SOURCES decode.cpp encode.cpp faults.cpp frame_text.cpp messages.cpp models.cpp params.cpp
           scaling.cpp)
 bytewrist_module(control DEPS base kinematics robstride
-  SOURCES controller.cpp daemon_state.cpp fault_policy.cpp shaping.cpp supervisor.cpp)
+  SOURCES controller.cpp daemon_state.cpp fault_policy.cpp shaping.cpp supervisor.cpp
+  trajectory.cpp)
 bytewrist_module(emu DEPS base robstride
   SOURCES emulated_motor.cpp emulator.cpp fault_injection.cpp motor_physics.cpp)
 
@@ -22,7 +23,8 @@ bytewrist_module(config DEPS base kinematics robstride control LIBS yaml-cpp
 bytewrist_module(ipc DEPS base rt LIBS nlohmann_json::nlohmann_json Threads::Threads
   SOURCES client.cpp reply.cpp request.cpp server.cpp status_csv.cpp unix_listener.cpp)
 bytewrist_module(loop DEPS base rt can robstride control config
-  SOURCES assembly.cpp control_loop.cpp flight_recorder.cpp request_mailbox.cpp)
+  SOURCES assembly.cpp control_loop.cpp flight_recorder.cpp request_mailbox.cpp
+          trajectory_exchange.cpp)
 bytewrist_module(daemon DEPS base rt can robstride control config ipc loop
   LIBS spdlog::spdlog PkgConfig::SYSTEMD Threads::Threads
   SOURCES daemon.cpp startup.cpp status.cpp thread_stack.cpp watchdog_rule.cpp)

@@ -9,7 +9,7 @@ bytewrist_test(robstride SOURCES addressing_test.cpp clamping_test.cpp faults_te
   frame_text_test.cpp malformed_frames_test.cpp models_test.cpp params_test.cpp
   round_trip_test.cpp scaling_test.cpp worked_frames_test.cpp)
 bytewrist_test(control SOURCES controller_test.cpp daemon_state_test.cpp fault_policy_test.cpp
-  shaping_test.cpp supervisor_test.cpp velocity_feedforward_test.cpp)
+  shaping_test.cpp supervisor_test.cpp trajectory_test.cpp velocity_feedforward_test.cpp)
 bytewrist_test(emu SOURCES emulated_motor_test.cpp emulator_test.cpp fault_injection_test.cpp
   motor_physics_test.cpp)
 bytewrist_test(rt SOURCES schedule_test.cpp)
@@ -19,7 +19,7 @@ bytewrist_test(config SOURCES config_loader_test.cpp config_schema_test.cpp
 bytewrist_test(ipc SOURCES client_test.cpp request_test.cpp server_test.cpp status_csv_test.cpp
   status_test.cpp)
 bytewrist_test(loop SOURCES control_loop_test.cpp flight_recorder_test.cpp no_allocation_test.cpp
-  seqlock_test.cpp HELPERS bytewrist_emu)
+  seqlock_test.cpp trajectory_exchange_test.cpp trajectory_loop_test.cpp HELPERS bytewrist_emu)
 bytewrist_test(daemon SOURCES daemon_status_test.cpp startup_test.cpp status_fields_test.cpp
   thread_stack_test.cpp watchdog_rule_test.cpp HELPERS bytewrist_emu)
 

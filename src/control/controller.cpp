@@ -126,10 +126,18 @@ bool Controller::start_from_measured() noexcept {
 }
 
 Expected<CycleCommand, CycleError> Controller::step(const Eigen::Vector3d& target,
+                                                    const Eigen::Vector3d& target_rate,
                                                     double dt) noexcept {
   const auto clamped = clamp_setpoint(workspace_, target);
   const Eigen::Vector3d goal = clamped ? clamped->rpy : shaper_.pose();
-  const Eigen::Vector3d shaped = shaper_.step(goal, dt);
+  Eigen::Vector3d goal_rate = clamped ? target_rate : Eigen::Vector3d::Zero();
+  if (clamped && clamped->clamped) {
+    // On the limit a target moves along it at most: no rate outwards.
+    const Eigen::Vector2d out = clamped->rpy.head<2>().normalized();
+    const double outwards = out.dot(goal_rate.head<2>());
+    if (outwards > 0.0) goal_rate.head<2>() -= outwards * out;
+  }
+  const Eigen::Vector3d shaped = shaper_.step(goal, goal_rate, dt);
 
   CycleCommand out;
   // The shaper moves in straight lines between points of the disk, but with the acceleration

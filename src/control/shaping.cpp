@@ -37,31 +37,44 @@ void SetpointShaper::reset(const Eigen::Vector3d& rpy) noexcept {
   rate_.setZero();
 }
 
-const Eigen::Vector3d& SetpointShaper::step(const Eigen::Vector3d& target, double dt) noexcept {
-  if (!(dt > 0.0) || !std::isfinite(dt) || !target.allFinite()) return pose_;
-  Eigen::Vector3d error = target - pose_;
-  error[2] = std::remainder(error[2], 2.0 * std::numbers::pi);  // the short way round
+const Eigen::Vector3d& SetpointShaper::step(const Eigen::Vector3d& target,
+                                            const Eigen::Vector3d& target_rate,
+                                            double dt) noexcept {
+  if (!(dt > 0.0) || !std::isfinite(dt) || !target.allFinite() || !target_rate.allFinite()) {
+    return pose_;
+  }
+  Eigen::Vector3d to_target = target - pose_;
+  to_target[2] = std::remainder(to_target[2], 2.0 * std::numbers::pi);  // the short way round
+  // Where the target is against a pose that would move with it for this step.
+  const Eigen::Vector3d error = to_target - target_rate * dt;
   const double distance = error.norm();
   const double a_max = limits_.max_acceleration;
   const double dv_max = a_max * dt;
 
-  if (distance <= dv_max * dt && rate_.norm() <= dv_max) {
-    // Within one step of rest at the target: arrive (a velocity change of at most a_max·dt).
-    pose_ += error;
-    rate_.setZero();
+  if (distance <= dv_max * dt && (rate_ - target_rate).norm() <= dv_max &&
+      target_rate.norm() <= limits_.max_velocity && to_target.norm() <= limits_.max_velocity * dt) {
+    // On the target within the limits (a velocity change of at most a_max·dt): follow it exactly.
+    pose_ += to_target;
+    rate_ = target_rate;
+    lagging_ = false;
     return pose_;
   }
-  // The fastest speed from which the limiter can still stop at the target, capped by the rate limit
-  // and by the distance it may cover in this step.
-  const double speed =
-      std::min({limits_.max_velocity, std::sqrt(2.0 * a_max * distance), distance / dt});
-  const Eigen::Vector3d wanted =
-      distance > 0.0 ? Eigen::Vector3d(error * (speed / distance)) : Eigen::Vector3d::Zero();
+  // The fastest approach to the target from which the limiter, changing its rate by a_max·dt a
+  // step, still comes to the target's speed at it (the discrete form of sqrt(2·a·d), which would
+  // overshoot by a step's braking), capped by the distance it may cover in this step; then the
+  // rate and acceleration limits.
+  const double braking = dv_max * (std::sqrt(0.25 + 2.0 * distance / (dv_max * dt)) - 0.5);
+  const double closing = std::min(braking, distance / dt);
+  Eigen::Vector3d wanted = target_rate;
+  if (distance > 0.0) wanted += error * (closing / distance);
+  const double speed = wanted.norm();
+  if (speed > limits_.max_velocity) wanted *= limits_.max_velocity / speed;
   Eigen::Vector3d change = wanted - rate_;
   const double change_norm = change.norm();
   if (change_norm > dv_max) change *= dv_max / change_norm;
   rate_ += change;
   pose_ += rate_ * dt;
+  lagging_ = true;
   return pose_;
 }
 

@@ -77,6 +77,8 @@ class Handler final : public ipc::RequestHandler {
     switch (request.command) {
       case ipc::Command::set:
         return set(request, now);
+      case ipc::Command::trajectory:
+        return trajectory(request, now);
       case ipc::Command::enable:
         return forward(control::Request::enable);
       case ipc::Command::disable:
@@ -105,6 +107,38 @@ class Handler final : public ipc::RequestHandler {
     reply.clamped = clamped->clamped;
     reply.rpy = std::array<double, 3>{clamped->rpy[0], clamped->rpy[1], clamped->rpy[2]};
     reply.state = to_string(now.state);
+    return reply;
+  }
+
+  // Built here, off the loop, into a plan of the exchange; the loop takes it over at its start.
+  ipc::Reply trajectory(const ipc::Request& request, const loop::StatusRecord& now) {
+    if (now.state != control::DaemonState::enabled) {
+      ipc::Reply reply =
+          ipc::Reply::refused("trajectory refused in state " + std::string(to_string(now.state)) +
+                              ": the wrist follows a trajectory only while enabled");
+      reply.state = to_string(now.state);
+      return reply;
+    }
+    control::Trajectory* plan = channels_.trajectories.acquire();
+    if (plan == nullptr) {
+      return ipc::Reply::refused(
+          "trajectory refused: the loop holds the most trajectories it can (one followed, the "
+          "rest waiting for their start); send a later one when one has started");
+    }
+    const double t0 = request.t0
+                          ? *request.t0
+                          : std::chrono::duration<double>(rt::now().time_since_epoch()).count();
+    if (auto built = plan->build(request.points, t0, workspace_, channels_.setpoints.written());
+        !built) {
+      return ipc::Reply::refused("trajectory: " + built.error().message(), "bad_field");
+    }
+    ipc::Reply reply;
+    reply.points = plan->points();
+    reply.t0 = plan->t0();
+    reply.t_end = plan->t_end();
+    reply.clamped = plan->clamped();
+    reply.state = to_string(now.state);
+    channels_.trajectories.submit(plan);  // the loop's from here on
     return reply;
   }
 

@@ -62,6 +62,15 @@ class StatusObject {
     at(f) = v.latched ? json(v.reason.describe(v.motor_ids)) : json(nullptr);
   }
 
+  void operator()(const loop::FieldName& f, const loop::TrajectoryRecord& v) {
+    at(f) = v.present ? json{{"t0", v.t0},
+                             {"t_end", v.t_end},
+                             {"points", v.points},
+                             {"lagging", v.lagging},
+                             {"started", v.started}}
+                      : json(nullptr);
+  }
+
   json take() { return std::move(object_); }
 
  private:

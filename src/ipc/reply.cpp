@@ -23,6 +23,10 @@ std::string line_of(const json& object) {
 std::string reply_line(const Reply& reply, const std::string& id) {
   json object{{"ok", reply.ok}};
   if (!reply.ok) object["error"] = reply.error;
+  if (!reply.ok && !reply.code.empty()) object["code"] = std::string(reply.code);
+  if (reply.points) object["points"] = *reply.points;
+  if (reply.t0) object["t0"] = *reply.t0;
+  if (reply.t_end) object["t_end"] = *reply.t_end;
   if (reply.clamped) object["clamped"] = *reply.clamped;
   if (reply.rpy) {
     json rpy = json::array();

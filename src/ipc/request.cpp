@@ -19,6 +19,8 @@ std::string_view to_string(Command command) {
       return "clear_fault";
     case Command::subscribe:
       return "subscribe";
+    case Command::trajectory:
+      return "trajectory";
   }
   return "unknown";
 }
@@ -56,13 +58,22 @@ Unexpected<RequestError> error(RequestErrorKind kind, std::string message, std::
 struct CommandSpec {
   Command command;
   std::string_view name;
-  std::string_view field;  // the one argument it takes besides "cmd" and "id" ("" = none)
+  std::array<std::string_view, 2> fields;  // the arguments besides "cmd" and "id" ("" = none)
+  std::size_t max_line = kMaxRequestLine;
+
+  bool takes(std::string_view key) const {
+    return !key.empty() && (key == fields[0] || key == fields[1]);
+  }
 };
 
 constexpr CommandSpec kCommands[] = {
-    {Command::status, "status", ""},           {Command::set, "set", "rpy"},
-    {Command::enable, "enable", ""},           {Command::disable, "disable", ""},
-    {Command::clear_fault, "clear_fault", ""}, {Command::subscribe, "subscribe", "hz"},
+    {Command::status, "status", {}},
+    {Command::set, "set", {"rpy"}},
+    {Command::enable, "enable", {}},
+    {Command::disable, "disable", {}},
+    {Command::clear_fault, "clear_fault", {}},
+    {Command::subscribe, "subscribe", {"hz"}},
+    {Command::trajectory, "trajectory", {"points", "t0"}, kMaxTrajectoryLine},
 };
 
 // nlohmann's messages start with "[json.exception.parse_error.101] "; the rest is the useful part.
@@ -76,12 +87,64 @@ bool finite_number(const json& value) {
   return value.is_number() && std::isfinite(value.get<double>());
 }
 
+// rpy of set and of a trajectory's points: 3 finite numbers within kMaxSetpointMagnitude.
+Expected<std::array<double, 3>, std::string> pose_of(const json* rpy, const std::string& what) {
+  if (rpy == nullptr || !rpy->is_array() || rpy->size() != 3) {
+    return unexpected(what + " must be an array of 3 numbers");
+  }
+  std::array<double, 3> out{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const json& value = (*rpy)[i];
+    if (!finite_number(value) || std::abs(value.get<double>()) > kMaxSetpointMagnitude) {
+      return unexpected(what + "[" + std::to_string(i) + "] must be a finite number within +-" +
+                        std::to_string(static_cast<int>(kMaxSetpointMagnitude)) + " rad");
+    }
+    out[i] = value.get<double>();
+  }
+  return out;
+}
+
+const json* field(const json& object, const char* key) {
+  const auto found = object.find(key);
+  return found == object.end() ? nullptr : &*found;
+}
+
+Expected<std::vector<TimedPose>, std::string> points_of(const json* points) {
+  if (points == nullptr || !points->is_array() || points->empty() ||
+      points->size() > kMaxTrajectoryPoints) {
+    return unexpected("trajectory: points must be an array of 1 to " +
+                      std::to_string(kMaxTrajectoryPoints) + " points");
+  }
+  std::vector<TimedPose> out;
+  out.reserve(points->size());
+  for (std::size_t i = 0; i < points->size(); ++i) {
+    const json& point = (*points)[i];
+    const std::string at = "trajectory: points[" + std::to_string(i) + "]";
+    if (!point.is_object()) return unexpected(at + " must be an object {\"t\":..,\"rpy\":[..]}");
+    for (const auto& [key, value] : point.items()) {
+      if (key != "t" && key != "rpy") return unexpected(at + ": unknown field \"" + key + "\"");
+    }
+    const json* t = field(point, "t");
+    const bool in_order = t != nullptr && finite_number(*t) &&
+                          (i == 0 ? t->get<double>() >= 0.0 : t->get<double>() > out.back().t);
+    if (!in_order) {
+      return unexpected(at + ".t must be a finite number" +
+                        (i == 0 ? std::string(" >= 0")
+                                : " greater than points[" + std::to_string(i - 1) + "].t"));
+    }
+    auto rpy = pose_of(field(point, "rpy"), at + ".rpy");
+    if (!rpy) return unexpected(rpy.error());
+    out.push_back(TimedPose{t->get<double>(), *rpy});
+  }
+  return out;
+}
+
 }  // namespace
 
 Expected<Request, RequestError> parse_request(std::string_view line) {
-  if (line.size() > kMaxRequestLine) {
+  if (line.size() > kMaxTrajectoryLine) {
     return error(RequestErrorKind::too_long,
-                 "request longer than " + std::to_string(kMaxRequestLine) + " bytes");
+                 "request longer than " + std::to_string(kMaxTrajectoryLine) + " bytes");
   }
   json object;
   try {
@@ -116,29 +179,22 @@ Expected<Request, RequestError> parse_request(std::string_view line) {
     return error(RequestErrorKind::unknown_command, "unknown cmd \"" + name + "\"", request.id);
   }
   request.command = spec->command;
+  if (line.size() > spec->max_line) {
+    return error(RequestErrorKind::too_long,
+                 name + ": request longer than " + std::to_string(spec->max_line) + " bytes",
+                 request.id);
+  }
   for (const auto& [key, value] : object.items()) {
-    if (key != "cmd" && key != "id" && key != spec->field) {
+    if (key != "cmd" && key != "id" && !spec->takes(key)) {
       return error(RequestErrorKind::unknown_field, name + ": unknown field \"" + key + "\"",
                    request.id);
     }
   }
 
   if (spec->command == Command::set) {
-    const auto rpy = object.find("rpy");
-    if (rpy == object.end() || !rpy->is_array() || rpy->size() != 3) {
-      return error(RequestErrorKind::bad_field, "set: rpy must be an array of 3 numbers",
-                   request.id);
-    }
-    for (std::size_t i = 0; i < 3; ++i) {
-      const json& value = (*rpy)[i];
-      if (!finite_number(value) || std::abs(value.get<double>()) > kMaxSetpointMagnitude) {
-        return error(RequestErrorKind::bad_field,
-                     "set: rpy[" + std::to_string(i) + "] must be a finite number within +-" +
-                         std::to_string(static_cast<int>(kMaxSetpointMagnitude)) + " rad",
-                     request.id);
-      }
-      request.rpy[i] = value.get<double>();
-    }
+    auto rpy = pose_of(field(object, "rpy"), "set: rpy");
+    if (!rpy) return error(RequestErrorKind::bad_field, rpy.error(), request.id);
+    request.rpy = *rpy;
   } else if (spec->command == Command::subscribe) {
     const auto hz = object.find("hz");
     if (hz == object.end() || !finite_number(*hz) || hz->get<double>() < kMinSubscribeHz ||
@@ -147,6 +203,17 @@ Expected<Request, RequestError> parse_request(std::string_view line) {
                    request.id);
     }
     request.hz = hz->get<double>();
+  } else if (spec->command == Command::trajectory) {
+    if (const json* t0 = field(object, "t0")) {
+      if (!finite_number(*t0)) {
+        return error(RequestErrorKind::bad_field,
+                     "trajectory: t0 must be a number (CLOCK_MONOTONIC seconds)", request.id);
+      }
+      request.t0 = t0->get<double>();
+    }
+    auto points = points_of(field(object, "points"));
+    if (!points) return error(RequestErrorKind::bad_field, points.error(), request.id);
+    request.points = std::move(*points);
   }
   return request;
 }

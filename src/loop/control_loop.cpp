@@ -110,6 +110,7 @@ void ControlLoop::cycle(MonotonicTime now) {
   const control::Decision decision = supervisor_.cycle(inputs);
   take_decision(decision, now);
   read_setpoint(now);
+  follow_trajectory(now);
   write(decision.drive, dt, now);
   publish(now, period);
   record();
@@ -243,6 +244,79 @@ void ControlLoop::read_setpoint(MonotonicTime now) {
   }
 }
 
+void ControlLoop::follow_trajectory(MonotonicTime now) {
+  TrajectoryExchange& exchange = channels_.trajectories;
+  const bool enabled = supervisor_.state() == control::DaemonState::enabled;
+  while (control::Trajectory* plan = exchange.take()) {
+    if (!enabled || setpoint_.sequence > plan->order()) {
+      exchange.release(plan);  // refused while not enabled, or ended by a newer setpoint
+      continue;
+    }
+    // It replaces, from its start on, every waiting one that would start at or after it.
+    while (waiting_count_ > 0 && waiting_[waiting_count_ - 1]->start() >= plan->start()) {
+      exchange.release(waiting_[--waiting_count_]);
+    }
+    waiting_[waiting_count_++] = plan;
+  }
+  target_rate_.setZero();
+  reference_now_.reset();
+  if (!enabled) {
+    drop_trajectories();
+    return;
+  }
+  // A setpoint ends every trajectory sent before it.
+  if (trajectory_ && setpoint_.sequence > trajectory_->order()) {
+    exchange.release(trajectory_);
+    trajectory_ = nullptr;
+  }
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < waiting_count_; ++i) {
+    if (setpoint_.sequence > waiting_[i]->order()) {
+      exchange.release(waiting_[i]);
+    } else {
+      waiting_[kept++] = waiting_[i];
+    }
+  }
+  waiting_count_ = kept;
+
+  // The command sent now acts over the next period and is seen a period later: the trajectory is
+  // followed one period ahead (docs/trajectories.md, "The delay model").
+  const MonotonicTime ahead = now + period_;
+  std::optional<control::TrajectorySample> before;
+  if (trajectory_) before = trajectory_->sample(now);
+  while (waiting_count_ > 0 && waiting_[0]->start() <= ahead) {
+    control::Trajectory* next = waiting_[0];
+    std::copy(waiting_.begin() + 1, waiting_.begin() + waiting_count_, waiting_.begin());
+    --waiting_count_;
+    // The reference followed so far, or where the command is, is where the new one takes over.
+    control::TrajectorySample from{controller_.shaped_pose(), controller_.shaped_rate()};
+    if (trajectory_) {
+      if (const auto followed = trajectory_->sample(ahead)) from = *followed;
+      exchange.release(trajectory_);
+    }
+    next->join_from(ahead, from);
+    trajectory_ = next;
+  }
+  if (!trajectory_) return;
+  if (const auto reference = trajectory_->sample(ahead)) {
+    target_ = reference->rpy;
+    target_rate_ = reference->rate;
+  }
+  const auto reference = trajectory_->sample(now);
+  if (reference) {
+    reference_now_ = reference->rpy;
+  } else if (before) {
+    reference_now_ = before->rpy;  // the cycle of a take-over: the old one still rules now
+  }
+}
+
+void ControlLoop::drop_trajectories() {
+  if (trajectory_) channels_.trajectories.release(trajectory_);
+  trajectory_ = nullptr;
+  for (std::size_t i = 0; i < waiting_count_; ++i) channels_.trajectories.release(waiting_[i]);
+  waiting_count_ = 0;
+}
+
 void ControlLoop::write(control::Drive drive, double dt, MonotonicTime now) {
   const control::Drive encoded = encode(drive, dt, now);
   const auto sent = bus_.send_batch(frames_);
@@ -262,8 +336,10 @@ control::Drive ControlLoop::encode(control::Drive drive, double dt, MonotonicTim
       encode_enable();
       return drive;
     case Drive::hold:
+      if (encode_command(hold_, Eigen::Vector3d::Zero(), dt, now)) return drive;
+      break;
     case Drive::track:
-      if (encode_command(drive == Drive::hold ? hold_ : target_, dt, now)) return drive;
+      if (encode_command(target_, target_rate_, dt, now)) return drive;
       break;
     case Drive::damp:
       encode_operation(controller_.damping_command());
@@ -283,8 +359,10 @@ control::Drive ControlLoop::encode(control::Drive drive, double dt, MonotonicTim
   return Drive::stop;
 }
 
-bool ControlLoop::encode_command(const Eigen::Vector3d& target, double dt, MonotonicTime now) {
-  auto c = controller_.step(target, dt);
+bool ControlLoop::encode_command(const Eigen::Vector3d& target, const Eigen::Vector3d& target_rate,
+                                 double dt, MonotonicTime now) {
+  auto c = controller_.step(target, target_rate, dt);
+  lagging_ = controller_.lagging();
   if (!c) {
     // Nothing unguarded is ever sent: this cycle sends stop frames instead.
     if (supervisor_.command_failed(c.error().motor, now) && recorder_) recorder_->request_dump();
@@ -330,11 +408,23 @@ void ControlLoop::publish(MonotonicTime now, nanoseconds period) {
                                             state == control::DaemonState::enabling ||
                                             state == control::DaemonState::stopping);
   s.rpy_cmd = commanding ? to_array(last_command_->rpy) : s.rpy_meas;
-  s.rpy_target = state == control::DaemonState::enabled ? to_array(target_) : s.rpy_cmd;
+  s.rpy_target = state != control::DaemonState::enabled ? s.rpy_cmd
+                 : reference_now_                       ? to_array(*reference_now_)
+                                                        : to_array(target_);
   s.rpy_goal = to_array(target_);
   s.rpy_setpoint = setpoint_.rpy;
   s.setpoint_seen = setpoint_.sequence != 0;
-  s.setpoint_stale = setpoint_stale_;
+  s.setpoint_stale = setpoint_stale_ && trajectory_ == nullptr;
+  if (const control::Trajectory* shown = trajectory_          ? trajectory_
+                                         : waiting_count_ > 0 ? waiting_[0]
+                                                              : nullptr) {
+    s.trajectory.present = true;
+    s.trajectory.started = shown == trajectory_;
+    s.trajectory.t0 = shown->t0();
+    s.trajectory.t_end = shown->t_end();
+    s.trajectory.points = shown->points();
+    s.trajectory.lagging = shown == trajectory_ && lagging_;
+  }
   s.setpoint_age_ms = s.setpoint_seen ? milliseconds_between(setpoint_.stamp, now) : -1.0;
   for (int i = 0; i < 3; ++i) {
     const control::MotorObservation& m = motors_[i];

@@ -76,6 +76,12 @@ class CsvLine {
     cell(f, "", "%s", kind.c_str());
   }
 
+  void operator()(const FieldName& f, const TrajectoryRecord& v) {
+    // Its points (0: none), then whether the command lags it.
+    cell(f, "", "%llu", static_cast<unsigned long long>(v.present ? v.points : 0));
+    cell(FieldName{f.group, "trajectory_lagging"}, "", "%d", v.lagging ? 1 : 0);
+  }
+
   const std::string& text() const noexcept { return text_; }
 
  private:

@@ -149,5 +149,68 @@ TEST(SetpointShaper, StoppingPoseIsWhereBrakingComesToRest) {
   EXPECT_NEAR(shaper.pose()[2], stop[2], 1e-12);
 }
 
+// A moving target (a trajectory) within the limits is followed exactly, with its rate.
+TEST(SetpointShaper, FollowsAMovingTargetWithinTheLimitsExactly) {
+  SetpointShaper shaper({3.0, 40.0});
+  const double dt = 0.002, w = 4.0, r = 0.5;  // speed 2 rad/s, acceleration 8 rad/s^2
+  const auto reference = [&](double t) {
+    return Eigen::Vector3d(r * std::cos(w * t), r * std::sin(w * t), 0.1 * t);
+  };
+  const auto rate = [&](double t) {
+    return Eigen::Vector3d(-r * w * std::sin(w * t), r * w * std::cos(w * t), 0.1);
+  };
+  shaper.reset(reference(0.0));
+  int on_it = -1;
+  for (int k = 1; k <= 2000; ++k) {
+    const double t = k * dt;
+    shaper.step(reference(t), rate(t), dt);
+    if (on_it < 0 && !shaper.lagging()) on_it = k;  // from rest it first has to catch up
+    if (on_it > 0) {
+      ASSERT_LT((shaper.pose() - reference(t)).norm(), 1e-12) << "step " << k;
+      EXPECT_EQ(shaper.rate(), rate(t));
+      EXPECT_FALSE(shaper.lagging());
+    }
+  }
+  EXPECT_GT(on_it, 0);
+  EXPECT_LT(on_it, 100);
+}
+
+// One faster than the limits is chased at the limits, and the shaper says it lags.
+TEST(SetpointShaper, LagsAMovingTargetFasterThanTheRateLimitWithinTheLimits) {
+  SetpointShaper shaper({3.0, 40.0});
+  const double dt = 0.002;
+  shaper.reset(Eigen::Vector3d::Zero());
+  Eigen::Vector3d previous_rate = Eigen::Vector3d::Zero();
+  for (int k = 1; k <= 500; ++k) {
+    const double t = k * dt;
+    shaper.step(Eigen::Vector3d(6.0 * t, 0.0, 0.0), Eigen::Vector3d(6.0, 0.0, 0.0), dt);
+    EXPECT_LE(shaper.rate().norm(), 3.0 + 1e-12);
+    EXPECT_LE((shaper.rate() - previous_rate).norm(), 40.0 * dt + 1e-12);
+    previous_rate = shaper.rate();
+    EXPECT_TRUE(shaper.lagging()) << "step " << k;
+  }
+  EXPECT_LT(shaper.pose()[0], 3.0 * 1.0);
+}
+
+// Behind a target that then moves within the limits, it catches up and follows it exactly,
+// passing it by no more than the last step's braking (a·dt^2) on the way.
+TEST(SetpointShaper, CatchesUpWithAMovingTargetWithoutPassingIt) {
+  SetpointShaper shaper({3.0, 40.0});
+  const double dt = 0.002;
+  shaper.reset(Eigen::Vector3d::Zero());
+  int caught = -1;
+  for (int k = 1; k <= 1000; ++k) {
+    const double t = k * dt;
+    const Eigen::Vector3d reference(0.3 + 1.0 * t, 0.0, 0.0);
+    shaper.step(reference, Eigen::Vector3d(1.0, 0.0, 0.0), dt);
+    EXPECT_LE(shaper.pose()[0], reference[0] + 40.0 * dt * dt) << "step " << k;
+    if (caught < 0 && !shaper.lagging()) caught = k;
+    if (caught >= 0) {
+      EXPECT_LT(std::abs(shaper.pose()[0] - reference[0]), 1e-12);
+    }
+  }
+  EXPECT_GT(caught, 0);
+}
+
 }  // namespace
 }  // namespace bytewrist::control

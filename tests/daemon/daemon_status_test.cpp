@@ -153,7 +153,8 @@ TEST(DaemonStatus, KeepsTheKeysItHadBeforeByteForByte) {
                           .error_frames = 4,
                           .reply_misses = 42};
   json status = to_status(s, false);
-  for (const char* key : {"measured_valid", "rpy_goal", "rpy_setpoint", "setpoint_seen"}) {
+  for (const char* key :
+       {"measured_valid", "rpy_goal", "rpy_setpoint", "setpoint_seen", "trajectory"}) {
     status.erase(key);
   }
   for (const char* key :

@@ -43,6 +43,12 @@ loop::StatusRecord distinct_record() {
   r.setpoint_seen = true;
   r.setpoint_stale = true;
   r.setpoint_age_ms = real();
+  r.trajectory = {.present = true,
+                  .started = true,
+                  .t0 = real(),
+                  .t_end = real(),
+                  .points = count(),
+                  .lagging = true};
   for (loop::MotorRecord& m : r.motors) {
     m.id = static_cast<int>(count());
     m.seen = true;
@@ -241,6 +247,19 @@ class ExpectEachValueInItsPlace {
   void operator()(const FieldName& f, const loop::LatchedFault& v) {
     EXPECT_EQ(json_of(f), v.reason.describe(v.motor_ids));
     EXPECT_EQ(cell(f), control::to_string(v.reason.kind));
+  }
+  void operator()(const FieldName& f, const loop::TrajectoryRecord& v) {
+    const json& object = json_of(f);
+    EXPECT_EQ(object.value("t0", 0.0), v.t0);
+    EXPECT_EQ(object.value("t_end", 0.0), v.t_end);
+    EXPECT_EQ(object.value("points", 0u), v.points);
+    EXPECT_EQ(object.value("lagging", false), v.lagging);
+    EXPECT_EQ(object.value("started", false), v.started);
+    EXPECT_EQ(cell(f), std::to_string(v.points)) << column_of(f);
+    EXPECT_EQ(cell(FieldName{"", "trajectory_lagging"}), "1");
+    distinct(v.t0, f);
+    distinct(v.t_end, f);
+    distinct(static_cast<double>(v.points), f);
   }
 
  private:

@@ -151,5 +151,85 @@ TEST(ParseRequest, RejectsAnEmptyLine) {
   EXPECT_EQ(kind_of(""), RequestErrorKind::malformed_json);
 }
 
+TEST(ParseRequest, ReadsATrajectoryWithItsStartAndPoints) {
+  const auto request =
+      parse_request(R"({"cmd":"trajectory","t0":1234.5,"points":[{"t":0,"rpy":[0.1,0.2,0.3]},)"
+                    R"({"t":0.5,"rpy":[-0.1,0,2]}]})");
+  ASSERT_TRUE(request) << request.error().message;
+  EXPECT_EQ(request->command, Command::trajectory);
+  ASSERT_TRUE(request->t0);
+  EXPECT_EQ(*request->t0, 1234.5);
+  ASSERT_EQ(request->points.size(), 2u);
+  EXPECT_EQ(request->points[1].t, 0.5);
+  EXPECT_EQ(request->points[1].rpy, (std::array<double, 3>{-0.1, 0.0, 2.0}));
+}
+
+TEST(ParseRequest, LeavesATrajectoryStartUnsetWhenOmitted) {
+  const auto request = parse_request(R"({"cmd":"trajectory","points":[{"t":0,"rpy":[0,0,0]}]})");
+  ASSERT_TRUE(request);
+  EXPECT_FALSE(request->t0);
+}
+
+std::string trajectory_line(std::size_t points) {
+  std::string line = R"({"cmd":"trajectory","points":[)";
+  for (std::size_t i = 0; i < points; ++i) {
+    if (i > 0) line += ',';
+    line += R"({"t":)" + std::to_string(0.001 * static_cast<double>(i)) +
+            R"(,"rpy":[0.123456789012345,-0.123456789012345,3.14159265358979]})";
+  }
+  return line + "]}";
+}
+
+TEST(ParseRequest, ReadsTheLargestTrajectoryInOneLineLongerThanAnyOtherRequest) {
+  const std::string line = trajectory_line(kMaxTrajectoryPoints);
+  EXPECT_GT(line.size(), kMaxRequestLine);
+  const auto request = parse_request(line);
+  ASSERT_TRUE(request) << request.error().message;
+  EXPECT_EQ(request->points.size(), kMaxTrajectoryPoints);
+}
+
+TEST(ParseRequest, RejectsATrajectoryOfTooManyPoints) {
+  EXPECT_EQ(kind_of(trajectory_line(kMaxTrajectoryPoints + 1)), RequestErrorKind::bad_field);
+}
+
+TEST(ParseRequest, RejectsATrajectoryWithoutPoints) {
+  EXPECT_EQ(kind_of(R"({"cmd":"trajectory","points":[]})"), RequestErrorKind::bad_field);
+  EXPECT_EQ(kind_of(R"({"cmd":"trajectory"})"), RequestErrorKind::bad_field);
+}
+
+TEST(ParseRequest, RejectsTrajectoryTimesThatDoNotIncrease) {
+  const auto request = parse_request(
+      R"({"cmd":"trajectory","points":[{"t":0.5,"rpy":[0,0,0]},{"t":0.5,"rpy":[0,0,0]}]})");
+  ASSERT_FALSE(request);
+  EXPECT_EQ(request.error().kind, RequestErrorKind::bad_field);
+  EXPECT_EQ(request.error().message,
+            "trajectory: points[1].t must be a finite number greater than points[0].t");
+}
+
+TEST(ParseRequest, RejectsATrajectoryStartingBeforeItsT0) {
+  EXPECT_EQ(kind_of(R"({"cmd":"trajectory","points":[{"t":-0.1,"rpy":[0,0,0]}]})"),
+            RequestErrorKind::bad_field);
+}
+
+TEST(ParseRequest, RejectsATrajectoryPointWithABadPose) {
+  EXPECT_EQ(kind_of(R"({"cmd":"trajectory","points":[{"t":0,"rpy":[0,0]}]})"),
+            RequestErrorKind::bad_field);
+  EXPECT_EQ(kind_of(R"({"cmd":"trajectory","points":[{"t":0,"rpy":[0,"x",0]}]})"),
+            RequestErrorKind::bad_field);
+  EXPECT_EQ(kind_of(R"({"cmd":"trajectory","points":[{"t":0,"rpy":[0,0,0],"v":1}]})"),
+            RequestErrorKind::bad_field);
+}
+
+TEST(ParseRequest, RejectsATrajectoryWithANonNumericStart) {
+  EXPECT_EQ(kind_of(R"({"cmd":"trajectory","t0":"now","points":[{"t":0,"rpy":[0,0,0]}]})"),
+            RequestErrorKind::bad_field);
+}
+
+TEST(ParseRequest, HoldsEveryOtherCommandToTheShortLineLimit) {
+  const std::string line =
+      R"({"cmd":"set","rpy":[0,0,0],"id":")" + std::string(kMaxRequestLine, 'x') + R"("})";
+  EXPECT_EQ(kind_of(line), RequestErrorKind::too_long);
+}
+
 }  // namespace
 }  // namespace bytewrist::ipc

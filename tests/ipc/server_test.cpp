@@ -124,7 +124,7 @@ TEST_F(ServerTest, AnswersAnUnknownCommandWithAnErrorNamingIt) {
 TEST_F(ServerTest, AnswersAnOversizedLineWithAnErrorAndClosesTheConnection) {
   start();
   RawClient client(options_.path);
-  client.send(std::string(10000, 'x'));  // no newline at all
+  client.send(std::string(kMaxTrajectoryLine + 1, 'x'));  // no newline within the limit
   const json error = client.object();
   EXPECT_EQ(error["ok"], false);
   EXPECT_EQ(error["code"], "too_long");
@@ -135,7 +135,7 @@ TEST_F(ServerTest, KeepsServingOthersAfterDroppingAnOversizedClient) {
   start();
   RawClient bad(options_.path);
   RawClient good(options_.path);
-  bad.send(std::string(10000, '{') + "\n");
+  bad.send(std::string(kMaxTrajectoryLine + 1, '{') + "\n");
   EXPECT_TRUE(bad.closed_by_server());
   good.send("{\"cmd\":\"status\"}\n");
   EXPECT_EQ(good.object()["ok"], true);

@@ -3,8 +3,12 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 
 namespace bytewrist {
+
+// The most points one trajectory request carries (the protocol promises at least 2000).
+inline constexpr std::size_t kMaxTrajectoryPoints = 2048;
 
 struct TimedPose {
   double t = 0.0;

@@ -101,13 +101,21 @@ class Controller {
   // equals the measured pose. Returns false when there is no measurement.
   bool start_from_measured() noexcept;
 
-  // One cycle: shape towards `target` (clamped again here), solve, feed forward, guard.
-  Expected<CycleCommand, CycleError> step(const Eigen::Vector3d& target, double dt) noexcept;
+  // One cycle: shape towards `target` (clamped again here), moving at `target_rate` (a
+  // trajectory's; zero for a setpoint), solve, feed forward, guard.
+  Expected<CycleCommand, CycleError> step(const Eigen::Vector3d& target, double dt) noexcept {
+    return step(target, Eigen::Vector3d::Zero(), dt);
+  }
+  Expected<CycleCommand, CycleError> step(const Eigen::Vector3d& target,
+                                          const Eigen::Vector3d& target_rate, double dt) noexcept;
 
   // The shaped pose now, and where it comes to rest when braking now (the "ramp to hold" target).
   const Eigen::Vector3d& shaped_pose() const noexcept { return shaper_.pose(); }
+  const Eigen::Vector3d& shaped_rate() const noexcept { return shaper_.rate(); }
   Eigen::Vector3d stopping_pose() const noexcept { return shaper_.stopping_pose(); }
   bool at_rest() const noexcept { return shaper_.at_rest(); }
+  // The last step could not follow its target within the rate and acceleration limits.
+  bool lagging() const noexcept { return shaper_.lagging(); }
 
   // The damping command for the safe state: no stiffness, the configured damping, zero velocity,
   // the last commanded position (or the measured one before any command).

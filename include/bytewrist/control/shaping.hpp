@@ -2,9 +2,12 @@
 //  - clamp_setpoint(): refuses non-finite setpoints, projects the tilt onto the workspace disk of
 //    radius (radius - margin) and says whether it did;
 //  - SetpointShaper: a second-order rate and acceleration limiter from the current shaped pose to
-//    the target. The limits apply to the Euclidean norm of the rpy-rate vector (not per axis), so
-//    the shaped pose moves along the straight line towards the target and every axis arrives
-//    together. Yaw is an angle: the shaper goes the short way round (the yaw error is wrapped into
+//    the target, which may move (a trajectory: its rate comes in too). A target within the limits
+//    is followed exactly; one beyond them is chased at the limits, without overshoot, and the
+//    shaper says it lags. The limits apply to the Euclidean norm of the rpy-rate vector (not per
+//    axis), so towards a resting target the shaped pose moves along the straight line and every
+//    axis arrives together. Yaw is an angle: the shaper goes the short way round (the yaw error is
+//    wrapped into
 //    (-pi, pi]), and the shaped yaw is continuous, multi-turn, never wrapped.
 #pragma once
 
@@ -46,9 +49,13 @@ class SetpointShaper {
   // Restarts at `rpy` at rest (on enable: the measured pose, so there is never a jump).
   void reset(const Eigen::Vector3d& rpy) noexcept;
 
-  // Advances by dt (s) towards `target`; returns the new shaped pose. A non-positive or non-finite
-  // dt leaves the state unchanged.
-  const Eigen::Vector3d& step(const Eigen::Vector3d& target, double dt) noexcept;
+  // Advances by dt (s) towards `target`, which moves at `target_rate` (zero for a setpoint);
+  // returns the new shaped pose. A non-positive or non-finite dt leaves the state unchanged.
+  const Eigen::Vector3d& step(const Eigen::Vector3d& target, double dt) noexcept {
+    return step(target, Eigen::Vector3d::Zero(), dt);
+  }
+  const Eigen::Vector3d& step(const Eigen::Vector3d& target, const Eigen::Vector3d& target_rate,
+                              double dt) noexcept;
 
   // Where the shaped pose comes to rest when braking now at the acceleration limit: the target
   // that "ramp to hold" uses.
@@ -57,11 +64,14 @@ class SetpointShaper {
   const Eigen::Vector3d& pose() const noexcept { return pose_; }
   const Eigen::Vector3d& rate() const noexcept { return rate_; }  // rpy rate (rad/s)
   bool at_rest() const noexcept { return rate_.isZero(); }
+  // The last step could not follow the target within the limits.
+  bool lagging() const noexcept { return lagging_; }
 
  private:
   ShapingLimits limits_;
   Eigen::Vector3d pose_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d rate_ = Eigen::Vector3d::Zero();
+  bool lagging_ = false;
 };
 
 }  // namespace bytewrist::control

@@ -12,18 +12,23 @@
 
 namespace bytewrist::ipc {
 
-// What the daemon answers to set, enable, disable and clear_fault.
+// What the daemon answers to set, trajectory, enable, disable and clear_fault.
 struct Reply {
   bool ok = true;
   std::string error;                         // why, when !ok
+  std::string_view code;                     // when !ok, a RequestErrorKind name ("" = none)
   std::optional<bool> clamped;               // set: the target was moved onto the workspace limit
   std::optional<std::array<double, 3>> rpy;  // set: the target the daemon will track (rad)
   std::string_view state;                    // the daemon state after the request ("" = omitted)
+  // trajectory: its number of points and its times (CLOCK_MONOTONIC s)
+  std::optional<std::size_t> points;
+  std::optional<double> t0, t_end;
 
-  static Reply refused(std::string why) {
+  static Reply refused(std::string why, std::string_view code = {}) {
     Reply reply;
     reply.ok = false;
     reply.error = std::move(why);
+    reply.code = code;
     return reply;
   }
 };

@@ -6,21 +6,26 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "bytewrist/base/expected.hpp"
+#include "bytewrist/base/timed_pose.hpp"
 
 namespace bytewrist::ipc {
 
 inline constexpr std::size_t kMaxRequestLine = 4096;  // bytes, without the newline
+// A trajectory's line may be longer: kMaxTrajectoryPoints points at full precision fit.
+inline constexpr std::size_t kMaxTrajectoryLine = 512 * 1024;
 inline constexpr double kMinSubscribeHz = 1.0;
 inline constexpr double kMaxSubscribeHz = 1000.0;
 // Setpoint components beyond this are refused as nonsense rather than clamped (rad). Finite values
 // within it reach the daemon, which clamps them onto the workspace and says so in its reply.
 inline constexpr double kMaxSetpointMagnitude = 1000.0;
 
-enum class Command { status, set, enable, disable, clear_fault, subscribe };
+enum class Command { status, set, enable, disable, clear_fault, subscribe, trajectory };
 std::string_view to_string(Command command);  // the wire name: "status", "clear_fault", ...
 
 struct Request {
@@ -28,11 +33,15 @@ struct Request {
   std::array<double, 3>
       rpy{};        // set: [roll, pitch, yaw] (rad), finite, |v| <= kMaxSetpointMagnitude
   double hz = 0.0;  // subscribe: kMinSubscribeHz..kMaxSubscribeHz
-  std::string id;   // the client's optional "id" as JSON text ("" = none), echoed
+  // trajectory: 1..kMaxTrajectoryPoints points, t finite, the first >= 0, strictly increasing, rpy
+  // as for set; t0 (CLOCK_MONOTONIC seconds) finite when given.
+  std::vector<TimedPose> points;
+  std::optional<double> t0;
+  std::string id;  // the client's optional "id" as JSON text ("" = none), echoed
 };
 
 enum class RequestErrorKind {
-  too_long,         // the line exceeds kMaxRequestLine
+  too_long,         // the line exceeds kMaxRequestLine (kMaxTrajectoryLine for a trajectory)
   malformed_json,   // not parseable JSON
   number_overflow,  // a number that does not fit a double (1e400)
   not_an_object,    // valid JSON, but not an object

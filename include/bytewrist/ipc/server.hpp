@@ -29,12 +29,14 @@ class RequestHandler {
 };
 
 struct ServerOptions {
-  std::string path;                        // socket file
-  unsigned mode = 0660;                    // socket file mode
-  std::string group;                       // socket file group; "" = leave as created
-  int max_clients = 64;                    // one more is told so and closed
-  std::size_t max_line = kMaxRequestLine;  // longer: an error reply, then the connection is closed
-  std::size_t max_output = 1u << 20;       // per-client unsent bytes; beyond: the client is dropped
+  std::string path;      // socket file
+  unsigned mode = 0660;  // socket file mode
+  std::string group;     // socket file group; "" = leave as created
+  int max_clients = 64;  // one more is told so and closed
+  // Longer: an error reply, then the connection is closed. The parser holds every command but a
+  // trajectory to kMaxRequestLine.
+  std::size_t max_line = kMaxTrajectoryLine;
+  std::size_t max_output = 1u << 20;  // per-client unsent bytes; beyond: the client is dropped
 };
 
 enum class ServerErrc : std::uint8_t {

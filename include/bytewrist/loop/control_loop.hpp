@@ -3,7 +3,8 @@
 //           the last cycle's frames (a motor that sent none missed one);
 //   update  FK of the measured positions; the supervisor (control::Supervisor: every state
 //           transition, the requests, the fault checks) decides what the motors get; the
-//           controller turns the newest setpoint into guarded commands;
+//           controller turns the newest setpoint, or the trajectory being followed (sampled one
+//           period ahead: docs/trajectories.md), into guarded commands;
 //   write   the cycle's three frames in one batched send; publish the snapshot, record a sample.
 // run() sleeps to absolute deadlines and reads the clock once per cycle: with the two batched bus
 // calls that is four system calls a cycle. Every motor gets a frame every cycle (a late reply
@@ -27,6 +28,7 @@
 #include "bytewrist/loop/seqlock.hpp"
 #include "bytewrist/loop/setpoint_slot.hpp"
 #include "bytewrist/loop/status_record.hpp"
+#include "bytewrist/loop/trajectory_exchange.hpp"
 #include "bytewrist/robstride/protocol.hpp"
 #include "bytewrist/rt/schedule.hpp"
 
@@ -35,6 +37,8 @@ namespace bytewrist::loop {
 // The hand-over points between the loop and the other threads.
 struct LoopChannels {
   SetpointSlot setpoints;
+  // A trajectory's order is the number of setpoints written before it: a later setpoint ends it.
+  TrajectoryExchange trajectories;
   RequestMailbox requests;
   Seqlock<StatusRecord> snapshot;
   std::atomic<bool> shutdown{false};  // set by the signal thread
@@ -67,11 +71,16 @@ class ControlLoop {
   void measure();
   void take_decision(const control::Decision& decision, MonotonicTime now);
   void read_setpoint(MonotonicTime now);
+  // Takes submitted trajectories, switches to one when it is due, and samples the one followed
+  // into target_ and target_rate_.
+  void follow_trajectory(MonotonicTime now);
+  void drop_trajectories();
   void write(control::Drive drive, double dt, MonotonicTime now);
   // The frames of one drive into frames_; the drive actually sent (a command that failed its
   // guard is replaced by stop frames).
   control::Drive encode(control::Drive drive, double dt, MonotonicTime now);
-  bool encode_command(const Eigen::Vector3d& target, double dt, MonotonicTime now);
+  bool encode_command(const Eigen::Vector3d& target, const Eigen::Vector3d& target_rate, double dt,
+                      MonotonicTime now);
   void encode_operation(const std::array<robstride::OperationCommand, 3>& commands);
   void encode_stop(bool clear_fault);
   void encode_enable();
@@ -105,7 +114,15 @@ class ControlLoop {
   std::uint64_t enable_sequence_ = 0;  // setpoints up to this one predate the enable: ignored
   Eigen::Vector3d hold_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d target_rate_ = Eigen::Vector3d::Zero();  // a trajectory's; zero for a setpoint
+  std::optional<Eigen::Vector3d> reference_now_;           // the trajectory at the cycle's time
   std::optional<control::CycleCommand> last_command_;
+
+  // The trajectory followed and those waiting for their start, in order of start.
+  control::Trajectory* trajectory_ = nullptr;
+  std::array<control::Trajectory*, TrajectoryExchange::kPlans> waiting_{};
+  std::size_t waiting_count_ = 0;
+  bool lagging_ = false;
 
   Setpoint setpoint_{};
   bool setpoint_stale_ = false;

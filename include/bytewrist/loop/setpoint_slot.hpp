@@ -26,6 +26,12 @@ class SetpointSlot {
     slot_.store(Setpoint{rpy, stamp, written_});
   }
 
+  // How many setpoints were written so far (the sequence of the newest): writers only.
+  std::uint64_t written() {
+    std::lock_guard<std::mutex> lock(writers_);
+    return written_;
+  }
+
   // The loop's read: the newest consistent setpoint, or `previous` while a write is in progress.
   Setpoint read_or(const Setpoint& previous) const {
     Setpoint out = previous;

@@ -49,6 +49,15 @@ struct BusRecord {
   std::uint64_t reply_misses = 0;  // of all three motors
 };
 
+// The trajectory followed, or else the first one waiting for its start.
+struct TrajectoryRecord {
+  bool present = false;
+  bool started = false;      // being followed (false: waiting for its start)
+  double t0 = 0, t_end = 0;  // CLOCK_MONOTONIC seconds
+  std::uint64_t points = 0;
+  bool lagging = false;  // the rate or acceleration limits hold the command back from it
+};
+
 struct StatusRecord {
   MonotonicTime stamp{};  // the time of the cycle that wrote it
   control::DaemonState state = control::DaemonState::starting;
@@ -63,6 +72,7 @@ struct StatusRecord {
   bool setpoint_seen = false;
   bool setpoint_stale = false;
   double setpoint_age_ms = -1.0;  // negative = none yet
+  TrajectoryRecord trajectory{};
   std::array<MotorRecord, 3> motors{};
   LoopTiming loop{};
   BusRecord bus{};
@@ -102,7 +112,7 @@ struct LatchedFault {  // JSON: null or the reason; CSV: the kind's name, empty 
 
 // Calls visitor(FieldName, value) for every field, in CSV column order. Values are double,
 // std::uint64_t, int, bool, std::array<double, 3>, MonotonicTime, std::chrono::nanoseconds,
-// control::DaemonState, can::BusState, or one of the structs above.
+// control::DaemonState, can::BusState, TrajectoryRecord, or one of the structs above.
 template <class Visitor>
 void visit_fields(const StatusRecord& r, Visitor&& visit) {
   const auto per_motor = [&](std::string_view key, auto value_of) {
@@ -132,6 +142,7 @@ void visit_fields(const StatusRecord& r, Visitor&& visit) {
   visit(FieldName{"", "setpoint_seen"}, r.setpoint_seen);
   visit(FieldName{"", "setpoint_stale"}, r.setpoint_stale);
   visit(FieldName{"", "setpoint_age_ms"}, AgeMs{r.setpoint_age_ms});
+  visit(FieldName{"", "trajectory", "trajectory_points"}, r.trajectory);
   per_motor("id", [](M m) { return m.id; });
   per_motor("seen", [](M m) { return m.seen; });
   per_motor("temperature", [](M m) { return m.temperature; });

@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstring>
 #include <ctime>
+#include <optional>
+#include <string>
 
 namespace bytewrist::ipc {
 namespace {
@@ -27,6 +29,33 @@ Unexpected<ClientError> protocol(std::string message) {
   return unexpected(ClientError{ClientError::Kind::protocol, std::move(message)});
 }
 
+Unexpected<ClientError> refused_here(std::string message) {
+  return unexpected(ClientError{ClientError::Kind::refused, std::move(message)});
+}
+
+// Why the daemon would refuse these points (or JSON could not carry them); nullopt if it would not.
+std::optional<std::string> trajectory_points_error(const std::vector<TimedPose>& points,
+                                                   std::optional<double> t0) {
+  if (t0 && !std::isfinite(*t0)) return "trajectory: t0 must be finite";
+  if (points.empty()) return "trajectory: no points";
+  if (points.size() > kMaxTrajectoryPoints) {
+    return "trajectory: " + std::to_string(points.size()) + " points, at most " +
+           std::to_string(kMaxTrajectoryPoints) + " in one request";
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const TimedPose& point = points[i];
+    const std::string where = "trajectory: point " + std::to_string(i) + ": ";
+    if (!std::isfinite(point.t)) return where + "t must be finite";
+    for (double value : point.rpy) {
+      if (!std::isfinite(value)) return where + "rpy must be finite";
+    }
+    if (i == 0 && point.t < 0) return where + "t must be >= 0";
+    if (i > 0 && !(point.t > points[i - 1].t))
+      return where + "t must be after the previous point's";
+  }
+  return std::nullopt;
+}
+
 Expected<json, ClientError> checked(json reply) {
   const auto ok = reply.find("ok");
   if (ok == reply.end() || !ok->is_boolean()) return protocol("reply has no boolean \"ok\"");
@@ -41,6 +70,10 @@ Expected<json, ClientError> checked(json reply) {
 }
 
 }  // namespace
+
+double monotonic_seconds() {
+  return static_cast<double>(to_ns(rt::now())) * 1e-9;
+}
 
 Expected<Client, ClientError> Client::connect(const std::string& path,
                                               std::chrono::milliseconds timeout) {
@@ -161,6 +194,19 @@ Expected<json, ClientError> Client::set(const std::array<double, 3>& rpy) {
     }
   }
   return request({{"cmd", "set"}, {"rpy", {rpy[0], rpy[1], rpy[2]}}});
+}
+
+Expected<json, ClientError> Client::trajectory(const std::vector<TimedPose>& points,
+                                               std::optional<double> t0) {
+  if (auto error = trajectory_points_error(points, t0)) return refused_here(std::move(*error));
+  json encoded = json::array();
+  encoded.get_ref<json::array_t&>().reserve(points.size());
+  for (const TimedPose& point : points) {
+    encoded.push_back({{"t", point.t}, {"rpy", {point.rpy[0], point.rpy[1], point.rpy[2]}}});
+  }
+  json request{{"cmd", "trajectory"}, {"points", std::move(encoded)}};
+  if (t0) request["t0"] = *t0;
+  return this->request(request);
 }
 
 Expected<json, ClientError> Client::enable() {

@@ -10,6 +10,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
+#include <functional>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -139,6 +140,80 @@ class RawClient {
   int fd_ = -1;
   bool connected_ = false;
   std::string buffer_;
+};
+
+// A fake daemon at the socket level, for commands the real server may not parse yet: it accepts
+// connections one after the other, keeps every line it receives and answers each with
+// `answer(line)` (a JSON object, sent as one line).
+class LineServer {
+ public:
+  using Answer = std::function<nlohmann::json(const std::string& line)>;
+
+  LineServer(const std::string& path, Answer answer) : answer_(std::move(answer)) {
+    listener_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    sockaddr_un address{};
+    address.sun_family = AF_UNIX;
+    path.copy(address.sun_path, sizeof(address.sun_path) - 1);
+    listening_ = ::bind(listener_, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0 &&
+                 ::listen(listener_, 4) == 0;
+    if (listening_) thread_ = std::thread([this] { serve(); });
+  }
+  ~LineServer() {
+    stopping_ = true;
+    if (thread_.joinable()) thread_.join();
+    ::close(listener_);
+  }
+  LineServer(const LineServer&) = delete;
+  LineServer& operator=(const LineServer&) = delete;
+
+  bool listening() const { return listening_; }
+  std::vector<std::string> lines() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return lines_;
+  }
+
+ private:
+  // Waits up to 50 ms for `fd` to be readable, so that the destructor's stop is seen.
+  bool readable(int fd) {
+    pollfd waiting{fd, POLLIN, 0};
+    return ::poll(&waiting, 1, 50) > 0;
+  }
+  void serve() {
+    while (!stopping_) {
+      if (!readable(listener_)) continue;
+      const int connection = ::accept4(listener_, nullptr, nullptr, SOCK_CLOEXEC);
+      if (connection < 0) continue;
+      std::string buffer;
+      while (!stopping_) {
+        if (!readable(connection)) continue;
+        char chunk[65536];
+        const ssize_t n = ::recv(connection, chunk, sizeof chunk, 0);
+        if (n <= 0) break;
+        buffer.append(chunk, static_cast<std::size_t>(n));
+        for (auto newline = buffer.find('\n'); newline != std::string::npos;
+             newline = buffer.find('\n')) {
+          const std::string line = buffer.substr(0, newline);
+          buffer.erase(0, newline + 1);
+          {
+            std::lock_guard<std::mutex> lock(mutex_);
+            lines_.push_back(line);
+          }
+          const std::string reply = answer_(line).dump() + "\n";
+          // A reply that cannot be sent shows in the test as the client's error.
+          (void)::send(connection, reply.data(), reply.size(), MSG_NOSIGNAL);
+        }
+      }
+      ::close(connection);
+    }
+  }
+
+  Answer answer_;
+  int listener_ = -1;
+  bool listening_ = false;
+  std::atomic<bool> stopping_{false};
+  std::mutex mutex_;
+  std::vector<std::string> lines_;
+  std::thread thread_;
 };
 
 // Polls `condition` every 10 ms for up to 10 s (a deadline for progress, not a timing assertion).

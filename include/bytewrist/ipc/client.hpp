@@ -5,10 +5,14 @@
 
 #include <array>
 #include <chrono>
+#include <cstddef>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "bytewrist/base/expected.hpp"
+#include "bytewrist/base/timed_pose.hpp"
 
 namespace bytewrist::ipc {
 
@@ -21,6 +25,13 @@ struct ClientError {
   Kind kind;
   std::string message;
 };
+
+// The most points a client puts in one trajectory request (the daemon takes at least this many);
+// longer trajectories go as chunks (trajectory_chunks.hpp).
+inline constexpr std::size_t kMaxTrajectoryPoints = 2000;
+
+// CLOCK_MONOTONIC now in seconds: the clock of status "t" and of a trajectory's t0.
+double monotonic_seconds();
 
 class Client {
  public:
@@ -41,6 +52,12 @@ class Client {
   Expected<nlohmann::json, ClientError> status();
   // The reply says whether the daemon clamped the target ("clamped", "rpy").
   Expected<nlohmann::json, ClientError> set(const std::array<double, 3>& rpy);
+  // Sends points (t in s relative to t0, strictly increasing, the first >= 0; 1 to
+  // kMaxTrajectoryPoints of them) as one trajectory request; t0 in monotonic_seconds(), omitted:
+  // when the daemon accepts it. The reply has "points", "t0", "t_end" and "clamped". Points the
+  // daemon would refuse, or that JSON cannot carry (non-finite), are refused here, nothing sent.
+  Expected<nlohmann::json, ClientError> trajectory(const std::vector<TimedPose>& points,
+                                                   std::optional<double> t0 = std::nullopt);
   Expected<nlohmann::json, ClientError> enable();
   Expected<nlohmann::json, ClientError> disable();
   Expected<nlohmann::json, ClientError> clear_fault();

@@ -2,9 +2,10 @@
 
 # bytewristctl: one source file per group of verbs, wired together in main.cpp.
 add_executable(bytewristctl
-  bytewristctl/bus_verbs.cpp bytewristctl/config_verbs.cpp bytewristctl/decode_verb.cpp
-  bytewristctl/default_paths.cpp bytewristctl/kinematics_verbs.cpp bytewristctl/main.cpp
-  bytewristctl/online_verbs.cpp bytewristctl/options_before_verb.cpp)
+  bytewristctl/bus_verbs.cpp bytewristctl/circle_path.cpp bytewristctl/config_verbs.cpp
+  bytewristctl/decode_verb.cpp bytewristctl/default_paths.cpp bytewristctl/kinematics_verbs.cpp
+  bytewristctl/main.cpp bytewristctl/online_verbs.cpp bytewristctl/options_before_verb.cpp
+  bytewristctl/trajectory_csv.cpp)
 target_include_directories(bytewristctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bytewristctl)
 target_link_libraries(bytewristctl PRIVATE bytewrist_config bytewrist_kinematics bytewrist_rt
   bytewrist_robstride bytewrist_can bytewrist_ipc CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -57,12 +57,17 @@ Expected<ChunkedTrajectory, ChunkingError> split_into_chunks(const std::vector<T
 }
 
 Expected<std::vector<nlohmann::json>, ClientError> send_chunked(
-    Client& client, const ChunkedTrajectory& trajectory) {
+    Client& client, const ChunkedTrajectory& trajectory, const std::function<bool()>& keep_going) {
+  constexpr double kAskEvery_s = 0.05;
   std::vector<nlohmann::json> replies;
   replies.reserve(trajectory.chunks.size());
   for (const TrajectoryChunk& chunk : trajectory.chunks) {
-    if (chunk.send_at > monotonic_seconds()) {
-      rt::sleep_until(from_ns(static_cast<std::int64_t>(std::llround(chunk.send_at * 1e9))));
+    for (;;) {
+      if (keep_going && !keep_going()) return replies;
+      const double now = monotonic_seconds();
+      if (now >= chunk.send_at) break;
+      const double wake = keep_going ? std::min(chunk.send_at, now + kAskEvery_s) : chunk.send_at;
+      rt::sleep_until(from_ns(static_cast<std::int64_t>(std::llround(wake * 1e9))));
     }
     auto reply = client.trajectory(chunk.points, trajectory.t0);
     if (!reply) return unexpected(reply.error());

@@ -189,5 +189,28 @@ TEST(SendChunked, StopsAtTheFirstRefusal) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(SendChunked, SendsNothingMoreOnceKeepGoingSaysStop) {
+  const std::string dir = testing_support::make_temp_dir();
+  ASSERT_FALSE(dir.empty());
+  const std::string path = dir + "/bytewrist.sock";
+  {
+    testing_support::LineServer server(path, [](const std::string&) {
+      return nlohmann::json{{"ok", true}};
+    });
+    ASSERT_TRUE(server.listening());
+    auto client = Client::connect(path);
+    ASSERT_TRUE(client) << client.error().message;
+    const auto split = split_into_chunks(evenly_spaced(40), monotonic_seconds() - 100.0,
+                                         {.max_points = 10, .overlap = 2});
+    ASSERT_TRUE(split);
+    const auto replies =
+        send_chunked(*client, *split, [&server] { return server.lines().empty(); });
+    ASSERT_TRUE(replies) << replies.error().message;
+    EXPECT_EQ(replies->size(), 1u);
+    EXPECT_EQ(server.lines().size(), 1u);
+  }
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace bytewrist::ipc

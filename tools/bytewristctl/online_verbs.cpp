@@ -1,19 +1,24 @@
 // bytewristctl: the online verbs, talking to the daemon over its socket through bytewrist::Client.
 // Exit 3 when the daemon cannot be reached, 4 when it refuses (its message on stderr).
+#include <signal.h>
+
 #include <atomic>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <numbers>
 #include <thread>
 
 #include "bytewrist/ipc/client.hpp"
 #include "bytewrist/ipc/status_csv.hpp"
+#include "bytewrist/ipc/trajectory_chunks.hpp"
 #include "bytewrist/rt/clock.hpp"
+#include "circle_path.hpp"
 #include "default_paths.hpp"
+#include "trajectory_csv.hpp"
 #include "verbs.hpp"
 
 namespace bytewrist::ctl {
@@ -163,29 +168,6 @@ class Recorder {
   std::optional<ipc::ClientError> error_;
 };
 
-struct CircleOptions {
-  double radius = 0.68;  // rad: the paper's motion-range circle
-  double period = 4.0;   // s per revolution
-  int cycles = 1;
-  double rate = 200.0;      // setpoints per second
-  double approach = 2.0;    // s to glide from the current pose to the circle's first point
-  std::string record_path;  // "" = no recording
-};
-
-// The paper's motion-range test: roll = R cos(2 pi t / T), pitch = R sin(2 pi t / T), yaw = 0.
-std::array<double, 3> circle_point(const CircleOptions& c, double t) {
-  const double phase = 2.0 * std::numbers::pi * t / c.period;
-  return {c.radius * std::cos(phase), c.radius * std::sin(phase), 0.0};
-}
-
-// Smooth (zero-velocity at both ends) blend from `from` to `to`, s in [0, 1].
-std::array<double, 3> blend(const std::array<double, 3>& from, const std::array<double, 3>& to,
-                            double s) {
-  const double w = 0.5 - 0.5 * std::cos(std::numbers::pi * std::clamp(s, 0.0, 1.0));
-  return {from[0] + w * (to[0] - from[0]), from[1] + w * (to[1] - from[1]),
-          from[2] + w * (to[2] - from[2])};
-}
-
 std::array<double, 3> current_target(const json& status) {
   for (const char* key : {"rpy_cmd", "rpy_meas"}) {
     const json values = status.value(key, json());
@@ -194,8 +176,144 @@ std::array<double, 3> current_target(const json& status) {
       return {values[0].get<double>(), values[1].get<double>(), values[2].get<double>()};
     }
   }
-  throw VerbError(kExitError, "the daemon's status has no pose to start the circle from");
+  throw VerbError(kExitError, "the daemon's status has no pose (rpy_cmd or rpy_meas)");
 }
+
+// A recording of the status beside a motion, on a connection of its own; finish() (or the
+// destructor, when the motion fails) stops it.
+class Recording {
+ public:
+  Recording(const std::string& csv_path, const std::string& socket, const json& status) {
+    ipc::Client subscription = or_throw(ipc::Client::connect(socket));
+    if (auto subscribed = subscription.subscribe(loop_rate_of(status)); !subscribed) {
+      throw_client_error(subscribed.error());
+    }
+    recorder_ = std::make_unique<Recorder>(csv_path, std::move(subscription));
+    thread_ = std::thread([this] { recorder_->run(0.0); });
+  }
+  Recording(const Recording&) = delete;
+  Recording& operator=(const Recording&) = delete;
+  ~Recording() { stop(); }
+
+  // Stops the recording; throws what ended it early, if anything did.
+  void finish() {
+    stop();
+    if (recorder_->error()) throw_client_error(*recorder_->error());
+  }
+  std::size_t rows() const { return recorder_->rows(); }
+
+ private:
+  void stop() {
+    if (!thread_.joinable()) return;
+    recorder_->stop();
+    thread_.join();
+  }
+  std::unique_ptr<Recorder> recorder_;
+  std::thread thread_;
+};
+
+// How long a recording goes on past the motion, to see the pose settle on its last point.
+constexpr auto kSettle = std::chrono::milliseconds(500);
+
+// 128 + SIGINT, the shell's status for a program ended by Ctrl-C.
+constexpr int kExitInterrupted = 130;
+
+// Ctrl-C or SIGTERM while a trajectory runs: the daemon would go on with the points already sent,
+// so the verb notices the signal, stops the motion and exits instead of dying on the spot.
+volatile std::sig_atomic_t interrupt_signal = 0;
+void note_interrupt(int signal_number) {
+  interrupt_signal = signal_number;
+}
+
+class InterruptCatcher {
+ public:
+  InterruptCatcher() {
+    struct sigaction action {};
+    action.sa_handler = note_interrupt;
+    sigemptyset(&action.sa_mask);
+    ::sigaction(SIGINT, &action, &previous_int_);
+    ::sigaction(SIGTERM, &action, &previous_term_);
+  }
+  ~InterruptCatcher() {
+    ::sigaction(SIGINT, &previous_int_, nullptr);
+    ::sigaction(SIGTERM, &previous_term_, nullptr);
+  }
+  InterruptCatcher(const InterruptCatcher&) = delete;
+  InterruptCatcher& operator=(const InterruptCatcher&) = delete;
+  bool caught() const { return interrupt_signal != 0; }
+
+ private:
+  struct sigaction previous_int_ {};
+  struct sigaction previous_term_ {};
+};
+
+// A trajectory starts this far in the future, so that its first chunk arrives before its first
+// point.
+constexpr double kTrajectoryStartDelay_s = 0.2;
+
+struct TrajectoryOutcome {
+  std::size_t requests = 0;
+  std::size_t clamped = 0;  // requests whose points the daemon moved onto the workspace limit
+  bool lagging = false;     // the daemon said at some point that the wrist lagged behind
+};
+
+// The set that ends the running trajectory where the wrist is commanded now, then the exit.
+[[noreturn]] void stop_trajectory(ipc::Client& control, const char* verb) {
+  const json status = or_throw(control.status());
+  const std::array<double, 3> here = current_target(status);
+  (void)or_throw(control.set(here));
+  throw VerbError(
+      kExitInterrupted,
+      std::string(verb) + ": interrupted; stopped the trajectory, holding " + triple(json(here)));
+}
+
+// Sends `points` (t relative to the start) as chunked trajectories starting shortly from now, then
+// waits for their end and the settle, watching the daemon's status: a daemon that leaves
+// "enabled" on the way has dropped the motion (exit 4).
+TrajectoryOutcome run_trajectory(ipc::Client& control, const std::vector<TimedPose>& points,
+                                 const char* verb) {
+  const InterruptCatcher interrupt;
+  const double t0 = ipc::monotonic_seconds() + kTrajectoryStartDelay_s;
+  const auto split = ipc::split_into_chunks(points, t0);
+  if (!split)
+    throw VerbError(kExitError, std::string(verb) + ": " + std::string(to_string(split.error())));
+  const auto replies =
+      or_throw(ipc::send_chunked(control, *split, [&] { return !interrupt.caught(); }));
+  if (interrupt.caught()) stop_trajectory(control, verb);
+
+  TrajectoryOutcome outcome;
+  outcome.requests = replies.size();
+  for (const json& reply : replies) outcome.clamped += reply.value("clamped", false) ? 1 : 0;
+  const double settle_s = std::chrono::duration<double>(kSettle).count();
+  const double done = split->t_end() + settle_s;
+  for (;;) {
+    const json status = or_throw(control.status());
+    const std::string state = status.value("state", std::string());
+    if (state != "enabled") {
+      throw VerbError(kExitRefused, std::string(verb) + ": the daemon left the trajectory: state " +
+                                        state + ", fault " +
+                                        text_of(status.value("fault", json())));
+    }
+    const json trajectory = status.value("trajectory", json());
+    if (trajectory.is_object() && trajectory.value("lagging", false)) outcome.lagging = true;
+    const double now = ipc::monotonic_seconds();
+    if (now >= done) break;
+    const double wake = std::min(done, now + 0.1);
+    rt::sleep_until(from_ns(static_cast<std::int64_t>(std::llround(wake * 1e9))));
+    if (interrupt.caught()) stop_trajectory(control, verb);
+  }
+  return outcome;
+}
+
+struct CircleOptions {
+  double radius = 0.68;  // rad: the paper's motion-range circle
+  double period = 4.0;   // s per revolution
+  int cycles = 1;
+  double rate = 200.0;              // points per second
+  double approach = 2.0;            // s to glide from the current pose onto the circle
+  std::string mode = "trajectory";  // or "stream": one set per point
+  std::string record_path;          // "" = no recording
+};
 
 int run_circle(const CommonOptions& common, const CircleOptions& c) {
   if (!(c.radius >= 0 && c.radius < 1.0) || !(c.period >= 0.2) || c.cycles < 1 ||
@@ -204,66 +322,93 @@ int run_circle(const CommonOptions& common, const CircleOptions& c) {
                     "circle: need 0 <= radius < 1 rad, period >= 0.2 s, cycles >= 1, rate 1..1000 "
                     "Hz, approach >= 0 s");
   }
+  const bool streamed = c.mode == "stream";
+  if (!streamed && c.mode != "trajectory") {
+    throw VerbError(kExitError, "circle: --mode is trajectory or stream, not \"" + c.mode + "\"");
+  }
   const std::string path = socket_path(common);
   ipc::Client control = or_throw(ipc::Client::connect(path));
   const json status = or_throw(control.status());
-  const std::array<double, 3> start = current_target(status);
-
-  std::unique_ptr<Recorder> recorder;
-  std::thread recording;
-  if (!c.record_path.empty()) {
-    ipc::Client subscription = or_throw(ipc::Client::connect(path));
-    if (auto subscribed = subscription.subscribe(loop_rate_of(status)); !subscribed) {
-      throw_client_error(subscribed.error());
-    }
-    recorder = std::make_unique<Recorder>(c.record_path, std::move(subscription));
-    recording = std::thread([&recorder] { recorder->run(0.0); });
-  }
-  auto finish_recording = [&] {
-    if (!recorder) return;
-    recorder->stop();
-    recording.join();
-  };
+  const CirclePath circle{.radius = c.radius,
+                          .period = c.period,
+                          .cycles = c.cycles,
+                          .approach = c.approach,
+                          .start = current_target(status)};
+  std::optional<Recording> recording;
+  if (!c.record_path.empty()) recording.emplace(c.record_path, path, status);
 
   const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / c.rate);
-  const double approach_s = c.approach;
-  const double total_s = approach_s + c.cycles * c.period;
-  const std::array<double, 3> first = circle_point(c, 0.0);
-  std::size_t clamped = 0;
-  const std::int64_t t0 = to_ns(rt::now());
-  // Absolute deadlines on the monotonic clock: a late wake-up does not shift the later ones.
-  for (std::int64_t k = 0;; ++k) {
-    const std::int64_t deadline = t0 + k * period_ns;
-    rt::sleep_until(from_ns(deadline));
-    const double t = static_cast<double>(k * period_ns) * 1e-9;
-    if (t > total_s) break;
-    const auto setpoint = t < approach_s && approach_s > 0 ? blend(start, first, t / approach_s)
-                                                           : circle_point(c, t - approach_s);
-    auto reply = control.set(setpoint);
-    if (!reply) {
-      finish_recording();
-      throw_client_error(reply.error());
+  json summary{{"mode", c.mode}, {"cycles", c.cycles}, {"period", c.period}, {"radius", c.radius}};
+  std::string clamp_text;
+  if (streamed) {
+    std::size_t clamped = 0;
+    const std::int64_t t0 = to_ns(rt::now());
+    // Absolute deadlines on the monotonic clock: a late wake-up does not shift the later ones.
+    for (const TimedPose& point : sample(circle, period_ns)) {
+      rt::sleep_until(from_ns(t0 + std::llround(point.t * 1e9)));
+      if (or_throw(control.set(point.rpy)).value("clamped", false)) ++clamped;
     }
-    if (reply->value("clamped", false)) ++clamped;
+    // Let the recording see the pose settle on the last point.
+    if (recording) std::this_thread::sleep_for(kSettle);
+    summary["setpoints_clamped"] = clamped;
+    clamp_text = std::to_string(clamped) + " setpoint(s) clamped";
+  } else {
+    const auto points = sample(circle, period_ns);
+    const TrajectoryOutcome outcome = run_trajectory(control, points, "circle");
+    summary["points"] = points.size();
+    summary["requests"] = outcome.requests;
+    summary["requests_clamped"] = outcome.clamped;
+    summary["lagging"] = outcome.lagging;
+    clamp_text = std::to_string(points.size()) + " points in " + std::to_string(outcome.requests) +
+                 " request(s), " + std::to_string(outcome.clamped) + " clamped" +
+                 (outcome.lagging ? ", the wrist lagged" : "");
   }
-  // Let the recording see the pose settle on the last point.
-  if (recorder) std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  finish_recording();
-  if (recorder && recorder->error()) throw_client_error(*recorder->error());
-  json summary{{"cycles", c.cycles},
-               {"period", c.period},
-               {"radius", c.radius},
-               {"setpoints_clamped", clamped}};
-  if (recorder) {
+  if (recording) {
+    recording->finish();
     summary["record"] = c.record_path;
-    summary["rows"] = recorder->rows();
+    summary["rows"] = recording->rows();
   }
   if (common.json) {
     std::printf("%s\n", summary.dump().c_str());
   } else {
-    std::printf("circle: %d cycle(s) of %.3g s at radius %.3g rad; %zu setpoint(s) clamped",
-                c.cycles, c.period, c.radius, clamped);
-    if (recorder) std::printf("; %zu rows in %s", recorder->rows(), c.record_path.c_str());
+    std::printf("circle (%s): %d cycle(s) of %.3g s at radius %.3g rad; %s", c.mode.c_str(),
+                c.cycles, c.period, c.radius, clamp_text.c_str());
+    if (recording) std::printf("; %zu rows in %s", recording->rows(), c.record_path.c_str());
+    std::printf("\n");
+  }
+  return 0;
+}
+
+int run_play(const CommonOptions& common, const std::string& csv_path,
+             const std::string& record_path) {
+  std::ifstream file(csv_path);
+  if (!file) throw VerbError(kExitError, "play: cannot read " + csv_path);
+  const auto points = read_trajectory_csv(file);
+  if (!points) throw VerbError(kExitError, "play: " + csv_path + ": " + points.error().message());
+
+  const std::string path = socket_path(common);
+  ipc::Client control = or_throw(ipc::Client::connect(path));
+  std::optional<Recording> recording;
+  if (!record_path.empty()) recording.emplace(record_path, path, or_throw(control.status()));
+  const TrajectoryOutcome outcome = run_trajectory(control, *points, "play");
+  json summary{{"file", csv_path},
+               {"points", points->size()},
+               {"duration", points->back().t},
+               {"requests", outcome.requests},
+               {"requests_clamped", outcome.clamped},
+               {"lagging", outcome.lagging}};
+  if (recording) {
+    recording->finish();
+    summary["record"] = record_path;
+    summary["rows"] = recording->rows();
+  }
+  if (common.json) {
+    std::printf("%s\n", summary.dump().c_str());
+  } else {
+    std::printf("play: %zu points over %.3f s from %s in %zu request(s), %zu clamped%s",
+                points->size(), points->back().t, csv_path.c_str(), outcome.requests,
+                outcome.clamped, outcome.lagging ? ", the wrist lagged" : "");
+    if (recording) std::printf("; %zu rows in %s", recording->rows(), record_path.c_str());
     std::printf("\n");
   }
   return 0;
@@ -355,18 +500,37 @@ void add_online_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run)
     });
   });
 
-  auto* circle = app.add_subcommand("circle", "the paper's motion-range test: a circle of tilt");
+  auto* circle = app.add_subcommand(
+      "circle",
+      "the paper's motion-range test: a circle of tilt, after a glide onto it from the current "
+      "pose; sent as time-stamped trajectories (--mode trajectory) or one set per point (stream)");
   add_common(circle, common);
   auto circle_options = std::make_shared<CircleOptions>();
   circle->add_option("--radius", circle_options->radius, "tilt radius (rad), default 0.68");
   circle->add_option("--period", circle_options->period, "seconds per revolution, default 4");
   circle->add_option("--cycles", circle_options->cycles, "revolutions, default 1");
-  circle->add_option("--rate", circle_options->rate, "setpoints per second, default 200");
+  circle->add_option("--rate", circle_options->rate, "points per second, default 200");
   circle->add_option("--approach", circle_options->approach,
-                     "seconds to glide onto the circle's first point, default 2");
+                     "seconds to glide onto the circle (arriving at its speed), default 2");
+  circle->add_option("--mode", circle_options->mode,
+                     "trajectory (default: the points as chunked trajectories, the daemon keeps "
+                     "the time) or stream (a set per point at --rate)");
   circle->add_option("--record", circle_options->record_path, "write a CSV of the run");
   circle->callback([&common, circle_options, run] {
     run([&common, circle_options] { return run_circle(common, *circle_options); });
+  });
+
+  auto* play = app.add_subcommand(
+      "play",
+      "replay a CSV as time-stamped trajectories: columns t,roll,pitch,yaw, or a record CSV "
+      "(its *_target columns, rows in state enabled); times from the first row, starting now");
+  add_common(play, common);
+  auto play_path = std::make_shared<std::string>();
+  auto play_record = std::make_shared<std::string>();
+  play->add_option("FILE", *play_path, "the CSV to replay")->required();
+  play->add_option("--record", *play_record, "write a CSV of the run");
+  play->callback([&common, play_path, play_record, run] {
+    run([&common, play_path, play_record] { return run_play(common, *play_path, *play_record); });
   });
 
   auto* record = app.add_subcommand("record", "record the status at loop rate into a CSV");

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string_view>
 #include <vector>
@@ -53,7 +54,10 @@ Expected<ChunkedTrajectory, ChunkingError> split_into_chunks(const std::vector<T
 // Sends each chunk at its send_at (absolute deadlines on CLOCK_MONOTONIC: a late wake-up does not
 // delay the later chunks; a chunk already due is sent at once) and returns the daemon's replies, in
 // order. Stops at the first error (a refusal, a lost daemon): the chunks sent so far stay in force.
+// While waiting it asks `keep_going` (if given) at least every 50 ms; once that says false it sends
+// nothing more and returns the replies so far (fewer than the chunks).
 Expected<std::vector<nlohmann::json>, ClientError> send_chunked(
-    Client& client, const ChunkedTrajectory& trajectory);
+    Client& client, const ChunkedTrajectory& trajectory,
+    const std::function<bool()>& keep_going = {});
 
 }  // namespace bytewrist::ipc

@@ -11,15 +11,22 @@ reply object per request, each with "ok" (and "error" when false). Angles are ra
         for status in wrist.subscribe(hz=50):
             print(status["rpy_meas"])
 
+Time-stamped motion: ``wrist.trajectory([(0.0, (0, 0, 0)), (0.5, (0, 0.3, 0))], t0=time.monotonic()
++ 0.2)`` (times relative to t0 on CLOCK_MONOTONIC, the clock of status "t"); a policy that plans a
+chunk every half second runs with ``send_chunks(wrist, policy, every=0.5, duration=10)``.
+
 Errors are typed: DaemonUnreachable (no daemon, connection lost, no reply in time), RequestRefused
 (the daemon answered "ok": false; .error says why, .reply holds the whole reply), ProtocolError (the
 daemon's reply is not a JSON object). All derive from BytewristError.
 """
 
+import collections
+import itertools
 import json
 import math
 import os
 import socket
+import time
 
 __all__ = [
     "BytewristError",
@@ -29,10 +36,16 @@ __all__ = [
     "Client",
     "Subscription",
     "connect",
+    "send_chunks",
+    "SentChunk",
     "DEFAULT_SOCKET",
+    "MAX_TRAJECTORY_POINTS",
 ]
 
 DEFAULT_SOCKET = os.environ.get("BYTEWRIST_SOCKET", "/run/bytewrist/bytewrist.sock")
+
+# The most points a client puts in one trajectory request (the daemon takes at least this many).
+MAX_TRAJECTORY_POINTS = 2000
 
 # A reply longer than this is not something the daemon sends: treat it as a protocol error rather
 # than buffering without bound.
@@ -176,6 +189,50 @@ class Client:
             raise ValueError("setpoint must be finite, got %r" % (rpy,))
         return self.request({"cmd": "set", "rpy": rpy})
 
+    def trajectory(self, points, t0=None):
+        """Send one trajectory: the daemon tracks a smooth interpolation of the points, holding the
+        first before its time and the last after it; a new trajectory takes over from its own first
+        point's time on, so overlapping chunks make one motion, and set() ends it.
+
+        points: 1 to MAX_TRAJECTORY_POINTS of (t, (roll, pitch, yaw)) or {"t": t, "rpy": [r, p, y]},
+        t in s relative to t0, strictly increasing, the first >= 0. t0: CLOCK_MONOTONIC s (Python's
+        time.monotonic(), the clock of status "t"); None: when the daemon accepts the request.
+        Returns the reply ({"points", "t0", "t_end", "clamped"}); raises RequestRefused when the
+        daemon refuses (not enabled, a bad point), ValueError before sending points it would refuse.
+        """
+        encoded = []
+        for i, point in enumerate(points):
+            if isinstance(point, dict):
+                t, rpy = point.get("t"), point.get("rpy")
+            else:
+                t, rpy = point
+            try:
+                t = float(t)
+                rpy = [float(v) for v in rpy]
+            except (TypeError, ValueError) as e:
+                raise ValueError("trajectory point %d is not (t, (roll, pitch, yaw)): %r"
+                                 % (i, point)) from e
+            if len(rpy) != 3 or not all(math.isfinite(v) for v in [t] + rpy):
+                raise ValueError("trajectory point %d needs a finite t and 3 finite angles, got %r"
+                                 % (i, point))
+            if i == 0 and t < 0:
+                raise ValueError("trajectory point 0: t must be >= 0, got %r" % t)
+            if encoded and not t > encoded[-1]["t"]:
+                raise ValueError("trajectory point %d: t %r is not after the previous point's %r"
+                                 % (i, t, encoded[-1]["t"]))
+            encoded.append({"t": t, "rpy": rpy})
+        if not 1 <= len(encoded) <= MAX_TRAJECTORY_POINTS:
+            raise ValueError("a trajectory request holds 1 to %d points, got %d"
+                             % (MAX_TRAJECTORY_POINTS, len(encoded)))
+        request = {"cmd": "trajectory"}
+        if t0 is not None:
+            t0 = float(t0)
+            if not math.isfinite(t0):
+                raise ValueError("t0 must be finite, got %r" % t0)
+            request["t0"] = t0
+        request["points"] = encoded
+        return self.request(request)
+
     def enable(self):
         return self.request({"cmd": "enable"})
 
@@ -200,6 +257,44 @@ class Client:
 
     def __exit__(self, *exc):
         self.close()
+
+
+SentChunk = collections.namedtuple("SentChunk", "at t0 points reply")
+SentChunk.__doc__ = """One chunk send_chunks() sent: when (time.monotonic()), the policy's t0 and
+points, and the daemon's reply."""
+
+
+def send_chunks(client, policy, every=0.5, duration=None):
+    """Run a policy that plans motion in chunks: every `every` s call policy(now) with now =
+    time.monotonic() and send the (t0, points) it returns as one trajectory (client.trajectory).
+
+    The calls are on an absolute monotonic schedule (start, start + every, ...): a slow policy or a
+    late wake-up does not shift the later ones, and a call already overdue happens at once. Let
+    each chunk overlap the next (it takes over from its own first point's time on) and reach past
+    the next call, so the motion goes on seamlessly. Stops after `duration` s (no call at or after
+    start + duration; None: no limit) or when the policy returns None. Returns the SentChunk list.
+    Errors propagate (RequestRefused, DaemonUnreachable); the daemon then goes on with the last
+    chunk it accepted: client.set() ends it.
+    """
+    if not (isinstance(every, (int, float)) and math.isfinite(every) and every > 0):
+        raise ValueError("every must be a positive number of seconds, got %r" % (every,))
+    sent = []
+    start = time.monotonic()
+    for k in itertools.count():
+        due = start + k * every
+        if duration is not None and due - start >= duration:
+            break
+        delay = due - time.monotonic()
+        if delay > 0:
+            time.sleep(delay)
+        now = time.monotonic()
+        planned = policy(now)
+        if planned is None:
+            break
+        t0, points = planned
+        reply = client.trajectory(points, t0=t0)
+        sent.append(SentChunk(now, t0, points, reply))
+    return sent
 
 
 def connect(path=DEFAULT_SOCKET, timeout=2.0):

@@ -21,6 +21,7 @@ class FakeDaemon:
     def __init__(self, replies):
         self.replies = list(replies)
         self.requests = []
+        self.lines = []
         self.connections = 0
         self.dir = tempfile.TemporaryDirectory()
         self.path = os.path.join(self.dir.name, "fake.sock")
@@ -52,6 +53,7 @@ class FakeDaemon:
                 buffer += chunk
                 while b"\n" in buffer:
                     line, buffer = buffer.split(b"\n", 1)
+                    self.lines.append(line)
                     self.requests.append(json.loads(line))
                     if not self.replies:
                         return
@@ -191,6 +193,89 @@ class ClientAgainstFakeDaemon(unittest.TestCase):
         with bw.connect(fake.path) as wrist:
             with self.assertRaises(ValueError):
                 wrist.subscribe(hz=0)
+
+    def test_trajectory_sends_t0_and_the_points_as_one_compact_line(self):
+        fake = self.daemon(line({"ok": True, "points": 2, "t0": 100.0, "t_end": 100.5,
+                                 "clamped": False}))
+        with bw.connect(fake.path) as wrist:
+            reply = wrist.trajectory([(0.0, (0.1, -0.2, 0)), {"t": 0.5, "rpy": [0, 0.3, 0]}],
+                                     t0=100)
+        self.assertEqual(reply["t_end"], 100.5)
+        self.assertEqual(fake.requests, [{"cmd": "trajectory", "t0": 100.0, "points": [
+            {"t": 0.0, "rpy": [0.1, -0.2, 0.0]}, {"t": 0.5, "rpy": [0.0, 0.3, 0.0]}]}])
+        self.assertNotIn(b" ", fake.lines[0])
+
+    def test_trajectory_without_t0_leaves_it_to_the_daemon(self):
+        fake = self.daemon(line({"ok": True}))
+        with bw.connect(fake.path) as wrist:
+            wrist.trajectory([(0.25, (0, 0, 0))])
+        self.assertEqual(fake.requests, [{"cmd": "trajectory",
+                                          "points": [{"t": 0.25, "rpy": [0.0, 0.0, 0.0]}]}])
+
+    def test_a_trajectory_of_2000_points_goes_in_one_line(self):
+        fake = self.daemon(line({"ok": True}))
+        points = [(i / 3.0, (i / 7e3, -i / 9e3, 1 / (i + 1.0))) for i in range(2000)]
+        with bw.connect(fake.path) as wrist:
+            wrist.trajectory(points, t0=time.monotonic())
+        self.assertEqual(len(fake.lines), 1)
+        self.assertGreater(len(fake.lines[0]), 4096)
+        self.assertEqual([(p["t"], tuple(p["rpy"])) for p in fake.requests[0]["points"]], points)
+
+    def test_a_refused_trajectory_raises_request_refused(self):
+        fake = self.daemon(line({"ok": False, "error": "not enabled", "code": "bad_field"}))
+        with bw.connect(fake.path) as wrist:
+            with self.assertRaises(bw.RequestRefused) as refused:
+                wrist.trajectory([(0, (0, 0, 0))])
+        self.assertEqual(refused.exception.error, "not enabled")
+
+    def test_points_the_daemon_would_refuse_raise_value_error_before_anything_is_sent(self):
+        fake = self.daemon(line(STATUS))
+        bad = [
+            [],
+            [(0, (0, 0, 0))] * 2001,
+            [(-0.1, (0, 0, 0))],
+            [(0, (0, 0, 0)), (0, (0, 0, 0))],
+            [(0, (0, 0, 0)), (0.2, (0, 0, 0)), (0.1, (0, 0, 0))],
+            [(0, (0, float("nan"), 0))],
+            [(0, (0, 0))],
+            [{"t": 0}],
+        ]
+        with bw.connect(fake.path) as wrist:
+            for points in bad:
+                with self.assertRaises(ValueError, msg=repr(points)[:80]):
+                    wrist.trajectory(points)
+            with self.assertRaises(ValueError):
+                wrist.trajectory([(0, (0, 0, 0))], t0=float("inf"))
+            wrist.status()
+        self.assertEqual(fake.requests, [{"cmd": "status"}])
+
+    def test_send_chunks_calls_the_policy_on_its_schedule_and_sends_what_it_plans(self):
+        fake = self.daemon(*[line({"ok": True, "n": i}) for i in range(3)])
+        calls = []
+
+        def policy(now):
+            calls.append(now)
+            return now + 0.1, [(0.0, (0, 0, 0)), (0.3, (0, 0.1 * len(calls), 0))]
+
+        with bw.connect(fake.path) as wrist:
+            sent = bw.send_chunks(wrist, policy, every=0.05, duration=0.12)
+        self.assertEqual(len(sent), 3)  # at 0, 0.05 and 0.1 s
+        self.assertEqual([c.reply["n"] for c in sent], [0, 1, 2])
+        self.assertEqual([c.at for c in sent], calls)
+        self.assertEqual([r["t0"] for r in fake.requests], [now + 0.1 for now in calls])
+        self.assertEqual(fake.requests[2]["points"][1]["rpy"], [0.0, 0.1 * 3, 0.0])
+        # Absolute schedule: each call at or after its slot.
+        for k in range(3):
+            self.assertGreaterEqual(calls[k] - calls[0], k * 0.05 - 1e-3)
+
+    def test_send_chunks_stops_when_the_policy_returns_none(self):
+        fake = self.daemon(line({"ok": True}))
+        plans = [(None, [(0, (0, 0, 0))]), None]
+        with bw.connect(fake.path) as wrist:
+            sent = bw.send_chunks(wrist, lambda now: plans.pop(0), every=0.01)
+        self.assertEqual(len(sent), 1)
+        self.assertEqual(fake.requests, [{"cmd": "trajectory",
+                                          "points": [{"t": 0.0, "rpy": [0.0, 0.0, 0.0]}]}])
 
 
 if __name__ == "__main__":

@@ -38,9 +38,9 @@ std::optional<std::string> trajectory_points_error(const std::vector<TimedPose>&
                                                    std::optional<double> t0) {
   if (t0 && !std::isfinite(*t0)) return "trajectory: t0 must be finite";
   if (points.empty()) return "trajectory: no points";
-  if (points.size() > kMaxTrajectoryPoints) {
+  if (points.size() > kMaxPointsPerRequest) {
     return "trajectory: " + std::to_string(points.size()) + " points, at most " +
-           std::to_string(kMaxTrajectoryPoints) + " in one request";
+           std::to_string(kMaxPointsPerRequest) + " in one request";
   }
   for (std::size_t i = 0; i < points.size(); ++i) {
     const TimedPose& point = points[i];

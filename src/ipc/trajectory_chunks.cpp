@@ -26,7 +26,7 @@ Expected<ChunkedTrajectory, ChunkingError> split_into_chunks(const std::vector<T
                                                              double t0,
                                                              const ChunkingOptions& options) {
   if (points.empty()) return unexpected(ChunkingError::no_points);
-  if (options.max_points < 2 || options.max_points > kMaxTrajectoryPoints) {
+  if (options.max_points < 2 || options.max_points > kMaxPointsPerRequest) {
     return unexpected(ChunkingError::bad_chunk_size);
   }
   if (options.overlap < 1 || options.overlap >= options.max_points) {

@@ -183,13 +183,13 @@ TEST_F(ClientTrajectoryTest, Sends2000PointsAtFullPrecisionInOneLine) {
   start_line_server();
   Client client = connected();
   std::vector<TimedPose> points;
-  for (std::size_t i = 0; i < kMaxTrajectoryPoints; ++i) {
+  for (std::size_t i = 0; i < kMaxPointsPerRequest; ++i) {
     const double t = static_cast<double>(i) / 3.0;
     points.push_back({t, {std::sin(t) / 7.0, -std::cos(t) / 7.0, t / 1e5}});
   }
   const auto reply = client.trajectory(points, monotonic_seconds());
   ASSERT_TRUE(reply) << reply.error().message;
-  EXPECT_EQ((*reply)["points"], kMaxTrajectoryPoints);
+  EXPECT_EQ((*reply)["points"], kMaxPointsPerRequest);
   const auto lines = line_server_->lines();
   ASSERT_EQ(lines.size(), 1u);
   EXPECT_GT(lines[0].size(), 4096u);  // beyond every other command's line limit
@@ -225,7 +225,7 @@ TEST_F(ClientTrajectoryTest, RefusesPointsTheDaemonWouldRefuseWithoutSendingThem
     std::string message;
   } cases[] = {
       {{}, std::nullopt, "trajectory: no points"},
-      {std::vector<TimedPose>(kMaxTrajectoryPoints + 1), std::nullopt,
+      {std::vector<TimedPose>(kMaxPointsPerRequest + 1), std::nullopt,
        "trajectory: 2001 points, at most 2000 in one request"},
       {{{-0.1, {}}}, std::nullopt, "trajectory: point 0: t must be >= 0"},
       {{{0.0, {}}, {0.5, {}}, {0.5, {}}},

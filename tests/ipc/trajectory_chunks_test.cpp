@@ -25,7 +25,7 @@ bool same(const TimedPose& a, const TimedPose& b) {
 }
 
 TEST(SplitIntoChunks, KeepsATrajectoryThatFitsInOneRequestWhole) {
-  const auto points = evenly_spaced(kMaxTrajectoryPoints);
+  const auto points = evenly_spaced(kMaxPointsPerRequest);
   const auto split = split_into_chunks(points, 50.0);
   ASSERT_TRUE(split);
   ASSERT_EQ(split->chunks.size(), 1u);
@@ -41,7 +41,7 @@ TEST(SplitIntoChunks, NeverPutsMoreThanTheMaximumInAChunkAndCoversEveryPointInOr
   ASSERT_EQ(split->chunks.size(), 4u);  // 1990 new points per chunk after the first's 2000
   std::vector<TimedPose> joined;
   for (const auto& chunk : split->chunks) {
-    EXPECT_LE(chunk.points.size(), kMaxTrajectoryPoints);
+    EXPECT_LE(chunk.points.size(), kMaxPointsPerRequest);
     EXPECT_GE(chunk.points.size(), 2u);
     // A chunk drops what it shares with the previous one from the point where it takes over.
     while (!joined.empty() && joined.back().t >= chunk.points.front().t) joined.pop_back();
@@ -120,7 +120,7 @@ TEST(SplitIntoChunks, RefusesOptionsThatCannotMakeProgressOrExceedARequest) {
   EXPECT_EQ(split_into_chunks({}, 0.0).error(), ChunkingError::no_points);
   EXPECT_EQ(split_into_chunks(points, 0.0, {.max_points = 1, .overlap = 0}).error(),
             ChunkingError::bad_chunk_size);
-  EXPECT_EQ(split_into_chunks(points, 0.0, {.max_points = kMaxTrajectoryPoints + 1}).error(),
+  EXPECT_EQ(split_into_chunks(points, 0.0, {.max_points = kMaxPointsPerRequest + 1}).error(),
             ChunkingError::bad_chunk_size);
   EXPECT_EQ(split_into_chunks(points, 0.0, {.max_points = 5, .overlap = 5}).error(),
             ChunkingError::bad_overlap);

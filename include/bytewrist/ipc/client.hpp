@@ -26,9 +26,9 @@ struct ClientError {
   std::string message;
 };
 
-// The most points a client puts in one trajectory request (the daemon takes at least this many);
-// longer trajectories go as chunks (trajectory_chunks.hpp).
-inline constexpr std::size_t kMaxTrajectoryPoints = 2000;
+// The most points a client puts in one trajectory request (the daemon takes up to
+// kMaxTrajectoryPoints); longer trajectories go as chunks (trajectory_chunks.hpp).
+inline constexpr std::size_t kMaxPointsPerRequest = 2000;
 
 // CLOCK_MONOTONIC now in seconds: the clock of status "t" and of a trajectory's t0.
 double monotonic_seconds();
@@ -53,7 +53,7 @@ class Client {
   // The reply says whether the daemon clamped the target ("clamped", "rpy").
   Expected<nlohmann::json, ClientError> set(const std::array<double, 3>& rpy);
   // Sends points (t in s relative to t0, strictly increasing, the first >= 0; 1 to
-  // kMaxTrajectoryPoints of them) as one trajectory request; t0 in monotonic_seconds(), omitted:
+  // kMaxPointsPerRequest of them) as one trajectory request; t0 in monotonic_seconds(), omitted:
   // when the daemon accepts it. The reply has "points", "t0", "t_end" and "clamped". Points the
   // daemon would refuse, or that JSON cannot carry (non-finite), are refused here, nothing sent.
   Expected<nlohmann::json, ClientError> trajectory(const std::vector<TimedPose>& points,

@@ -1,4 +1,4 @@
-// A trajectory longer than one request carries (kMaxTrajectoryPoints), sent as overlapping chunks.
+// A trajectory longer than one request carries (kMaxPointsPerRequest), sent as overlapping chunks.
 // The daemon lets a new trajectory take over from its own first point's time on, the old one going
 // on until then; so chunk k+1 starts at a point chunk k also holds, and is sent after chunk k has
 // begun and ahead of its own start. All chunks keep the whole trajectory's t0 and the points' own
@@ -21,7 +21,7 @@
 namespace bytewrist::ipc {
 
 struct ChunkingOptions {
-  std::size_t max_points = kMaxTrajectoryPoints;  // per chunk: 2 .. kMaxTrajectoryPoints
+  std::size_t max_points = kMaxPointsPerRequest;  // per chunk: 2 .. kMaxPointsPerRequest
   std::size_t overlap = 10;  // points consecutive chunks share: 1 .. max_points - 1
   double lead_s = 0.5;       // a chunk is sent this long before it takes over (>= 0)
 };

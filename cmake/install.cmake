@@ -40,6 +40,7 @@ install(FILES systemd/80-bytewrist-can.network DESTINATION ${CMAKE_INSTALL_DATAD
 # The installed example is the repository's config for a robot's bus: can0, where the repository's
 # own copy names vcan0 for the demo and the tests. Made at configure time; a config whose interface
 # line changed shape stops the configure instead of shipping vcan0.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS config/bytewrist.yaml)  # kept current
 file(READ config/bytewrist.yaml _example)
 set(_vcan_line "  interface: vcan0      # SocketCAN interface (can0 on the robot)")
 string(FIND "${_example}" "${_vcan_line}" _at)

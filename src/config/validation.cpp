@@ -158,6 +158,18 @@ Status<ConfigError> check_margin_inside_radius(const Config& config) {
   return Ok{};
 }
 
+// The three frames of a cycle are not sent at once: for a moment the bus holds some motors at
+// this cycle's positions and some at the last one's. The margin between the clamp circle and the
+// limit covers that mix only if one cycle moves the command less than the margin.
+Status<ConfigError> check_margin_covers_a_cycle(const Config& config) {
+  const double step = config.limits.max_velocity / config.loop.rate_hz;
+  BYTEWRIST_CHECK(config.workspace.margin >= step, "workspace.margin",
+                  "must cover one cycle's motion at limits.max_velocity: at least " + num(step) +
+                      " rad (" + num(config.limits.max_velocity) + " rad/s at " +
+                      num(config.loop.rate_hz) + " Hz), got " + num(config.workspace.margin));
+  return Ok{};
+}
+
 // The timeouts that count in loop periods.
 Status<ConfigError> check_timeouts_cover_loop_periods(const Config& config) {
   const double rate = config.loop.rate_hz;
@@ -179,9 +191,10 @@ Status<ConfigError> check_timeouts_cover_loop_periods(const Config& config) {
 
 Status<ConfigError> validate_config(const Config& config) {
   // Every key's own rules first: the relations between keys assume each value is sane.
-  for (auto check : {check_every_key, check_motor_ids_distinct, check_motors_within_their_models,
-                     check_geometry_design_relations, check_actuation_invertible,
-                     check_margin_inside_radius, check_timeouts_cover_loop_periods}) {
+  for (auto check :
+       {check_every_key, check_motor_ids_distinct, check_motors_within_their_models,
+        check_geometry_design_relations, check_actuation_invertible, check_margin_inside_radius,
+        check_margin_covers_a_cycle, check_timeouts_cover_loop_periods}) {
     Status<ConfigError> result = check(config);
     if (!result) return result;
   }

@@ -389,6 +389,13 @@ TEST(ConfigLoader, RejectsANegativeMargin) {
                       "must be in [0, workspace.radius) = [0, 0.7), got -0.01");
 }
 
+TEST(ConfigLoader, RejectsAMarginThatOneCycleAtTheVelocityLimitWouldCross) {
+  // 3 rad/s at 100 Hz moves 0.03 rad a cycle, more than the 0.02 rad margin.
+  EXPECT_CONFIG_ERROR(with("  rate_hz: 500", "  rate_hz: 100"), "workspace.margin",
+                      "must cover one cycle's motion at limits.max_velocity: at least 0.03 rad (3 "
+                      "rad/s at 100 Hz), got 0.02");
+}
+
 TEST(ConfigLoader, RejectsAZeroVelocityLimit) {
   EXPECT_CONFIG_ERROR(with("  max_velocity: 3.0", "  max_velocity: 0"), "limits.max_velocity",
                       "must be a positive rate (rad/s), got 0");

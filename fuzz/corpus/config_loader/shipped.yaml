@@ -37,9 +37,18 @@ workspace:
   radius: 0.7           # hard structural limit: pitch^2 + roll^2 < radius^2 (rad)
   margin: 0.02          # setpoints are clamped onto radius - margin (rad)
 
+# The paper's fastest circle (radius 0.68 rad, 1 s a turn) needs 4.27 rad/s and 26.8 rad/s^2: these
+# run it unlimited, with room for a trajectory's joins. Safe for RS05 drives on this wrist: 6 rad/s
+# asks at most ~16 rad/s of a motor (RS05: 50 rad/s) and 60 rad/s^2 about 0.15 N·m of a stage's
+# inertia (RS05: 5.5 N·m peak); the command moves at most max_velocity / loop.rate_hz a cycle
+# (0.012 rad at 500 Hz), which workspace.margin must cover (checked at start). Commissioning starts
+# lower (docs/commissioning.md).
 limits:
-  max_velocity: 3.0     # orientation-space speed limit of the shaped setpoint (rad/s)
-  max_acceleration: 40.0  # orientation-space acceleration limit (rad/s^2)
+  max_velocity: 6.0     # orientation-space speed limit of the shaped command (rad/s)
+  max_acceleration: 60.0  # orientation-space acceleration limit (rad/s^2)
+
+control:
+  velocity_feedforward: true  # motors get the shaped pose's rate as velocity target (off: 0)
 
 loop:
   rate_hz: 500          # control rate (Hz); 1000 is possible on a 1 Mbit/s bus

@@ -31,8 +31,8 @@ struct WorkspaceConfig {
 };
 
 struct LimitsConfig {
-  double max_velocity = 3.0;       // orientation-space rate limit (rad/s)
-  double max_acceleration = 40.0;  // orientation-space acceleration limit (rad/s^2)
+  double max_velocity = 6.0;       // orientation-space rate limit (rad/s)
+  double max_acceleration = 60.0;  // orientation-space acceleration limit (rad/s^2)
 };
 
 struct ControlConfig {

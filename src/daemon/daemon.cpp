@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <optional>
 #include <thread>
@@ -233,8 +234,9 @@ class ServiceMonitor {
     } else if (*dumped) {
       log(spdlog::level::info, "flight recorder written to {}", config_.recorder.path);
       // The dump's copy of the ring (seconds of records, megabytes) is freed into the heap, where
-      // glibc keeps it; with memory locked that stays resident: give it back.
-      malloc_trim(0);
+      // glibc keeps it; with memory locked that stays resident: give it back, but for the requests'
+      // heap.
+      malloc_trim(kRequestHeap);  // keeping the heap for requests
     }
     watchdog(s);
   }
@@ -337,8 +339,20 @@ void block_signals() {
 // in and locked whole: one arena for the process instead of one per thread (64 MB reserved each;
 // the loop does not allocate once running, so it never waits for the arena's lock), and a small
 // default stack for the threads started outside this file (the socket server's).
+//
+// A trajectory request (up to 512 KiB of JSON, its parsed tree, its points) is parsed on the socket
+// thread. Memory new to the process is faulted in and locked at first touch, and where the kernel
+// cannot preempt that (user-mode Linux: the loop was seen stalled 40-50 ms at each request) it
+// stalls the loop. So the heap keeps what requests need: grown once here, before the memory is
+// locked, and neither trimmed nor bypassed by mmap for large blocks afterwards.
 void size_thread_memory() {
   mallopt(M_ARENA_MAX, 1);
+  mallopt(M_MMAP_THRESHOLD, static_cast<int>(kRequestHeap));
+  mallopt(M_TRIM_THRESHOLD, static_cast<int>(2 * kRequestHeap));
+  if (void* heap = std::malloc(kRequestHeap)) {
+    std::memset(heap, 0, kRequestHeap);  // touched: resident when mlockall locks what is there
+    std::free(heap);
+  }
   set_default_thread_stack(kDefaultStack);
 }
 

@@ -21,5 +21,8 @@ inline constexpr std::size_t kSignalWatcherStack = 64 * 1024;
 // Threads started outside the daemon module: the socket server's, 18.4 KB measured (its 4 KB read
 // buffer, JSON parsing and replies).
 inline constexpr std::size_t kDefaultStack = 128 * 1024;
+// The heap kept for the socket thread's requests: the largest trajectory request (a 512 KiB line)
+// with its parsed tree fits with room.
+inline constexpr std::size_t kRequestHeap = 4 * 1024 * 1024;
 
 }  // namespace bytewrist::daemon

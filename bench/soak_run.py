@@ -43,7 +43,8 @@ def soak(work, config, out, seconds, rate):
         # Revolutions enough to outlast the soak even where sampling is slow (each status call
         # takes seconds inside a loaded user-mode Linux); stopped by its PID at the end.
         def stream():
-            return kit.Process([kit.CTL, "circle", "--socket", config.socket, "--radius", "0.5",
+            return kit.Process([kit.CTL, "circle", "--mode", "stream", "--socket", config.socket,
+                                "--radius", "0.5",
                                 "--period", "4", "--rate", "200", "--approach", "1",
                                 "--cycles", str(seconds + 4)], os.path.join(out, "circle.log"))
         circle = stream()

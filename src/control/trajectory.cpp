@@ -82,6 +82,7 @@ Status<TrajectoryError> Trajectory::build(std::span<const TimedPose> points, dou
   knots_ = n + 1;
   for (int axis = 0; axis < 3; ++axis) fit_axis(axis, n);
   yaw_offset_ = 0.0;
+  joined_ = false;
   points_ = n;
   t0_ = t0;
   t_end_ = times_[n];
@@ -167,7 +168,12 @@ TrajectorySample Trajectory::evaluate(std::size_t k, double s) const noexcept {
 std::optional<TrajectorySample> Trajectory::sample(MonotonicTime t) const noexcept {
   if (empty()) return std::nullopt;
   const double now = seconds_of(t);
-  if (now < times_[first_]) return std::nullopt;
+  if (now < times_[first_]) {
+    // Before a join's start (a cycle that woke early) the join is continued backwards: it starts
+    // on the reference it took over from, with its pose and rate.
+    if (!joined_) return std::nullopt;
+    return evaluate(first_, now - times_[first_]);
+  }
   const std::size_t last = knots_ - 1;
   if (now >= times_[last]) return evaluate(last, 0.0);
   // The knot at or before `now`.
@@ -204,6 +210,7 @@ void Trajectory::join_from(MonotonicTime t, const TrajectorySample& from) noexce
   }
   times_[j] = now;
   first_ = j;
+  joined_ = true;
 }
 
 }  // namespace bytewrist::control

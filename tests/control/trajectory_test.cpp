@@ -169,7 +169,10 @@ TEST(Trajectory, JoinsTheReferenceItTakesOverFromWithPositionAndRateContinuous) 
   ASSERT_TRUE(start);
   EXPECT_LT((start->rpy - from.rpy).norm(), 1e-12);
   EXPECT_LT((start->rate - from.rate).norm(), 1e-12);
-  EXPECT_FALSE(plan->sample(at(take_over - 1e-4)));
+  // A moment earlier (a cycle that woke early): the join continued backwards, from's tangent.
+  const auto earlier = plan->sample(at(take_over - 1e-4));
+  ASSERT_TRUE(earlier);
+  EXPECT_LT((earlier->rpy - (from.rpy - 1e-4 * from.rate)).norm(), 1e-5);
   // The join ends at the first knot at least kMinJoinSeconds later (0.2 s), on the spline.
   for (double t : {0.2 - 1e-9, 0.2, 0.25, 0.43}) {
     const auto joined = plan->sample(at(kT0 + t)), spline = unjoined->sample(at(kT0 + t));

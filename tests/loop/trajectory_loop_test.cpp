@@ -156,5 +156,40 @@ TEST(TrajectoryLoop, SaysItLagsATrajectoryFasterThanTheRateLimit) {
   EXPECT_NEAR(rig.snapshot().rpy_cmd[0], 0.6, 1e-9);
 }
 
+// A policy's chunks: 1 s at 50 Hz, planned every 0.5 s from an observation 20-40 ms old when they
+// arrive (their start already past). The reference followed is continuous through every join.
+TEST(TrajectoryLoop, FollowsLateOverlappingChunksAsOneContinuousMotion) {
+  LoopRig rig;
+  enable(rig);
+  const double start = seconds_of(rig.now);
+  const auto figure = [](double t) {
+    return std::array<double, 3>{0.35 * std::sin(3.1 * t), 0.25 * std::sin(6.2 * t), 0.1 * t};
+  };
+  std::optional<std::array<double, 3>> previous;
+  double largest_step = 0.0;
+  for (int cycle = 0; cycle < 2500; ++cycle) {
+    const double now = seconds_of(rig.now);
+    if (cycle % 250 == 0) {
+      const double observed = now - 0.02 - 0.01 * (cycle % 500 == 0);
+      std::vector<TimedPose> chunk;
+      for (int k = 0; k <= 50; ++k)
+        chunk.push_back({k / 50.0, figure(observed - start + k / 50.0)});
+      submit(rig, chunk, observed);
+    }
+    rig.step();
+    const StatusRecord s = rig.snapshot();
+    if (!s.trajectory.started) continue;
+    if (previous) {
+      for (int i = 0; i < 3; ++i) {
+        largest_step = std::max(largest_step, std::abs(s.rpy_target[i] - (*previous)[i]));
+      }
+    }
+    previous = s.rpy_target;
+  }
+  // The figure moves at most 1.6 rad/s, 3.2 mrad a cycle (a join, over 10 ms or more, a little
+  // faster); a take-over that jumped would move by what two chunks disagree on: 30 ms of figure.
+  EXPECT_LT(largest_step, 0.006);
+}
+
 }  // namespace
 }  // namespace bytewrist::loop

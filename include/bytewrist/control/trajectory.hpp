@@ -8,8 +8,8 @@
 //               it is replaced by a cubic Hermite segment from the reference being followed (its
 //               pose and rate) to the plan's next knot, so position and velocity stay continuous
 //               wherever a new trajectory takes over (docs/trajectories.md).
-//   sample()    the reference and its rate at a time: before the start, nothing (the caller holds);
-//               after the end, the last point at rest.
+//   sample()    the reference and its rate at a time: before the start, nothing (the caller holds;
+//               once joined, the join continued backwards); after the end, the last point at rest.
 #pragma once
 
 #include <Eigen/Core>
@@ -64,7 +64,7 @@ class Trajectory {
   // first knot at least kMinJoinSeconds later (or to the last point, at rest).
   void join_from(MonotonicTime t, const TrajectorySample& from) noexcept;
 
-  // The reference at `t`; nothing before the start.
+  // The reference at `t`; nothing before the start (once joined: the join continued backwards).
   std::optional<TrajectorySample> sample(MonotonicTime t) const noexcept;
 
   bool empty() const noexcept { return knots_ == 0; }
@@ -95,6 +95,7 @@ class Trajectory {
   std::size_t first_ = 1;                        // the knot in use first (a join moves it)
   std::size_t knots_ = 0;                        // one past the last knot; 0 = empty
   double yaw_offset_ = 0.0;  // whole turns added at a join, to continue the yaw being followed
+  bool joined_ = false;
   std::size_t points_ = 0;
   double t0_ = 0.0;
   double t_end_ = 0.0;

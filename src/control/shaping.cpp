@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace bytewrist::control {
@@ -56,7 +57,7 @@ const Eigen::Vector3d& SetpointShaper::step(const Eigen::Vector3d& target,
     // On the target within the limits (a velocity change of at most a_max·dt): follow it exactly.
     pose_ += to_target;
     rate_ = target_rate;
-    lagging_ = false;
+    lag_ = 0.0;
     return pose_;
   }
   // The fastest approach to the target from which the limiter, changing its rate by a_max·dt a
@@ -74,7 +75,9 @@ const Eigen::Vector3d& SetpointShaper::step(const Eigen::Vector3d& target,
   if (change_norm > dv_max) change *= dv_max / change_norm;
   rate_ += change;
   pose_ += rate_ * dt;
-  lagging_ = true;
+  Eigen::Vector3d behind = target - pose_;
+  behind[2] = std::remainder(behind[2], 2.0 * std::numbers::pi);
+  lag_ = std::max(behind.norm(), std::numeric_limits<double>::min());
   return pose_;
 }
 

@@ -34,6 +34,18 @@ struct Connection {
 
 }  // namespace
 
+namespace {
+
+// A trajectory may be longer than any other request: a line that names it within its first
+// max_line bytes (clients put "cmd" first) may grow to max_trajectory_line.
+std::size_t line_limit(const ServerOptions& options, std::string_view line) {
+  const std::string_view head = line.substr(0, options.max_line);
+  return head.find("\"trajectory\"") != std::string_view::npos ? options.max_trajectory_line
+                                                               : options.max_line;
+}
+
+}  // namespace
+
 struct Server::Impl {
   ServerOptions options;
   RequestHandler& handler;
@@ -145,10 +157,12 @@ void Server::Impl::on_readable(Connection& c) {
     c.in.append(buffer, static_cast<std::size_t>(got));
     std::size_t start = 0;
     bool too_long = false;
+    std::size_t limit = options.max_line;
     for (std::size_t newline; (newline = c.in.find('\n', start)) != std::string::npos;
          start = newline + 1) {
       const std::string_view line(c.in.data() + start, newline - start);
-      if (line.size() > options.max_line) {
+      limit = line_limit(options, line);
+      if (line.size() > limit) {
         too_long = true;
         break;
       }
@@ -157,12 +171,12 @@ void Server::Impl::on_readable(Connection& c) {
     }
     if (!too_long) {
       c.in.erase(0, start);
-      too_long = c.in.size() > options.max_line;  // no newline within the limit
+      limit = line_limit(options, c.in);
+      too_long = c.in.size() > limit;  // no newline within the limit
     }
     if (too_long) {
       c.in.clear();
-      enqueue(c, server_error_line("too_long", "request line longer than " +
-                                                   std::to_string(options.max_line) +
+      enqueue(c, server_error_line("too_long", "request line longer than " + std::to_string(limit) +
                                                    " bytes; closing the connection"));
       if (connections.count(fd) != 0) begin_closing(c);
       return;

@@ -362,7 +362,7 @@ control::Drive ControlLoop::encode(control::Drive drive, double dt, MonotonicTim
 bool ControlLoop::encode_command(const Eigen::Vector3d& target, const Eigen::Vector3d& target_rate,
                                  double dt, MonotonicTime now) {
   auto c = controller_.step(target, target_rate, dt);
-  lagging_ = controller_.lagging();
+  lagging_ = controller_.lag() > control::kLaggingTolerance;
   if (!c) {
     // Nothing unguarded is ever sent: this cycle sends stop frames instead.
     if (supervisor_.command_failed(c.error().motor, now) && recorder_) recorder_->request_dump();

@@ -124,18 +124,36 @@ TEST_F(ServerTest, AnswersAnUnknownCommandWithAnErrorNamingIt) {
 TEST_F(ServerTest, AnswersAnOversizedLineWithAnErrorAndClosesTheConnection) {
   start();
   RawClient client(options_.path);
-  client.send(std::string(kMaxTrajectoryLine + 1, 'x'));  // no newline within the limit
+  client.send(std::string(10000, 'x'));  // no newline within the limit
   const json error = client.object();
   EXPECT_EQ(error["ok"], false);
   EXPECT_EQ(error["code"], "too_long");
   EXPECT_TRUE(client.closed_by_server());
 }
 
+TEST_F(ServerTest, TakesATrajectoryLongerThanAnyOtherRequestButNotWithoutBound) {
+  start();
+  RawClient client(options_.path);
+  const std::string head = R"({"cmd":"trajectory","points":[)";
+  std::string points;
+  for (int i = 0; points.size() < 100000; ++i) {
+    points += (i ? "," : "") + std::string(R"({"t":)") + std::to_string(i) + R"(,"rpy":[0,0,0]})";
+  }
+  client.send(head + points + "]}\n");
+  const json reply = client.object();
+  EXPECT_NE(reply.value("code", ""), "too_long") << reply.dump();
+  EXPECT_FALSE(client.closed_by_server());
+  RawClient greedy(options_.path);
+  greedy.send(head + std::string(kMaxTrajectoryLine + 1, ' '));
+  EXPECT_EQ(greedy.object()["code"], "too_long");
+  EXPECT_TRUE(greedy.closed_by_server());
+}
+
 TEST_F(ServerTest, KeepsServingOthersAfterDroppingAnOversizedClient) {
   start();
   RawClient bad(options_.path);
   RawClient good(options_.path);
-  bad.send(std::string(kMaxTrajectoryLine + 1, '{') + "\n");
+  bad.send(std::string(10000, '{') + "\n");
   EXPECT_TRUE(bad.closed_by_server());
   good.send("{\"cmd\":\"status\"}\n");
   EXPECT_EQ(good.object()["ok"], true);

@@ -114,8 +114,9 @@ class Controller {
   const Eigen::Vector3d& shaped_rate() const noexcept { return shaper_.rate(); }
   Eigen::Vector3d stopping_pose() const noexcept { return shaper_.stopping_pose(); }
   bool at_rest() const noexcept { return shaper_.at_rest(); }
-  // The last step could not follow its target within the rate and acceleration limits.
-  bool lagging() const noexcept { return shaper_.lagging(); }
+  // How far the last step stayed behind its target, held back by the rate and acceleration
+  // limits (rad; 0 when it followed the target).
+  double lag() const noexcept { return shaper_.lag(); }
 
   // The damping command for the safe state: no stiffness, the configured damping, zero velocity,
   // the last commanded position (or the measured one before any command).

@@ -64,14 +64,16 @@ class SetpointShaper {
   const Eigen::Vector3d& pose() const noexcept { return pose_; }
   const Eigen::Vector3d& rate() const noexcept { return rate_; }  // rpy rate (rad/s)
   bool at_rest() const noexcept { return rate_.isZero(); }
-  // The last step could not follow the target within the limits.
-  bool lagging() const noexcept { return lagging_; }
+  // The last step could not follow the target within the limits, and how far it stayed behind
+  // (rad; 0 when it followed).
+  bool lagging() const noexcept { return lag_ > 0.0; }
+  double lag() const noexcept { return lag_; }
 
  private:
   ShapingLimits limits_;
   Eigen::Vector3d pose_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d rate_ = Eigen::Vector3d::Zero();
-  bool lagging_ = false;
+  double lag_ = 0.0;
 };
 
 }  // namespace bytewrist::control

@@ -31,6 +31,10 @@ namespace bytewrist::control {
 // that the join never asks for a jump in speed.
 inline constexpr double kMinJoinSeconds = 0.01;
 
+// A command this far behind the trajectory (rad) is reported lagging: a late cycle's brief
+// catching up (a fraction of a milliradian) is not.
+inline constexpr double kLaggingTolerance = 0.005;
+
 enum class TrajectoryErrc : std::uint8_t {
   kNoPoints,       // an empty list
   kTooManyPoints,  // more than kMaxTrajectoryPoints

@@ -33,7 +33,8 @@ const json& element(const json& array, std::size_t i) {
 
 std::string status_csv_header() {
   return "t,state,roll_cmd,pitch_cmd,yaw_cmd,roll_meas,pitch_meas,yaw_meas,roll_target,"
-         "pitch_target,yaw_target,theta1_meas,theta2_meas,theta3_meas,cycles,setpoint_stale";
+         "pitch_target,yaw_target,theta1_meas,theta2_meas,theta3_meas,cycles,setpoint_stale,"
+         "trajectory_lagging";
 }
 
 std::string status_csv_row(const json& status, double t0) {
@@ -57,6 +58,9 @@ std::string status_csv_row(const json& status, double t0) {
   row += cell(at(at(status, "loop"), "cycles"));
   const json& stale = at(status, "setpoint_stale");
   row += stale.is_boolean() ? (stale.get<bool>() ? ",1" : ",0") : ",";
+  // Empty while no trajectory is followed or waiting (a set-point stream, or nothing sent yet).
+  const json& lagging = at(at(status, "trajectory"), "lagging");
+  row += lagging.is_boolean() ? (lagging.get<bool>() ? ",1" : ",0") : ",";
   return row;
 }
 

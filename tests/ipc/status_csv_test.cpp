@@ -35,6 +35,25 @@ TEST(StatusCsv, WritesTheValuesWithTimeRelativeToTheStart) {
   EXPECT_NE(row.find(",42,0"), std::string::npos) << row;
 }
 
+TEST(StatusCsv, EndsWithTheTrajectoryLaggingFlagAfterTheEarlierColumns) {
+  EXPECT_TRUE(status_csv_header().ends_with(",cycles,setpoint_stale,trajectory_lagging"))
+      << status_csv_header();
+}
+
+TEST(StatusCsv, WritesTheTrajectoryLaggingFlagAndLeavesItEmptyWithoutATrajectory) {
+  const auto status = [](const nlohmann::json& trajectory) {
+    return nlohmann::json{{"t", 1.0},
+                          {"state", "enabled"},
+                          {"loop", {{"cycles", 7}}},
+                          {"setpoint_stale", false},
+                          {"trajectory", trajectory}};
+  };
+  const auto last_cells = [](const std::string& row) { return row.substr(row.rfind(",7,") + 1); };
+  EXPECT_EQ(last_cells(status_csv_row(status({{"lagging", true}, {"points", 3}}), 0.0)), "7,0,1");
+  EXPECT_EQ(last_cells(status_csv_row(status({{"lagging", false}, {"points", 3}}), 0.0)), "7,0,0");
+  EXPECT_EQ(last_cells(status_csv_row(status(nullptr), 0.0)), "7,0,");
+}
+
 TEST(StatusCsv, LeavesNullValuesEmptyInsteadOfWritingNan) {
   const nlohmann::json status = {{"t", 1.0}, {"state", "ready"}, {"rpy_meas", {nullptr, 0, 0}}};
   const std::string row = status_csv_row(status, 0.0);

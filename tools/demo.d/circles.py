@@ -1,9 +1,12 @@
 """The part of tools/demo.d/run that drives the bus: the system kit's emulated drives and daemon
 (tests/system/bytewrist_kit.py: the same start as the system tests) with the shipped config, then
-the paper's circle (radius 0.68 rad) at periods 4, 2 and 1 s recorded by `bytewristctl circle`.
+the paper's circle (radius 0.68 rad) at periods 4, 2, 1 and 0.5 s, each in both modes of
+`bytewristctl circle` (trajectory: chunked time-stamped trajectories; stream: a set per point at
+200 Hz, the paper's method), recorded by the verb.
 
-  circles.py OUT   recordings OUT/circle-<T>s.csv; logs OUT/emu.log, OUT/daemon.log, OUT/ctl.log;
-                   the config used OUT/demo.yaml, its changes from the shipped one OUT/config-changes.txt
+  circles.py OUT   recordings OUT/circle-<T>s-<mode>.csv; logs OUT/emu.log, OUT/daemon.log,
+                   OUT/ctl.log; the config used OUT/demo.yaml, its changes from the shipped one
+                   OUT/config-changes.txt
 The shipped config's timing unchanged, natively and inside user-mode Linux alike.
 """
 
@@ -19,7 +22,9 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
 import bytewrist_kit as kit  # noqa: E402
 
 # (period s, cycles): about 8 s of circling each, the first period of which the report leaves out.
-RUNS = ((4, 3), (2, 4), (1, 8))
+RUNS = ((4, 3), (2, 4), (1, 8), (0.5, 16))
+# Each period in both of the verb's modes, the daemon-timed one first.
+MODES = ("trajectory", "stream")
 # A circle is run again after a fault that a stall of the whole host explains (kit.Wrist reports
 # and clears it); more attempts than this are a failure.
 ATTEMPTS = 3
@@ -83,6 +88,25 @@ def stop(process, name):
             name, process.pid, status))
 
 
+def circle(wrist, config, ctl_log, out, period, cycles, mode):
+    """One recorded circle, run again after a fault that a host stall explains."""
+    for attempt in range(1, ATTEMPTS + 1):
+        say("circle: radius 0.68 rad, period %g s, %d cycles, mode %s" % (period, cycles, mode))
+        run = subprocess.run([kit.CTL, "circle", "--socket", config.socket, "--radius", "0.68",
+                              "--period", "%g" % period, "--cycles", str(cycles), "--mode", mode,
+                              "--record", os.path.join(out, "circle-%gs-%s.csv" % (period, mode))],
+                             stdout=subprocess.DEVNULL, stderr=ctl_log)
+        stalls = len(wrist.stalls)
+        wrist.assert_enabled()  # a real fault fails here; a stall's is cleared
+        if len(wrist.stalls) > stalls:
+            say(wrist.stalls[-1])
+        if run.returncode == 0 and len(wrist.stalls) == stalls:
+            return
+        if attempt == ATTEMPTS:
+            raise DemoFailed("circle at period %g s in mode %s failed" % (period, mode))
+        say("running the circle at period %g s in mode %s again" % (period, mode))
+
+
 def demo(work, out, ctl_log, run):
     config = demo_config(work, out, run)
     emulator = daemon = None
@@ -98,21 +122,8 @@ def demo(work, out, ctl_log, run):
         except kit.bytewrist_client.RequestRefused:
             raise DemoFailed("enable was refused")
         for period, cycles in RUNS:
-            for attempt in range(1, ATTEMPTS + 1):
-                say("circle: radius 0.68 rad, period %d s, %d cycles" % (period, cycles))
-                circle = subprocess.run([kit.CTL, "circle", "--socket", config.socket, "--radius",
-                                         "0.68", "--period", str(period), "--cycles", str(cycles),
-                                         "--record", os.path.join(out, "circle-%ds.csv" % period)],
-                                        stdout=subprocess.DEVNULL, stderr=ctl_log)
-                stalls = len(wrist.stalls)
-                wrist.assert_enabled()  # a real fault fails here; a stall's is cleared
-                if len(wrist.stalls) > stalls:
-                    say(wrist.stalls[-1])
-                if circle.returncode == 0 and len(wrist.stalls) == stalls:
-                    break
-                if attempt == ATTEMPTS:
-                    raise DemoFailed("circle at period %d s failed" % period)
-                say("running the circle at period %d s again" % period)
+            for mode in MODES:
+                circle(wrist, config, ctl_log, out, period, cycles, mode)
         wrist.disable()
         s = wrist.status()
         say("after the run: state %s, fault %s; %s" % (s["state"], s["fault"], wrist.timing(s)))

@@ -1,9 +1,10 @@
 # Commanded vs measured pitch and roll over time, like Fig. 4(a-c) of the ByteWrist paper.
-# gnuplot -e "datafile='circle-2s.dat'; outfile='circle-2s.png'; period=2" tools/demo.d/plot.gp
+# gnuplot -e "datafile='circle-2s-stream.dat'; outfile='circle-2s-stream.png'; period=2;
+#   mode='stream'" tools/demo.d/plot.gp
 # datafile columns: t pitch_cmd pitch_meas roll_cmd roll_meas (tools/demo.d/report writes it).
 set terminal pngcairo size 1200,500 font ",11"
 set output outfile
-set title sprintf("Motion-range circle, T = %g s (emulated motors)", period)
+set title sprintf("Motion-range circle, T = %g s, %s mode (emulated motors)", period, mode)
 set xlabel "t (s)"
 set ylabel "angle (rad)"
 set yrange [-0.85:0.85]

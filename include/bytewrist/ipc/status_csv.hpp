@@ -7,7 +7,8 @@
 
 namespace bytewrist::ipc {
 
-// t,state,roll_cmd,pitch_cmd,yaw_cmd,roll_meas,...,theta3_meas,cycles,setpoint_stale (no newline)
+// t,state,roll_cmd,pitch_cmd,yaw_cmd,roll_meas,...,theta3_meas,cycles,setpoint_stale,trajectory_lagging
+// (no newline)
 std::string status_csv_header();
 
 // One row for a status object; `t0` (s) is subtracted from its monotonic "t". A missing or null

@@ -97,6 +97,27 @@ TEST(NoAllocation, LoopCyclesAllocateNothingWhileEnabledAndTracking) {
   EXPECT_EQ(allocations_over(rig, 500), 0);
 }
 
+TEST(NoAllocation, LoopCyclesAllocateNothingWhileTakingOverAndFollowingTrajectories) {
+  if (!kCountingBuild) GTEST_SKIP() << "operator new is AddressSanitizer\'s in this build";
+  LoopRig rig({0.2, -0.1, 0.1});
+  rig.request(control::Request::enable);
+  rig.run(10);
+  const double now = std::chrono::duration<double>(rig.now.time_since_epoch()).count();
+  // Built and submitted on the test's side, as the socket thread does; taken, joined, sampled and
+  // given back inside the counted cycles.
+  for (int chunk = 0; chunk < 3; ++chunk) {
+    std::vector<TimedPose> points;
+    for (int k = 0; k <= 100; ++k) points.push_back({0.01 * k, {0.1 + 0.001 * k, -0.1, 0.1}});
+    control::Trajectory* plan = rig.channels.trajectories.acquire();
+    ASSERT_NE(plan, nullptr);
+    ASSERT_TRUE(plan->build(points, now + 0.3 * chunk, rig.controller.workspace(),
+                            rig.channels.setpoints.written()));
+    rig.channels.trajectories.submit(plan);
+    EXPECT_EQ(allocations_over(rig, 150), 0);
+  }
+  EXPECT_TRUE(rig.snapshot().trajectory.started);
+}
+
 TEST(NoAllocation, LoopCyclesAllocateNothingThroughAFaultAndItsSafeState) {
   if (!kCountingBuild) GTEST_SKIP() << "operator new is AddressSanitizer\'s in this build";
   LoopRig rig;

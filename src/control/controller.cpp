@@ -121,6 +121,8 @@ bool Controller::start_from_measured() noexcept {
   if (!measured_) return false;
   shaper_.reset(measured_->fk.rpy);
   theta_ref_ = measured_->theta;
+  bus_ = measured_->motor;  // enabled, the drives hold where they are
+  bus_pose_ = measured_->fk;
   last_.reset();
   return true;
 }
@@ -168,9 +170,69 @@ Expected<CycleCommand, CycleError> Controller::step(const Eigen::Vector3d& targe
     c.torque = 0.0;
   }
   if (auto ok = guard(out); !ok) return unexpected(ok.error());
+  keep_every_bus_mix_inside(out);
   theta_ref_ = out.theta;
   last_ = out;
   return out;
+}
+
+void Controller::sent(const std::array<bool, 3>& motors) noexcept {
+  if (!last_) return;
+  for (int i = 0; i < 3; ++i) {
+    if (motors[i]) bus_[i] = last_->motors[i].position;
+  }
+  // The pose on the bus: the warm start for the next step's mixes, which lie within a step of it.
+  const Eigen::Vector3d theta = actuation_.theta_from_motor(bus_);
+  auto fk = bus_pose_ ? kinematics_.forward(theta, *bus_pose_) : kinematics_.forward(theta);
+  if (fk) {
+    bus_pose_ = *fk;
+  } else {
+    bus_pose_.reset();
+  }
+}
+
+bool Controller::inside(const Eigen::Vector3d& motors) const noexcept {
+  const Eigen::Vector3d theta = actuation_.theta_from_motor(motors);
+  auto fk = bus_pose_ ? kinematics_.forward(theta, *bus_pose_) : kinematics_.forward(theta);
+  if (!fk && bus_pose_) fk = kinematics_.forward(theta);
+  // A mix without a pose is no pose inside the limit.
+  return fk && workspace_.contains(fk->rpy);
+}
+
+bool Controller::every_mix_inside(const Eigen::Vector3d& motors) const noexcept {
+  // Bit i of `mix`: motor i has the new position. 0 (all on the bus) is where the drives are; 7 is
+  // the command itself, already guarded.
+  for (int mix = 1; mix < 7; ++mix) {
+    Eigen::Vector3d mixed = bus_;
+    for (int i = 0; i < 3; ++i) {
+      if (mix & (1 << i)) mixed[i] = motors[i];
+    }
+    if (!inside(mixed)) return false;
+  }
+  return true;
+}
+
+void Controller::keep_every_bus_mix_inside(CycleCommand& command) noexcept {
+  const Eigen::Vector3d wanted(command.motors[0].position, command.motors[1].position,
+                               command.motors[2].position);
+  if (every_mix_inside(wanted)) return;
+  ++steps_shortened_;
+  // The largest fraction of the step (to 1/64) whose every mix, and itself, is inside; 0 holds.
+  double safe = 0.0, unsafe = 1.0;
+  for (int i = 0; i < 6; ++i) {
+    const double half = 0.5 * (safe + unsafe);
+    const Eigen::Vector3d motors = bus_ + half * (wanted - bus_);
+    (inside(motors) && every_mix_inside(motors) ? safe : unsafe) = half;
+  }
+  const Eigen::Vector3d motors = bus_ + safe * (wanted - bus_);
+  for (int i = 0; i < 3; ++i) {
+    command.motors[i].position = motors[i];
+    command.motors[i].velocity *= safe;
+  }
+  command.theta = actuation_.theta_from_motor(motors);
+  const auto fk = bus_pose_ ? kinematics_.forward(command.theta, *bus_pose_)
+                            : kinematics_.forward(command.theta);
+  if (fk) command.rpy = fk->rpy;
 }
 
 Status<CycleError> Controller::guard(const CycleCommand& command) const noexcept {

@@ -322,6 +322,10 @@ void ControlLoop::write(control::Drive drive, double dt, MonotonicTime now) {
   const auto sent = bus_.send_batch(frames_);
   const std::size_t count = sent ? *sent : 0;
   for (std::size_t i = 0; i < 3; ++i) sent_[i] = i < count;
+  if (encoded == control::Drive::hold || encoded == control::Drive::track ||
+      encoded == control::Drive::ramp) {
+    controller_.sent(sent_);  // those positions are on the bus now: the next step's mixes
+  }
   supervisor_.sent(encoded, static_cast<int>(count));
 }
 

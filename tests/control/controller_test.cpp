@@ -158,5 +158,87 @@ TEST(Controller, RejectsAnUnknownMotorModel) {
   EXPECT_NE(controller.error().message().find("motors[1].model"), std::string::npos);
 }
 
+// The largest tilt among the poses the drives can be at while a cycle's frames go out: each motor
+// either at its new position or still at the one on the bus.
+double largest_mix_tilt(const Eigen::Vector3d& bus, const Eigen::Vector3d& sent) {
+  const auto kinematics = kinematics::Kinematics::create(kinematics::Geometry{}, 0.05);
+  double largest = 0.0;
+  for (int mix = 0; mix < 8; ++mix) {
+    Eigen::Vector3d q = bus;
+    for (int i = 0; i < 3; ++i) {
+      if (mix & (1 << i)) q[i] = sent[i];
+    }
+    const auto fk = kinematics->forward(kinematics::ActuationMap::nested().theta_from_motor(q));
+    largest = std::max(largest, fk ? std::hypot(fk->rpy[0], fk->rpy[1]) : 10.0);
+  }
+  return largest;
+}
+
+Eigen::Vector3d positions_of(const CycleCommand& c) {
+  return {c.motors[0].position, c.motors[1].position, c.motors[2].position};
+}
+
+// Along the clamp circle, where the mixes grow fastest (at 2.66 rad round it), a step of 0.14 rad
+// has a mix beyond 0.75 (one motor moved, two not): with limits that allow it in one cycle, the bus
+// guard shortens every step until each mix is inside the limit, and the wrist still gets there.
+TEST(Controller, ShortensAStepWhoseMixWithTheBusWouldLeaveTheLimit) {
+  ControllerSettings settings = make_settings();
+  settings.limits = {1000.0, 1e7};
+  auto controller = *Controller::create(settings);
+  const double a = 2.66;
+  const Eigen::Vector3d from(0.68 * std::cos(a), 0.68 * std::sin(a), 0.0);
+  const Eigen::Vector3d to(0.68 * std::cos(a + 0.2), 0.68 * std::sin(a + 0.2), 0.0);
+  ASSERT_TRUE(controller.measure(motors_at(from)));
+  ASSERT_TRUE(controller.start_from_measured());
+  ASSERT_GT(largest_mix_tilt(motors_at(from), motors_at(to)), 0.75);  // unguarded, it would
+  Eigen::Vector3d bus = motors_at(from);
+  for (int cycle = 0; cycle < 200; ++cycle) {
+    const auto command = controller.step(to, kDt);
+    ASSERT_TRUE(command) << command.error().message();
+    const Eigen::Vector3d sent = positions_of(*command);
+    EXPECT_LT(largest_mix_tilt(bus, sent), 0.7) << "cycle " << cycle;
+    controller.sent({true, true, true});
+    bus = sent;
+  }
+  EXPECT_GT(controller.steps_shortened(), 0u);
+  EXPECT_LT((bus - motors_at(to)).norm(), 1e-6);
+}
+
+TEST(Controller, LeavesTheStepsOfAShapedMotionAlone) {
+  auto controller = started_at(Eigen::Vector3d(0.6, 0.0, 0.0));
+  for (int cycle = 0; cycle < 500; ++cycle) {
+    const double a = 0.01 * cycle;
+    const auto command =
+        controller.step(Eigen::Vector3d(0.68 * std::cos(a), 0.68 * std::sin(a), 0), kDt);
+    ASSERT_TRUE(command);
+    controller.sent({true, true, true});
+  }
+  EXPECT_EQ(controller.steps_shortened(), 0u);
+}
+
+// A motor whose frame did not go out keeps its older position: the next step is checked against
+// that one.
+TEST(Controller, ChecksTheNextStepAgainstAMotorThatKeptItsOlderPosition) {
+  ControllerSettings settings = make_settings();
+  settings.limits = {1000.0, 1e7};
+  auto controller = *Controller::create(settings);
+  const Eigen::Vector3d from(0.68, 0.0, 0.0);
+  ASSERT_TRUE(controller.measure(motors_at(from)));
+  ASSERT_TRUE(controller.start_from_measured());
+  Eigen::Vector3d bus = motors_at(from);
+  for (int cycle = 0; cycle < 100; ++cycle) {
+    const double a = 0.003 * cycle;
+    const auto command =
+        controller.step(Eigen::Vector3d(0.68 * std::cos(a), 0.68 * std::sin(a), 0), kDt);
+    ASSERT_TRUE(command);
+    const Eigen::Vector3d sent = positions_of(*command);
+    EXPECT_LT(largest_mix_tilt(bus, sent), 0.7) << "cycle " << cycle;
+    // Motor 2's frame goes out every third cycle only.
+    const bool second = cycle % 3 == 0;
+    controller.sent({true, second, true});
+    bus = Eigen::Vector3d(sent[0], second ? sent[1] : bus[1], sent[2]);
+  }
+}
+
 }  // namespace
 }  // namespace bytewrist::control

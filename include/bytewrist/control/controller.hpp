@@ -2,7 +2,11 @@
 // to the three operation-control commands, and from measured motor positions to the measured pose.
 //   target ─clamp─► shaper (rate/acceleration limits) ─► IK (multi-turn, near the last theta)
 //          ─► velocity feed-forward θ̇ = B⁻¹·A·ω ─► actuation map ─► per-motor command (Kp, Kd)
-//          ─► last guard (finite, inside the workspace limit, inside the motor's encodable range).
+//          ─► last guard (finite, inside the workspace limit, inside the motor's encodable range)
+//          ─► bus guard: the three frames of a cycle reach the drives one at a time, and a drive
+//             whose frame is late keeps the position it has; every mix of the new positions with
+//             those on the bus must be a pose inside the limit too, else the step is shortened
+//             (in motor space) until every mix is, or held.
 // Nothing leaves step() unless it passed the guard; a failure is a typed CycleError, never a NaN.
 #pragma once
 
@@ -118,6 +122,13 @@ class Controller {
   // limits (rad; 0 when it followed the target).
   double lag() const noexcept { return shaper_.lag(); }
 
+  // The loop sent the last command's operation frames to the motors marked: those positions are
+  // on the bus now (the others keep theirs).
+  void sent(const std::array<bool, 3>& motors) noexcept;
+  // How many steps the bus guard shortened or held since the start (each a mix of the new
+  // positions with those on the bus that would have left the limit).
+  std::uint64_t steps_shortened() const noexcept { return steps_shortened_; }
+
   // The damping command for the safe state: no stiffness, the configured damping, zero velocity,
   // the last commanded position (or the measured one before any command).
   std::array<robstride::OperationCommand, 3> damping_command() const noexcept;
@@ -131,6 +142,11 @@ class Controller {
              std::array<robstride::ModelRanges, 3> ranges);
 
   Status<CycleError> guard(const CycleCommand& command) const noexcept;
+  // The bus guard: `command` as is when every mix with bus_ is inside the limit, else shortened
+  // towards bus_ (the largest fraction of its step for which every mix is).
+  void keep_every_bus_mix_inside(CycleCommand& command) noexcept;
+  bool every_mix_inside(const Eigen::Vector3d& motors) const noexcept;
+  bool inside(const Eigen::Vector3d& motors) const noexcept;
 
   std::array<MotorSettings, 3> motors_;
   kinematics::Kinematics kinematics_;
@@ -142,6 +158,9 @@ class Controller {
   std::optional<MeasuredPose> measured_;
   std::optional<CycleCommand> last_;
   Eigen::Vector3d theta_ref_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bus_ = Eigen::Vector3d::Zero();   // the positions the drives have been sent
+  std::optional<kinematics::FkSolution> bus_pose_;  // their pose (none when FK failed)
+  std::uint64_t steps_shortened_ = 0;
 };
 
 }  // namespace bytewrist::control

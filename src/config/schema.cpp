@@ -110,6 +110,10 @@ Schema make_schema() {
           {{[](const double& v) { return v > 0.0 && v <= 0.96; }, "must be in (0, 0.96] rad"}}),
       key<&C::workspace, &WorkspaceConfig::margin>(
           "workspace.margin", "setpoints are clamped onto radius - margin (rad)"),
+      key<&C::workspace, &WorkspaceConfig::yaw_limit>(
+          "workspace.yaw_limit",
+          "setpoints and trajectories are clamped into |yaw| <= yaw_limit (rad)",
+          {positive("must be a positive angle (rad)")}),
       key<&C::limits, &LimitsConfig::max_velocity>("limits.max_velocity",
                                                    "orientation-space speed limit (rad/s)",
                                                    {positive("must be a positive rate (rad/s)")}),

@@ -1,7 +1,9 @@
 // The value rules of a Config (fail closed): each key's own rules from the schema, then the named
 // checks of the relations between keys. Each names the key it checks and says what is wrong in
 // words an operator can act on.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <variant>
@@ -158,6 +160,22 @@ Status<ConfigError> check_margin_inside_radius(const Config& config) {
   return Ok{};
 }
 
+// Yaw turns the first stage's motor (and the others with the actuation map's other rows): the
+// range leaves the tilt's share of the motors' travel (about 1.7 rad at the workspace's edge) free.
+Status<ConfigError> check_yaw_limit_inside_the_motors_range(const Config& config) {
+  constexpr double kTiltShare = 2.0;  // rad of a motor's travel kept for the tilt
+  double range = std::numeric_limits<double>::infinity();
+  for (const MotorConfig& motor : config.motors) {
+    if (const auto model = robstride::find_model(motor.model)) {
+      range = std::min(range, model->position - std::abs(motor.zero_offset));
+    }
+  }
+  BYTEWRIST_CHECK(config.workspace.yaw_limit <= range - kTiltShare, "workspace.yaw_limit",
+                  "must leave the tilt 2 rad of the motors' position range: at most " +
+                      num(range - kTiltShare) + " rad, got " + num(config.workspace.yaw_limit));
+  return Ok{};
+}
+
 // The three frames of a cycle are not sent at once: for a moment the bus holds some motors at
 // this cycle's positions and some at the last one's. The margin between the clamp circle and the
 // limit covers that mix only if one cycle moves the command less than the margin.
@@ -191,10 +209,10 @@ Status<ConfigError> check_timeouts_cover_loop_periods(const Config& config) {
 
 Status<ConfigError> validate_config(const Config& config) {
   // Every key's own rules first: the relations between keys assume each value is sane.
-  for (auto check :
-       {check_every_key, check_motor_ids_distinct, check_motors_within_their_models,
-        check_geometry_design_relations, check_actuation_invertible, check_margin_inside_radius,
-        check_margin_covers_a_cycle, check_timeouts_cover_loop_periods}) {
+  for (auto check : {check_every_key, check_motor_ids_distinct, check_motors_within_their_models,
+                     check_geometry_design_relations, check_actuation_invertible,
+                     check_margin_inside_radius, check_margin_covers_a_cycle,
+                     check_yaw_limit_inside_the_motors_range, check_timeouts_cover_loop_periods}) {
     Status<ConfigError> result = check(config);
     if (!result) return result;
   }

@@ -74,8 +74,8 @@ Expected<Controller, ControllerSetupError> Controller::create(const ControllerSe
     error.actuation = actuation.error();
     return unexpected(std::move(error));
   }
-  auto workspace =
-      kinematics::Workspace::create(settings.workspace_radius, settings.workspace_margin);
+  auto workspace = kinematics::Workspace::create(settings.workspace_radius,
+                                                 settings.workspace_margin, settings.yaw_limit);
   if (!workspace) {
     error.code = ControllerSetupErrc::kWorkspace;
     error.workspace = workspace.error();

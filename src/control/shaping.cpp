@@ -22,7 +22,20 @@ Expected<ClampedSetpoint, SetpointError> clamp_setpoint(const kinematics::Worksp
   if (!projected) return unexpected(SetpointError{SetpointErrc::kNonFinite, -1});
   ClampedSetpoint out;
   out.rpy = *projected;
-  out.clamped = out.rpy[0] != rpy[0] || out.rpy[1] != rpy[1];
+  out.clamped = out.rpy != rpy;
+  return out;
+}
+
+Expected<ClampedSetpoint, SetpointError> clamp_setpoint_from(const kinematics::Workspace& workspace,
+                                                             const Eigen::Vector3d& rpy,
+                                                             double current_yaw) noexcept {
+  if (!std::isfinite(rpy[2])) return unexpected(SetpointError{SetpointErrc::kNonFinite, 2});
+  Eigen::Vector3d reached = rpy;
+  if (std::isfinite(current_yaw)) {
+    reached[2] = current_yaw + std::remainder(rpy[2] - current_yaw, 2.0 * std::numbers::pi);
+  }
+  auto out = clamp_setpoint(workspace, reached);
+  if (out) out->clamped = out->clamped || out->rpy[2] != reached[2];
   return out;
 }
 
@@ -46,17 +59,24 @@ const Eigen::Vector3d& SetpointShaper::step(const Eigen::Vector3d& target,
   }
   Eigen::Vector3d to_target = target - pose_;
   to_target[2] = std::remainder(to_target[2], 2.0 * std::numbers::pi);  // the short way round
+  Eigen::Vector3d goal_rate = target_rate;
+  const double yaw_goal = pose_[2] + to_target[2];
+  const double yaw_within = std::clamp(yaw_goal, -limits_.yaw_limit, limits_.yaw_limit);
+  if (yaw_within != yaw_goal) {
+    to_target[2] = yaw_within - pose_[2];  // at the yaw limit the target stops there
+    goal_rate[2] = 0.0;
+  }
   // Where the target is against a pose that would move with it for this step.
-  const Eigen::Vector3d error = to_target - target_rate * dt;
+  const Eigen::Vector3d error = to_target - goal_rate * dt;
   const double distance = error.norm();
   const double a_max = limits_.max_acceleration;
   const double dv_max = a_max * dt;
 
-  if (distance <= dv_max * dt && (rate_ - target_rate).norm() <= dv_max &&
-      target_rate.norm() <= limits_.max_velocity && to_target.norm() <= limits_.max_velocity * dt) {
+  if (distance <= dv_max * dt && (rate_ - goal_rate).norm() <= dv_max &&
+      goal_rate.norm() <= limits_.max_velocity && to_target.norm() <= limits_.max_velocity * dt) {
     // On the target within the limits (a velocity change of at most a_max·dt): follow it exactly.
     pose_ += to_target;
-    rate_ = target_rate;
+    rate_ = goal_rate;
     lag_ = 0.0;
     return pose_;
   }
@@ -66,7 +86,7 @@ const Eigen::Vector3d& SetpointShaper::step(const Eigen::Vector3d& target,
   // rate and acceleration limits.
   const double braking = dv_max * (std::sqrt(0.25 + 2.0 * distance / (dv_max * dt)) - 0.5);
   const double closing = std::min(braking, distance / dt);
-  Eigen::Vector3d wanted = target_rate;
+  Eigen::Vector3d wanted = goal_rate;
   if (distance > 0.0) wanted += error * (closing / distance);
   const double speed = wanted.norm();
   if (speed > limits_.max_velocity) wanted *= limits_.max_velocity / speed;

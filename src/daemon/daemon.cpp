@@ -101,7 +101,7 @@ class Handler final : public ipc::RequestHandler {
       return refused(control::Request::set, now.state, nullptr, now);
     }
     const Eigen::Vector3d rpy(request.rpy[0], request.rpy[1], request.rpy[2]);
-    const auto clamped = control::clamp_setpoint(workspace_, rpy);
+    const auto clamped = control::clamp_setpoint_from(workspace_, rpy, now.rpy_cmd[2]);
     if (!clamped) return ipc::Reply::refused(clamped.error().message());
     channels_.setpoints.write({clamped->rpy[0], clamped->rpy[1], clamped->rpy[2]}, rt::now());
     ipc::Reply reply;

@@ -212,5 +212,35 @@ TEST(SetpointShaper, CatchesUpWithAMovingTargetWithoutPassingIt) {
   EXPECT_GT(caught, 0);
 }
 
+kinematics::Workspace yaw_limited() {
+  return *kinematics::Workspace::create(0.7, 0.02, 2.0 * std::numbers::pi);
+}
+
+TEST(ClampSetpointFrom, TurnsTheShortWayFromTheCurrentYaw) {
+  const auto out = clamp_setpoint_from(yaw_limited(), Eigen::Vector3d(0.1, 0.0, -3.0), 3.0);
+  ASSERT_TRUE(out);
+  EXPECT_NEAR(out->rpy[2], 2.0 * std::numbers::pi - 3.0, 1e-12);
+  EXPECT_FALSE(out->clamped);
+}
+
+TEST(ClampSetpointFrom, StopsAClientThatKeepsTurningAtTheYawLimitAndSaysSo) {
+  // At 6.2 rad, a yaw of 0.2 is 0.366 rad further on: beyond one turn, so the wrist stops at it.
+  const auto out = clamp_setpoint_from(yaw_limited(), Eigen::Vector3d(0.0, 0.0, 0.2), 6.2);
+  ASSERT_TRUE(out);
+  EXPECT_DOUBLE_EQ(out->rpy[2], 2.0 * std::numbers::pi);
+  EXPECT_TRUE(out->clamped);
+}
+
+TEST(SetpointShaper, NeverTurnsBeyondTheYawLimitGoingTheShortWay) {
+  SetpointShaper shaper({3.0, 40.0, 2.0 * std::numbers::pi});
+  shaper.reset(Eigen::Vector3d(0.0, 0.0, 6.1));
+  for (int k = 0; k < 1000; ++k) {
+    shaper.step(Eigen::Vector3d(0.0, 0.0, 0.3), Eigen::Vector3d(0.0, 0.0, 0.5), 0.002);
+    EXPECT_LE(shaper.pose()[2], 2.0 * std::numbers::pi + 40.0 * 0.002 * 0.002);
+  }
+  EXPECT_NEAR(shaper.pose()[2], 2.0 * std::numbers::pi, 1e-9);
+  EXPECT_NEAR(shaper.rate()[2], 0.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace bytewrist::control

@@ -36,6 +36,8 @@ actuation:
 workspace:
   radius: 0.7           # hard structural limit: pitch^2 + roll^2 < radius^2 (rad)
   margin: 0.02          # setpoints are clamped onto radius - margin (rad)
+  yaw_limit: 6.283185   # |yaw| <= yaw_limit (rad): one turn either way; a client that keeps
+                        # turning one way stops there (clamped), never winds the motors out of range
 
 # The paper's fastest circle (radius 0.68 rad, 1 s a turn) needs 4.27 rad/s and 26.8 rad/s^2: these
 # run it unlimited, with room for a trajectory's joins. Safe for RS05 drives on this wrist: 6 rad/s

@@ -26,8 +26,9 @@ struct CanConfig {
 };
 
 struct WorkspaceConfig {
-  double radius = 0.7;   // hard limit: pitch^2 + roll^2 < radius^2
-  double margin = 0.02;  // setpoints are clamped to radius - margin
+  double radius = 0.7;          // hard limit: pitch^2 + roll^2 < radius^2
+  double margin = 0.02;         // setpoints are clamped to radius - margin
+  double yaw_limit = 6.283185;  // |yaw| <= yaw_limit: one turn either way from home
 };
 
 struct LimitsConfig {

@@ -22,7 +22,9 @@ inline control::ControllerSettings controller_settings(const Config& config) {
   }
   settings.workspace_radius = config.workspace.radius;
   settings.workspace_margin = config.workspace.margin;
-  settings.limits = {config.limits.max_velocity, config.limits.max_acceleration};
+  settings.yaw_limit = config.workspace.yaw_limit;
+  settings.limits = {config.limits.max_velocity, config.limits.max_acceleration,
+                     config.workspace.yaw_limit};
   settings.velocity_feedforward = config.control.velocity_feedforward;
   return settings;
 }

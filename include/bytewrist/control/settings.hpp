@@ -30,6 +30,7 @@ struct ControllerSettings {
   std::array<MotorSettings, 3> motors{};
   double workspace_radius = 0.7;
   double workspace_margin = 0.02;
+  double yaw_limit = 6.283185;  // |yaw| <= yaw_limit (rad)
   ShapingLimits limits{3.0, 40.0};
   bool velocity_feedforward = true;
 };

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 
 #include "bytewrist/base/expected.hpp"
@@ -37,9 +38,19 @@ struct ClampedSetpoint {
 Expected<ClampedSetpoint, SetpointError> clamp_setpoint(const kinematics::Workspace& workspace,
                                                         const Eigen::Vector3d& rpy) noexcept;
 
+// A setpoint's yaw is an orientation: the wrist turns the short way round from `current_yaw` (the
+// commanded yaw, multi-turn) to it, and no further than the yaw range. Returns the setpoint with
+// that yaw, clamped as clamp_setpoint() does ("clamped" also when the yaw range stopped it).
+Expected<ClampedSetpoint, SetpointError> clamp_setpoint_from(const kinematics::Workspace& workspace,
+                                                             const Eigen::Vector3d& rpy,
+                                                             double current_yaw) noexcept;
+
 struct ShapingLimits {
   double max_velocity = 0.0;      // rad/s, norm of the rpy-rate vector
   double max_acceleration = 0.0;  // rad/s^2, norm of its derivative
+  // |yaw| of the shaped pose stays within this: a target the short way round beyond it is
+  // approached only up to it (the wrist never unwinds a turn of its own accord).
+  double yaw_limit = std::numeric_limits<double>::infinity();
 };
 
 class SetpointShaper {

@@ -6,7 +6,7 @@ bytewrist_module(kinematics DEPS base LIBS Eigen3::Eigen
           orientation.cpp workspace.cpp)
 bytewrist_module(robstride DEPS base
   SOURCES decode.cpp encode.cpp faults.cpp frame_text.cpp messages.cpp models.cpp params.cpp
-          scaling.cpp)
+          position_field.cpp scaling.cpp turn_tracker.cpp)
 bytewrist_module(control DEPS base kinematics robstride
   SOURCES controller.cpp daemon_state.cpp fault_policy.cpp shaping.cpp supervisor.cpp
   trajectory.cpp)

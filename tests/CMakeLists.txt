@@ -7,7 +7,8 @@ bytewrist_test(kinematics SOURCES actuation_test.cpp forward_kinematics_test.cpp
   reference_table_test.cpp round_trip_test.cpp workspace_test.cpp)
 bytewrist_test(robstride SOURCES addressing_test.cpp clamping_test.cpp faults_test.cpp
   frame_text_test.cpp malformed_frames_test.cpp models_test.cpp params_test.cpp
-  round_trip_test.cpp scaling_test.cpp worked_frames_test.cpp)
+  position_field_test.cpp round_trip_test.cpp scaling_test.cpp turn_tracker_test.cpp
+  worked_frames_test.cpp)
 bytewrist_test(control SOURCES controller_test.cpp daemon_state_test.cpp fault_policy_test.cpp
   shaping_test.cpp supervisor_test.cpp trajectory_test.cpp velocity_feedforward_test.cpp)
 bytewrist_test(emu SOURCES emulated_motor_test.cpp emulator_test.cpp fault_injection_test.cpp

@@ -6,6 +6,7 @@
 
 #include "bytewrist/robstride/faults.hpp"
 #include "bytewrist/robstride/params.hpp"
+#include "bytewrist/robstride/position_field.hpp"
 #include "bytewrist/robstride/protocol.hpp"
 
 namespace bytewrist::emu {
@@ -105,7 +106,8 @@ rs::Feedback EmulatedMotor::status(bool active_report) const {
   feedback.active_report = active_report;
   feedback.mode = mode_;
   feedback.faults = faults_;
-  feedback.position = state().position;
+  // The field wraps like the drive's counter; the shaft (and the control law) turn on.
+  feedback.position = rs::wrap_to_position_field(state().position, ranges_);
   feedback.velocity = state().velocity;
   feedback.torque = state().torque;
   feedback.temperature = state().temperature;
@@ -148,9 +150,10 @@ nanoseconds EmulatedMotor::report_period() const {
 std::optional<rs::ParamBytes> EmulatedMotor::read_param(std::uint16_t index) const {
   const auto it = params_.find(index);
   if (it == params_.end()) return std::nullopt;
-  switch (index) {  // measured values
-    case rs::param::mechPos:
-      return rs::encode_param_value(static_cast<float>(state().position));
+  switch (index) {            // measured values
+    case rs::param::mechPos:  // the same wrapped angle as the status frames
+      return rs::encode_param_value(
+          static_cast<float>(rs::wrap_to_position_field(state().position, ranges_)));
     case rs::param::mechVel:
       return rs::encode_param_value(static_cast<float>(state().velocity));
     case rs::param::iqf:

@@ -6,6 +6,7 @@
 
 #include "bytewrist/robstride/faults.hpp"
 #include "bytewrist/robstride/params.hpp"
+#include "bytewrist/robstride/position_field.hpp"
 #include "bytewrist/robstride/protocol.hpp"
 
 namespace bytewrist::emu {
@@ -333,6 +334,56 @@ TEST(EmulatedMotor, ShowsAnInjectedStartPositionInItsStatus) {
   drive.inject("position 1 0.3", t0);
   const auto out = drive.send(rs::encode_stop(0xFD, 1), t0 + milliseconds(1));
   EXPECT_NEAR(status_of(out[0]).position, 0.3, 1e-3);
+}
+
+// The drive's position field wraps past ±4π (position_field.hpp); the shaft turns on.
+const double kPeriod = rs::position_field_period(kRs05);
+
+TEST(EmulatedMotor, WrapsItsReportedPositionPastPlusFourPiWhileTheShaftTurnsOn) {
+  Drive drive;
+  drive.inject("position 1 13.07", t0);
+  const auto out = drive.send(rs::encode_stop(0xFD, 1), t0 + milliseconds(1));
+  EXPECT_NEAR(status_of(out[0]).position, 13.07 - kPeriod, 1e-3);
+  EXPECT_EQ(drive.motor.state().position, 13.07);
+}
+
+TEST(EmulatedMotor, WrapsItsReportedPositionPastMinusFourPi) {
+  Drive drive;
+  drive.inject("position 1 -13.0", t0);
+  const auto out = drive.send(rs::encode_stop(0xFD, 1), t0 + milliseconds(1));
+  EXPECT_NEAR(status_of(out[0]).position, -13.0 + kPeriod, 1e-3);
+}
+
+TEST(EmulatedMotor, WrapsThePositionOfItsActiveReports) {
+  Drive drive;
+  drive.inject("position 1 18.3", t0);
+  drive.send(rs::encode_set_active_report(0xFD, 1, true), t0);
+  const auto report = drive.tick(t0 + milliseconds(10));
+  ASSERT_EQ(report.size(), 1u);
+  EXPECT_TRUE(status_of(report[0]).active_report);
+  EXPECT_NEAR(status_of(report[0]).position, 18.3 - kPeriod, 1e-3);
+}
+
+TEST(EmulatedMotor, ReportsMechPosWrappedLikeItsStatus) {
+  Drive drive;
+  drive.inject("position 1 18.3", t0);
+  const auto read =
+      drive.send(rs::encode_read_param(0xFD, 1, rs::param::mechPos), t0 + milliseconds(1));
+  const auto reply = std::get<rs::ReadParamReply>(decode(read[0]));
+  EXPECT_NEAR(std::get<float>(*reply.value), 18.3 - kPeriod, 1e-5);
+}
+
+TEST(EmulatedMotor, DrivesItsShaftByTheMultiTurnPositionBackAcrossTheWrap) {
+  // Beyond +4π and commanded to 12.4: the law pulls the shaft back across the wrap (not a period
+  // away), and the status reads 12.4 again.
+  Drive drive;
+  drive.inject("position 1 12.8", t0);
+  drive.send(rs::encode_enable(0xFD, 1), t0);
+  drive.send(operation(12.4, 20, 0.4), t0 + milliseconds(2));
+  drive.tick(t0 + milliseconds(500));
+  EXPECT_NEAR(drive.motor.state().position, 12.4, 0.01);
+  const auto out = drive.send(operation(12.4, 20, 0.4), t0 + milliseconds(501));
+  EXPECT_NEAR(status_of(out[0]).position, 12.4, 0.01);
 }
 
 TEST(EmulatedMotor, LatchesOverTemperatureWhenTheWindingPassesTheThreshold) {

@@ -8,7 +8,8 @@
 //                               encoder
 //   reset ID                    leaves run mode for reset on its own, no fault (a brown-out,
 //                               another host's stop frame); an enable brings it back
-//   position ID RAD             moves the shaft to RAD (e.g. a start position)
+//   position ID RAD             moves the shaft to RAD (e.g. a start position; beyond ±4π its
+//                               reports wrap, the shaft does not)
 //   temperature ID CELSIUS      sets the winding temperature
 //   protocol ID private|mit     the protocol the motor speaks (mit: ignores private frames)
 //   blackout-after-zero on|off  the ~50 ms silence ~0.55 s after a set-zero

@@ -28,6 +28,8 @@ std::string_view to_string(FaultKind kind) {
       return "interface_lost";
     case FaultKind::loop_stalled:
       return "loop_stalled";
+    case FaultKind::position_ambiguous:
+      return "position_ambiguous";
   }
   return "unknown";
 }
@@ -48,6 +50,14 @@ std::string FaultReason::describe(const std::array<int, 3>& motor_ids) const {
     out += ": the control loop was not run for " + std::to_string(bits) +
            " ms (a stall of this process or the host, not of the motors), longer than the "
            "motors' canTimeout: they dropped to reset by themselves";
+  }
+  if (kind == FaultKind::position_ambiguous) {
+    out += bits == static_cast<std::uint32_t>(robstride::PositionDoubt::reports_interrupted)
+               ? ": its position reports stopped long enough for it to turn more than half the "
+                 "position field (which covers ±4π and wraps) at its top speed"
+               : ": its reported position jumped further than it can move between two reports, "
+                 "which is no wrap of the position field";
+    out += ": its turn count is lost; restart the daemon with every motor inside ±4π";
   }
   return out;
 }
@@ -72,6 +82,12 @@ std::optional<FaultReason> check_motors(const MotorObservations& motors, BusHeal
       return FaultReason{FaultKind::motor_fault_bits, i, m.status_faults, now};
     if (m.fault_word != 0)
       return FaultReason{FaultKind::motor_fault_bits, i, m.fault_word, now, true};
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (motors[i].position_doubt != robstride::PositionDoubt::none) {
+      return FaultReason{FaultKind::position_ambiguous, i,
+                         static_cast<std::uint32_t>(motors[i].position_doubt), now};
+    }
   }
   for (int i = 0; i < 3; ++i) {
     const MotorObservation& m = motors[i];

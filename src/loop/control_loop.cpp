@@ -64,6 +64,9 @@ ControlLoop::ControlLoop(const config::Config& config, control::Controller& cont
   for (int i = 0; i < 3; ++i) {
     bus_motors_[i].id = static_cast<robstride::MotorId>(config.motors[i].id);
     bus_motors_[i].ranges = *robstride::find_model(config.motors[i].model);
+    // A report can be up to a feedback timeout old when it is read (older, the motor is silent).
+    turns_[i] =
+        robstride::TurnTracker(bus_motors_[i].ranges, from_seconds(config.timeouts.feedback));
   }
 }
 
@@ -76,7 +79,10 @@ void ControlLoop::begin(MonotonicTime now) {
   for (int i = 0; i < 3; ++i) {
     motors_[i].seen = true;
     motors_[i].last_feedback = now;
-    if (measured_ok_) motors_[i].position = controller_.measured()->motor[i];
+    if (measured_ok_) {
+      motors_[i].position = controller_.measured()->motor[i];
+      turns_[i].start(motors_[i].position, now);  // turn 0: docs/SAFETY.md, "Position wraps"
+    }
   }
   last_cycle_ = now;
   setpoint_ = channels_.setpoints.read_or(setpoint_);
@@ -169,7 +175,11 @@ void ControlLoop::apply(const robstride::Message& message, MonotonicTime now) {
                    m.last_feedback = now;
                    m.mode = fb.mode;
                    m.status_faults = fb.faults;
-                   m.position = fb.position;
+                   if (const auto position = turns_[index].update(fb.position, now)) {
+                     m.position = *position;  // multi-turn; a lost turn keeps the last known
+                   } else {
+                     m.position_doubt = position.error();
+                   }
                    m.velocity = fb.velocity;
                    m.torque = fb.torque;
                    m.temperature = fb.temperature;

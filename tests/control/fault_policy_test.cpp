@@ -147,6 +147,33 @@ TEST(FaultPolicy, DetectsAMotorThatLeftRunMode) {
   EXPECT_EQ(fault->motor, 2);
 }
 
+TEST(FaultPolicy, LatchesPositionAmbiguousForAMotorWhoseTurnCountIsLost) {
+  auto motors = healthy(at_ms(0));
+  motors[1].position_doubt = robstride::PositionDoubt::reports_interrupted;
+  const auto fault = check_motors(motors, BusHealth::ok, kLimits, at_ms(0));
+  ASSERT_TRUE(fault);
+  EXPECT_EQ(fault->kind, FaultKind::position_ambiguous);
+  EXPECT_EQ(fault->motor, 1);
+  EXPECT_EQ(fault->bits, static_cast<std::uint32_t>(robstride::PositionDoubt::reports_interrupted));
+}
+
+TEST(FaultReason, SaysWhichMotorLostItsTurnCountAndWhy) {
+  const FaultReason interrupted{
+      FaultKind::position_ambiguous, 0,
+      static_cast<std::uint32_t>(robstride::PositionDoubt::reports_interrupted)};
+  const std::string silence = interrupted.describe({1, 2, 3});
+  EXPECT_EQ(silence.rfind("position_ambiguous: motor 1 (id 1): its position reports stopped", 0),
+            0u)
+      << silence;
+  EXPECT_NE(silence.find("its turn count is lost"), std::string::npos) << silence;
+  const FaultReason jumped{FaultKind::position_ambiguous, 2,
+                           static_cast<std::uint32_t>(robstride::PositionDoubt::implausible_jump)};
+  const std::string jump = jumped.describe({1, 2, 3});
+  EXPECT_NE(jump.find("motor 3 (id 3): its reported position jumped further than it can move"),
+            std::string::npos)
+      << jump;
+}
+
 TEST(FaultLatch, KeepsTheFirstReason) {
   FaultLatch latch;
   EXPECT_TRUE(latch.latch(FaultReason{FaultKind::motor_silent, 0, 0, at_ms(1)}));

@@ -12,6 +12,7 @@
 
 #include "bytewrist/base/time.hpp"
 #include "bytewrist/robstride/messages.hpp"
+#include "bytewrist/robstride/turn_tracker.hpp"
 
 namespace bytewrist::control {
 
@@ -26,6 +27,8 @@ enum class FaultKind : std::uint8_t {
   bus_off,                  // the CAN controller went bus-off
   interface_lost,           // the CAN interface went down or vanished
   loop_stalled,  // the loop itself was not run for longer than the motors' canTimeout (bits: ms)
+  position_ambiguous,  // a motor's turn count across its position field's wraps is lost (bits:
+                       // the robstride::PositionDoubt); only a restart re-establishes it
 };
 std::string_view to_string(FaultKind kind);
 
@@ -49,7 +52,9 @@ struct MotorObservation {
   robstride::MotorMode mode = robstride::MotorMode::reset;
   std::uint8_t status_faults = 0;  // Feedback::faults of the newest status
   std::uint32_t fault_word = 0;    // newest type-21 fault word (0 once a status shows no fault)
-  double position = 0, velocity = 0, torque = 0, temperature = 0;
+  double position = 0, velocity = 0, torque = 0, temperature = 0;  // position: multi-turn
+  // Why its turn count is lost (none: position is known); it stays lost.
+  robstride::PositionDoubt position_doubt = robstride::PositionDoubt::none;
   std::uint32_t misses_in_a_row = 0;  // commands whose reply did not arrive before the next one
   std::uint64_t recent_misses = 0;    // bit i = the i-th most recent command went unanswered
   std::uint64_t total_misses = 0;
@@ -70,9 +75,9 @@ struct FaultLimits {
 // Records whether the command just before this cycle was answered.
 void record_reply(MotorObservation& motor, bool answered) noexcept;
 
-// The checks that apply in every state in which the motors are polled: the bus, fault bits,
-// silence, then reply misses (too many in a row, or too many of the last 64 while the motor still
-// answers now and then). Returns the first fault found, motors in stage order.
+// The checks that apply in every state in which the motors are polled: the bus, fault bits, a
+// lost turn count, silence, then reply misses (too many in a row, or too many of the last 64 while
+// the motor still answers now and then). Returns the first fault found, motors in stage order.
 std::optional<FaultReason> check_motors(const MotorObservations& motors, BusHealth bus,
                                         const FaultLimits& limits, MonotonicTime now) noexcept;
 

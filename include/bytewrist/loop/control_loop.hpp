@@ -30,6 +30,7 @@
 #include "bytewrist/loop/status_record.hpp"
 #include "bytewrist/loop/trajectory_exchange.hpp"
 #include "bytewrist/robstride/protocol.hpp"
+#include "bytewrist/robstride/turn_tracker.hpp"
 #include "bytewrist/rt/schedule.hpp"
 
 namespace bytewrist::loop {
@@ -102,6 +103,7 @@ class ControlLoop {
 
   control::Supervisor supervisor_;
   control::MotorObservations motors_{};
+  std::array<robstride::TurnTracker, 3> turns_{};  // each motor's turns across its field's wraps
   std::array<bool, 3> sent_{};      // the motor got a frame last cycle: a reply is due
   std::array<bool, 3> answered_{};  // a status reply from it came in this cycle's read
   static constexpr int kMaxReadBatches = 4;

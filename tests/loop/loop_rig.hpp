@@ -35,7 +35,10 @@ struct LoopRig {
   static constexpr int kRequestCycles = 2500;
 
   explicit LoopRig(const std::array<double, 3>& start_positions = {0, 0, 0})
-      : config(rig_config()),
+      : LoopRig(rig_config(), start_positions) {}
+  // With a config of the test's own (e.g. zero offsets) instead of rig_config().
+  LoopRig(const config::Config& rig, const std::array<double, 3>& start_positions)
+      : config(rig),
         pair(can::SocketPair::create().value()),
         wrist(assemble(config, pair.bus).value()),
         controller(wrist->controller),

@@ -10,7 +10,7 @@ namespace bytewrist::robstride::detail {
 
 using Data = std::array<std::uint8_t, 8>;
 
-// The payload of types 23, 24 and 25: 01 02 03 04 05 06 F_CMD 00.
+// The payload of types 23, 24 and 25: 01 02 03 04 05 06 F_CMD, then a free byte (sent as 00).
 inline constexpr std::array<std::uint8_t, 6> kCommandMagic{1, 2, 3, 4, 5, 6};
 // The payload of type 22 (save).
 inline constexpr Data kSaveMagic{1, 2, 3, 4, 5, 6, 7, 8};

@@ -130,7 +130,8 @@ TEST(Malformed, NeverYieldsANonFiniteOrOutOfRangeValueForAnyTypeAndStatus) {
 }
 
 // A frame the decoder accepts is one the encoder would write: decoding loses nothing and invents
-// nothing (the version answer's last byte is unspecified and not kept).
+// nothing (the version answer's last byte is unspecified and not kept; neither is the free byte 7
+// of types 23-25, which bytewrist sends as 00: worked_frames_test.cpp).
 TEST(Malformed, ReencodesEveryFrameItAcceptsToTheSameBytes) {
   const std::uint8_t payloads[][8] = {
       {0, 0, 0, 0, 0, 0, 0, 0},       {0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF},

@@ -92,6 +92,43 @@ const ExactRow kExactRows[] = {
 INSTANTIATE_TEST_SUITE_P(Spec, ExactWorkedFrame, ::testing::ValuesIn(kExactRows),
                          [](const auto& info) { return info.param.name; });
 
+// Byte 7 of types 23, 24 and 25 is free: the maker's sample program sends 0x08 there. Such a
+// frame is the same request, in either decode, and bytewrist's own encoding sends 00.
+const ExactRow kFreeByte7Rows[] = {
+    {"report_on_byte7_08", "1800FD01#0102030405060108", SetActiveReport{0xFD, 0x01, true}},
+    {"report_off_byte7_ff", "1800FD01#01020304050600FF", SetActiveReport{0xFD, 0x01, false}},
+    {"baud_500k_byte7_08", "1700FD01#0102030405060208", SetBaudRate{0xFD, 0x01, BaudRate::b500k}},
+    {"protocol_mit_byte7_08", "1900FD01#0102030405060208", SetProtocol{0xFD, 0x01, Protocol::mit}},
+};
+
+class FreeByte7Frame : public ::testing::TestWithParam<ExactRow> {};
+
+TEST_P(FreeByte7Frame, DecodesAsTheRequestFromTheHost) {
+  const auto decoded = decode(frame(GetParam().text), rs03());
+  ASSERT_TRUE(decoded.has_value()) << decoded.error().message();
+  EXPECT_TRUE(*decoded == GetParam().message) << message_name(*decoded);
+  const auto addressed = decode_request(frame(GetParam().text), 0x01, rs03());
+  ASSERT_TRUE(addressed.has_value()) << addressed.error().message();
+  EXPECT_TRUE(*addressed == GetParam().message);
+}
+
+TEST_P(FreeByte7Frame, ReencodesWithByte7Zero) {
+  CanFrame expected = frame(GetParam().text);
+  expected.data[7] = 0;
+  const auto encoded = encode(*decode(frame(GetParam().text), rs03()), rs03());
+  ASSERT_TRUE(encoded.has_value());
+  EXPECT_EQ(encoded->frame, expected);
+}
+
+INSTANTIATE_TEST_SUITE_P(Sample, FreeByte7Frame, ::testing::ValuesIn(kFreeByte7Rows),
+                         [](const auto& info) { return info.param.name; });
+
+TEST(WorkedFrame, ReportOnWithByte7IsNoFeedbackFromMotor253) {
+  const auto decoded = decode_feedback(frame("1800FD01#0102030405060108"), rs03());
+  ASSERT_FALSE(decoded.has_value());
+  EXPECT_EQ(decoded.error().kind, DecodeErrorKind::unexpected_type);
+}
+
 TEST(WorkedFrame, Row14MechPosReplyHoldsMinus4p26eMinus5Rad) {
   const auto decoded = decode(frame("110001FD#19700000ABAA32B8"), rs03());
   ASSERT_TRUE(decoded.has_value());

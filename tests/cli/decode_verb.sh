@@ -101,6 +101,15 @@ set -e
 [[ $rc -eq 1 ]] || fail "an argument that is no CAN frame gave exit $rc, not 1"
 check "$(cat "$tmp/out")" 'len(objs) == 2 and objs[0]["name"] == "enable" and objs[1]["type"] is None'
 
+# Byte 7 of types 23-25 is free (the maker's sample program sends 08): the report-on request to
+# motor 1 from host FD, not an active report from motor 253; the baud-rate and protocol switches.
+out=$("$ctl" decode --json 1800FD01#0102030405060108 1700FD01#0102030405060208 \
+  1900FD01#0102030405060208)
+check "$out" \
+  'objs[0]["name"] == "set_active_report" and objs[0]["motor"] == 1 and objs[0]["host"] == 0xFD' \
+  'objs[1]["name"] == "set_baud_rate" and objs[1]["motor"] == 1' \
+  'objs[2]["name"] == "set_protocol" and objs[2]["motor"] == 1'
+
 # A fault in the status identifier is named.
 out=$("$ctl" decode --json --model RS03 028401FD#7FFF7FFF7FFF0500)
 check "$out" 'objs[0]["faults"] == ["over_temperature"] and objs[0]["temperature"] == 128.0'

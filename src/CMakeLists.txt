@@ -11,7 +11,7 @@ bytewrist_module(control DEPS base kinematics robstride
   SOURCES controller.cpp daemon_state.cpp fault_policy.cpp shaping.cpp supervisor.cpp
   trajectory.cpp)
 bytewrist_module(emu DEPS base robstride
-  SOURCES emulated_motor.cpp emulator.cpp fault_injection.cpp motor_physics.cpp)
+  SOURCES drive_modes.cpp emulated_motor.cpp emulator.cpp fault_injection.cpp motor_physics.cpp)
 
 bytewrist_module(rt DEPS base LIBS Threads::Threads
   SOURCES clock.cpp schedule.cpp setup.cpp)

@@ -10,8 +10,8 @@ bytewrist_test(robstride SOURCES addressing_test.cpp clamping_test.cpp faults_te
   round_trip_test.cpp scaling_test.cpp worked_frames_test.cpp)
 bytewrist_test(control SOURCES controller_test.cpp daemon_state_test.cpp fault_policy_test.cpp
   shaping_test.cpp supervisor_test.cpp trajectory_test.cpp velocity_feedforward_test.cpp)
-bytewrist_test(emu SOURCES emulated_motor_test.cpp emulator_test.cpp fault_injection_test.cpp
-  motor_physics_test.cpp)
+bytewrist_test(emu SOURCES drive_modes_test.cpp emulated_motor_test.cpp emulator_test.cpp
+  fault_injection_test.cpp motor_physics_test.cpp run_modes_test.cpp)
 bytewrist_test(rt SOURCES schedule_test.cpp)
 bytewrist_test(can SOURCES error_frame_test.cpp socketcan_bus_test.cpp socketpair_bus_test.cpp)
 bytewrist_test(config SOURCES config_loader_test.cpp config_schema_test.cpp

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <type_traits>
+#include <utility>
 
 #include "bytewrist/robstride/faults.hpp"
 #include "bytewrist/robstride/params.hpp"
@@ -18,7 +20,6 @@ namespace {
 constexpr nanoseconds kMaxIdle{20'000'000};
 constexpr double kBusVoltage = 24.0;
 constexpr double kUnderVoltage = 10.5;
-constexpr double kTorqueConstant = 0.5;  // N·m/A, to report iqf (RS05: 5.5 N·m at 11 A)
 
 rs::ParamValue zero_of(rs::ParamType type) {
   switch (type) {
@@ -36,6 +37,33 @@ rs::ParamValue zero_of(rs::ParamType type) {
   return 0.0f;
 }
 
+// The limits a drive holds a written value to (the model's ranges, docs/robstride-protocol.md §6;
+// currents through the torque constant); none for the others.
+std::optional<std::pair<float, float>> bounds_of(std::uint16_t index,
+                                                 const rs::ModelRanges& ranges) {
+  const auto torque = static_cast<float>(ranges.torque);
+  const auto speed = static_cast<float>(ranges.velocity);
+  const auto current = static_cast<float>(ranges.torque / kTorqueConstant);
+  switch (index) {
+    case rs::param::limit_torque:
+      return std::pair{0.0f, torque};
+    case rs::param::limit_spd:
+    case rs::param::vel_max:
+      return std::pair{0.0f, speed};
+    case rs::param::spd_ref:
+      return std::pair{-speed, speed};
+    case rs::param::limit_cur:
+      return std::pair{0.0f, current};
+    case rs::param::iq_ref:
+      return std::pair{-current, current};
+    case rs::param::acc_rad:
+    case rs::param::acc_set:
+      return std::pair{0.0f, std::numeric_limits<float>::max()};
+    default:
+      return std::nullopt;
+  }
+}
+
 template <class T>
 T param_as(const rs::ParamValue& value, T fallback) {
   if (const T* v = std::get_if<T>(&value)) return *v;
@@ -51,6 +79,7 @@ EmulatedMotor::EmulatedMotor(const MotorSetup& setup, MonotonicTime now)
       timing_(setup.timing),
       physics_(setup.physics),
       physics_time_(now),
+      drive_(setup.physics.inertia),
       next_report_(now),
       last_frame_(now),
       random_(setup.seed * 1000003u + setup.id) {
@@ -73,6 +102,10 @@ EmulatedMotor::EmulatedMotor(const MotorSetup& setup, MonotonicTime now)
   set("vel_max", 10.0f);
   set("acc_set", 10.0f);
   set("dcc_set", 10.0f);
+  // Run-mode limits the manuals give no default for: CSP at PP's default speed, the current limit
+  // at the model's peak torque.
+  set("limit_spd", 10.0f);
+  set("limit_cur", static_cast<float>(ranges_.torque / kTorqueConstant));
   set("EPScan_time", std::uint16_t{1});
 }
 
@@ -81,21 +114,63 @@ void EmulatedMotor::advance_to(MonotonicTime now) {
       std::chrono::duration<double>(physics_.params().step));
   if (now <= physics_time_ || step.count() <= 0) return;
   const long steps = static_cast<long>((now - physics_time_) / step);
-  TorqueCommand applied;
-  const bool runs =
-      mode_ == rs::MotorMode::run &&
-      param_as<std::uint8_t>(params_.at(rs::param::run_mode), 0) == 0;  // operation control
-  if (runs) {
-    applied = {command_.position,
-               command_.velocity,
-               command_.kp,
-               command_.kd,
-               command_.torque,
-               std::min(ranges_.torque, std::abs(static_cast<double>(param_as<float>(
-                                            params_.at(rs::param::limit_torque), 0))))};
+  const std::optional<RunMode> run_mode = this->run_mode();
+  TorqueCommand applied;  // no torque: reset, or a run_mode value no mode has
+  if (mode_ == rs::MotorMode::run && run_mode == RunMode::operation) {
+    applied = {command_.position, command_.velocity, command_.kp,
+               command_.kd,       command_.torque,   mode_params().torque_limit};
+  } else if (mode_ == rs::MotorMode::run && run_mode) {
+    const ModeParams params = mode_params();
+    physics_.advance_under(steps, [this, &params](const MotorState& state, double dt) {
+      return drive_.torque(params, state, dt);
+    });
+    physics_time_ += steps * step;
+    return;
   }
   physics_.advance(steps, applied);
   physics_time_ += steps * step;
+}
+
+float EmulatedMotor::param_float(std::uint16_t index) const {
+  return param_as<float>(params_.at(index), 0.0f);
+}
+
+std::optional<RunMode> EmulatedMotor::run_mode() const {
+  switch (const auto value = param_as<std::uint8_t>(params_.at(rs::param::run_mode), 0)) {
+    case 0:
+    case 1:
+    case 2:
+    case 3:
+    case 5:
+      return static_cast<RunMode>(value);
+    default:
+      return std::nullopt;  // 4 and the rest: no mode the manuals document, no motion
+  }
+}
+
+ModeParams EmulatedMotor::mode_params() const {
+  ModeParams p;
+  p.loc_ref = param_float(rs::param::loc_ref);
+  p.spd_ref = param_float(rs::param::spd_ref);
+  p.iq_ref = param_float(rs::param::iq_ref);
+  p.limit_spd = param_float(rs::param::limit_spd);
+  p.limit_cur = param_float(rs::param::limit_cur);
+  p.acc_rad = param_float(rs::param::acc_rad);
+  p.torque_limit =
+      std::min(ranges_.torque, std::abs(static_cast<double>(param_float(rs::param::limit_torque))));
+  return p;
+}
+
+// An enable outside operation control: the drive holds where it is until the host writes its
+// target (loc_ref reads back as the position; spd_ref and iq_ref as 0). The manuals do not say
+// what a drive does here; this is the cautious reading.
+void EmulatedMotor::start_run_mode() {
+  const std::optional<RunMode> mode = run_mode();
+  if (!mode || *mode == RunMode::operation) return;
+  drive_.start(*mode, state());
+  params_[rs::param::loc_ref] = static_cast<float>(state().position);
+  params_[rs::param::spd_ref] = 0.0f;
+  params_[rs::param::iq_ref] = 0.0f;
 }
 
 rs::Feedback EmulatedMotor::status(bool active_report) const {
@@ -168,13 +243,18 @@ void EmulatedMotor::write_param(std::uint16_t index, const rs::ParamValue& value
   if (!info || !rs::check_param_write(*info, value)) return;
   // The control mode changes only while stopped (manual §4.3 precautions).
   if (index == rs::param::run_mode && mode_ == rs::MotorMode::run) return;
-  if (index == rs::param::limit_torque) {
-    const float limit =
-        std::clamp(param_as<float>(value, 0), 0.0f, static_cast<float>(ranges_.torque));
-    params_[index] = limit;
-    return;
+  if (const auto range = bounds_of(index, ranges_)) {
+    params_[index] = std::clamp(param_as<float>(value, 0), range->first, range->second);
+  } else {
+    params_[index] = value;
   }
-  params_[index] = value;
+  if (mode_ != rs::MotorMode::run || run_mode() != RunMode::profile_position) return;
+  if (index == rs::param::loc_ref) {  // a PP move, at the speed and acceleration of now
+    drive_.move_to(param_float(rs::param::loc_ref), param_float(rs::param::vel_max),
+                   param_float(rs::param::acc_set));
+  } else if (index == rs::param::vel_max && param_float(index) == 0.0f) {
+    drive_.stop_move();  // vel_max = 0 during a move: a controlled stop
+  }
 }
 
 void EmulatedMotor::on_frame(const CanFrame& frame, MonotonicTime now, std::vector<Outgoing>& out) {
@@ -204,6 +284,7 @@ void EmulatedMotor::handle(const rs::Message& message, MonotonicTime now,
           if (faults_ == 0) {
             mode_ = rs::MotorMode::run;
             command_ = {};  // starts limp: no gains, no torque until the first type 1
+            start_run_mode();
           }
           status_in(timing_.enable);
         } else if constexpr (std::is_same_v<M, rs::Stop>) {
@@ -217,8 +298,12 @@ void EmulatedMotor::handle(const rs::Message& message, MonotonicTime now,
           reply(rs::FirmwareVersion{id_, host_, mode_, faults_, {0, digit, 1, 0}},
                 now + timing_.status, out);
         } else if constexpr (std::is_same_v<M, rs::SetZero>) {
-          physics_.set_position(0.0);
-          command_.position = 0.0;  // new firmware: the target follows, so the motor does not jump
+          if (run_mode() != RunMode::profile_position) {  // PP ignores it (manual)
+            physics_.set_position(0.0);
+            // New firmware: the target follows, so the motor does not jump.
+            command_.position = 0.0;
+            params_[rs::param::loc_ref] = 0.0f;
+          }
           if (blackout_after_zero_) blackout_start_ = now + timing_.blackout_delay;
           status_in(timing_.status);
         } else if constexpr (std::is_same_v<M, rs::SetCanId>) {

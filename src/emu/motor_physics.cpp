@@ -25,13 +25,17 @@ void MotorPhysics::advance(long steps, const TorqueCommand& command) {
 }
 
 void MotorPhysics::step(const TorqueCommand& command) {
-  const double dt = params_.step;
   double tau = 0;
   if (command.limit > 0) {
     tau = command.kp * (command.position - state_.position) +
           command.kd * (command.velocity - state_.velocity) + command.torque;
     tau = std::clamp(tau, -command.limit, command.limit);
   }
+  integrate(tau);
+}
+
+void MotorPhysics::integrate(double tau) {
+  const double dt = params_.step;
   state_.torque = tau;
 
   // Semi-implicit Euler. Coulomb friction opposes motion; at rest it holds up to its breakaway

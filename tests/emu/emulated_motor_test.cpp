@@ -184,6 +184,18 @@ TEST(EmulatedMotor, SendsActiveReportsEveryEpscanPeriod) {
   EXPECT_EQ(drive.tick(t0 + milliseconds(20)).size(), 1u);
 }
 
+// The maker's sample program sends 08 in the free byte 7 of the report request.
+TEST(EmulatedMotor, StartsReportsOnARequestWithByte7Set) {
+  Drive drive;
+  CanFrame request = rs::encode_set_active_report(0xFD, 1, true);
+  request.data[7] = 0x08;
+  ASSERT_EQ(drive.send(request, t0).size(), 1u);
+  EXPECT_TRUE(drive.motor.active_report());
+  const auto first = drive.tick(t0 + milliseconds(10));
+  ASSERT_EQ(first.size(), 1u);
+  EXPECT_TRUE(status_of(first[0]).active_report);
+}
+
 TEST(EmulatedMotor, StopsReportingWhenActiveReportIsSwitchedOff) {
   Drive drive;
   drive.send(rs::encode_set_active_report(0xFD, 1, true), t0);

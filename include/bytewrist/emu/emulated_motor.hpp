@@ -1,5 +1,6 @@
 // One emulated RobStride drive: the protocol responder of docs/robstride-protocol.md §10 over the
-// MotorPhysics model, with fault injection. Pure: frames and the monotonic time come in as
+// MotorPhysics model, in operation control or the run modes of drive_modes.hpp, with fault
+// injection. Pure: frames and the monotonic time come in as
 // arguments and the frames to send go out with the time they are due, so the whole behaviour is
 // testable frame by frame, no bus.
 #pragma once
@@ -13,6 +14,7 @@
 
 #include "bytewrist/base/can_frame.hpp"
 #include "bytewrist/base/time.hpp"
+#include "bytewrist/emu/drive_modes.hpp"
 #include "bytewrist/emu/fault_injection.hpp"
 #include "bytewrist/emu/motor_physics.hpp"
 #include "bytewrist/robstride/messages.hpp"
@@ -66,6 +68,8 @@ class EmulatedMotor {
   std::uint8_t faults() const { return faults_; }
   const MotorState& state() const { return physics_.state(); }
   bool active_report() const { return active_report_; }
+  std::optional<RunMode> run_mode() const;  // none for a value no mode has
+  const ModeDrive& drive() const { return drive_; }
   robstride::DeviceUid uid() const { return uid_; }
 
  private:
@@ -77,6 +81,9 @@ class EmulatedMotor {
   void handle(const robstride::Message& message, MonotonicTime now, std::vector<Outgoing>& out);
   std::optional<robstride::ParamBytes> read_param(std::uint16_t index) const;
   void write_param(std::uint16_t index, const robstride::ParamValue& value);
+  void start_run_mode();
+  ModeParams mode_params() const;
+  float param_float(std::uint16_t index) const;
   nanoseconds report_period() const;
   bool in_blackout(MonotonicTime now) const;
 
@@ -91,6 +98,7 @@ class EmulatedMotor {
   robstride::MotorMode mode_ = robstride::MotorMode::reset;
   std::uint8_t faults_ = 0;  // latched status fault bits
   robstride::OperationCommand command_;
+  ModeDrive drive_;  // run modes 1, 2, 3, 5
   std::map<std::uint16_t, robstride::ParamValue> params_;
   bool active_report_ = false;
   MonotonicTime next_report_;

@@ -45,12 +45,19 @@ class MotorPhysics {
 
   // Advances `steps` fixed steps with the command held.
   void advance(long steps, const TorqueCommand& command);
+  // Advances `steps` fixed steps under a drive law that picks each step's torque (N·m, already
+  // limited) from the state and the step length: the run modes of drive_modes.hpp.
+  template <class TorqueLaw>
+  void advance_under(long steps, TorqueLaw&& torque_of) {
+    for (long i = 0; i < steps; ++i) integrate(torque_of(state_, params_.step));
+  }
 
   void set_position(double position) { state_.position = position; }
   void set_temperature(double temperature) { state_.temperature = temperature; }
 
  private:
   void step(const TorqueCommand& command);
+  void integrate(double torque);  // one step with this torque applied
   PhysicsParams params_;
   MotorState state_;
 };

@@ -67,8 +67,8 @@ Status<DecodeError> check_format(const CanFrame& frame) {
   return Ok{};
 }
 
-// Byte 7 of types 23, 24 and 25 is free: the maker's sample program sends 0x08 there and says any
-// value does, so it is not checked (and not kept: bytewrist sends 00).
+// Byte 7 of types 23, 24 and 25 is free: the maker's sample program sends 0x08 there ("meaning
+// unknown"), so it is not checked (and not kept: bytewrist sends 00).
 bool has_command_magic(const Data& d) {
   return std::equal(kCommandMagic.begin(), kCommandMagic.end(), d.begin());
 }

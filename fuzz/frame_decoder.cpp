@@ -3,8 +3,9 @@
 // bit 0 set = standard frame, bits 1-4 the length (0..15, so over-long DLCs occur), bits 5-7 the
 // model; bytes 5-12 the data; missing bytes are 0.
 // Invariants: never a crash or UB; every error has a message; a decoded status or command holds
-// finite values within the model's range; a decoded frame re-encodes to exactly itself; the
-// addressed decoders accept only frames addressed as they require.
+// finite values within the model's range; a decoded frame re-encodes to exactly itself (the free
+// byte 7 of types 23-25 as 00); the addressed decoders accept only frames addressed as they
+// require.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -47,7 +48,14 @@ void check_decoded(const bytewrist::CanFrame& frame,
   if (std::holds_alternative<rs::FirmwareVersion>(*decoded)) return;  // last byte unspecified
   const auto encoded = rs::encode(*decoded, ranges);
   FUZZ_CHECK(encoded.has_value());
-  FUZZ_CHECK(encoded->frame == frame);
+  bytewrist::CanFrame expected = frame;
+  // Byte 7 of types 23-25 is free on the bus and sent as 00.
+  if (std::holds_alternative<rs::SetBaudRate>(*decoded) ||
+      std::holds_alternative<rs::SetActiveReport>(*decoded) ||
+      std::holds_alternative<rs::SetProtocol>(*decoded)) {
+    expected.data[7] = 0;
+  }
+  FUZZ_CHECK(encoded->frame == expected);
   FUZZ_CHECK(!encoded->clamped);
 }
 

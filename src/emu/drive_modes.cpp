@@ -79,7 +79,7 @@ void ModeDrive::move_to(double target, double vel_max, double acc_set) {
 
 double ModeDrive::torque(const ModeParams& params, const MotorState& state, double dt) {
   const double torque_limit = std::max(0.0, params.torque_limit);
-  const double current_limit = std::min(torque_limit, kTorqueConstant * params.limit_cur);
+  const double current_limit = std::clamp(kTorqueConstant * params.limit_cur, 0.0, torque_limit);
   switch (mode_) {
     case RunMode::current:
       return std::clamp(kTorqueConstant * params.iq_ref, -torque_limit, torque_limit);

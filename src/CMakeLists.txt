@@ -9,7 +9,7 @@ bytewrist_module(robstride DEPS base
           scaling.cpp)
 bytewrist_module(control DEPS base kinematics robstride
   SOURCES controller.cpp daemon_state.cpp fault_policy.cpp shaping.cpp supervisor.cpp
-  trajectory.cpp)
+  trajectory.cpp velocity_scale.cpp)
 bytewrist_module(emu DEPS base robstride
   SOURCES emulated_motor.cpp emulator.cpp fault_injection.cpp motor_physics.cpp)
 

@@ -9,7 +9,8 @@ bytewrist_test(robstride SOURCES addressing_test.cpp clamping_test.cpp faults_te
   frame_text_test.cpp malformed_frames_test.cpp models_test.cpp params_test.cpp
   round_trip_test.cpp scaling_test.cpp worked_frames_test.cpp)
 bytewrist_test(control SOURCES controller_test.cpp daemon_state_test.cpp fault_policy_test.cpp
-  shaping_test.cpp supervisor_test.cpp trajectory_test.cpp velocity_feedforward_test.cpp)
+  shaping_test.cpp supervisor_test.cpp trajectory_test.cpp velocity_feedforward_test.cpp
+  velocity_scale_test.cpp)
 bytewrist_test(emu SOURCES emulated_motor_test.cpp emulator_test.cpp fault_injection_test.cpp
   motor_physics_test.cpp)
 bytewrist_test(rt SOURCES schedule_test.cpp)

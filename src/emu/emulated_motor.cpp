@@ -54,6 +54,7 @@ EmulatedMotor::EmulatedMotor(const MotorSetup& setup, MonotonicTime now)
       next_report_(now),
       last_frame_(now),
       random_(setup.seed * 1000003u + setup.id) {
+  ranges_.velocity *= setup.velocity_scale;
   // A UID that says what it is: "BWEMU" + model digit + ID.
   uid_ = {'B', 'W', 'E', 'M', 'U', 0, 0, setup.id};
   uid_[5] = static_cast<std::uint8_t>(ranges_.name.size() > 3 ? ranges_.name[3] : 0);

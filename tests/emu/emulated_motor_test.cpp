@@ -23,6 +23,7 @@ struct Drive {
   std::vector<Outgoing> out;
 
   explicit Drive(rs::MotorId id = 1) : motor(setup(id), t0) {}
+  explicit Drive(const MotorSetup& s) : motor(s, t0) {}
   static MotorSetup setup(rs::MotorId id) {
     MotorSetup s;
     s.id = id;
@@ -111,6 +112,25 @@ TEST(EmulatedMotor, MovesTowardThePositionSetpointWhenEnabled) {
   drive.send(operation(0.5, 20, 0.4), t0 + milliseconds(2));
   drive.tick(t0 + milliseconds(500));
   EXPECT_NEAR(drive.motor.state().position, 0.5, 0.01);
+}
+
+TEST(EmulatedMotor, EncodesItsVelocityWithItsOwnRangeWhenScaled) {
+  // A drive whose velocity range is 0.66 of the model's: decoded with the model's range, its
+  // reported velocity is its true velocity / 0.66, while its position stays right.
+  MotorSetup setup = Drive::setup(1);
+  setup.velocity_scale = 0.66;
+  Drive drive;
+  Drive scaled(setup);
+  for (Drive* d : {&drive, &scaled}) {
+    d->send(rs::encode_enable(0xFD, 1), t0);
+    d->send(operation(0.5, 20, 0.4), t0 + milliseconds(2));
+  }
+  const auto at = t0 + milliseconds(40);
+  const rs::Feedback normal = status_of(drive.send(operation(0.5, 20, 0.4), at)[0]);
+  const rs::Feedback off = status_of(scaled.send(operation(0.5, 20, 0.4), at)[0]);
+  ASSERT_GT(std::abs(normal.velocity), 0.5);
+  EXPECT_NEAR(off.velocity, normal.velocity / 0.66, 0.01 * std::abs(normal.velocity));
+  EXPECT_NEAR(off.position, normal.position, 1e-3);
 }
 
 TEST(EmulatedMotor, AnswersAStopWithAResetStatus) {

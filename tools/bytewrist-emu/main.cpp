@@ -110,6 +110,11 @@ int main(int argc, char** argv) {
   app.add_option("--rt-priority", rt_priority,
                  "SCHED_FIFO priority 1..99 (0: normal scheduling), ahead of the daemon's loop")
       ->check(CLI::Range(0, 99));
+  double velocity_scale = 1.0;
+  app.add_option("--velocity-scale", velocity_scale,
+                 "the drives' velocity range as a multiple of the config model's (e.g. 0.66: an "
+                 "RS05 with the Python SDK's ±33 rad/s); its frames use that range")
+      ->check(CLI::Range(0.1, 10.0));
   app.add_option("--inertia", physics.inertia, "kg·m²")->check(CLI::PositiveNumber);
   app.add_option("--viscous", physics.viscous, "N·m·s/rad")->check(CLI::NonNegativeNumber);
   app.add_option("--coulomb", physics.coulomb, "N·m")->check(CLI::NonNegativeNumber);
@@ -144,12 +149,17 @@ int main(int argc, char** argv) {
     emu::MotorSetup setup;
     setup.id = static_cast<std::uint8_t>(motor.id);
     setup.ranges = *model;
+    setup.velocity_scale = velocity_scale;
     setup.host = static_cast<std::uint8_t>(config->can.host_id);
     setup.physics = physics;
     setup.seed = seed;
     setups.push_back(setup);
     spdlog::info("motor {} ({}), host 0x{:02X}: {}", motor.id, motor.model, config->can.host_id,
                  physics.describe());
+    if (velocity_scale != 1.0) {
+      spdlog::warn("motor {}: velocity range {:g} rad/s, {:g} x the {}'s", motor.id,
+                   model->velocity * velocity_scale, velocity_scale, motor.model);
+    }
   }
   emu::Emulator emulator(setups, start);
   for (const std::string& line : injections) {

@@ -40,6 +40,10 @@ struct ReplyTiming {
 struct MotorSetup {
   robstride::MotorId id = 1;
   robstride::ModelRanges ranges;
+  // The drive's own velocity range as a multiple of the model's, for both directions of its
+  // frames: a drive built with other ranges (e.g. 0.66 for an RS05 using the Python SDK's ±33 rad/s
+  // where the manual says ±50), which the commissioning check must catch.
+  double velocity_scale = 1.0;
   robstride::HostId host = robstride::kDefaultHostId;
   PhysicsParams physics;
   ReplyTiming timing;

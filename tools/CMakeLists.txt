@@ -7,7 +7,7 @@ add_executable(bytewristctl
   bytewristctl/main.cpp bytewristctl/online_verbs.cpp bytewristctl/options_before_verb.cpp
   bytewristctl/trajectory_csv.cpp)
 target_include_directories(bytewristctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bytewristctl)
-target_link_libraries(bytewristctl PRIVATE bytewrist_config bytewrist_kinematics bytewrist_rt
+target_link_libraries(bytewristctl PRIVATE bytewrist_config bytewrist_control bytewrist_kinematics bytewrist_rt
   bytewrist_robstride bytewrist_can bytewrist_ipc CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS bytewristctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

@@ -1,21 +1,29 @@
 // bytewristctl: the bus verbs, for the daemon stopped and the motors on a CAN interface directly.
 //   scan --iface IF   a device-ID request to every ID 0..127, paced; lists the motors that answer
 //   zero --iface IF --id N [--yes]   sets the mechanical zero of one motor at its current position
+//   commission [--iface IF] [--config FILE] [--yes]   moves each motor a little and checks that its
+//     reported velocity matches the rate of its reported position (docs/commissioning.md)
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "bytewrist/can/socketcan_bus.hpp"
 #include "bytewrist/config/loader.hpp"
+#include "bytewrist/control/velocity_scale.hpp"
 #include "bytewrist/robstride/faults.hpp"
 #include "bytewrist/robstride/models.hpp"
+#include "bytewrist/robstride/params.hpp"
 #include "bytewrist/robstride/protocol.hpp"
 #include "bytewrist/rt/clock.hpp"
 #include "default_paths.hpp"
@@ -209,6 +217,299 @@ int run_zero(const BusOptions& options, const CommonOptions& common, int id, boo
   }
 }
 
+// ---- commission ---------------------------------------------------------------------------------
+
+struct SweepOptions {
+  std::string iface;       // empty: the config's can.interface
+  double amplitude = 0.1;  // rad about the start position
+  double speed = 0.5;      // rad/s at the peak
+  int rate_hz = 200;       // operation commands per second
+  int cycles = 2;
+  bool yes = false;
+};
+
+volatile sig_atomic_t interrupted = 0;
+void on_interrupt(int) {
+  interrupted = 1;
+}
+
+// SIGINT and SIGTERM set `interrupted` (no restart of system calls) while it lives.
+class InterruptFlag {
+ public:
+  InterruptFlag() {
+    interrupted = 0;
+    struct sigaction action {};
+    action.sa_handler = on_interrupt;
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~InterruptFlag() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  InterruptFlag(const InterruptFlag&) = delete;
+  InterruptFlag& operator=(const InterruptFlag&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+void throw_if_interrupted() {
+  if (interrupted) throw VerbError(kExitError, "interrupted: motors stopped");
+}
+
+// Stops every listed motor when it goes out of scope, however the check ends.
+class StopOnExit {
+ public:
+  StopOnExit(can::CanBus& bus, rs::HostId host, std::vector<rs::MotorId> motors)
+      : bus_(bus), host_(host), motors_(std::move(motors)) {}
+  ~StopOnExit() {
+    for (rs::MotorId id : motors_) {
+      for (int attempt = 0; attempt < 3; ++attempt) {
+        if (bus_.send(rs::encode_stop(host_, id))) break;
+      }
+    }
+  }
+  StopOnExit(const StopOnExit&) = delete;
+  StopOnExit& operator=(const StopOnExit&) = delete;
+
+ private:
+  can::CanBus& bus_;
+  rs::HostId host_;
+  std::vector<rs::MotorId> motors_;
+};
+
+struct MotorUnderTest {
+  rs::BusMotor bus;
+  std::string model;
+  double kp = 0, kd = 0;
+};
+
+struct Answer {
+  rs::Feedback status;
+  MonotonicTime received_at;
+};
+
+// The next status reply of `motor` before `deadline`; empty if none came.
+std::optional<Answer> next_status(can::CanBus& bus, rs::HostId host, const MotorUnderTest& motor,
+                                  MonotonicTime deadline) {
+  const rs::BusMotor expected[] = {motor.bus};
+  for (;;) {
+    throw_if_interrupted();
+    auto received = bus.receive(deadline);
+    if (!received) {
+      if (received.error() == can::ReceiveError::interface_down) {
+        throw VerbError(kExitError, "the CAN interface went down");
+      }
+      return std::nullopt;
+    }
+    auto message = rs::decode_reply(received->frame, host, expected);
+    if (!message) continue;
+    if (const auto* status = std::get_if<rs::Feedback>(&*message)) {
+      if (status->motor == motor.bus.id) return Answer{*status, received->received_at};
+    }
+  }
+}
+
+// Sends `frame` and returns the motor's status reply to it.
+rs::Feedback ask(can::CanBus& bus, rs::HostId host, const MotorUnderTest& motor,
+                 const CanFrame& frame, const char* what, int reply_ms) {
+  send_or_throw(bus, frame);
+  auto answer = next_status(bus, host, motor, rt::now() + milliseconds(reply_ms));
+  if (!answer) {
+    throw VerbError(kExitError,
+                    "motor " + std::to_string(motor.bus.id) + " did not answer the " + what);
+  }
+  if (answer->status.faults != 0) {
+    throw VerbError(kExitError, "motor " + std::to_string(motor.bus.id) + " reports faults " +
+                                    fault_names(answer->status.faults).dump() + " after the " +
+                                    what + "; clear them first");
+  }
+  return answer->status;
+}
+
+struct SweepResult {
+  std::vector<control::MotionSample> samples;
+  double start = 0;      // rad, where the motor was before the sweep
+  double end = 0;        // rad, where it was after it, stopped
+  double worst_lag = 0;  // rad, the largest |target - position| seen
+};
+
+// Enables the motor in operation control, sweeps it start + A·sin(w·t) for `cycles` periods (peak
+// speed A·w), holds the start for 0.2 s, stops it. Every status reply of the sweep is a sample.
+SweepResult sweep(can::CanBus& bus, rs::HostId host, const MotorUnderTest& motor,
+                  const SweepOptions& options) {
+  const rs::MotorId id = motor.bus.id;
+  const std::string who = "motor " + std::to_string(id);
+  constexpr int kReplyMs = 100;
+  ask(bus, host, motor, rs::encode_stop(host, id), "stop", kReplyMs);
+  auto run_mode =
+      rs::encode_write_param(host, id, rs::param::run_mode, rs::ParamValue{std::uint8_t{0}});
+  ask(bus, host, motor, *run_mode, "run_mode write", kReplyMs);
+  // The drive's own watchdog: if this tool dies mid-sweep, the motor drops to reset by itself.
+  auto watchdog = rs::encode_write_param(host, id, rs::param::canTimeout,
+                                         rs::ParamValue{rs::can_timeout_ticks(0.1)});
+  ask(bus, host, motor, *watchdog, "canTimeout write", kReplyMs);
+  SweepResult result;
+  result.start = ask(bus, host, motor, rs::encode_stop(host, id), "stop", kReplyMs).position;
+  const rs::Feedback enabled =
+      ask(bus, host, motor, rs::encode_enable(host, id), "enable", kReplyMs);
+  if (enabled.mode != rs::MotorMode::run) {
+    throw VerbError(kExitError, who + " did not enter run mode on the enable");
+  }
+
+  const double w = options.speed / options.amplitude;
+  const double sweep_s = options.cycles * 2 * M_PI / w;
+  const double hold_s = 0.2;
+  const auto step = std::chrono::nanoseconds(1'000'000'000 / options.rate_hz);
+  // The motor follows within a few mrad; a lag of the whole amplitude means it does not follow
+  // (blocked, wrong gains, or a position range that is not the model's).
+  const double max_lag = std::max(0.05, options.amplitude);
+  const MonotonicTime t0 = rt::now();
+  MonotonicTime last_reply = t0;
+  for (long k = 0;; ++k) {
+    const double t = static_cast<double>(k) / options.rate_hz;
+    if (t > sweep_s + hold_s) break;
+    const bool sweeping = t <= sweep_s;
+    rs::OperationCommand command;
+    command.position = result.start + (sweeping ? options.amplitude * std::sin(w * t) : 0.0);
+    command.velocity = sweeping ? options.amplitude * w * std::cos(w * t) : 0.0;
+    command.kp = motor.kp;
+    command.kd = motor.kd;
+    auto frame = rs::encode_operation_control(id, command, motor.bus.ranges);
+    if (!frame) throw VerbError(kExitError, who + ": " + std::string(frame.error().message()));
+    send_or_throw(bus, frame->frame);
+    const MonotonicTime next = t0 + (k + 1) * step;
+    while (auto answer = next_status(bus, host, motor, next)) {
+      const rs::Feedback& status = answer->status;
+      last_reply = answer->received_at;
+      if (status.faults != 0) {
+        throw VerbError(kExitError,
+                        who + " faulted during the sweep: " + fault_names(status.faults).dump());
+      }
+      if (status.mode != rs::MotorMode::run) {
+        throw VerbError(kExitError, who + " left run mode during the sweep");
+      }
+      const double lag = std::abs(command.position - status.position);
+      result.worst_lag = std::max(result.worst_lag, lag);
+      if (lag > max_lag) {
+        throw VerbError(kExitError, who + " does not follow: " + std::to_string(lag) +
+                                        " rad from its target (blocked, gains, or model?)");
+      }
+      if (sweeping) {
+        const double seconds = std::chrono::duration<double>(answer->received_at - t0).count();
+        result.samples.push_back({seconds, status.position, status.velocity});
+      }
+    }
+    if (rt::now() - last_reply > milliseconds(50)) {
+      throw VerbError(kExitError, who + " stopped answering during the sweep");
+    }
+  }
+  result.end = ask(bus, host, motor, rs::encode_stop(host, id), "stop", kReplyMs).position;
+  return result;
+}
+
+// The models whose manual velocity range is within 5 % of `range`.
+std::string models_with_velocity_range(double range) {
+  std::string names;
+  for (const rs::ModelRanges& model : rs::all_models()) {
+    if (std::abs(model.velocity - range) > 0.05 * range) continue;
+    names += (names.empty() ? "" : ", ") + std::string(model.name);
+  }
+  return names;
+}
+
+std::string verdict(double ratio, const MotorUnderTest& motor) {
+  if (control::velocity_scale_agrees(ratio)) return "ranges agree with the manual";
+  char text[320];
+  const double range = ratio * motor.bus.ranges.velocity;
+  const std::string models = models_with_velocity_range(range);
+  std::snprintf(text, sizeof text,
+                "velocity scale off by ×%.2f: the drive may use other ranges (e.g. the SDK's) or "
+                "the config's `model` is wrong (the drive acts as if its velocity range were "
+                "±%.3g rad/s%s%s)",
+                ratio, range, models.empty() ? "" : ", as the manual's ", models.c_str());
+  return text;
+}
+
+int run_commission(const SweepOptions& options, const CommonOptions& common) {
+  const std::string path = config_path(common);
+  auto config = config::load_config_file(path);
+  if (!config) throw VerbError(kExitConfig, path + ": " + config.error().what());
+  const std::string iface = options.iface.empty() ? config->can.interface : options.iface;
+  const auto host = static_cast<rs::HostId>(config->can.host_id);
+  std::vector<MotorUnderTest> motors;
+  std::vector<int> ids;
+  std::vector<rs::MotorId> bus_ids;
+  for (const auto& m : config->motors) {
+    auto model = rs::find_model(m.model);
+    if (!model)
+      throw VerbError(kExitConfig, path + ": motor " + std::to_string(m.id) + ": " +
+                                       std::string(model.error().message()));
+    motors.push_back({{static_cast<rs::MotorId>(m.id), *model}, m.model, m.kp, m.kd});
+    ids.push_back(m.id);
+    bus_ids.push_back(static_cast<rs::MotorId>(m.id));
+  }
+  if (!options.yes) {
+    if (!::isatty(STDIN_FILENO)) {
+      throw VerbError(kExitError,
+                      "refusing to move motors without confirmation: no terminal; "
+                      "pass --yes");
+    }
+    std::fprintf(stderr,
+                 "Each motor will be enabled and swept ±%.2f rad at up to %.2f rad/s about where "
+                 "it is, one at a time. Proceed? [y/N] ",
+                 options.amplitude, options.speed);
+    std::string answer;
+    if (!std::getline(std::cin, answer) || (answer != "y" && answer != "Y" && answer != "yes")) {
+      throw VerbError(kExitError, "not confirmed; nothing sent");
+    }
+  }
+  auto bus = open_bus(iface, can::robstride_host_filters(host, ids));
+  const InterruptFlag interrupt_flag;
+  const StopOnExit stop_on_exit(bus, host, bus_ids);
+
+  int exit_code = 0;
+  for (const MotorUnderTest& motor : motors) {
+    const SweepResult swept = sweep(bus, host, motor, options);
+    const auto fit = control::velocity_scale_ratio(swept.samples);
+    if (!fit) {
+      throw VerbError(kExitError, "motor " + std::to_string(motor.bus.id) + ": " +
+                                      std::string(fit.error().message()));
+    }
+    const bool agrees = control::velocity_scale_agrees(fit->ratio);
+    if (!agrees) exit_code = kExitError;
+    const std::string text = verdict(fit->ratio, motor);
+    if (common.json) {
+      std::cout << nlohmann::json{{"id", motor.bus.id},
+                                  {"model", motor.model},
+                                  {"velocity_scale", fit->ratio},
+                                  {"agrees", agrees},
+                                  {"verdict", text},
+                                  {"samples", fit->samples},
+                                  {"travel", fit->travel},
+                                  {"residual", fit->residual},
+                                  {"worst_lag", swept.worst_lag},
+                                  {"returned", swept.end - swept.start},
+                                  {"torque_scale", nullptr}}
+                       .dump()
+                << std::endl;
+    } else {
+      std::printf(
+          "motor %d (%s): velocity scale %.3f (%zu replies, %.3f rad travel, fit residual %.2g "
+          "rad, back within %.1g rad): %s\n",
+          motor.bus.id, motor.model.c_str(), fit->ratio, fit->samples, fit->travel, fit->residual,
+          std::abs(swept.end - swept.start), text.c_str());
+      std::fflush(stdout);
+    }
+  }
+  if (!common.json) {
+    std::printf("torque scale: not checked from the bus (docs/commissioning.md, \"Torque\")\n");
+  }
+  return exit_code;
+}
+
 }  // namespace
 
 void add_bus_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run) {
@@ -240,6 +541,22 @@ void add_bus_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run) {
     run([&common, zero_options, id, yes, model] {
       return run_zero(*zero_options, common, *id, *yes, *model);
     });
+  });
+
+  auto sweep_options = std::make_shared<SweepOptions>();
+  CLI::App* commission = app.add_subcommand(
+      "commission", "move each motor a little and check its velocity scale against its position");
+  commission->add_option("--iface", sweep_options->iface,
+                         "CAN interface (default: the config's can.interface)");
+  commission->add_option("--config", common.config_path, "configuration: motors, models, gains");
+  commission->add_flag("--yes", sweep_options->yes, "do not ask for confirmation");
+  commission->add_flag("--json", common.json, "one JSON object per motor");
+  commission->add_option("--amplitude", sweep_options->amplitude, "rad about the start")
+      ->check(CLI::Range(0.02, 0.3));
+  commission->add_option("--speed", sweep_options->speed, "peak rad/s")
+      ->check(CLI::Range(0.1, 2.0));
+  commission->callback([&common, run, sweep_options] {
+    run([&common, sweep_options] { return run_commission(*sweep_options, common); });
   });
 }
 

@@ -1,6 +1,7 @@
 #include "bytewrist/daemon/status.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "bytewrist/can/bus.hpp"
@@ -20,6 +21,16 @@ json number(double value) {
 // itself has latched a fault already).
 std::string_view bus_state_name(can::BusState state) {
   return can::to_string(state == can::BusState::restarted ? can::BusState::ok : state);
+}
+
+std::string velocity_scale_warning(double ratio, int motor) {
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "velocity scale off by ×%.2f while moving: the drive may use other ranges (e.g. "
+                "the SDK's) or motors[%d].model is wrong; see bytewristctl commission "
+                "(docs/commissioning.md)",
+                ratio, motor);
+  return text;
 }
 
 // The status object, one key per field of loop::visit_fields().
@@ -57,6 +68,12 @@ class StatusObject {
     robstride::for_each_bit_name(robstride::status_fault_names(), v.status_faults, add);
     robstride::for_each_bit_name(robstride::fault_word_names(), v.fault_word, add);
     at(f) = std::move(names);
+  }
+  void operator()(const loop::FieldName& f, loop::VelocityScale v) {
+    at(f) = v.known ? number(v.ratio) : json(nullptr);
+  }
+  void operator()(const loop::FieldName& f, loop::VelocityScaleWarning v) {
+    at(f) = v.off ? json(velocity_scale_warning(v.ratio, f.motor)) : json(nullptr);
   }
   void operator()(const loop::FieldName& f, const loop::LatchedFault& v) {
     at(f) = v.latched ? json(v.reason.describe(v.motor_ids)) : json(nullptr);

@@ -173,6 +173,9 @@ void ControlLoop::apply(const robstride::Message& message, MonotonicTime now) {
                    m.velocity = fb.velocity;
                    m.torque = fb.torque;
                    m.temperature = fb.temperature;
+                   velocity_scales_[index].observe(
+                       std::chrono::duration<double>(now.time_since_epoch()).count(), fb.position,
+                       fb.velocity);
                    answered_[index] = true;
                  },
                  [&](const robstride::FaultReport& report) { m.fault_word = report.faults; },
@@ -440,6 +443,9 @@ void ControlLoop::publish(MonotonicTime now, nanoseconds period) {
     out.temperature = m.temperature;
     out.age_ms = m.seen ? milliseconds_between(m.last_feedback, now) : -1.0;
     out.reply_misses = m.total_misses;
+    out.velocity_scale_known = velocity_scales_[i].known();
+    out.velocity_scale = velocity_scales_[i].ratio();
+    out.velocity_scale_off = velocity_scales_[i].persistently_off();
     if (last_command_) {
       out.cmd_position = last_command_->motors[i].position;
       out.cmd_velocity = last_command_->motors[i].velocity;

@@ -70,6 +70,14 @@ class CsvLine {
     cell(FieldName{f.group, "fault_word", "", f.motor}, "", "%u",
          static_cast<unsigned>(v.fault_word));
   }
+  void operator()(const FieldName& f, VelocityScale v) {
+    if (v.known) {
+      cell(f, "", "%.9g", v.ratio);
+    } else {
+      cell(f, "", "%s", "");
+    }
+  }
+  void operator()(const FieldName& f, VelocityScaleWarning v) { cell(f, "", "%d", v.off ? 1 : 0); }
   void operator()(const FieldName& f, const LatchedFault& v) {
     // Kind names are identifiers: nothing in them can break the CSV structure.
     const std::string kind(v.latched ? control::to_string(v.reason.kind) : std::string_view());

@@ -163,7 +163,8 @@ TEST(DaemonStatus, KeepsTheKeysItHadBeforeByteForByte) {
   }
   status["bus"].erase("unexpected_frames");
   for (json& motor : status["motors"]) {
-    for (const char* key : {"seen", "reply_misses", "cmd_position", "cmd_velocity"}) {
+    for (const char* key : {"seen", "reply_misses", "cmd_position", "cmd_velocity",
+                            "velocity_scale", "velocity_scale_warning"}) {
       motor.erase(key);
     }
   }

@@ -61,6 +61,9 @@ loop::StatusRecord distinct_record() {
     m.reply_misses = count();
     m.cmd_position = real();
     m.cmd_velocity = real();
+    m.velocity_scale_known = true;
+    m.velocity_scale = real();
+    m.velocity_scale_off = true;
   }
   r.motors[1].status_faults = robstride::status_fault::over_temperature;
   r.motors[2].fault_word = robstride::fault_word::stall_overload;
@@ -243,6 +246,22 @@ class ExpectEachValueInItsPlace {
     EXPECT_EQ(json_of(f), names) << "motor " << f.motor;
     EXPECT_EQ(cell(f), std::to_string(v.status_faults));
     EXPECT_EQ(cell(FieldName{f.group, "fault_word", "", f.motor}), std::to_string(v.fault_word));
+  }
+  void operator()(const FieldName& f, loop::VelocityScale v) {
+    EXPECT_TRUE(v.known) << column_of(f) << " is left at its default";
+    EXPECT_EQ(json_of(f), v.ratio) << f.key;
+    EXPECT_EQ(number_in(cell(f)), v.ratio) << column_of(f);
+    distinct(v.ratio, f);
+  }
+  void operator()(const FieldName& f, loop::VelocityScaleWarning v) {
+    EXPECT_TRUE(v.off) << column_of(f) << " is left at its default";
+    char ratio[16];
+    std::snprintf(ratio, sizeof ratio, "×%.2f", v.ratio);
+    const std::string text = json_of(f).get<std::string>();
+    EXPECT_NE(text.find(ratio), std::string::npos) << text;
+    EXPECT_NE(text.find("motors[" + std::to_string(f.motor) + "].model"), std::string::npos)
+        << text;
+    EXPECT_EQ(cell(f), "1") << column_of(f);
   }
   void operator()(const FieldName& f, const loop::LatchedFault& v) {
     EXPECT_EQ(json_of(f), v.reason.describe(v.motor_ids));

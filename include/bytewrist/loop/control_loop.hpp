@@ -23,6 +23,7 @@
 #include "bytewrist/control/daemon_state.hpp"
 #include "bytewrist/control/fault_policy.hpp"
 #include "bytewrist/control/supervisor.hpp"
+#include "bytewrist/control/velocity_scale.hpp"
 #include "bytewrist/loop/flight_recorder.hpp"
 #include "bytewrist/loop/request_mailbox.hpp"
 #include "bytewrist/loop/seqlock.hpp"
@@ -102,6 +103,7 @@ class ControlLoop {
 
   control::Supervisor supervisor_;
   control::MotorObservations motors_{};
+  std::array<control::VelocityScaleEstimator, 3> velocity_scales_{};
   std::array<bool, 3> sent_{};      // the motor got a frame last cycle: a reply is due
   std::array<bool, 3> answered_{};  // a status reply from it came in this cycle's read
   static constexpr int kMaxReadBatches = 4;

@@ -28,6 +28,10 @@ struct MotorRecord {
   double age_ms = -1.0;  // since the newest status frame; negative = never heard
   std::uint64_t reply_misses = 0;
   double cmd_position = 0, cmd_velocity = 0;  // the newest operation command (0 before any)
+  // The run-time estimate of rate of position / reported velocity (control/velocity_scale.hpp).
+  bool velocity_scale_known = false;
+  double velocity_scale = 0;
+  bool velocity_scale_off = false;  // persistently away from 1
 };
 
 struct LoopTiming {
@@ -104,6 +108,14 @@ struct MotorFaults {  // JSON: the names of both sets of bits; CSV: both numbers
   std::uint8_t status_faults = 0;
   std::uint32_t fault_word = 0;
 };
+struct VelocityScale {  // JSON: null until known, then the ratio; CSV: empty, then the ratio
+  bool known = false;
+  double ratio = 0;
+};
+struct VelocityScaleWarning {  // JSON: null or what to do; CSV: 1 or 0
+  bool off = false;
+  double ratio = 0;
+};
 struct LatchedFault {  // JSON: null or the reason; CSV: the kind's name, empty when none
   bool latched = false;
   control::FaultReason reason{};
@@ -112,7 +124,8 @@ struct LatchedFault {  // JSON: null or the reason; CSV: the kind's name, empty 
 
 // Calls visitor(FieldName, value) for every field, in CSV column order. Values are double,
 // std::uint64_t, int, bool, std::array<double, 3>, MonotonicTime, std::chrono::nanoseconds,
-// control::DaemonState, can::BusState, TrajectoryRecord, or one of the structs above.
+// control::DaemonState, can::BusState, TrajectoryRecord, or one of the structs above. New fields
+// go last, so that the recorder CSV's earlier columns stay where they are.
 template <class Visitor>
 void visit_fields(const StatusRecord& r, Visitor&& visit) {
   const auto per_motor = [&](std::string_view key, auto value_of) {
@@ -165,6 +178,12 @@ void visit_fields(const StatusRecord& r, Visitor&& visit) {
   visit(FieldName{"bus", "error_frames"}, r.bus.error_frames);
   visit(FieldName{"bus", "unexpected_frames"}, r.bus.unexpected_frames);
   visit(FieldName{"bus", "reply_misses", "bus_reply_misses"}, r.bus.reply_misses);
+  per_motor("velocity_scale", [](M m) {
+    return VelocityScale{m.velocity_scale_known, m.velocity_scale};
+  });
+  per_motor("velocity_scale_warning", [](M m) {
+    return VelocityScaleWarning{m.velocity_scale_off, m.velocity_scale};
+  });
 }
 
 }  // namespace bytewrist::loop

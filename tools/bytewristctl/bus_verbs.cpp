@@ -223,7 +223,10 @@ struct SweepOptions {
   std::string iface;       // empty: the config's can.interface
   double amplitude = 0.1;  // rad about the start position
   double speed = 0.5;      // rad/s at the peak
-  int rate_hz = 200;       // operation commands per second
+  // Operation commands per second. The motor's velocity ripples within each command period (every
+  // new position target kicks it), and a reply samples it at the period's start: the fit's bias
+  // grows with the period (about 9 % at 200 Hz on the emulator), so the sweep commands at 1 kHz.
+  int rate_hz = 1000;
   int cycles = 2;
   bool yes = false;
 };
@@ -366,10 +369,13 @@ SweepResult sweep(can::CanBus& bus, rs::HostId host, const MotorUnderTest& motor
   // The motor follows within a few mrad; a lag of the whole amplitude means it does not follow
   // (blocked, wrong gains, or a position range that is not the model's).
   const double max_lag = std::max(0.05, options.amplitude);
+  // The sweep runs on the time actually elapsed, and each command waits a whole step for its
+  // reply: a stall of this tool delays the sweep, it never counts as the motor's silence.
   const MonotonicTime t0 = rt::now();
-  MonotonicTime last_reply = t0;
-  for (long k = 0;; ++k) {
-    const double t = static_cast<double>(k) / options.rate_hz;
+  int silent_in_a_row = 0;
+  for (;;) {
+    const MonotonicTime sent_at = rt::now();
+    const double t = std::chrono::duration<double>(sent_at - t0).count();
     if (t > sweep_s + hold_s) break;
     const bool sweeping = t <= sweep_s;
     rs::OperationCommand command;
@@ -380,10 +386,10 @@ SweepResult sweep(can::CanBus& bus, rs::HostId host, const MotorUnderTest& motor
     auto frame = rs::encode_operation_control(id, command, motor.bus.ranges);
     if (!frame) throw VerbError(kExitError, who + ": " + std::string(frame.error().message()));
     send_or_throw(bus, frame->frame);
-    const MonotonicTime next = t0 + (k + 1) * step;
-    while (auto answer = next_status(bus, host, motor, next)) {
+    bool answered = false;
+    while (auto answer = next_status(bus, host, motor, sent_at + step)) {
       const rs::Feedback& status = answer->status;
-      last_reply = answer->received_at;
+      answered = true;
       if (status.faults != 0) {
         throw VerbError(kExitError,
                         who + " faulted during the sweep: " + fault_names(status.faults).dump());
@@ -397,12 +403,20 @@ SweepResult sweep(can::CanBus& bus, rs::HostId host, const MotorUnderTest& motor
         throw VerbError(kExitError, who + " does not follow: " + std::to_string(lag) +
                                         " rad from its target (blocked, gains, or model?)");
       }
+      // The drive samples when the command reaches it, a frame time after it was sent: the send
+      // time stamps the reply, free of this tool's own delays in reading it. A second reply in
+      // one step replaces the first (that was the late answer to the step before).
       if (sweeping) {
-        const double seconds = std::chrono::duration<double>(answer->received_at - t0).count();
-        result.samples.push_back({seconds, status.position, status.velocity});
+        const double seconds = std::chrono::duration<double>(sent_at - t0).count();
+        if (!result.samples.empty() && result.samples.back().t == seconds) {
+          result.samples.back() = {seconds, status.position, status.velocity};
+        } else {
+          result.samples.push_back({seconds, status.position, status.velocity});
+        }
       }
     }
-    if (rt::now() - last_reply > milliseconds(50)) {
+    silent_in_a_row = answered ? 0 : silent_in_a_row + 1;
+    if (silent_in_a_row >= 20) {
       throw VerbError(kExitError, who + " stopped answering during the sweep");
     }
   }

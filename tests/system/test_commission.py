@@ -33,7 +33,7 @@ def test_commission_finds_that_drives_with_the_models_ranges_agree(config, bus, 
     assert result.returncode == 0, result.stderr
     assert [m["id"] for m in motors] == [1, 2, 3]
     for m in motors:
-        assert abs(m["velocity_scale"] - 1.0) < 0.1, m   # the verdict's band
+        assert abs(m["velocity_scale"] - 1.0) < 0.05, m   # 1.03 seen under load
         assert m["agrees"] and m["verdict"] == "ranges agree with the manual", m
         assert m["travel"] > 0.18, m                 # swept ±0.1 rad
         assert abs(m["returned"]) < 0.01, m          # and back where it started
@@ -51,7 +51,7 @@ def test_commission_catches_a_drive_with_a_velocity_range_of_066_times_the_model
     assert result.returncode == 1, (result.stdout, result.stderr)
     assert [m["id"] for m in motors] == [1, 2, 3]
     for m in motors:
-        assert abs(m["velocity_scale"] - 0.66) < 0.066, m
+        assert abs(m["velocity_scale"] - 0.66) < 0.05, m
         assert not m["agrees"], m
         assert re.match(r"velocity scale off by ×0\.[67]\d: the drive", m["verdict"]), m
         assert ("the drive may use other ranges (e.g. the SDK's) or the config's `model` is "

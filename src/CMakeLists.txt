@@ -9,7 +9,7 @@ bytewrist_module(robstride DEPS base
           position_field.cpp scaling.cpp turn_tracker.cpp)
 bytewrist_module(control DEPS base kinematics robstride
   SOURCES controller.cpp daemon_state.cpp fault_policy.cpp shaping.cpp supervisor.cpp
-  trajectory.cpp)
+  trajectory.cpp velocity_scale.cpp)
 bytewrist_module(emu DEPS base robstride
   SOURCES drive_modes.cpp emulated_motor.cpp emulator.cpp fault_injection.cpp motor_physics.cpp)
 

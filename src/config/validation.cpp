@@ -9,6 +9,7 @@
 #include <variant>
 #include <vector>
 
+#include "bytewrist/config/controller_settings.hpp"
 #include "bytewrist/config/loader.hpp"
 #include "bytewrist/config/schema.hpp"
 #include "bytewrist/kinematics/geometry_validation.hpp"
@@ -160,19 +161,21 @@ Status<ConfigError> check_margin_inside_radius(const Config& config) {
   return Ok{};
 }
 
-// Yaw turns the first stage's motor (and the others with the actuation map's other rows): the
-// range leaves the tilt's share of the motors' travel (about 1.7 rad at the workspace's edge) free.
+// A yaw turns every linkage by as much: motor i by (its actuation row's sum) x yaw (the nested
+// map: stage 1's motor alone). The yaw range must keep each motor inside its position range from
+// its zero (the tilt's share on top is the last guard's to catch).
 Status<ConfigError> check_yaw_limit_inside_the_motors_range(const Config& config) {
-  constexpr double kTiltShare = 2.0;  // rad of a motor's travel kept for the tilt
-  double range = std::numeric_limits<double>::infinity();
-  for (const MotorConfig& motor : config.motors) {
-    if (const auto model = robstride::find_model(motor.model)) {
-      range = std::min(range, model->position - std::abs(motor.zero_offset));
-    }
+  for (std::size_t i = 0; i < config.motors.size(); ++i) {
+    const MotorConfig& motor = config.motors[i];
+    const auto model = robstride::find_model(motor.model);
+    const double share = std::abs(yaw_share(config, i));
+    if (!model || share == 0.0) continue;
+    const double most = (model->position - std::abs(motor.zero_offset)) / share;
+    BYTEWRIST_CHECK(config.workspace.yaw_limit <= most, "workspace.yaw_limit",
+                    "turns " + motor_key(i).substr(0, motor_key(i).size() - 1) +
+                        " beyond its position range: at most " + num(most) + " rad, got " +
+                        num(config.workspace.yaw_limit));
   }
-  BYTEWRIST_CHECK(config.workspace.yaw_limit <= range - kTiltShare, "workspace.yaw_limit",
-                  "must leave the tilt 2 rad of the motors' position range: at most " +
-                      num(range - kTiltShare) + " rad, got " + num(config.workspace.yaw_limit));
   return Ok{};
 }
 

@@ -1,4 +1,5 @@
 #include "bytewrist/loop/control_loop.hpp"
+#include "bytewrist/config/controller_settings.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -67,6 +68,8 @@ ControlLoop::ControlLoop(const config::Config& config, control::Controller& cont
     // A report can be up to a feedback timeout old when it is read (older, the motor is silent).
     turns_[i] =
         robstride::TurnTracker(bus_motors_[i].ranges, from_seconds(config.timeouts.feedback));
+    const auto [low, high] = config::motor_travel(config, static_cast<std::size_t>(i));
+    turns_[i].set_travel(low, high);
   }
 }
 

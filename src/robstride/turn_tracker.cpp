@@ -32,8 +32,28 @@ void TurnTracker::start(double reported, MonotonicTime at) noexcept {
   turns_ = 0;
 }
 
+void TurnTracker::set_travel(double low, double high) noexcept {
+  travel_low_ = low;
+  travel_high_ = high;
+  travel_fits_ = high - low < period_;
+}
+
 Expected<double, PositionDoubt> TurnTracker::update(double reported, MonotonicTime at) noexcept {
   if (!started_) start(reported, at);
+  if (travel_fits_) {
+    // The one position of the travel the report can name (the one nearest its middle).
+    const double middle = 0.5 * (travel_low_ + travel_high_);
+    const long turns = std::lround((middle - reported) / period_);
+    const double position = reported + static_cast<double>(turns) * period_;
+    if (position >= travel_low_ && position <= travel_high_) {
+      doubt_ = PositionDoubt::none;
+      turns_ = turns;
+      last_reported_ = reported;
+      last_at_ = at;
+      return position;
+    }
+    // Outside the travel (pushed there): followed by continuity below.
+  }
   if (doubt_ != PositionDoubt::none) return unexpected(doubt_);
   const auto interval = std::max(at - last_at_, MonotonicClock::duration::zero()) + report_age_;
   const double reach = max_speed_ * std::chrono::duration<double>(interval).count();

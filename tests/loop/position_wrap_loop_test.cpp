@@ -23,6 +23,14 @@ config::Config offset_config() {
   return config;
 }
 
+// The same, with a yaw range so wide that a motor's travel spans more than the field's period: only
+// continuity tells a report's turn there.
+config::Config wide_config() {
+  config::Config config = offset_config();
+  config.workspace.yaw_limit = 12.0;
+  return config;
+}
+
 struct Crossing {
   double farthest = 0;      // the measured position farthest from zero
   double largest_step = 0;  // between two cycles
@@ -79,7 +87,9 @@ TEST(PositionWrapLoop, KeepsAMotorsPositionContinuousAcrossMinusFourPiAndBack) {
 }
 
 TEST(PositionWrapLoop, LatchesPositionAmbiguousOnAJumpNoMotorCanMake) {
-  LoopRig rig({0.1, 0.0, 0.0});
+  config::Config config = testing::rig_config();
+  config.workspace.yaw_limit = 12.0;  // motor 1's travel wider than the field's period
+  LoopRig rig(config, {0.1, 0.0, 0.0});
   rig.request(control::Request::enable);
   rig.run(5);
   ASSERT_EQ(rig.snapshot().state, control::DaemonState::enabled);
@@ -94,8 +104,9 @@ TEST(PositionWrapLoop, LatchesPositionAmbiguousOnAJumpNoMotorCanMake) {
 }
 
 TEST(PositionWrapLoop, RefusesToClearAFaultOnceAMotorWasSilentLongEnoughToTurnHalfTheField) {
-  // 0.3 s without a report: an RS05 at 50 rad/s could have turned half the field's period.
-  LoopRig rig(offset_config(), {kNearFourPi, -kNearFourPi, 0.0});
+  // 0.3 s without a report: an RS05 at 50 rad/s could have turned half the field's period, and
+  // this motor's travel spans more than a period.
+  LoopRig rig(wide_config(), {kNearFourPi, -kNearFourPi, 0.0});
   rig.inject("silent 1");
   rig.run(150);
   EXPECT_EQ(rig.snapshot().fault.kind, control::FaultKind::motor_silent);
@@ -111,9 +122,23 @@ TEST(PositionWrapLoop, RefusesToClearAFaultOnceAMotorWasSilentLongEnoughToTurnHa
   EXPECT_EQ(rig.snapshot().state, control::DaemonState::fault);
 }
 
-TEST(PositionWrapLoop, ClearsAFaultAfterASilenceTooShortToLoseATurn) {
-  // The same silence at 0.1 s: the turn count is kept and the clear is accepted.
+TEST(PositionWrapLoop, KeepsThePositionThroughAnySilenceWhereTheTravelFitsOnePeriod) {
+  // The shipped yaw range: motor 1 moves within 12.45 +- 8.3 rad, less than the field's 25.1 rad
+  // period, so a report names one position of it however long the silence was.
   LoopRig rig(offset_config(), {kNearFourPi, -kNearFourPi, 0.0});
+  rig.inject("silent 1");
+  rig.run(500);
+  EXPECT_EQ(rig.snapshot().fault.kind, control::FaultKind::motor_silent);
+  rig.inject("silent 1 off");
+  rig.run(100);
+  const RequestResult result = rig.request(control::Request::clear_fault);
+  EXPECT_EQ(result.verdict, control::Verdict::accepted) << result.cause.describe({1, 2, 3});
+  EXPECT_NEAR(rig.snapshot().motors[0].position, kNearFourPi, 0.01);
+}
+
+TEST(PositionWrapLoop, ClearsAFaultAfterASilenceTooShortToLoseATurn) {
+  // The silence at 0.1 s with the wide travel: the turn count is kept and the clear is accepted.
+  LoopRig rig(wide_config(), {kNearFourPi, -kNearFourPi, 0.0});
   rig.inject("silent 1");
   rig.run(50);
   EXPECT_EQ(rig.snapshot().fault.kind, control::FaultKind::motor_silent);

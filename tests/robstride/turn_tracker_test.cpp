@@ -168,5 +168,27 @@ TEST(TurnTracker, NamesItsDoubts) {
   EXPECT_EQ(to_string(PositionDoubt::implausible_jump), "implausible_jump");
 }
 
+// A motor that moves within less than a period: a report names one position of its travel, so a
+// silence of any length loses nothing.
+TEST(TurnTracker, KnowsTheTurnAfterAnySilenceWhenTheTravelFitsOnePeriod) {
+  TurnTracker tracker(kRs05, kReportAge);
+  tracker.set_travel(12.45 - 8.3, 12.45 + 8.3);
+  const MonotonicTime t0 = MonotonicTime{} + std::chrono::seconds(1);
+  ASSERT_EQ(*report(tracker, 12.45, t0), wrap_to_position_field(12.45, kRs05));
+  const auto after = report(tracker, 13.2, t0 + std::chrono::seconds(5));  // past +4pi, wrapped
+  ASSERT_TRUE(after);
+  EXPECT_NEAR(*after, 13.2, 1e-3);
+  EXPECT_EQ(tracker.doubt(), PositionDoubt::none);
+}
+
+TEST(TurnTracker, StillLosesTheTurnAfterALongSilenceWhenTheTravelSpansMoreThanAPeriod) {
+  TurnTracker tracker(kRs05, kReportAge);
+  tracker.set_travel(-14.0, 14.0);
+  const MonotonicTime t0 = MonotonicTime{} + std::chrono::seconds(1);
+  ASSERT_TRUE(report(tracker, 12.45, t0));
+  EXPECT_EQ(report(tracker, 13.2, t0 + std::chrono::seconds(5)).error(),
+            PositionDoubt::reports_interrupted);
+}
+
 }  // namespace
 }  // namespace bytewrist::robstride

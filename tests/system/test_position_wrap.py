@@ -22,7 +22,8 @@ def motors_with_motor_1_near_four_pi():
 
 def test_a_motor_pushed_past_four_pi_stays_continuous_while_the_hold_drives_it_back(
         config, bus, wrist):
-    c = config(motors=motors_with_motor_1_near_four_pi())
+    # A yaw range that keeps motor 1 inside its position range from so near its end.
+    c = config(motors=motors_with_motor_1_near_four_pi(), workspace={"yaw_limit": 0.1})
     w = wrist(c, inject=["position 1 %g" % NEAR_FOUR_PI])
     start = w.assert_enabled()["motors"][0]["position"]
     assert abs(start - NEAR_FOUR_PI) < 0.01, start

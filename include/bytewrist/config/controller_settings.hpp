@@ -3,6 +3,8 @@
 // the pure control core links the kinematics module, not the YAML loader).
 #pragma once
 
+#include <utility>
+
 #include "bytewrist/base/expected.hpp"
 #include "bytewrist/config/config.hpp"
 #include "bytewrist/control/settings.hpp"
@@ -27,6 +29,22 @@ inline control::ControllerSettings controller_settings(const Config& config) {
                      config.workspace.yaw_limit};
   settings.velocity_feedforward = config.control.velocity_feedforward;
   return settings;
+}
+
+// How far motor i turns per radian of yaw: a yaw turns every linkage alike, so its actuation row's
+// sum, with its direction.
+inline double yaw_share(const Config& config, std::size_t i) {
+  const auto& row = config.actuation[i];
+  return config.motors[i].direction * (row[0] + row[1] + row[2]);
+}
+
+// The multi-turn positions motor i can be at, from its zero: the yaw range's share and the tilt's
+// (at most 1.7 rad at the workspace's edge, 2 kept). Where this fits in one period of the position
+// field, a wrapped report names one position only.
+inline std::pair<double, double> motor_travel(const Config& config, std::size_t i) {
+  constexpr double kTiltShare = 2.0;
+  const double half = std::abs(yaw_share(config, i)) * config.workspace.yaw_limit + kTiltShare;
+  return {config.motors[i].zero_offset - half, config.motors[i].zero_offset + half};
 }
 
 inline Expected<kinematics::ActuationMap, kinematics::ActuationError> actuation_of(

@@ -38,6 +38,11 @@ class TurnTracker {
   // turn count is lost; once lost it stays lost, every later report gives the same doubt.
   Expected<double, PositionDoubt> update(double reported, MonotonicTime at) noexcept;
 
+  // The multi-turn positions the motor can be at (its travel on this wrist). Where they fit in one
+  // period of the field, a report names one of them only: the turn count is never in doubt, however
+  // long the reports were interrupted.
+  void set_travel(double low, double high) noexcept;
+
   PositionDoubt doubt() const noexcept { return doubt_; }
   // Whole periods added to the reported position (0 until the first wrap).
   long turns() const noexcept { return turns_; }
@@ -51,6 +56,8 @@ class TurnTracker {
   double last_reported_ = 0;
   MonotonicTime last_at_{};
   long turns_ = 0;
+  bool travel_fits_ = false;
+  double travel_low_ = 0, travel_high_ = 0;
 };
 
 }  // namespace bytewrist::robstride

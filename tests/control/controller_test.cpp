@@ -1,5 +1,10 @@
 #include "bytewrist/control/controller.hpp"
 
+#include <memory>
+#include <vector>
+
+#include "bytewrist/control/trajectory.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -238,6 +243,34 @@ TEST(Controller, ChecksTheNextStepAgainstAMotorThatKeptItsOlderPosition) {
     controller.sent({true, second, true});
     bus = Eigen::Vector3d(sent[0], second ? sent[1] : bus[1], sent[2]);
   }
+}
+
+// A spline through sparse points on the clamp circle bows outside it between them: every command
+// the controller makes of its samples is still inside the clamp circle.
+TEST(Controller, KeepsEveryCommandOfABulgingTrajectoryInsideTheLimit) {
+  std::vector<TimedPose> points;
+  for (int k = 0; k <= 6; ++k) {
+    const double a = k * std::numbers::pi / 3;
+    points.push_back({0.5 * k, {0.68 * std::cos(a), 0.68 * std::sin(a), 0.0}});
+  }
+  auto plan = std::make_unique<Trajectory>();
+  ASSERT_TRUE(plan->build(points, 0.0, *kinematics::Workspace::create(0.7, 0.02), 0));
+  const auto at = [](double t) {
+    return MonotonicTime(
+        std::chrono::duration_cast<MonotonicClock::duration>(std::chrono::duration<double>(t)));
+  };
+  double bulge = 0.0;
+  auto controller = started_at(Eigen::Vector3d(0.68, 0.0, 0.0));
+  for (double t = 0.0; t <= 3.0; t += kDt) {
+    const auto sample = plan->sample(at(t));
+    ASSERT_TRUE(sample);
+    bulge = std::max(bulge, std::hypot(sample->rpy[0], sample->rpy[1]));
+    const auto command = controller.step(sample->rpy, sample->rate, kDt);
+    ASSERT_TRUE(command) << command.error().message();
+    EXPECT_LE(std::hypot(command->rpy[0], command->rpy[1]), 0.68 + 1e-9) << "t " << t;
+    controller.sent({true, true, true});
+  }
+  EXPECT_GT(bulge, 0.69);  // the spline does leave the disk between its points
 }
 
 }  // namespace

@@ -1,14 +1,13 @@
 #include "bytewrist/control/controller.hpp"
 
-#include <memory>
-#include <vector>
-
-#include "bytewrist/control/trajectory.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <numbers>
+#include <vector>
+
+#include "bytewrist/control/trajectory.hpp"
 
 namespace bytewrist::control {
 namespace {

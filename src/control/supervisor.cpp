@@ -27,6 +27,8 @@ std::string_view to_string(Drive drive) {
       return "stop";
     case Drive::stop_clearing:
       return "stop_clearing";
+    case Drive::operation_mode:
+      return "operation_mode";
     case Drive::enable:
       return "enable";
     case Drive::hold:
@@ -73,6 +75,7 @@ std::optional<Answer> Supervisor::take(const PendingRequest& pending, const Cycl
       if (!in.measured_ok) return answer(pending.sequence, Verdict::refused, inconsistent(in.now));
       state_ = DaemonState::enabling;
       enable_started_ = in.now;
+      mode_sent_ = false;
       enable_sent_ = false;
       commanded_ = false;
       out.entered_enabling = true;
@@ -181,6 +184,7 @@ Drive Supervisor::choose_drive(const CycleInputs& in) noexcept {
     case DaemonState::ready:
       return Drive::stop;
     case DaemonState::enabling:
+      if (!mode_sent_) return Drive::operation_mode;
       return enable_sent_ ? Drive::hold : Drive::enable;
     case DaemonState::enabled:
       return Drive::track;
@@ -204,6 +208,7 @@ Drive Supervisor::choose_drive(const CycleInputs& in) noexcept {
 }
 
 void Supervisor::sent(Drive drive, int frames) noexcept {
+  if (drive == Drive::operation_mode && frames == 3) mode_sent_ = true;
   if (drive == Drive::enable && frames == 3) enable_sent_ = true;
   // One motor that got a command may be moving: damping and the ramp apply from then on.
   if ((drive == Drive::hold || drive == Drive::track || drive == Drive::ramp) && frames > 0) {

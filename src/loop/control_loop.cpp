@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bytewrist/robstride/params.hpp"
 #include "bytewrist/rt/clock.hpp"
 
 namespace bytewrist::loop {
@@ -352,6 +353,9 @@ control::Drive ControlLoop::encode(control::Drive drive, double dt, MonotonicTim
     case Drive::stop_clearing:
       encode_stop(drive == Drive::stop_clearing);
       return drive;
+    case Drive::operation_mode:
+      encode_operation_mode();
+      return drive;
     case Drive::enable:
       encode_enable();
       return drive;
@@ -404,6 +408,15 @@ void ControlLoop::encode_operation(const std::array<robstride::OperationCommand,
 void ControlLoop::encode_stop(bool clear_fault) {
   for (int i = 0; i < 3; ++i)
     frames_[i] = robstride::encode_stop(host_, bus_motors_[i].id, clear_fault);
+}
+
+void ControlLoop::encode_operation_mode() {
+  for (int i = 0; i < 3; ++i) {
+    const auto write = robstride::encode_write_param(host_, bus_motors_[i].id,
+                                                     robstride::param::run_mode,
+                                                     robstride::ParamValue{std::uint8_t{0}});
+    frames_[i] = write ? *write : robstride::encode_stop(host_, bus_motors_[i].id);
+  }
 }
 
 void ControlLoop::encode_enable() {

@@ -101,15 +101,17 @@ TEST_F(SupervisorTest, BeginEntersReadyWithTheMotorsStopped) {
   EXPECT_EQ(d.drive, Drive::stop);
 }
 
-TEST_F(SupervisorTest, EnableSendsEnableFramesThenHoldsUntilEveryMotorRunsThenTracks) {
+TEST_F(SupervisorTest, EnableSetsOperationModeSendsEnableFramesThenHoldsUntilEveryMotorRunsThenTracks) {
   supervisor.begin();
   Decision d = step(Request::enable);
   EXPECT_EQ(d.state, DaemonState::enabling);
   EXPECT_TRUE(d.entered_enabling);
-  EXPECT_EQ(d.drive, Drive::enable);
+  EXPECT_EQ(d.drive, Drive::operation_mode);
   ASSERT_TRUE(d.answer.has_value());
   EXPECT_EQ(d.answer->verdict, Verdict::accepted);
   EXPECT_EQ(d.answer->sequence, sequence);
+  d = step();
+  EXPECT_EQ(d.drive, Drive::enable);
   d = step();
   EXPECT_EQ(d.drive, Drive::hold);
   EXPECT_EQ(d.state, DaemonState::enabling);  // no motor in run yet
@@ -126,6 +128,12 @@ TEST_F(SupervisorTest, RepeatsTheEnableFramesWhileTheyCouldNotBeSent) {
   Decision d = supervisor.cycle(in);
   supervisor.sent(d.drive, 0);
   in.request.reset();
+  d = supervisor.cycle(in);
+  EXPECT_EQ(d.drive, Drive::operation_mode);  // the mode writes again: they did not go out
+  supervisor.sent(d.drive, 3);
+  d = supervisor.cycle(in);
+  EXPECT_EQ(d.drive, Drive::enable);
+  supervisor.sent(d.drive, 0);
   d = supervisor.cycle(in);
   EXPECT_EQ(d.drive, Drive::enable);
 }

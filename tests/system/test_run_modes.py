@@ -175,3 +175,22 @@ def test_the_daemon_takes_a_motor_left_in_csp_out_of_it_before_running_it(config
                                     and f.get("param") == "run_mode"],
                            "the run_mode reply")
     assert reply[-1]["value"] == 0, reply[-1]
+
+
+def test_an_enable_takes_a_motor_put_in_csp_after_start_up_back_to_operation_control(
+        config, bus, wrist):
+    c = config()
+    w = wrist(c, enable=False)
+    # Another tool switches motor 3 to CSP while the daemon is ready (it stops it every cycle).
+    send(write("run_mode", 5, motor=3))
+    mark = bus.mark()
+    w.enable()
+    to_3 = [f for f in bus.frames(mark) if f["id"].endswith("FD03") and kit.from_daemon(f) or
+            (f["type"] == 18 and f.get("motor") == 3)]
+    kinds = [(f["type"], f.get("index"), f.get("value")) for f in to_3]
+    assert (18, "0x7005", 0) in kinds, kinds[:6]
+    assert kinds.index((18, "0x7005", 0)) < [k[0] for k in kinds].index(3), kinds[:6]
+    # Operation control again: it follows a setpoint.
+    w.move_to(0.0, 0.0, 0.3)
+    w.close()
+    assert w.daemon.stop() == 0

@@ -22,7 +22,10 @@ namespace bytewrist::control {
 enum class Drive : std::uint8_t {
   stop,           // reset frames (starting, ready, fault after damping, stopping after the ramp)
   stop_clearing,  // reset frames that also clear the drives' fault latches (clear_fault)
-  enable,         // enable frames (enabling, until they have gone out)
+  // run_mode = 0 written to each drive (enabling, first): another tool may have left one in
+  // another mode since start-up, where it would ignore the operation frames
+  operation_mode,
+  enable,  // enable frames (enabling, until they have gone out)
   hold,           // operation control to the pose held at the enable (enabling)
   track,          // operation control to the newest setpoint (enabled)
   damp,           // the damping command: the first moments of a fault while moving
@@ -119,6 +122,7 @@ class Supervisor {
   FaultLatch latch_;
 
   MonotonicTime enable_started_{};
+  bool mode_sent_ = false;
   bool enable_sent_ = false;
   bool commanded_ = false;  // an operation-control command went out since the enable
   MonotonicTime damping_until_{};

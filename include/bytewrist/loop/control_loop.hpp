@@ -85,6 +85,7 @@ class ControlLoop {
                       MonotonicTime now);
   void encode_operation(const std::array<robstride::OperationCommand, 3>& commands);
   void encode_stop(bool clear_fault);
+  void encode_operation_mode();
   void encode_enable();
   // Fills status_ for this cycle and publishes it; record() puts the same record in the recorder.
   void publish(MonotonicTime now, std::chrono::nanoseconds period);

@@ -412,9 +412,9 @@ void ControlLoop::encode_stop(bool clear_fault) {
 
 void ControlLoop::encode_operation_mode() {
   for (int i = 0; i < 3; ++i) {
-    const auto write = robstride::encode_write_param(host_, bus_motors_[i].id,
-                                                     robstride::param::run_mode,
-                                                     robstride::ParamValue{std::uint8_t{0}});
+    const auto write =
+        robstride::encode_write_param(host_, bus_motors_[i].id, robstride::param::run_mode,
+                                      robstride::ParamValue{std::uint8_t{0}});
     frames_[i] = write ? *write : robstride::encode_stop(host_, bus_motors_[i].id);
   }
 }

@@ -101,7 +101,8 @@ TEST_F(SupervisorTest, BeginEntersReadyWithTheMotorsStopped) {
   EXPECT_EQ(d.drive, Drive::stop);
 }
 
-TEST_F(SupervisorTest, EnableSetsOperationModeSendsEnableFramesThenHoldsUntilEveryMotorRunsThenTracks) {
+TEST_F(SupervisorTest,
+       EnableSetsOperationModeSendsEnableFramesThenHoldsUntilEveryMotorRunsThenTracks) {
   supervisor.begin();
   Decision d = step(Request::enable);
   EXPECT_EQ(d.state, DaemonState::enabling);

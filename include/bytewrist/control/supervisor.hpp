@@ -26,10 +26,10 @@ enum class Drive : std::uint8_t {
   // another mode since start-up, where it would ignore the operation frames
   operation_mode,
   enable,  // enable frames (enabling, until they have gone out)
-  hold,           // operation control to the pose held at the enable (enabling)
-  track,          // operation control to the newest setpoint (enabled)
-  damp,           // the damping command: the first moments of a fault while moving
-  ramp,           // operation control braking to rest (a shutdown while moving)
+  hold,    // operation control to the pose held at the enable (enabling)
+  track,   // operation control to the newest setpoint (enabled)
+  damp,    // the damping command: the first moments of a fault while moving
+  ramp,    // operation control braking to rest (a shutdown while moving)
 };
 std::string_view to_string(Drive drive);
 

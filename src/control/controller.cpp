@@ -195,8 +195,9 @@ bool Controller::inside(const Eigen::Vector3d& motors) const noexcept {
   const Eigen::Vector3d theta = actuation_.theta_from_motor(motors);
   auto fk = bus_pose_ ? kinematics_.forward(theta, *bus_pose_) : kinematics_.forward(theta);
   if (!fk && bus_pose_) fk = kinematics_.forward(theta);
-  // A mix without a pose is no pose inside the limit.
-  return fk && workspace_.contains(fk->rpy);
+  // A mix without a pose is no pose inside the limit. The tilt only: a mix is momentary, and the
+  // yaw range is kept by the commands themselves (a mix at the limit may be a hair beyond it).
+  return fk && workspace_.contains(Eigen::Vector3d(fk->rpy[0], fk->rpy[1], 0.0));
 }
 
 bool Controller::every_mix_inside(const Eigen::Vector3d& motors) const noexcept {

@@ -272,5 +272,22 @@ TEST(Controller, KeepsEveryCommandOfABulgingTrajectoryInsideTheLimit) {
   EXPECT_GT(bulge, 0.69);  // the spline does leave the disk between its points
 }
 
+// At the yaw limit a mix's yaw may be a hair beyond it: the bus guard checks the tilt, so the
+// wrist still tilts there.
+TEST(Controller, StillTiltsAtTheYawLimit) {
+  ControllerSettings settings = make_settings();
+  settings.yaw_limit = 1.0;
+  auto controller = *Controller::create(settings);
+  ASSERT_TRUE(controller.measure(motors_at(Eigen::Vector3d(0.0, 0.0, 1.0))));
+  ASSERT_TRUE(controller.start_from_measured());
+  for (int cycle = 0; cycle < 500; ++cycle) {
+    const auto command = controller.step(Eigen::Vector3d(0.3, -0.4, 1.0), kDt);
+    ASSERT_TRUE(command);
+    controller.sent({true, true, true});
+  }
+  EXPECT_LT((controller.shaped_pose() - Eigen::Vector3d(0.3, -0.4, 1.0)).norm(), 1e-9);
+  EXPECT_EQ(controller.steps_shortened(), 0u);
+}
+
 }  // namespace
 }  // namespace bytewrist::control

@@ -12,10 +12,6 @@ namespace {
 
 constexpr double kTurn = 2.0 * std::numbers::pi;
 
-double seconds_of(MonotonicTime t) noexcept {
-  return std::chrono::duration<double>(t.time_since_epoch()).count();
-}
-
 // The cubic Hermite segment from (p0, v0) to (p1, v1) over h seconds.
 std::array<double, 4> hermite(double p0, double v0, double p1, double v1, double h) noexcept {
   const double slope = (p1 - p0) / h;
@@ -167,7 +163,7 @@ TrajectorySample Trajectory::evaluate(std::size_t k, double s) const noexcept {
 
 std::optional<TrajectorySample> Trajectory::sample(MonotonicTime t) const noexcept {
   if (empty()) return std::nullopt;
-  const double now = seconds_of(t);
+  const double now = to_seconds(t);
   if (now < times_[first_]) {
     // Before a join's start (a cycle that woke early) the join is continued backwards: it starts
     // on the reference it took over from, with its pose and rate.
@@ -184,7 +180,7 @@ std::optional<TrajectorySample> Trajectory::sample(MonotonicTime t) const noexce
 
 void Trajectory::join_from(MonotonicTime t, const TrajectorySample& from) noexcept {
   if (empty()) return;
-  const double now = seconds_of(t);
+  const double now = to_seconds(t);
   const double joined = now + kMinJoinSeconds;
   // The first knot the join reaches.
   std::size_t k = static_cast<std::size_t>(

@@ -126,9 +126,7 @@ class Handler final : public ipc::RequestHandler {
           "trajectory refused: the loop holds the most trajectories it can (one followed, the "
           "rest waiting for their start); send a later one when one has started");
     }
-    const double t0 = request.t0
-                          ? *request.t0
-                          : std::chrono::duration<double>(rt::now().time_since_epoch()).count();
+    const double t0 = request.t0 ? *request.t0 : to_seconds(rt::now());
     if (auto built = plan->build(request.points, t0, workspace_, channels_.setpoints.written());
         !built) {
       return ipc::Reply::refused("trajectory: " + built.error().message(), "bad_field");

@@ -43,9 +43,7 @@ class StatusObject {
   void operator()(const loop::FieldName& f, const std::array<double, 3>& v) {
     at(f) = json::array({number(v[0]), number(v[1]), number(v[2])});
   }
-  void operator()(const loop::FieldName& f, MonotonicTime t) {
-    at(f) = number(std::chrono::duration<double>(t.time_since_epoch()).count());
-  }
+  void operator()(const loop::FieldName& f, MonotonicTime t) { at(f) = number(to_seconds(t)); }
   void operator()(const loop::FieldName& f, std::chrono::nanoseconds d) {
     at(f) = number(std::chrono::duration<double, std::micro>(d).count());
   }

@@ -187,9 +187,7 @@ void ControlLoop::apply(const robstride::Message& message, MonotonicTime now) {
                    m.velocity = fb.velocity;
                    m.torque = fb.torque;
                    m.temperature = fb.temperature;
-                   velocity_scales_[index].observe(
-                       std::chrono::duration<double>(now.time_since_epoch()).count(), m.position,
-                       fb.velocity);
+                   velocity_scales_[index].observe(to_seconds(now), m.position, fb.velocity);
                    answered_[index] = true;
                  },
                  [&](const robstride::FaultReport& report) { m.fault_word = report.faults; },

@@ -21,4 +21,9 @@ constexpr MonotonicTime from_ns(std::int64_t ns) noexcept {
       std::chrono::duration_cast<MonotonicClock::duration>(std::chrono::nanoseconds(ns)));
 }
 
+// Seconds since the clock's epoch, as the socket protocol's times ("t", a trajectory's t0) are.
+constexpr double to_seconds(MonotonicTime t) noexcept {
+  return std::chrono::duration<double>(t.time_since_epoch()).count();
+}
+
 }  // namespace bytewrist

@@ -7,6 +7,7 @@ can:
   interface: vcan0      # SocketCAN interface (can0 on the robot)
   host_id: 0xFD         # our node ID in the RobStride private protocol
   bitrate: 1000000      # bus rate assumed for the bus-load budget (set on the interface, not here)
+  wait_for_interface: 20.0  # start-up waits this long (s) for the interface to exist and be up
 
 # One motor per stage, in stage order. Stage 1 is fixed to the base; stage 2 rides on linkage 1 and
 # stage 3 on linkage 2, so each encoder measures its linkage relative to the previous one.

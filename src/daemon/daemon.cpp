@@ -17,6 +17,7 @@
 #include "bytewrist/can/socketcan_bus.hpp"
 #include "bytewrist/config/loader.hpp"
 #include "bytewrist/control/controller.hpp"
+#include "bytewrist/daemon/interface_wait.hpp"
 #include "bytewrist/daemon/startup.hpp"
 #include "bytewrist/daemon/status.hpp"
 #include "bytewrist/daemon/thread_stack.hpp"
@@ -373,9 +374,19 @@ int run_daemon(const DaemonOptions& options) {
   can::SocketCanOptions bus_options;
   bus_options.interface = config.can.interface;
   bus_options.filters = can::robstride_host_filters(config.can.host_id, ids);
-  auto bus = can::SocketCanBus::open(bus_options);
+  const double wait = config.can.wait_for_interface;
+  auto bus = open_bus_when_up(bus_options, wait, [&](const std::string& what) {
+    log(spdlog::level::warn, "waiting up to {} s for the CAN bus: {}", wait, what);
+    sd_notifyf(0, "STATUS=waiting up to %g s for CAN interface %s: %s", wait,
+               config.can.interface.c_str(), what.c_str());
+  });
   if (!bus) {
+    if (bus.error().kind == InterfaceWaitError::Kind::stopped) {
+      log(spdlog::level::info, "{}", bus.error().message);
+      return kExitOk;
+    }
     log(spdlog::level::err, "cannot open the CAN bus: {}", bus.error().message);
+    sd_notifyf(0, "STATUS=cannot open the CAN bus: %s", bus.error().message.c_str());
     return kExitUnavailable;
   }
   auto assembled = loop::assemble(config, *bus);

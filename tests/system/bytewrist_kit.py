@@ -197,9 +197,10 @@ class Process:
 class Emulator(Process):
     """bytewrist-emu for a config's motors, with `inject(line)` at run time (its FIFO)."""
 
-    def __init__(self, workdir, config, inject=(), args=(), log_level="info", name="emu"):
+    def __init__(self, workdir, config, inject=(), args=(), log_level="info", name="emu",
+                 iface=IFACE):
         self.control = workdir.file(name + ".control")
-        argv = [EMU, "--config", config.path, "--iface", IFACE, "--control", self.control,
+        argv = [EMU, "--config", config.path, "--iface", iface, "--control", self.control,
                 "--log-level", log_level, "--rt-priority", str(EMULATOR_PRIORITY)]
         for line in inject:
             argv += ["--inject", line]

@@ -51,8 +51,7 @@ class SocketCanBus final : public FdCanBus {
   SocketCanBus(SocketCanBus&&) noexcept = default;
 
   const char* interface() const { return interface_.data(); }
-
- protected:
+  // Whether the interface is up (IFF_UP): start-up waits for it, the bus recovers by it.
   bool link_is_up() const override;
 
  private:

@@ -23,6 +23,9 @@ struct CanConfig {
   std::string interface = "vcan0";
   int host_id = 0xFD;
   int bitrate = 1000000;  // assumed bus rate, for the bus-load budget
+  // Start-up waits this long for the interface to exist and be up (a robot's can0 may come up
+  // after the service starts); 0: fail at once.
+  double wait_for_interface = 20.0;
 };
 
 struct WorkspaceConfig {

@@ -1,0 +1,71 @@
+#include "bytewrist/daemon/interface_wait.hpp"
+
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+
+#include "bytewrist/rt/clock.hpp"
+
+namespace bytewrist::daemon {
+namespace {
+
+constexpr auto kRetry = std::chrono::milliseconds(100);
+
+std::string seconds_text(double seconds) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g s", seconds);
+  return text;
+}
+
+// Sleeps up to `timeout`; true when a stop signal came instead.
+bool stop_signal_within(std::chrono::nanoseconds timeout) {
+  sigset_t stop;
+  sigemptyset(&stop);
+  sigaddset(&stop, SIGTERM);
+  sigaddset(&stop, SIGINT);
+  timespec wait{};
+  wait.tv_sec = static_cast<time_t>(timeout.count() / 1'000'000'000);
+  wait.tv_nsec = static_cast<long>(timeout.count() % 1'000'000'000);
+  return sigtimedwait(&stop, nullptr, &wait) > 0;
+}
+
+}  // namespace
+
+Expected<can::SocketCanBus, InterfaceWaitError> open_bus_when_up(
+    const can::SocketCanOptions& options, double wait_seconds, const WaitReporter& report) {
+  using Kind = InterfaceWaitError::Kind;
+  const MonotonicTime deadline = rt::now() + std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                                 std::chrono::duration<double>(wait_seconds));
+  std::string waiting_for;  // what the last report said; empty before the wait starts
+  for (;;) {
+    auto bus = can::SocketCanBus::open(options);
+    std::string missing;
+    if (bus) {
+      if (bus->link_is_up()) return std::move(*bus);
+      missing = "interface '" + options.interface + "' is down";
+    } else if (bus.error().kind == can::OpenError::Kind::no_such_interface) {
+      missing = bus.error().message;
+    } else {
+      return unexpected(InterfaceWaitError{Kind::open_failed, bus.error().message});
+    }
+    const MonotonicTime now = rt::now();
+    if (now >= deadline) {
+      const std::string waited =
+          wait_seconds > 0 ? " (waited " + seconds_text(wait_seconds) + ")" : "";
+      return unexpected(InterfaceWaitError{Kind::timed_out, missing + waited});
+    }
+    if (missing != waiting_for) {
+      waiting_for = missing;
+      report(missing);
+    }
+    if (stop_signal_within(std::min<std::chrono::nanoseconds>(kRetry, deadline - now))) {
+      return unexpected(InterfaceWaitError{
+          Kind::stopped, "stopped while waiting for CAN interface '" + options.interface + "'"});
+    }
+  }
+}
+
+}  // namespace bytewrist::daemon

@@ -20,16 +20,18 @@ set(BYTEWRIST_PYTHON_DIR lib/python3/dist-packages)
 # @CMAKE_INSTALL_PREFIX@ in the template, and the install step configures that with its own prefix.
 set(BYTEWRIST_UNIT_BINDIR "@CMAKE_INSTALL_PREFIX@/${CMAKE_INSTALL_BINDIR}")
 set(BYTEWRIST_UNIT_DOCDIR "@CMAKE_INSTALL_PREFIX@/${CMAKE_INSTALL_DOCDIR}")
-set(_unit_template ${PROJECT_BINARY_DIR}/systemd/bytewrist@.service.in)
-configure_file(systemd/bytewrist@.service ${_unit_template} @ONLY)
 # Staged under a name of its own per destination, so installs running side by side (the tests run
 # cpack and cmake --install at the same time) never write each other's copy.
-install(CODE "
-  string(MD5 staging \"\$ENV{DESTDIR}|\${CMAKE_INSTALL_PREFIX}\")
-  set(staged \"${PROJECT_BINARY_DIR}/systemd/\${staging}/bytewrist@.service\")
-  configure_file(\"${_unit_template}\" \"\${staged}\" @ONLY)
-  file(INSTALL DESTINATION \"\${CMAKE_INSTALL_PREFIX}/${BYTEWRIST_UNIT_DIR}\" TYPE FILE FILES \"\${staged}\")
-")
+foreach(_unit bytewrist@.service bytewrist-restart@.service)
+  set(_unit_template ${PROJECT_BINARY_DIR}/systemd/${_unit}.in)
+  configure_file(systemd/${_unit} ${_unit_template} @ONLY)
+  install(CODE "
+    string(MD5 staging \"\$ENV{DESTDIR}|\${CMAKE_INSTALL_PREFIX}\")
+    set(staged \"${PROJECT_BINARY_DIR}/systemd/\${staging}/${_unit}\")
+    configure_file(\"${_unit_template}\" \"\${staged}\" @ONLY)
+    file(INSTALL DESTINATION \"\${CMAKE_INSTALL_PREFIX}/${BYTEWRIST_UNIT_DIR}\" TYPE FILE FILES \"\${staged}\")
+  ")
+endforeach()
 install(FILES systemd/bytewrist.sysusers DESTINATION ${BYTEWRIST_SYSUSERS_DIR} RENAME bytewrist.conf)
 install(FILES systemd/bytewrist.tmpfiles DESTINATION ${BYTEWRIST_TMPFILES_DIR} RENAME bytewrist.conf)
 

@@ -23,7 +23,8 @@ echo "built $(basename "$deb") ($(stat -c %s "$deb") bytes)"
 
 contents=$(dpkg-deb -c "$deb" | awk '{print $6}')
 for path in ./usr/bin/bytewristd ./usr/bin/bytewristctl ./usr/bin/bytewrist-emu \
-  ./usr/lib/systemd/system/bytewrist@.service ./usr/lib/sysusers.d/bytewrist.conf \
+  ./usr/lib/systemd/system/bytewrist@.service ./usr/lib/systemd/system/bytewrist-restart@.service \
+  ./usr/lib/sysusers.d/bytewrist.conf \
   ./usr/lib/tmpfiles.d/bytewrist.conf ./etc/bytewrist/example.yaml \
   ./usr/lib/python3/dist-packages/bytewrist_client.py ./usr/share/doc/bytewrist/README.md \
   ./usr/share/bytewrist/80-bytewrist-can.network; do

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The systemd files as installed: `cmake --install` into a scratch root, then, offline against that
 # root (no systemd needs to run here),
-#   - systemd-analyze verify of bytewrist@left.service (its ExecStart must exist in the root),
+#   - systemd-analyze verify of bytewrist@left.service (its ExecStart must exist in the root) and of
+#     bytewrist-restart@left.service, its OnFailure= restart with the start limit,
 #   - systemd-analyze security --offline: overall exposure at most 2.5, printed,
 #   - systemd-sysusers creates the bytewrist user, systemd-tmpfiles creates /run/bytewrist and
 #     /var/lib/bytewrist owned by it, mode 0750.
@@ -14,7 +15,11 @@ fail() { echo "systemd_units: $*" >&2; exit 1; }
 prefix=$(sed -n 's/^CMAKE_INSTALL_PREFIX:PATH=//p' "$BUILD/CMakeCache.txt")
 DESTDIR=$root cmake --install "$BUILD" >/dev/null
 unit_dir=$root$prefix/lib/systemd/system
-[ -f "$unit_dir/bytewrist@.service" ] || fail "cmake --install put no bytewrist@.service in $prefix/lib/systemd/system"
+for unit in bytewrist@.service bytewrist-restart@.service; do
+  [ -f "$unit_dir/$unit" ] || fail "cmake --install put no $unit in $prefix/lib/systemd/system"
+done
+grep -qx 'OnFailure=bytewrist-restart@%i.service' "$unit_dir/bytewrist@.service" ||
+  fail "the wrist's unit does not restart through bytewrist-restart@%i"
 [ -x "$root$prefix/bin/bytewristd" ] || fail "cmake --install put no bytewristd in $prefix/bin (is it built?)"
 grep -qx "ExecStart=$prefix/bin/bytewristd --config /etc/bytewrist/%i.yaml --socket /run/bytewrist/%i.sock" \
   "$unit_dir/bytewrist@.service" || fail "installed unit does not start $prefix/bin/bytewristd"
@@ -23,13 +28,18 @@ grep -qx "ExecStart=$prefix/bin/bytewristd --config /etc/bytewrist/%i.yaml --soc
 mkdir -p "$root/usr/lib/systemd/system" "$root/etc"
 cp -rn /lib/systemd/system/. "$root/usr/lib/systemd/system/"
 cp "$root/etc/bytewrist/example.yaml" "$root/etc/bytewrist/left.yaml"
+# The commands the restart unit runs, where a Debian system has them.
+mkdir -p "$root/bin"
+cp /bin/sh /bin/sleep /bin/systemctl "$root/bin/"
 
-verify_output=$(systemd-analyze verify --man=no --root="$root" bytewrist@left.service 2>&1) ||
-  fail "systemd-analyze verify failed: $verify_output"
-if grep -q bytewrist <<<"$verify_output"; then
-  fail "systemd-analyze verify complained: $verify_output"
-fi
-echo "systemd-analyze verify bytewrist@left.service: ok"
+for unit in bytewrist@left.service bytewrist-restart@left.service; do
+  verify_output=$(systemd-analyze verify --man=no --root="$root" "$unit" 2>&1) ||
+    fail "systemd-analyze verify $unit failed: $verify_output"
+  if grep -q bytewrist <<<"$verify_output"; then
+    fail "systemd-analyze verify $unit complained: $verify_output"
+  fi
+  echo "systemd-analyze verify $unit: ok"
+done
 
 security=$(systemd-analyze security --offline=true --root="$root" --no-pager bytewrist@left.service 2>&1) ||
   fail "systemd-analyze security failed: $security"

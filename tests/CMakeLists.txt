@@ -50,6 +50,7 @@ endforeach()
 set(system_env "BUILD=${PROJECT_BINARY_DIR};SRC=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
   "PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin")
 file(GLOB system_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/system/test_*.py)
+list(REMOVE_ITEM system_tests ${CMAKE_CURRENT_SOURCE_DIR}/system/test_service.py)
 foreach(module IN LISTS system_tests)
   get_filename_component(name ${module} NAME_WE)
   string(REGEX REPLACE "^test_" "" name ${name})
@@ -60,6 +61,16 @@ foreach(module IN LISTS system_tests)
   set_tests_properties(system.${name} PROPERTIES LABELS "vcan;system" TIMEOUT 900
     RESOURCE_LOCK vcan_bus ENVIRONMENT "${system_env}")
 endforeach()
+# The service under a real systemd: test_service.py boots its own user-mode Linux, a debootstrapped
+# Debian (cached between runs) with systemd as PID 1 and this build's .deb installed, so it runs
+# outside tools/vcan-run. Root, like the rest of the system suite (debootstrap, chroot).
+add_test(NAME system.service
+         COMMAND /usr/bin/python3 -m pytest -v -rP -p no:cacheprovider
+                 --rootdir=${CMAKE_CURRENT_SOURCE_DIR}/system
+                 --basetemp=${PROJECT_BINARY_DIR}/system-test-service
+                 ${CMAKE_CURRENT_SOURCE_DIR}/system/test_service.py)
+set_tests_properties(system.service PROPERTIES LABELS "vcan;system;service" TIMEOUT 1200
+  RESOURCE_LOCK vcan_bus ENVIRONMENT "${system_env}")
 # The soak: bench/soak for 60 s at the shipped 500 Hz, SCHED_FIFO 80 and memory locked, streaming
 # the circle; its bus part (bench/soak_run.py) starts the drives and the daemon with the
 # system kit. Overruns, RSS and file descriptors must not grow against the run's own early samples.

@@ -447,6 +447,28 @@ class Frame(dict):
 FROM_DAEMON = (1, 3, 4)
 
 
+def decode(lines, first_line=0):
+    """candump log lines decoded by bytewristctl decode: per line its Frame with its capture time
+    t and its line number, or None (not a RobStride frame)."""
+    if not lines:
+        return []
+    decoded = subprocess.run([CTL, "decode", "--json"], input="\n".join(lines) + "\n",
+                             capture_output=True, text=True)
+    objects = [json.loads(l) for l in decoded.stdout.splitlines() if l.strip()]
+    assert len(objects) == len(lines), "decode gave %d objects for %d lines" % (
+        len(objects), len(lines))
+    frames = []
+    for index, (line, obj) in enumerate(zip(lines, objects), start=first_line):
+        stamp = re.match(r"\((\d+\.\d+)\)", line)
+        frame = None
+        if stamp and obj.get("type") is not None:
+            frame = Frame(obj)
+            frame["t"] = float(stamp.group(1))
+            frame["line"] = index  # compares with Bus.mark()
+        frames.append(frame)
+    return frames
+
+
 class Bus:
     """The whole bus in candump's log format (tests/system/bus_capture.cpp; kept across the
     interface going down and up), confirmed
@@ -491,21 +513,7 @@ class Bus:
         lost = re.findall(r"DROPCOUNT: .*", self.text())
         assert not lost, "the bus capture lost frames (%s): what it shows is not the bus" % lost[-1]
         lines = self.lines()
-        new = lines[len(self._decoded):]
-        if new:
-            decoded = subprocess.run([CTL, "decode", "--json"], input="\n".join(new) + "\n",
-                                     capture_output=True, text=True)
-            objects = [json.loads(l) for l in decoded.stdout.splitlines() if l.strip()]
-            assert len(objects) == len(new), "decode gave %d objects for %d lines" % (
-                len(objects), len(new))
-            for index, (line, obj) in enumerate(zip(new, objects), start=len(self._decoded)):
-                stamp = re.match(r"\((\d+\.\d+)\)", line)
-                frame = None
-                if stamp and obj.get("type") is not None:
-                    frame = Frame(obj)
-                    frame["t"] = float(stamp.group(1))
-                    frame["line"] = index  # compares with mark()
-                self._decoded.append(frame)
+        self._decoded += decode(lines[len(self._decoded):], first_line=len(self._decoded))
         return [f for f in self._decoded[since:] if f is not None]
 
     def save(self, path):

@@ -109,3 +109,20 @@ def wrist(request, workdir, bus, emulator, daemon):
 def pytest_report_header(config):
     return "bytewrist system kit: BUILD=%s, interface %s, %s CPU(s)" % (
         kit.BUILD, kit.IFACE, os.cpu_count())
+
+
+@pytest.fixture(scope="module")
+def systemd_guest(tmp_path_factory):
+    """A booted Debian with systemd as PID 1 and this build's .deb installed (service_guest.py),
+    for a whole module. $BYTEWRIST_SERVICE_DROPIN names a unit drop-in to install for
+    bytewrist@.service first: a deliberately broken unit, to see the service tests fail."""
+    import service_guest
+    work = str(tmp_path_factory.mktemp("service"))
+    deb = service_guest.build_deb(work)
+    dropins = []
+    if os.environ.get("BYTEWRIST_SERVICE_DROPIN"):
+        with open(os.environ["BYTEWRIST_SERVICE_DROPIN"]) as f:
+            dropins.append(f.read())
+    guest = service_guest.Guest(work, deb, dropins)
+    yield guest
+    guest.shutdown()  # the root stays in the basetemp, its journal in var/log/journal

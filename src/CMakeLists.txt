@@ -10,8 +10,9 @@ bytewrist_module(robstride DEPS base
 bytewrist_module(control DEPS base kinematics robstride
   SOURCES controller.cpp daemon_state.cpp fault_policy.cpp shaping.cpp supervisor.cpp
   trajectory.cpp velocity_scale.cpp)
-bytewrist_module(emu DEPS base robstride
-  SOURCES drive_modes.cpp emulated_motor.cpp emulator.cpp fault_injection.cpp motor_physics.cpp)
+bytewrist_module(emu DEPS base kinematics robstride
+  SOURCES drive_modes.cpp emulated_motor.cpp emulator.cpp fault_injection.cpp loaded_motion.cpp
+          motor_physics.cpp platform_load.cpp)
 
 bytewrist_module(rt DEPS base LIBS Threads::Threads
   SOURCES clock.cpp schedule.cpp setup.cpp)

@@ -111,11 +111,43 @@ EmulatedMotor::EmulatedMotor(const MotorSetup& setup, MonotonicTime now)
   set("EPScan_time", std::uint16_t{1});
 }
 
-void EmulatedMotor::advance_to(MonotonicTime now) {
-  const auto step = std::chrono::duration_cast<nanoseconds>(
+nanoseconds EmulatedMotor::step_length() const {
+  return std::chrono::duration_cast<nanoseconds>(
       std::chrono::duration<double>(physics_.params().step));
-  if (now <= physics_time_ || step.count() <= 0) return;
-  const long steps = static_cast<long>((now - physics_time_) / step);
+}
+
+long EmulatedMotor::steps_to(MonotonicTime now) const {
+  const nanoseconds step = step_length();
+  if (now <= physics_time_ || step.count() <= 0) return 0;
+  return static_cast<long>((now - physics_time_) / step);
+}
+
+double EmulatedMotor::drive_torque() {
+  if (mode_ != rs::MotorMode::run) return 0;
+  const std::optional<RunMode> run_mode = this->run_mode();
+  if (!run_mode) return 0;  // a run_mode value no mode has: no torque
+  const ModeParams params = mode_params();
+  if (*run_mode == RunMode::operation) {
+    return physics_.torque_of({command_.position, command_.velocity, command_.kp, command_.kd,
+                               command_.torque, params.torque_limit});
+  }
+  return drive_.torque(params, state(), physics_.params().step);
+}
+
+void EmulatedMotor::take_step(double torque, double velocity) {
+  physics_.take_step(torque, velocity);
+  physics_time_ += step_length();
+}
+
+void EmulatedMotor::take_uncoupled_step(double torque) {
+  physics_.integrate(torque);
+  physics_time_ += step_length();
+}
+
+void EmulatedMotor::advance_to(MonotonicTime now) {
+  const nanoseconds step = step_length();
+  const long steps = steps_to(now);
+  if (steps <= 0) return;
   const std::optional<RunMode> run_mode = this->run_mode();
   TorqueCommand applied;  // no torque: reset, or a run_mode value no mode has
   if (mode_ == rs::MotorMode::run && run_mode == RunMode::operation) {

@@ -1,6 +1,7 @@
 #include "bytewrist/emu/emulator.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace bytewrist::emu {
 
@@ -8,15 +9,52 @@ Emulator::Emulator(const std::vector<MotorSetup>& motors, MonotonicTime now) {
   for (const MotorSetup& setup : motors) motors_.emplace_back(setup, now);
 }
 
+Emulator::Emulator(const std::vector<MotorSetup>& motors, MonotonicTime now,
+                   const PlatformLoad& load)
+    : Emulator(motors, now) {
+  if (motors_.size() != 3) throw std::invalid_argument("the platform's load needs three motors");
+  if (motors[1].physics.step != motors[0].physics.step ||
+      motors[2].physics.step != motors[0].physics.step) {
+    throw std::invalid_argument("the platform's load needs one integration step for all motors");
+  }
+  loaded_.emplace(load);
+}
+
+// Each motor's own advance to `now` then finds nothing left to do: the steps here are the same
+// whole steps from the same start.
+void Emulator::advance_loaded(MonotonicTime now) {
+  if (!loaded_) return;
+  const long steps = motors_[0].steps_to(now);
+  const std::array<const MotorState*, 3> states{&motors_[0].state(), &motors_[1].state(),
+                                                &motors_[2].state()};
+  const std::array<const PhysicsParams*, 3> params{
+      &motors_[0].physics_params(), &motors_[1].physics_params(), &motors_[2].physics_params()};
+  for (long k = 0; k < steps; ++k) {
+    Eigen::Vector3d torque;
+    for (int i = 0; i < 3; ++i) torque[i] = motors_[i].drive_torque();
+    const std::optional<Eigen::Vector3d> velocity = loaded_->velocities(states, params, torque);
+    for (int i = 0; i < 3; ++i) {
+      if (velocity) {
+        motors_[i].take_step(torque[i], (*velocity)[i]);
+      } else {
+        motors_[i].take_uncoupled_step(torque[i]);
+      }
+    }
+  }
+}
+
 void Emulator::on_frame(const CanFrame& frame, MonotonicTime now) {
+  advance_loaded(now);
   for (EmulatedMotor& motor : motors_) motor.on_frame(frame, now, pending_);
 }
 
 void Emulator::tick(MonotonicTime now) {
+  advance_loaded(now);
   for (EmulatedMotor& motor : motors_) motor.tick(now, pending_);
 }
 
 Status<InjectionError> Emulator::inject(const Injection& injection, MonotonicTime now) {
+  advance_loaded(now);
   bool found = false;
   for (EmulatedMotor& motor : motors_) {
     if (injection.motor < 0 || motor.id() == injection.motor) {

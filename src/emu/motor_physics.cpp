@@ -24,19 +24,19 @@ void MotorPhysics::advance(long steps, const TorqueCommand& command) {
   for (long i = 0; i < steps; ++i) step(command);
 }
 
+double MotorPhysics::torque_of(const TorqueCommand& command) const {
+  if (command.limit <= 0) return 0;
+  const double tau = command.kp * (command.position - state_.position) +
+                     command.kd * (command.velocity - state_.velocity) + command.torque;
+  return std::clamp(tau, -command.limit, command.limit);
+}
+
 void MotorPhysics::step(const TorqueCommand& command) {
-  double tau = 0;
-  if (command.limit > 0) {
-    tau = command.kp * (command.position - state_.position) +
-          command.kd * (command.velocity - state_.velocity) + command.torque;
-    tau = std::clamp(tau, -command.limit, command.limit);
-  }
-  integrate(tau);
+  integrate(torque_of(command));
 }
 
 void MotorPhysics::integrate(double tau) {
   const double dt = params_.step;
-  state_.torque = tau;
 
   // Semi-implicit Euler. Coulomb friction opposes motion; at rest it holds up to its breakaway
   // value, and it never reverses the velocity within one step (it stops the motor instead).
@@ -49,6 +49,12 @@ void MotorPhysics::integrate(double tau) {
     const double next = v + (driven - params_.coulomb * direction) / params_.inertia * dt;
     v = (v != 0.0 && std::signbit(next) != std::signbit(v)) ? 0.0 : next;
   }
+  take_step(tau, v);
+}
+
+void MotorPhysics::take_step(double tau, double v) {
+  const double dt = params_.step;
+  state_.torque = tau;
   state_.velocity = v;
   state_.position += v * dt;
 

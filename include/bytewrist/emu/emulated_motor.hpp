@@ -76,8 +76,19 @@ class EmulatedMotor {
   const ModeDrive& drive() const { return drive_; }
   robstride::DeviceUid uid() const { return uid_; }
 
+  // The stepping of a loaded emulator, which moves its three motors together (emulator.hpp): the
+  // whole steps from the physics' time to `now`; the torque the drive applies in the next step, at
+  // the present state (its law advances: run modes keep state); that step taken with the velocity
+  // the coupled motion found, or uncoupled, on this motor's inertia alone.
+  long steps_to(MonotonicTime now) const;
+  double drive_torque();
+  void take_step(double torque, double velocity);
+  void take_uncoupled_step(double torque);
+  const PhysicsParams& physics_params() const { return physics_.params(); }
+
  private:
   void advance_to(MonotonicTime now);
+  nanoseconds step_length() const;
   void reply(robstride::Message message, MonotonicTime due, std::vector<Outgoing>& out);
   robstride::Feedback status(bool active_report) const;
   void latch_fault(std::uint8_t status_bits, std::uint32_t fault_word, MonotonicTime now,

@@ -55,9 +55,16 @@ class MotorPhysics {
   void set_position(double position) { state_.position = position; }
   void set_temperature(double temperature) { state_.temperature = temperature; }
 
+  // The operation-control law's torque at the present state (0 with the drive disabled).
+  double torque_of(const TorqueCommand& command) const;
+  // One step whose new velocity was found elsewhere (the coupled motion of a loaded wrist,
+  // loaded_motion.hpp): the torque applied, the position moved, the heat.
+  void take_step(double torque, double velocity);
+  // One step with this torque applied, this motor's inertia on its own.
+  void integrate(double torque);
+
  private:
   void step(const TorqueCommand& command);
-  void integrate(double torque);  // one step with this torque applied
   PhysicsParams params_;
   MotorState state_;
 };

@@ -1,5 +1,7 @@
 // bytewrist-emu --config FILE [--iface IF]: one emulated RobStride motor for each motor of the
-// config, on a SocketCAN interface, in the foreground until SIGTERM/SIGINT; logs to stderr.
+// config, on a SocketCAN interface, in the foreground until SIGTERM/SIGINT; logs to stderr. With
+// --load platform the platform's inertia and weight load the motors through the config's geometry
+// and actuation map.
 #include <fcntl.h>
 #include <signal.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -9,13 +11,18 @@
 
 #include <CLI/CLI.hpp>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "bytewrist/can/socketcan_bus.hpp"
+#include "bytewrist/config/controller_settings.hpp"
 #include "bytewrist/config/loader.hpp"
 #include "bytewrist/emu/emulator.hpp"
+#include "bytewrist/emu/platform_load.hpp"
+#include "bytewrist/kinematics/kinematics.hpp"
 #include "bytewrist/robstride/frame_text.hpp"
 #include "bytewrist/robstride/models.hpp"
 #include "bytewrist/rt/clock.hpp"
@@ -82,6 +89,29 @@ void apply(emu::Emulator& emulator, const std::string& line, MonotonicTime now) 
   spdlog::info("injected: {}", line);
 }
 
+// "X,Y,Z" as three numbers.
+std::string as_vector(const std::string& text, Eigen::Vector3d& out) {
+  double x, y, z;
+  char end;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &x, &y, &z, &end) != 3) {
+    return "'" + text + "' is not X,Y,Z";
+  }
+  out = {x, y, z};
+  return {};
+}
+
+CLI::Option* add_vector(CLI::App& app, const std::string& name, Eigen::Vector3d& value,
+                        const std::string& what) {
+  return app.add_option_function<std::string>(
+      name,
+      [&value, name](const std::string& text) {
+        if (std::string error = as_vector(text, value); !error.empty()) {
+          throw CLI::ValidationError(name, error);
+        }
+      },
+      what);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -122,7 +152,35 @@ int main(int argc, char** argv) {
   app.add_option("--heating", physics.heating, "°C/s per (N·m)²")->check(CLI::NonNegativeNumber);
   app.add_option("--cooling-time", physics.cooling_time, "s")->check(CLI::PositiveNumber);
   app.add_option("--over-temperature", physics.over_temperature, "°C fault threshold");
+  std::string load = "none";
+  emu::LoadParams load_params;
+  const char* load_group = "Platform load (with --load platform)";
+  app.add_option("--load", load,
+                 "none: each motor a rigid inertia of its own; platform: the platform's inertia "
+                 "and weight reflected onto the three motors through the config's geometry")
+      ->check(CLI::IsMember({"none", "platform"}));
+  app.add_option("--load-mass", load_params.mass, "kg, platform + tool (default 0.4)")
+      ->check(CLI::NonNegativeNumber)
+      ->group(load_group);
+  add_vector(app, "--load-com", load_params.centre_of_mass,
+             "X,Y,Z: m, centre of mass in the platform frame from the ball centre (default "
+             "0,0,0.03)")
+      ->group(load_group);
+  add_vector(app, "--load-inertia", load_params.inertia,
+             "XX,YY,ZZ: kg·m², principal moments about the ball centre along the platform's "
+             "axes (default 6e-4,6e-4,3e-4)")
+      ->group(load_group);
+  add_vector(app, "--gravity", load_params.gravity,
+             "X,Y,Z: m/s² in the wrist's base frame (default 0,0,-9.81: upright; e.g. "
+             "-9.81,0,0 on a horizontal arm)")
+      ->group(load_group);
   CLI11_PARSE(app, argc, argv);
+  for (const char* option : {"--load-mass", "--load-com", "--load-inertia", "--gravity"}) {
+    if (load != "platform" && app.count(option) > 0) {
+      std::fprintf(stderr, "%s: needs --load platform\n", option);
+      return 2;
+    }
+  }
 
   auto logger = spdlog::stderr_color_mt("bytewrist-emu");
   spdlog::set_default_logger(logger);
@@ -161,7 +219,26 @@ int main(int argc, char** argv) {
                    model->velocity * velocity_scale, velocity_scale, motor.model);
     }
   }
-  emu::Emulator emulator(setups, start);
+  std::optional<emu::PlatformLoad> platform_load;
+  if (load == "platform") {
+    auto kinematics =
+        bytewrist::kinematics::Kinematics::create(config->geometry, config->geometry_tolerance);
+    auto actuation = bytewrist::config::actuation_of(*config);
+    if (!kinematics || !actuation) {
+      spdlog::error("{}: {}", config_path,
+                    !kinematics ? kinematics.error().message() : actuation.error().message());
+      return 78;
+    }
+    auto created = emu::PlatformLoad::create(*kinematics, *actuation, load_params);
+    if (!created) {
+      spdlog::error("--load platform: {}", created.error().message());
+      return 2;
+    }
+    platform_load = *created;
+    spdlog::info("platform load: {}", load_params.describe());
+  }
+  emu::Emulator emulator =
+      platform_load ? emu::Emulator(setups, start, *platform_load) : emu::Emulator(setups, start);
   for (const std::string& line : injections) {
     auto injection = emu::parse_injection(line);
     if (!injection) {
@@ -242,5 +319,9 @@ int main(int argc, char** argv) {
       wait_mask, start);
   drives.run(stop_requested, report_requested);
   spdlog::info("stopping: drive loop over the whole run: {}", drives.calls().describe());
+  if (const auto& motion = emulator.loaded_motion()) {
+    spdlog::info("platform load: {} steps without a pose (motors uncoupled)",
+                 motion->uncoupled_steps());
+  }
   return 0;
 }

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "bytewrist/robstride/params.hpp"
 #include "bytewrist/robstride/protocol.hpp"
 
 namespace bytewrist::emu {
@@ -14,7 +15,7 @@ using std::chrono::milliseconds;
 
 const MonotonicTime t0 = MonotonicTime{} + std::chrono::seconds(100);
 
-Emulator three_motors() {
+std::vector<MotorSetup> three_setups() {
   std::vector<MotorSetup> setups;
   for (rs::MotorId id : {1, 2, 3}) {
     MotorSetup s;
@@ -22,7 +23,21 @@ Emulator three_motors() {
     s.ranges = *rs::find_model("RS05");
     setups.push_back(s);
   }
-  return Emulator(setups, t0);
+  return setups;
+}
+
+Emulator three_motors() {
+  return Emulator(three_setups(), t0);
+}
+
+// The three motors of the shipped wrist (Table 1's geometry, nested stages) under the platform's
+// load with this gravity.
+Emulator loaded(const Eigen::Vector3d& gravity) {
+  LoadParams params;
+  params.gravity = gravity;
+  const auto load = PlatformLoad::create(*kinematics::Kinematics::create(kinematics::Geometry{}),
+                                         kinematics::ActuationMap::nested(), params);
+  return Emulator(three_setups(), t0, *load);
 }
 
 TEST(Emulator, HoldsAReplyUntilItIsDue) {
@@ -64,6 +79,69 @@ TEST(Emulator, AppliesAnInjectionForAllToEveryMotor) {
   ASSERT_TRUE(emulator.inject(*parse_injection("silent all"), t0).has_value());
   for (rs::MotorId id : {1, 2, 3}) emulator.on_frame(rs::encode_device_id_request(0xFD, id), t0);
   EXPECT_TRUE(emulator.take_due(t0 + milliseconds(10)).empty());
+}
+
+// Without a load a motor is exactly its own MotorPhysics under the command it got, bit for bit.
+TEST(Emulator, WithoutALoadAMotorMovesExactlyAsItsOwnPhysics) {
+  Emulator emulator = three_motors();
+  const rs::ModelRanges rs05 = *rs::find_model("RS05");
+  const auto frame = rs::encode_operation_control(2, {0.5, 0.0, 20.0, 0.4, 0.0}, rs05)->frame;
+  emulator.on_frame(rs::encode_enable(0xFD, 2), t0);
+  emulator.on_frame(frame, t0);
+  emulator.tick(t0 + std::chrono::seconds(1));
+  const auto sent = std::get<rs::OperationControl>(*rs::decode_request(frame, 2, rs05)).command;
+  MotorPhysics alone{PhysicsParams{}};
+  alone.advance(10000, {sent.position, sent.velocity, sent.kp, sent.kd, sent.torque, rs05.torque});
+  const MotorState& state = emulator.motors()[1].state();
+  EXPECT_EQ(state.position, alone.state().position);
+  EXPECT_EQ(state.velocity, alone.state().velocity);
+  EXPECT_EQ(state.torque, alone.state().torque);
+  EXPECT_EQ(state.temperature, alone.state().temperature);
+  EXPECT_NEAR(state.position, 0.5, 0.002);
+  EXPECT_FALSE(emulator.loaded_motion().has_value());
+}
+
+// On a horizontal arm gravity turns a wrist whose drives are off, home included.
+TEST(Emulator, UnderTheLoadAWristWithItsDrivesOffIsPulledByGravity) {
+  Emulator emulator = loaded({-9.81, 0, 0});
+  emulator.tick(t0 + milliseconds(200));
+  double moved = 0;
+  for (const EmulatedMotor& motor : emulator.motors()) {
+    moved = std::max(moved, std::abs(motor.state().position));
+  }
+  EXPECT_GT(moved, 0.05);
+  ASSERT_TRUE(emulator.loaded_motion()->last().has_value());
+  EXPECT_GT(std::abs(emulator.loaded_motion()->last()->fk.rpy[1]), 0.02);  // it pitched
+  EXPECT_EQ(emulator.loaded_motion()->uncoupled_steps(), 0u);
+}
+
+// A run mode drives its motor under the load: velocity mode's speed loop holds its reference while
+// the load couples the motor to the other two (in reset, held by their friction).
+TEST(Emulator, UnderTheLoadARunModeStillDrivesItsMotor) {
+  Emulator emulator = loaded({0, 0, 9.81});  // hanging: home is a stable rest
+  MonotonicTime now = t0;
+  const auto send = [&](const CanFrame& frame) {
+    now += milliseconds(1);
+    emulator.on_frame(frame, now);
+  };
+  send(*rs::encode_write_param(0xFD, 1, rs::param::run_mode, std::uint8_t{2}));
+  send(rs::encode_enable(0xFD, 1));
+  send(*rs::encode_write_param(0xFD, 1, rs::param::spd_ref, 1.0f));
+  now += milliseconds(500);
+  emulator.tick(now);
+  const MotorState& driven = emulator.motors()[0].state();
+  EXPECT_NEAR(driven.velocity, 1.0, 0.02);
+  EXPECT_GT(driven.position, 0.4);
+  EXPECT_NE(driven.torque, 0.0);
+  EXPECT_EQ(emulator.loaded_motion()->uncoupled_steps(), 0u);
+}
+
+TEST(Emulator, RefusesTheLoadForOtherThanThreeMotors) {
+  std::vector<MotorSetup> two = three_setups();
+  two.pop_back();
+  const auto load = PlatformLoad::create(*kinematics::Kinematics::create(kinematics::Geometry{}),
+                                         kinematics::ActuationMap::nested(), LoadParams{});
+  EXPECT_THROW(Emulator(two, t0, *load), std::invalid_argument);
 }
 
 }  // namespace

@@ -67,7 +67,7 @@ LoadParams hanging() {
 }
 
 // The largest change of the total energy over 1 s of free swinging from a 0.3 rad tilt, as a share
-// of the swing's energy; `tilt_crossings` counts the roll's sign changes.
+// of the swing's energy; `roll_crossings` counts the roll's sign changes.
 double energy_drift(double step, int* roll_crossings = nullptr) {
   Wrist wrist(hanging(), frictionless(step), motors_at({0.3, 0.0, 0.0}));
   const double start = wrist.energy();

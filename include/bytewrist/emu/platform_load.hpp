@@ -1,5 +1,6 @@
 // The platform's load reflected onto the three motors: the inertia and the weight of the platform
-// with its tool, seen through the mechanism at the motors' positions (docs/emulator.md).
+// with its tool, seen through the mechanism at the motors' positions (docs/demo.md, "The
+// platform's load").
 //
 // In motor coordinates q (the motors' positions, their own sense, after their zero), with R the
 // platform's orientation from the forward kinematics and J the motor-rate Jacobian (omega = J

@@ -8,6 +8,7 @@ bytewristctl; bytewrist-emu stands in for the motors on the guest's vcan0."""
 
 import json
 import re
+import time
 
 import pytest
 
@@ -256,10 +257,10 @@ def test_a_bad_config_exits_78_and_is_not_restarted(wrist):
     s = show(g, "bytewrist@bad.service")
     assert s["ExecMainStatus"] == "78", s
     kit.wait_until(lambda: "bytewrist-restart@bad.service" in journal.text(), "OnFailure=")
-    import time
     time.sleep(5)  # longer than the restart unit's 2 s
     text = journal.text(["bytewrist@bad.service", "bytewrist-restart@bad.service"])
-    assert text.count("Starting bytewrist@bad.service") == 1, text
+    assert "bytewrist-restart@bad.service: Skipped due to 'exec-condition'" in text, text
+    assert text.count("status=78/CONFIG") == 1, "the daemon ran more than once: %s" % text
     assert "loop.rate_hz" in text, text
     g.run("rm /etc/bytewrist/bad.yaml; systemctl reset-failed 'bytewrist*@bad.service'",
           check=False)

@@ -191,16 +191,27 @@ void Controller::sent(const std::array<bool, 3>& motors) noexcept {
   }
 }
 
-bool Controller::inside(const Eigen::Vector3d& motors) const noexcept {
+bool Controller::inside(const Eigen::Vector3d& motors, double tilt_limit) const noexcept {
   const Eigen::Vector3d theta = actuation_.theta_from_motor(motors);
   auto fk = bus_pose_ ? kinematics_.forward(theta, *bus_pose_) : kinematics_.forward(theta);
   if (!fk && bus_pose_) fk = kinematics_.forward(theta);
   // A mix without a pose is no pose inside the limit. The tilt only: a mix is momentary, and the
   // yaw range is kept by the commands themselves (a mix at the limit may be a hair beyond it).
-  return fk && workspace_.contains(Eigen::Vector3d(fk->rpy[0], fk->rpy[1], 0.0));
+  if (!fk) return false;
+  const double roll = fk->rpy[0], pitch = fk->rpy[1];
+  return roll * roll + pitch * pitch < tilt_limit * tilt_limit;
 }
 
-bool Controller::every_mix_inside(const Eigen::Vector3d& motors) const noexcept {
+double Controller::mix_tilt_limit() const noexcept {
+  const double radius = workspace_.radius();
+  if (!bus_pose_) return radius;
+  const double bus_tilt = std::hypot(bus_pose_->rpy[0], bus_pose_->rpy[1]);
+  // Enabled past the limit (start-up accepts kMeasuredTiltTolerance beyond it: gravity may have
+  // tilted a limp wrist there): no mix can be inside, and holding would keep it out there.
+  return bus_tilt < radius ? radius : bus_tilt + kRecoveryTiltStep;
+}
+
+bool Controller::every_mix_inside(const Eigen::Vector3d& motors, double tilt_limit) const noexcept {
   // Bit i of `mix`: motor i has the new position. 0 (all on the bus) is where the drives are; 7 is
   // the command itself, already guarded.
   for (int mix = 1; mix < 7; ++mix) {
@@ -208,7 +219,7 @@ bool Controller::every_mix_inside(const Eigen::Vector3d& motors) const noexcept 
     for (int i = 0; i < 3; ++i) {
       if (mix & (1 << i)) mixed[i] = motors[i];
     }
-    if (!inside(mixed)) return false;
+    if (!inside(mixed, tilt_limit)) return false;
   }
   return true;
 }
@@ -216,14 +227,15 @@ bool Controller::every_mix_inside(const Eigen::Vector3d& motors) const noexcept 
 void Controller::keep_every_bus_mix_inside(CycleCommand& command) noexcept {
   const Eigen::Vector3d wanted(command.motors[0].position, command.motors[1].position,
                                command.motors[2].position);
-  if (every_mix_inside(wanted)) return;
+  const double limit = mix_tilt_limit();
+  if (every_mix_inside(wanted, limit)) return;
   ++steps_shortened_;
   // The largest fraction of the step (to 1/64) whose every mix, and itself, is inside; 0 holds.
   double safe = 0.0, unsafe = 1.0;
   for (int i = 0; i < 6; ++i) {
     const double half = 0.5 * (safe + unsafe);
     const Eigen::Vector3d motors = bus_ + half * (wanted - bus_);
-    (inside(motors) && every_mix_inside(motors) ? safe : unsafe) = half;
+    (inside(motors, limit) && every_mix_inside(motors, limit) ? safe : unsafe) = half;
   }
   const Eigen::Vector3d motors = bus_ + safe * (wanted - bus_);
   for (int i = 0; i < 3; ++i) {

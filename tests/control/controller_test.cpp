@@ -208,6 +208,27 @@ TEST(Controller, ShortensAStepWhoseMixWithTheBusWouldLeaveTheLimit) {
   EXPECT_LT((bus - motors_at(to)).norm(), 1e-6);
 }
 
+// A wrist enabled where gravity left it, just past the limit (start-up accepts a measured tilt up
+// to kMeasuredTiltTolerance beyond it): the bus is outside already, so no mix can be inside. The
+// guard brings it back in, no mix further out than where it was, instead of holding it out there.
+TEST(Controller, BringsAWristEnabledJustPastTheLimitBackInside) {
+  const Eigen::Vector3d from(0.0, 0.707, 0.0);
+  auto controller = started_at(from);
+  const Eigen::Vector3d target(0.2, -0.3, 0.0);
+  Eigen::Vector3d bus = motors_at(from);
+  double largest = 0.0;
+  for (int cycle = 0; cycle < 1000; ++cycle) {
+    const auto command = controller.step(target, kDt);
+    ASSERT_TRUE(command) << command.error().message();
+    const Eigen::Vector3d sent = positions_of(*command);
+    largest = std::max(largest, largest_mix_tilt(bus, sent));
+    controller.sent({true, true, true});
+    bus = sent;
+  }
+  EXPECT_LT(largest, 0.707 + Controller::kRecoveryTiltStep);
+  EXPECT_LT((bus - motors_at(target)).norm(), 1e-6) << "held outside the limit";
+}
+
 TEST(Controller, LeavesTheStepsOfAShapedMotionAlone) {
   auto controller = started_at(Eigen::Vector3d(0.6, 0.0, 0.0));
   for (int cycle = 0; cycle < 500; ++cycle) {

@@ -74,3 +74,26 @@ def test_the_daemon_holds_a_pose_under_gravity_with_the_motors_carrying_the_mode
     rested = s["t"]
     s = w.wait_status(lambda s: s["t"] > rested + 1.0, "a second more")
     assert kit.pose_error(s["rpy_meas"], target) < 0.02, s["rpy_meas"]
+
+
+def test_a_wrist_enabled_where_gravity_tilted_it_past_the_limit_is_brought_back_inside(
+        config, bus, wrist):
+    """Mounted sideways, a limp wrist (drives in reset, before enable) falls until friction holds
+    it, here just past the workspace limit. Enabled there, the daemon brings it back in to the
+    setpoint: every frame's pose on the bus no further out than where it rested (and a step),
+    never held out there."""
+    c = config()
+    sideways = ["--load", "platform", "--gravity", "-9.81,0,0"]
+    w = wrist(c, emu_args=sideways, enable=False)
+    s = w.wait_status(lambda s: all(abs(m["velocity"]) <= VELOCITY_STEP for m in s["motors"]),
+                      "the limp wrist to come to rest")
+    rested = math.hypot(s["rpy_meas"][0], s["rpy_meas"][1])
+    print("the limp wrist rests at tilt %.4f rad" % rested)
+    assert rested > 0.7, "the wrist came to rest inside the limit (tilt %.4f): nothing to prove" % (
+        rested)
+    w.enable()
+    target = [0.2, -0.3, 0.0]
+    w.move_to(*target, tolerance=0.02)
+    w.assert_enabled()
+    # kRecoveryTiltStep (0.005) beyond the rest, and what the measured pose's rounding adds.
+    assert kit.limit_check(c, bus, radius=rested + 0.0055) > 0

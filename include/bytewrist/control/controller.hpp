@@ -6,7 +6,8 @@
 //          ─► bus guard: the three frames of a cycle reach the drives one at a time, and a drive
 //             whose frame is late keeps the position it has; every mix of the new positions with
 //             those on the bus must be a pose inside the limit too, else the step is shortened
-//             (in motor space) until every mix is, or held.
+//             (in motor space) until every mix is, or held. A wrist enabled just past the limit
+//             (where gravity left it) is brought back in, no mix further out than it was.
 // Nothing leaves step() unless it passed the guard; a failure is a typed CycleError, never a NaN.
 #pragma once
 
@@ -90,6 +91,9 @@ class Controller {
   // A measured tilt this far beyond the radius is a kinematic inconsistency (tracking overshoot
   // near the limit stays well below it).
   static constexpr double kMeasuredTiltTolerance = 0.05;
+  // While the drives hold a pose past the limit (enabled there), how much further out than that
+  // pose a mix of the way back in may be: a step's worth, so that the way back is never held.
+  static constexpr double kRecoveryTiltStep = 0.005;
   // Below this 1/cond the measured pose is too close to a singularity to trust.
   static constexpr double kMinConditioning = 0.2;
 
@@ -145,8 +149,10 @@ class Controller {
   // The bus guard: `command` as is when every mix with bus_ is inside the limit, else shortened
   // towards bus_ (the largest fraction of its step for which every mix is).
   void keep_every_bus_mix_inside(CycleCommand& command) noexcept;
-  bool every_mix_inside(const Eigen::Vector3d& motors) const noexcept;
-  bool inside(const Eigen::Vector3d& motors) const noexcept;
+  bool every_mix_inside(const Eigen::Vector3d& motors, double tilt_limit) const noexcept;
+  bool inside(const Eigen::Vector3d& motors, double tilt_limit) const noexcept;
+  // The tilt every mix must stay below: the limit, or past it the bus's own tilt and a step.
+  double mix_tilt_limit() const noexcept;
 
   std::array<MotorSettings, 3> motors_;
   kinematics::Kinematics kinematics_;

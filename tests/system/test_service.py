@@ -167,28 +167,26 @@ def test_the_socket_belongs_to_the_group_and_refuses_a_user_outside_it(wrist):
     enable_and_move(g)  # a member of the group drives the wrist
 
 
-def test_kill_9_restarts_the_daemon_into_ready_with_the_motors_in_reset(wrist):
-    g = wrist
+def signalled_while_moving(g, signal):
+    """Starts, enables and moves the wrist, sends `signal` to the daemon and waits for its
+    restart into ready; the journal of the unit and its restart since the start."""
     journal = Window(g)
     g.run("systemctl start %s" % UNIT, timeout=60)
     enable_and_move(g)
     pid = show(g)["MainPID"]
-    g.run("systemctl kill --signal=KILL %s" % UNIT)
-    restarted_into_ready(g, pid, "the restart after kill -9")
-    text = journal.text([UNIT, RESTART])
+    g.run("systemctl kill --signal=%s %s" % (signal, UNIT))
+    restarted_into_ready(g, pid, "the restart after SIG%s" % signal)
+    return journal.text([UNIT, RESTART])
+
+
+def test_kill_9_restarts_the_daemon_into_ready_with_the_motors_in_reset(wrist):
+    text = signalled_while_moving(wrist, "KILL")
     assert "Main process exited, code=killed, status=9/KILL" in text, text
     assert text.count(STARTING) == 2, text
 
 
 def test_a_stopped_loop_trips_the_watchdog_and_the_daemon_comes_back_ready(wrist):
-    g = wrist
-    journal = Window(g)
-    g.run("systemctl start %s" % UNIT, timeout=60)
-    enable_and_move(g)
-    pid = show(g)["MainPID"]
-    g.run("systemctl kill --signal=STOP %s" % UNIT)
-    restarted_into_ready(g, pid, "the restart after the watchdog timeout")
-    text = journal.text(UNIT)
+    text = signalled_while_moving(wrist, "STOP")
     assert "Watchdog timeout (limit 2s)!" in text, text
 
 

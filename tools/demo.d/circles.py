@@ -11,6 +11,7 @@ The shipped config's timing unchanged, natively and inside user-mode Linux alike
 """
 
 import os
+import shlex
 import shutil
 import signal
 import subprocess
@@ -111,8 +112,11 @@ def demo(work, out, ctl_log, run):
     config = demo_config(work, out, run)
     emulator = daemon = None
     try:
-        emulator = kit.Emulator(work, config)
-        say("emulated motors up (pid %d)" % emulator.pid)
+        # BYTEWRIST_DEMO_EMU_ARGS: more options for bytewrist-emu, e.g. "--load platform".
+        emu_args = shlex.split(os.environ.get("BYTEWRIST_DEMO_EMU_ARGS", ""))
+        emulator = kit.Emulator(work, config, args=emu_args)
+        say("emulated motors up (pid %d)%s" % (emulator.pid,
+                                               " with " + " ".join(emu_args) if emu_args else ""))
         daemon = kit.Daemon(work, config)
         wrist = kit.Wrist(daemon)
         wait_ready(wrist)

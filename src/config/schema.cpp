@@ -74,12 +74,13 @@ Schema make_schema() {
           "can.bitrate", "bus rate assumed for the bus-load budget (set on the interface)",
           {{[](const int& v) { return v == 125000 || v == 250000 || v == 500000 || v == 1000000; },
             "must be one of the RobStride rates 125000, 250000, 500000, 1000000"}}),
-      // The unit's TimeoutStartSec (30 s) bounds the whole start-up; motors need a few seconds
-      // more.
+      // The unit's TimeoutStartSec (30 s) bounds the whole start-up; the motors' part of it needs
+      // a few seconds after the wait.
       key<&C::can, &CanConfig::wait_for_interface>(
           "can.wait_for_interface",
           "how long start-up waits for the interface to exist and be up (s; 0: not at all)",
-          {{[](const double& v) { return v >= 0.0 && v <= 600.0; }, "must be 0 to 600 (s)"}}),
+          {{[](const double& v) { return v >= 0.0 && v <= 25.0; },
+            "must be 0 to 25 (s): the service's TimeoutStartSec=30s bounds the whole start-up"}}),
       key<&C::geometry, &kinematics::Geometry::R1>("geometry.R1",
                                                    "radius of the driving-linkage joints (mm)",
                                                    {positive("must be a positive length (mm)")}),

@@ -123,6 +123,7 @@ bool Controller::start_from_measured() noexcept {
   theta_ref_ = measured_->theta;
   bus_ = measured_->motor;  // enabled, the drives hold where they are
   bus_pose_ = measured_->fk;
+  mix_tilt_limit_ = recovery_bound(measured_->fk);
   last_.reset();
   return true;
 }
@@ -186,6 +187,8 @@ void Controller::sent(const std::array<bool, 3>& motors) noexcept {
   auto fk = bus_pose_ ? kinematics_.forward(theta, *bus_pose_) : kinematics_.forward(theta);
   if (fk) {
     bus_pose_ = *fk;
+    // Only ever lowered: a bus that is a mix (a partial send) cannot carry the bound outwards.
+    mix_tilt_limit_ = std::min(mix_tilt_limit_, recovery_bound(*fk));
   } else {
     bus_pose_.reset();
   }
@@ -202,10 +205,9 @@ bool Controller::inside(const Eigen::Vector3d& motors, double tilt_limit) const 
   return roll * roll + pitch * pitch < tilt_limit * tilt_limit;
 }
 
-double Controller::mix_tilt_limit() const noexcept {
+double Controller::recovery_bound(const kinematics::FkSolution& bus_pose) const noexcept {
   const double radius = workspace_.radius();
-  if (!bus_pose_) return radius;
-  const double bus_tilt = std::hypot(bus_pose_->rpy[0], bus_pose_->rpy[1]);
+  const double bus_tilt = std::hypot(bus_pose.rpy[0], bus_pose.rpy[1]);
   // Enabled past the limit (start-up accepts kMeasuredTiltTolerance beyond it: gravity may have
   // tilted a limp wrist there): no mix can be inside, and holding would keep it out there.
   return bus_tilt < radius ? radius : bus_tilt + kRecoveryTiltStep;
@@ -227,7 +229,7 @@ bool Controller::every_mix_inside(const Eigen::Vector3d& motors, double tilt_lim
 void Controller::keep_every_bus_mix_inside(CycleCommand& command) noexcept {
   const Eigen::Vector3d wanted(command.motors[0].position, command.motors[1].position,
                                command.motors[2].position);
-  const double limit = mix_tilt_limit();
+  const double limit = mix_tilt_limit_;
   if (every_mix_inside(wanted, limit)) return;
   ++steps_shortened_;
   // The largest fraction of the step (to 1/64) whose every mix, and itself, is inside; 0 holds.

@@ -467,7 +467,7 @@ int run_daemon(const DaemonOptions& options) {
     }
     log(spdlog::level::err, "shutdown: no reset status confirmed the stop of {}",
         which.empty() ? std::string("every motor") : which);
-    return kExitFailure;
+    return kExitStopUnconfirmed;
   }
   log(spdlog::level::info, "all motors stopped; exiting");
   return kExitOk;

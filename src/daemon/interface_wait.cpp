@@ -53,6 +53,11 @@ Expected<can::SocketCanBus, InterfaceWaitError> open_bus_when_up(
     }
     const MonotonicTime now = rt::now();
     if (now >= deadline) {
+      // A stop that came after the last wait is still a stop, not a bus that never came.
+      if (stop_signal_within(std::chrono::nanoseconds(0))) {
+        return unexpected(InterfaceWaitError{
+            Kind::stopped, "stopped while waiting for CAN interface '" + options.interface + "'"});
+      }
       const std::string waited =
           wait_seconds > 0 ? " (waited " + seconds_text(wait_seconds) + ")" : "";
       return unexpected(InterfaceWaitError{Kind::timed_out, missing + waited});

@@ -210,23 +210,37 @@ TEST(Controller, ShortensAStepWhoseMixWithTheBusWouldLeaveTheLimit) {
 
 // A wrist enabled where gravity left it, just past the limit (start-up accepts a measured tilt up
 // to kMeasuredTiltTolerance beyond it): the bus is outside already, so no mix can be inside. The
-// guard brings it back in, no mix further out than where it was, instead of holding it out there.
+// guard brings it back in, no mix further out than where it was (and a step), instead of holding
+// it out there; with frames that do not all go out too (a bus that is a mix must not carry the
+// bound outwards).
 TEST(Controller, BringsAWristEnabledJustPastTheLimitBackInside) {
   const Eigen::Vector3d from(0.0, 0.707, 0.0);
-  auto controller = started_at(from);
   const Eigen::Vector3d target(0.2, -0.3, 0.0);
-  Eigen::Vector3d bus = motors_at(from);
-  double largest = 0.0;
-  for (int cycle = 0; cycle < 1000; ++cycle) {
-    const auto command = controller.step(target, kDt);
-    ASSERT_TRUE(command) << command.error().message();
-    const Eigen::Vector3d sent = positions_of(*command);
-    largest = std::max(largest, largest_mix_tilt(bus, sent));
-    controller.sent({true, true, true});
-    bus = sent;
+  for (const int skip : {0, 2, 3}) {  // every skip-th cycle one motor's frame does not go out
+    auto controller = started_at(from);
+    Eigen::Vector3d bus = motors_at(from);
+    double largest = 0.0;
+    bool came_in = false;  // once the bus is inside the limit, every mix stays inside
+    for (int cycle = 0; cycle < 1000; ++cycle) {
+      const auto command = controller.step(target, kDt);
+      ASSERT_TRUE(command) << command.error().message();
+      const Eigen::Vector3d sent = positions_of(*command);
+      const double mix = largest_mix_tilt(bus, sent);
+      largest = std::max(largest, mix);
+      if (came_in) {
+        EXPECT_LT(mix, 0.7) << "skip " << skip << ", cycle " << cycle;
+      }
+      std::array<bool, 3> out{true, true, true};
+      if (skip != 0 && cycle % skip == 0) out[cycle % 3] = false;
+      controller.sent(out);
+      for (int i = 0; i < 3; ++i) {
+        if (out[i]) bus[i] = sent[i];
+      }
+      came_in = came_in || largest_mix_tilt(bus, bus) < 0.7;
+    }
+    EXPECT_LT(largest, 0.707 + Controller::kRecoveryTiltStep) << "skip " << skip;
+    EXPECT_LT((bus - motors_at(target)).norm(), 1e-6) << "skip " << skip << ": held outside";
   }
-  EXPECT_LT(largest, 0.707 + Controller::kRecoveryTiltStep);
-  EXPECT_LT((bus - motors_at(target)).norm(), 1e-6) << "held outside the limit";
 }
 
 TEST(Controller, LeavesTheStepsOfAShapedMotionAlone) {

@@ -144,7 +144,7 @@ def test_a_fault_while_moving_latches_stops_every_motor_and_clears_only_without_
     if case.silent:
         kit.limit_check(c, bus)
         w.close()
-        assert w.daemon.stop() != 0, "bytewristd claimed a clean stop with a silent motor"
+        assert w.daemon.stop() == 2, "bytewristd claimed a clean stop with a silent motor"
         assert "no reset status confirmed the stop of" in w.daemon.log_text()
         return
     w.emulator.inject(case.clear)

@@ -62,8 +62,8 @@ def test_without_a_wait_a_missing_interface_fails_at_once(config, daemon):
 
 
 def test_a_stop_while_waiting_for_the_interface_exits_0_at_once(config, daemon):
-    c = config(can={"interface": "vcan6", "wait_for_interface": 60.0})
+    c = config(can={"interface": "vcan6", "wait_for_interface": 25.0})
     d = daemon(c)
-    kit.wait_until(lambda: "waiting up to 60 s" in d.log_text(), "the daemon to wait")
+    kit.wait_until(lambda: "waiting up to 25 s" in d.log_text(), "the daemon to wait")
     assert d.stop(signal.SIGTERM, timeout=5) == 0, d.log_text()
     assert "stopped while waiting for CAN interface 'vcan6'" in d.log_text()

@@ -20,7 +20,9 @@ SOCKET = "/run/bytewrist/left.sock"
 EMU = ("systemd-run --unit=bytewrist-emu --property=Restart=no /usr/bin/bytewrist-emu "
        "--config /etc/bytewrist/left.yaml --iface vcan0 --rt-priority 90")
 CAPTURE = "/run/capture.log"
-STARTING = "Starting bytewrist@left.service"  # systemd's line for each start of the unit
+# The daemon's own line for each of its starts that opened the bus. (systemd's "Starting …" line of
+# the first start after a journal cursor was missing from the window in some runs.)
+STARTING = "starting on vcan0: motors 1, 2, 3"
 
 
 @pytest.fixture(scope="module")
@@ -67,8 +69,8 @@ def wrist(guest):
     start_motors(guest)
     guest.run("systemctl reset-failed 'bytewrist*' || true")
     yield guest
-    guest.run("systemctl stop %s; systemctl reset-failed 'bytewrist*' || true" % UNIT,
-              check=False)
+    guest.run("systemctl stop %s %s capture; systemctl kill --signal=CONT bytewrist-emu; "
+              "systemctl reset-failed 'bytewrist*' || true" % (UNIT, RESTART), check=False)
 
 
 def start_motors(g):
@@ -251,17 +253,51 @@ def test_a_bad_config_exits_78_and_is_not_restarted(wrist):
     journal = Window(g)
     g.run("sed 's/^  rate_hz: 200 /  rate_hz: -5 /' /etc/bytewrist/left.yaml "
           ">/etc/bytewrist/bad.yaml && grep -q 'rate_hz: -5' /etc/bytewrist/bad.yaml")
-    assert g.run("systemctl start bytewrist@bad", timeout=60, check=False).returncode != 0
-    s = show(g, "bytewrist@bad.service")
-    assert s["ExecMainStatus"] == "78", s
-    kit.wait_until(lambda: "bytewrist-restart@bad.service" in journal.text(), "OnFailure=")
-    time.sleep(5)  # longer than the restart unit's 2 s
-    text = journal.text(["bytewrist@bad.service", "bytewrist-restart@bad.service"])
-    assert "bytewrist-restart@bad.service: Skipped due to 'exec-condition'" in text, text
-    assert text.count("status=78/CONFIG") == 1, "the daemon ran more than once: %s" % text
-    assert "loop.rate_hz" in text, text
-    g.run("rm /etc/bytewrist/bad.yaml; systemctl reset-failed 'bytewrist*@bad.service'",
-          check=False)
+    try:
+        assert g.run("systemctl start bytewrist@bad", timeout=60, check=False).returncode != 0
+        s = show(g, "bytewrist@bad.service")
+        assert s["ExecMainStatus"] == "78", s
+        kit.wait_until(lambda: "bytewrist-restart@bad.service" in journal.text(), "OnFailure=")
+        time.sleep(5)  # longer than the restart unit's 2 s
+        text = journal.text(["bytewrist@bad.service", "bytewrist-restart@bad.service"])
+        assert "bytewrist-restart@bad.service: Skipped due to 'exec-condition'" in text, text
+        assert text.count("status=78/CONFIG") == 1, "the daemon ran more than once: %s" % text
+        assert "loop.rate_hz" in text, text
+    finally:
+        g.run("rm /etc/bytewrist/bad.yaml; systemctl reset-failed 'bytewrist*@bad.service'",
+              check=False)
+
+
+def test_a_stop_whose_motors_do_not_confirm_it_exits_2_and_is_not_restarted(wrist):
+    g = wrist
+    journal = Window(g)
+    g.run("systemctl start %s" % UNIT, timeout=60)
+    enable_and_move(g)
+    g.run("systemctl kill --signal=STOP bytewrist-emu")  # every motor silent
+    try:
+        g.run("systemctl stop %s" % UNIT, timeout=60, check=False)
+        s = show(g)
+        assert s["ExecMainStatus"] == "2", s
+        kit.wait_until(lambda: "bytewrist-restart@left.service" in journal.text(), "OnFailure=")
+        time.sleep(5)  # longer than the restart unit's 2 s
+    finally:
+        g.run("systemctl kill --signal=CONT bytewrist-emu")
+    text = journal.text([UNIT, RESTART])
+    assert "no reset status confirmed the stop of" in text, text
+    assert "bytewrist-restart@left.service: Skipped due to 'exec-condition'" in text, text
+    assert text.count(STARTING) == 1 and show(g)["ActiveState"] != "active", text
+
+
+def test_a_stop_in_the_two_seconds_before_a_restart_is_not_undone(wrist):
+    g = wrist
+    journal = Window(g)
+    g.run("systemctl start %s" % UNIT, timeout=60)
+    g.run("systemctl kill --signal=KILL %s && sleep 0.5 && systemctl stop %s" % (UNIT, UNIT))
+    time.sleep(6)  # the restart would have come 2 s after the kill
+    s = show(g)
+    assert s["ActiveState"] != "active", s
+    text = journal.text([UNIT, RESTART])
+    assert text.count(STARTING) == 1, "the owner's stop was undone: %s" % text
 
 
 def test_taking_the_interface_down_latches_interface_lost(wrist):
@@ -310,6 +346,8 @@ def test_an_instance_started_before_its_interface_waits_for_it(wrist):
             "waiting up to 20 s for CAN interface vcan0"), "STATUS=waiting for vcan0")
         assert s["ActiveState"] == "activating", s
         g.run("ip link add dev vcan0 type vcan")  # there, but down: the daemon goes on waiting
+        wait_show(g, lambda s: "interface 'vcan0' is down" in s["StatusText"],
+                  "STATUS=…interface 'vcan0' is down")
         start_motors(g)
         assert show(g)["ActiveState"] == "activating", show(g)
     finally:
@@ -318,6 +356,8 @@ def test_an_instance_started_before_its_interface_waits_for_it(wrist):
     wait_show(g, ready, "ready once vcan0 is up")
     text = journal.text([UNIT, RESTART])
     assert text.count(STARTING) == 1, "the late interface cost a start: %s" % text
+    assert text.count("no CAN interface 'vcan0'") == 1, "it waited more than once: %s" % text
+    assert "cannot open the CAN bus" not in text, text
 
 
 def test_the_installed_example_names_the_robots_bus_can0(guest):

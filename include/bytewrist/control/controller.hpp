@@ -151,8 +151,9 @@ class Controller {
   void keep_every_bus_mix_inside(CycleCommand& command) noexcept;
   bool every_mix_inside(const Eigen::Vector3d& motors, double tilt_limit) const noexcept;
   bool inside(const Eigen::Vector3d& motors, double tilt_limit) const noexcept;
-  // The tilt every mix must stay below: the limit, or past it the bus's own tilt and a step.
-  double mix_tilt_limit() const noexcept;
+  // The tilt every mix must stay below, for a bus at `bus_pose`: the limit, or past it the bus's
+  // own tilt and a step.
+  double recovery_bound(const kinematics::FkSolution& bus_pose) const noexcept;
 
   std::array<MotorSettings, 3> motors_;
   kinematics::Kinematics kinematics_;
@@ -166,6 +167,9 @@ class Controller {
   Eigen::Vector3d theta_ref_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d bus_ = Eigen::Vector3d::Zero();   // the positions the drives have been sent
   std::optional<kinematics::FkSolution> bus_pose_;  // their pose (none when FK failed)
+  // The bus guard's bound on every mix's tilt: the workspace radius, or for a wrist enabled past
+  // it the tilt there and a step, lowered as the bus comes in, never raised until the next enable.
+  double mix_tilt_limit_ = 0.0;
   std::uint64_t steps_shortened_ = 0;
 };
 

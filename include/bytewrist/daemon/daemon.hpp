@@ -11,7 +11,10 @@ namespace bytewrist::daemon {
 
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;  // start-up refused (missing motor, implausible pose, ...)
-inline constexpr int kExitUsage = 64;   // EX_USAGE
+// Stopped on request (SIGTERM/SIGINT), but a motor did not confirm it left run mode: not a crash to
+// restart from (systemd's restart unit skips it), a wrist for its owner to look at.
+inline constexpr int kExitStopUnconfirmed = 2;
+inline constexpr int kExitUsage = 64;  // EX_USAGE
 inline constexpr int kExitUnavailable =
     69;                                 // EX_UNAVAILABLE: the bus or the socket cannot be opened
 inline constexpr int kExitConfig = 78;  // EX_CONFIG

@@ -93,7 +93,8 @@ Controller::Controller(const ControllerSettings& settings, kinematics::Kinematic
       workspace_(workspace),
       ranges_(ranges),
       velocity_feedforward_(settings.velocity_feedforward),
-      shaper_(settings.limits) {}
+      shaper_(settings.limits),
+      mix_tilt_limit_(workspace_.radius()) {}
 
 Expected<MeasuredPose, PlausibilityError> Controller::measure(
     const Eigen::Vector3d& motor_positions) noexcept {

@@ -39,6 +39,8 @@ Expected<can::SocketCanBus, InterfaceWaitError> open_bus_when_up(
   using Kind = InterfaceWaitError::Kind;
   const MonotonicTime deadline = rt::now() + std::chrono::duration_cast<std::chrono::nanoseconds>(
                                                  std::chrono::duration<double>(wait_seconds));
+  const InterfaceWaitError stopped{
+      Kind::stopped, "stopped while waiting for CAN interface '" + options.interface + "'"};
   std::string waiting_for;  // what the last report said; empty before the wait starts
   for (;;) {
     auto bus = can::SocketCanBus::open(options);
@@ -55,8 +57,7 @@ Expected<can::SocketCanBus, InterfaceWaitError> open_bus_when_up(
     if (now >= deadline) {
       // A stop that came after the last wait is still a stop, not a bus that never came.
       if (stop_signal_within(std::chrono::nanoseconds(0))) {
-        return unexpected(InterfaceWaitError{
-            Kind::stopped, "stopped while waiting for CAN interface '" + options.interface + "'"});
+        return unexpected(stopped);
       }
       const std::string waited =
           wait_seconds > 0 ? " (waited " + seconds_text(wait_seconds) + ")" : "";
@@ -67,8 +68,7 @@ Expected<can::SocketCanBus, InterfaceWaitError> open_bus_when_up(
       report(missing);
     }
     if (stop_signal_within(std::min<std::chrono::nanoseconds>(kRetry, deadline - now))) {
-      return unexpected(InterfaceWaitError{
-          Kind::stopped, "stopped while waiting for CAN interface '" + options.interface + "'"});
+      return unexpected(stopped);
     }
   }
 }

@@ -15,7 +15,6 @@ journalctl and bytewristctl, as a robot owner would.
 
 import hashlib
 import os
-import shlex
 import shutil
 import subprocess
 import time
@@ -261,8 +260,3 @@ class Guest:
             except (AssertionError, subprocess.TimeoutExpired):
                 self.uml.kill()
                 self.uml.wait()
-
-
-
-def quoted(*args):
-    return " ".join(shlex.quote(a) for a in args)

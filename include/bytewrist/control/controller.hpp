@@ -169,7 +169,7 @@ class Controller {
   std::optional<kinematics::FkSolution> bus_pose_;  // their pose (none when FK failed)
   // The bus guard's bound on every mix's tilt: the workspace radius, or for a wrist enabled past
   // it the tilt there and a step, lowered as the bus comes in, never raised until the next enable.
-  double mix_tilt_limit_ = 0.0;
+  double mix_tilt_limit_;
   std::uint64_t steps_shortened_ = 0;
 };
 

@@ -18,6 +18,24 @@ std::array<double, 4> hermite(double p0, double v0, double p1, double v1, double
   return {p0, v0, (3.0 * slope - 2.0 * v0 - v1) / h, (v0 + v1 - 2.0 * slope) / (h * h)};
 }
 
+struct State {
+  double p, v, a;  // position, velocity, acceleration
+};
+
+// The quintic Hermite segment from `from` to `to` over h seconds: position, velocity and
+// acceleration match at both ends.
+std::array<double, 6> quintic(State from, State to, double h) noexcept {
+  const double d = to.p - from.p, h2 = h * h;
+  return {
+      from.p,
+      from.v,
+      from.a / 2.0,
+      (20.0 * d - (8.0 * to.v + 12.0 * from.v) * h - (3.0 * from.a - to.a) * h2) / (2.0 * h2 * h),
+      (-30.0 * d + (14.0 * to.v + 16.0 * from.v) * h + (3.0 * from.a - 2.0 * to.a) * h2) /
+          (2.0 * h2 * h2),
+      (12.0 * d - 6.0 * (to.v + from.v) * h - (from.a - to.a) * h2) / (2.0 * h2 * h2 * h)};
+}
+
 }  // namespace
 
 std::string TrajectoryError::message() const {
@@ -152,10 +170,17 @@ void Trajectory::fit_axis(int axis, std::size_t n) noexcept {
 
 TrajectorySample Trajectory::evaluate(std::size_t k, double s) const noexcept {
   TrajectorySample out;
+  const bool join = joined_ && k == first_;
   for (int axis = 0; axis < 3; ++axis) {
-    const Cubic& c = cubic_[k][axis];
-    out.rpy[axis] = c[0] + s * (c[1] + s * (c[2] + s * c[3]));
-    out.rate[axis] = c[1] + s * (2.0 * c[2] + s * 3.0 * c[3]);
+    Quintic c{};
+    if (join) {
+      c = join_[axis];
+    } else {
+      std::copy(cubic_[k][axis].begin(), cubic_[k][axis].end(), c.begin());
+    }
+    out.rpy[axis] = c[0] + s * (c[1] + s * (c[2] + s * (c[3] + s * (c[4] + s * c[5]))));
+    out.rate[axis] = c[1] + s * (2.0 * c[2] + s * (3.0 * c[3] + s * (4.0 * c[4] + s * 5.0 * c[5])));
+    out.acceleration[axis] = 2.0 * c[2] + s * (6.0 * c[3] + s * (12.0 * c[4] + s * 20.0 * c[5]));
   }
   out.rpy[2] += yaw_offset_;
   return out;
@@ -193,6 +218,7 @@ void Trajectory::join_from(MonotonicTime t, const TrajectorySample& from) noexce
     ++knots_;
   }
   const std::size_t j = k - 1;  // the join's slot (slot 0 when k is the first point)
+  joined_ = false;              // knot k as the plan has it, not as an earlier join does
   TrajectorySample to = evaluate(k, 0.0);
   // Continue the yaw being followed: the plan is taken by whole turns onto it.
   const double turns = std::round((from.rpy[2] - to.rpy[2]) / kTurn);
@@ -201,8 +227,8 @@ void Trajectory::join_from(MonotonicTime t, const TrajectorySample& from) noexce
   const double h = times_[k] - now;
   for (int axis = 0; axis < 3; ++axis) {
     const double offset = axis == 2 ? yaw_offset_ : 0.0;
-    cubic_[j][axis] =
-        hermite(from.rpy[axis] - offset, from.rate[axis], to.rpy[axis] - offset, to.rate[axis], h);
+    join_[axis] = quintic({from.rpy[axis] - offset, from.rate[axis], from.acceleration[axis]},
+                          {to.rpy[axis] - offset, to.rate[axis], to.acceleration[axis]}, h);
   }
   times_[j] = now;
   first_ = j;

@@ -29,6 +29,12 @@ Eigen::Vector3d cubic(double t) {
 Eigen::Vector3d cubic_rate(double t) {
   return {0.2 - 0.3 * t + 0.09 * t * t, 0.15 * t * t, -0.4 + 0.6 * t};
 }
+Eigen::Vector3d cubic_acceleration(double t) {
+  return {-0.3 + 0.18 * t, 0.3 * t, 0.6};
+}
+TrajectorySample cubic_state(double t) {
+  return TrajectorySample{cubic(t), cubic_rate(t), cubic_acceleration(t)};
+}
 
 std::vector<TimedPose> points_of(const std::vector<double>& times, Eigen::Vector3d (*f)(double)) {
   std::vector<TimedPose> points;
@@ -184,11 +190,32 @@ TEST(Trajectory, JoinsTheReferenceItTakesOverFromWithPositionAndRateContinuous) 
 TEST(Trajectory, JoinsJustBeforeAKnotToTheKnotAfterIt) {
   const std::vector<double> times{0.0, 0.1, 0.2, 0.3, 0.4, 0.5};
   auto plan = built(points_of(times, cubic));
-  plan->join_from(at(kT0 + 0.195), TrajectorySample{cubic(0.195), cubic_rate(0.195)});
-  // 0.2 is nearer than kMinJoinSeconds: the join runs to 0.3, and on the cubic, being one.
+  plan->join_from(at(kT0 + 0.195), cubic_state(0.195));
+  // 0.2 is nearer than kMinJoinSeconds: the join runs to 0.3, and on the cubic, being one (it
+  // matches pose, rate and acceleration at both ends).
   for (double t : {0.2, 0.25, 0.3, 0.45}) {
     EXPECT_LT((plan->sample(at(kT0 + t))->rpy - cubic(t)).norm(), 1e-9) << "t " << t;
   }
+}
+
+TEST(Trajectory, JoinKeepsPoseRateAndAccelerationContinuousAtBothEnds) {
+  auto plan = built(points_of({0.0, 0.1, 0.2, 0.3, 0.4}, cubic));
+  // Taking over from a reference that moves otherwise: a pose, rate and acceleration of its own.
+  const TrajectorySample from{{0.2, -0.1, 0.4}, {0.5, -0.3, 0.2}, {4.0, -2.0, 1.0}};
+  plan->join_from(at(kT0 + 0.12), from);
+  const auto start = plan->sample(at(kT0 + 0.12));
+  EXPECT_LT((start->rpy - from.rpy).norm(), 1e-12);
+  EXPECT_LT((start->rate - from.rate).norm(), 1e-12);
+  EXPECT_LT((start->acceleration - from.acceleration).norm(), 1e-9);
+  // The join ends on knot 0.2 as the plan has it.
+  constexpr double kEps =
+      1e-8;  // s; the join's jerk (about 1e4 rad/s³ here) moves the acceleration by 2e-4
+  const auto before = plan->sample(at(kT0 + 0.2 - kEps));
+  const auto after = plan->sample(at(kT0 + 0.2 + kEps));
+  EXPECT_LT((before->rpy - after->rpy).norm(), 1e-6);
+  EXPECT_LT((before->rate - after->rate).norm(), 1e-5);
+  EXPECT_LT((before->acceleration - after->acceleration).norm(), 1e-3);
+  EXPECT_LT((after->acceleration - cubic_acceleration(0.2)).norm(), 1e-3);
 }
 
 TEST(Trajectory, JoinsItsLastPointAtRest) {

@@ -5,9 +5,10 @@
 //               into a plan of fixed capacity that the caller owns (the socket thread builds, the
 //               loop follows; neither allocates).
 //   join_from() the take-over: the part of the plan that is already due when the loop switches to
-//               it is replaced by a cubic Hermite segment from the reference being followed (its
-//               pose and rate) to the plan's next knot, so position and velocity stay continuous
-//               wherever a new trajectory takes over (docs/trajectories.md).
+//               it is replaced by a quintic Hermite segment from the reference being followed (its
+//               pose, rate and acceleration) to the plan's next knot, so position, velocity and
+//               acceleration stay continuous wherever a new trajectory takes over, and the jerk
+//               stays bounded (docs/trajectories.md).
 //   sample()    the reference and its rate at a time: before the start, nothing (the caller holds;
 //               once joined, the join continued backwards); after the end, the last point at rest.
 #pragma once
@@ -53,7 +54,8 @@ struct TrajectoryError {
 
 struct TrajectorySample {
   Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
-  Eigen::Vector3d rate = Eigen::Vector3d::Zero();  // d(rpy)/dt
+  Eigen::Vector3d rate = Eigen::Vector3d::Zero();          // d(rpy)/dt
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();  // d²(rpy)/dt²
 };
 
 class Trajectory {
@@ -81,7 +83,8 @@ class Trajectory {
   std::uint64_t order() const noexcept { return order_; }
 
  private:
-  using Cubic = std::array<double, 4>;  // p(s) = c[0] + c[1] s + c[2] s^2 + c[3] s^3
+  using Cubic = std::array<double, 4>;    // p(s) = c[0] + c[1] s + c[2] s^2 + c[3] s^3
+  using Quintic = std::array<double, 6>;  // the join's, likewise to s^5
   // Slot 0 is spare (a join at the very first knot goes there), then one per point, then one for a
   // join that ends after the last point.
   static constexpr std::size_t kSlots = kMaxTrajectoryPoints + 2;
@@ -96,6 +99,7 @@ class Trajectory {
   std::array<double, kSlots> times_{};
   std::array<std::array<Cubic, 3>, kSlots> cubic_{};
   std::array<Eigen::Vector3d, kSlots> poses_{};  // the clamped, unwrapped points (build only)
+  std::array<Quintic, 3> join_{};                // once joined: knot first_'s segment, per axis
   std::size_t first_ = 1;                        // the knot in use first (a join moves it)
   std::size_t knots_ = 0;                        // one past the last knot; 0 = empty
   double yaw_offset_ = 0.0;  // whole turns added at a join, to continue the yaw being followed

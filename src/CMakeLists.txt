@@ -25,8 +25,8 @@ bytewrist_module(ipc DEPS base rt LIBS nlohmann_json::nlohmann_json Threads::Thr
   SOURCES client.cpp reply.cpp request.cpp server.cpp status_csv.cpp trajectory_chunks.cpp
           unix_listener.cpp)
 bytewrist_module(loop DEPS base rt can robstride control config
-  SOURCES assembly.cpp control_loop.cpp flight_recorder.cpp request_mailbox.cpp
-          trajectory_exchange.cpp)
+  SOURCES assembly.cpp control_loop.cpp cycle_timer.cpp flight_recorder.cpp motor_link.cpp
+          request_mailbox.cpp target_source.cpp trajectory_exchange.cpp)
 bytewrist_module(daemon DEPS base rt can robstride control config ipc loop
   LIBS spdlog::spdlog PkgConfig::SYSTEMD Threads::Threads
   SOURCES daemon.cpp interface_wait.cpp startup.cpp status.cpp thread_stack.cpp watchdog_rule.cpp)

@@ -33,8 +33,8 @@ std::string_view to_string(Drive drive) {
       return "enable";
     case Drive::hold:
       return "hold";
-    case Drive::track:
-      return "track";
+    case Drive::follow:
+      return "follow";
     case Drive::damp:
       return "damp";
     case Drive::ramp:
@@ -62,7 +62,20 @@ Decision Supervisor::cycle(const CycleInputs& in) noexcept {
   }
   check_faults(in, out);
   out.drive = choose_drive(in);
+  const Decision standing_now = standing();
+  out.state = standing_now.state;
+  out.follows_requests = standing_now.follows_requests;
+  out.shows_command = standing_now.shows_command;
+  out.idle = standing_now.idle;
+  return out;
+}
+
+Decision Supervisor::standing() const noexcept {
+  Decision out;
   out.state = state_;
+  out.follows_requests = state_ == DaemonState::enabled;
+  out.shows_command = moving(state_) || state_ == DaemonState::stopping;
+  out.idle = state_ == DaemonState::starting || state_ == DaemonState::ready;
   return out;
 }
 
@@ -187,7 +200,7 @@ Drive Supervisor::choose_drive(const CycleInputs& in) noexcept {
       if (!mode_sent_) return Drive::operation_mode;
       return enable_sent_ ? Drive::hold : Drive::enable;
     case DaemonState::enabled:
-      return Drive::track;
+      return Drive::follow;
     case DaemonState::fault:
       if (in.now < damping_until_) return Drive::damp;
       return clearing_cycles_ == timing_.clear_cycles ? Drive::stop_clearing : Drive::stop;
@@ -207,22 +220,22 @@ Drive Supervisor::choose_drive(const CycleInputs& in) noexcept {
   return Drive::stop;
 }
 
-void Supervisor::sent(Drive drive, int frames) noexcept {
-  if (drive == Drive::operation_mode && frames == 3) mode_sent_ = true;
-  if (drive == Drive::enable && frames == 3) enable_sent_ = true;
+bool Supervisor::report(const SendReport& r) noexcept {
+  if (r.drive == Drive::operation_mode && r.frames == 3) mode_sent_ = true;
+  if (r.drive == Drive::enable && r.frames == 3) enable_sent_ = true;
   // One motor that got a command may be moving: damping and the ramp apply from then on.
-  if ((drive == Drive::hold || drive == Drive::track || drive == Drive::ramp) && frames > 0) {
+  if ((r.drive == Drive::hold || r.drive == Drive::follow || r.drive == Drive::ramp) &&
+      r.frames > 0) {
     commanded_ = true;
   }
-}
-
-bool Supervisor::command_failed(int motor, MonotonicTime now) noexcept {
+  if (r.at_rest) ramping_ = false;
+  if (!r.guard_failed) return false;
   if (state_ == DaemonState::stopping) {
     ramping_ = false;
     return false;
   }
   const bool was_latched = latch_.latched();
-  latch(FaultReason{FaultKind::command_guard, motor, 0, now}, now, nullptr);
+  latch(FaultReason{FaultKind::command_guard, *r.guard_failed, 0, r.now}, r.now, nullptr);
   return !was_latched && latch_.latched();
 }
 

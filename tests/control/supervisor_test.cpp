@@ -51,7 +51,7 @@ class SupervisorTest : public ::testing::Test {
     in.own_stall = stall;
     if (request) in.request = PendingRequest{*request, ++sequence};
     Decision d = supervisor.cycle(in);
-    supervisor.sent(d.drive, 3);
+    supervisor.report({now, d.drive, 3, std::nullopt, false});
     return d;
   }
 
@@ -119,7 +119,34 @@ TEST_F(SupervisorTest,
   set_modes(Mode::run);
   d = step();
   EXPECT_EQ(d.state, DaemonState::enabled);
-  EXPECT_EQ(d.drive, Drive::track);
+  EXPECT_EQ(d.drive, Drive::follow);
+}
+
+TEST_F(SupervisorTest, OnlyEnabledFollowsRequestsAndOnlyAMovingWristShowsItsCommand) {
+  supervisor.begin();
+  Decision d = step();
+  EXPECT_FALSE(d.follows_requests);
+  EXPECT_FALSE(d.shows_command);
+  EXPECT_TRUE(d.idle);
+  d = step(Request::enable);
+  EXPECT_FALSE(d.follows_requests);  // enabling holds: setpoints wait for enabled
+  EXPECT_TRUE(d.shows_command);
+  EXPECT_FALSE(d.idle);
+  set_modes(Mode::run);
+  step();
+  d = step();
+  ASSERT_EQ(d.state, DaemonState::enabled);
+  EXPECT_TRUE(d.follows_requests);
+  EXPECT_TRUE(d.shows_command);
+  bus = BusHealth::bus_off;
+  d = step();
+  ASSERT_EQ(d.state, DaemonState::fault);
+  EXPECT_FALSE(d.follows_requests);
+  EXPECT_FALSE(d.shows_command);
+  EXPECT_FALSE(d.idle);  // the last command stays on record: what the wrist was sent
+  const Decision standing = supervisor.standing();
+  EXPECT_EQ(standing.state, DaemonState::fault);
+  EXPECT_FALSE(standing.follows_requests);
 }
 
 TEST_F(SupervisorTest, RepeatsTheEnableFramesWhileTheyCouldNotBeSent) {
@@ -127,14 +154,14 @@ TEST_F(SupervisorTest, RepeatsTheEnableFramesWhileTheyCouldNotBeSent) {
   CycleInputs in = inputs_now();
   in.request = PendingRequest{Request::enable, 1};
   Decision d = supervisor.cycle(in);
-  supervisor.sent(d.drive, 0);
+  supervisor.report({now, d.drive, 0, std::nullopt, false});
   in.request.reset();
   d = supervisor.cycle(in);
   EXPECT_EQ(d.drive, Drive::operation_mode);  // the mode writes again: they did not go out
-  supervisor.sent(d.drive, 3);
+  supervisor.report({now, d.drive, 3, std::nullopt, false});
   d = supervisor.cycle(in);
   EXPECT_EQ(d.drive, Drive::enable);
-  supervisor.sent(d.drive, 0);
+  supervisor.report({now, d.drive, 0, std::nullopt, false});
   d = supervisor.cycle(in);
   EXPECT_EQ(d.drive, Drive::enable);
 }
@@ -270,7 +297,7 @@ TEST_F(SupervisorTest, AShutdownWhileMovingRampsToRestThenStopsAndFinishesCleanl
   EXPECT_EQ(d.state, DaemonState::stopping);
   EXPECT_TRUE(d.start_ramp);
   EXPECT_EQ(d.drive, Drive::ramp);
-  supervisor.ramp_ended();
+  supervisor.report({now, Drive::ramp, 0, std::nullopt, true});
   set_modes(Mode::reset);
   for (int i = 0; i < 3; ++i) {
     d = step();
@@ -283,7 +310,7 @@ TEST_F(SupervisorTest, AShutdownWhileMovingRampsToRestThenStopsAndFinishesCleanl
 TEST_F(SupervisorTest, AShutdownWithAMotorStillInRunGivesUpAfterTheStopTimeoutUncleanly) {
   enable();
   step(std::nullopt, true);
-  supervisor.ramp_ended();
+  supervisor.report({now, Drive::ramp, 0, std::nullopt, true});
   motors[0].mode = Mode::reset;
   motors[1].mode = Mode::reset;  // motor 3 never confirms
   const MonotonicTime asked = now;
@@ -323,7 +350,7 @@ TEST_F(SupervisorTest, RefusesClientRequestsWhileStopping) {
 
 TEST_F(SupervisorTest, AFailedCommandWhileEnabledLatchesTheCommandGuard) {
   enable();
-  EXPECT_TRUE(supervisor.command_failed(1, now));
+  EXPECT_TRUE(supervisor.report({now, Drive::stop, 0, 1, false}));
   EXPECT_EQ(supervisor.state(), DaemonState::fault);
   EXPECT_EQ(supervisor.latch().reason()->kind, FaultKind::command_guard);
   EXPECT_EQ(step().drive, Drive::damp);
@@ -332,7 +359,7 @@ TEST_F(SupervisorTest, AFailedCommandWhileEnabledLatchesTheCommandGuard) {
 TEST_F(SupervisorTest, AFailedCommandDuringTheShutdownRampEndsTheRampWithoutAFault) {
   enable();
   step(std::nullopt, true);
-  EXPECT_FALSE(supervisor.command_failed(0, now));
+  EXPECT_FALSE(supervisor.report({now, Drive::stop, 0, 0, false}));
   EXPECT_EQ(supervisor.state(), DaemonState::stopping);
   EXPECT_EQ(step().drive, Drive::stop);
 }
@@ -375,7 +402,8 @@ TEST_F(SupervisorTest, AStallBeforeTheEnableFramesWentOutIsNoLoopStall) {
   supervisor.begin();
   CycleInputs in = inputs_now();
   in.request = PendingRequest{Request::enable, 1};
-  supervisor.sent(supervisor.cycle(in).drive, 0);  // the enable frames did not go out
+  supervisor.report({now, supervisor.cycle(in).drive, 0, std::nullopt,
+                     false});  // the enable frames did not go out
   in.request.reset();
   in.now += milliseconds(130);
   in.own_stall = milliseconds(130);
@@ -388,7 +416,8 @@ TEST_F(SupervisorTest, ACommandThatReachedOnlySomeMotorsStillDampsOnAFault) {
   enable();
   CycleInputs in = inputs_now();
   in.now += kPeriod;
-  supervisor.sent(supervisor.cycle(in).drive, 1);  // the track frames reached motor 1 only
+  supervisor.report({now, supervisor.cycle(in).drive, 1, std::nullopt,
+                     false});  // the track frames reached motor 1 only
   motors[0].status_faults = 0x01;
   in.now += kPeriod;
   EXPECT_EQ(supervisor.cycle(in).drive, Drive::damp);

@@ -3,8 +3,9 @@
 // sent each cycle. The loop tells it what it observed and what it managed to send; it does no I/O
 // and reads no clock (time comes in), so every path through it is tested without a bus or thread.
 //
-// One cycle: cycle(inputs) → Decision (state, what to send, what changed, an answer), then the
-// loop acts and reports back with sent() or command_failed().
+// One cycle: cycle(inputs) → Decision (state, what to command and send, what changed, an answer),
+// then the loop acts and reports back once, with report(): what the send did. Every behaviour that
+// depends on the state is decided here; the loop asks nothing of the state itself.
 #pragma once
 
 #include <chrono>
@@ -27,7 +28,7 @@ enum class Drive : std::uint8_t {
   operation_mode,
   enable,  // enable frames (enabling, until they have gone out)
   hold,    // operation control to the pose held at the enable (enabling)
-  track,   // operation control to the newest setpoint (enabled)
+  follow,  // operation control to the newest setpoint or the trajectory followed (enabled)
   damp,    // the damping command: the first moments of a fault while moving
   ramp,    // operation control braking to rest (a shutdown while moving)
 };
@@ -70,9 +71,28 @@ struct CycleInputs {
   std::optional<PendingRequest> request;
 };
 
+// What the loop's send of a Decision did.
+struct SendReport {
+  MonotonicTime now{};
+  Drive drive = Drive::stop;  // what went out: a command that failed its guard went out as stop
+  int frames = 0;  // how many of its three frames the bus took (in motor order: a partial send
+                   // reached the first motors)
+  // The controller could not give a guarded command (nothing unguarded was sent): the motor the
+  // guard named (-1: none in particular). Latches command_guard while moving; during the shutdown
+  // ramp it ends the ramp.
+  std::optional<int> guard_failed;
+  bool at_rest = false;  // the shutdown ramp came to rest
+};
+
 struct Decision {
   DaemonState state = DaemonState::starting;
   Drive drive = Drive::stop;
+  // Setpoints and trajectories move the target (enabled); otherwise trajectories are dropped.
+  bool follows_requests = false;
+  // The last command is the wrist's commanded pose (enabling, enabled, stopping); otherwise the
+  // measured pose stands for it.
+  bool shows_command = false;
+  bool idle = false;                // nothing is commanded and no command is kept (starting, ready)
   bool entered_enabling = false;    // restart the command path at the measured pose
   bool start_ramp = false;          // head for the stopping pose (the shutdown ramp begins)
   bool fault_latched = false;       // a fault latched this cycle (dump the flight recorder)
@@ -88,15 +108,11 @@ class Supervisor {
   // Start-up has heard every motor: starting → ready.
   void begin() noexcept;
   Decision cycle(const CycleInputs& in) noexcept;
+  // What the state stands for between cycles (the decision of a cycle with nothing new).
+  Decision standing() const noexcept;
 
-  // The loop's report after acting on a Decision: how many of the drive's three frames the bus
-  // took (in motor order: a partial send reached the first motors).
-  void sent(Drive drive, int frames) noexcept;
-  // The controller could not give a guarded command (nothing unguarded was sent): latches
-  // command_guard while moving (true: it latched now); during the shutdown ramp it ends the ramp.
-  bool command_failed(int motor, MonotonicTime now) noexcept;
-  // The shutdown ramp came to rest.
-  void ramp_ended() noexcept { ramping_ = false; }
+  // The loop's one report after acting on a Decision. Returns true when a fault latched now.
+  bool report(const SendReport& report) noexcept;
 
   DaemonState state() const noexcept { return state_; }
   const FaultLatch& latch() const noexcept { return latch_; }

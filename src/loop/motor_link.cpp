@@ -1,0 +1,149 @@
+#include "bytewrist/loop/motor_link.hpp"
+
+#include <variant>
+
+#include "bytewrist/robstride/params.hpp"
+#include "bytewrist/robstride/protocol.hpp"
+
+namespace bytewrist::loop {
+
+namespace {
+
+template <class... Ts>
+struct Overloaded : Ts... {
+  using Ts::operator()...;
+};
+template <class... Ts>
+Overloaded(Ts...) -> Overloaded<Ts...>;
+
+}  // namespace
+
+MotorLink::MotorLink(const config::LinkSettings& settings, can::CanBus& bus)
+    : settings_(settings), bus_(bus) {
+  for (std::size_t i = 0; i < 3; ++i) {
+    turns_[i] = robstride::TurnTracker(settings_.motors[i].ranges, settings_.report_age);
+    turns_[i].set_travel(settings_.travel[i].first, settings_.travel[i].second);
+  }
+}
+
+void MotorLink::start(const std::array<double, 3>* positions, MonotonicTime now) {
+  for (std::size_t i = 0; i < 3; ++i) {
+    motors_[i].seen = true;
+    motors_[i].last_feedback = now;
+    if (positions) {
+      motors_[i].position = (*positions)[i];
+      turns_[i].start(motors_[i].position, now);  // turn 0: docs/SAFETY.md, "Position wraps"
+    }
+  }
+}
+
+void MotorLink::discount(std::chrono::nanoseconds gap) {
+  for (auto& m : motors_) m.last_feedback += gap;
+}
+
+void MotorLink::forget_fault_words() noexcept {
+  for (auto& m : motors_) m.fault_word = 0;
+}
+
+control::BusHealth MotorLink::health() const noexcept {
+  if (bus_.state() == can::BusState::interface_down) return control::BusHealth::interface_lost;
+  if (bus_.state() == can::BusState::bus_off) return control::BusHealth::bus_off;
+  return control::BusHealth::ok;
+}
+
+void MotorLink::read(MonotonicTime now) {
+  // Replies arrive stamped with this cycle's time: the cycle is when the loop learns of them, and
+  // a stall of the loop itself then never looks like a silent motor.
+  // Normally one batch; a burst (error frames count towards a batch) is drained a few batches
+  // deep, so that the replies never queue behind it.
+  for (int batch = 0; batch < kMaxReadBatches; ++batch) {
+    const auto received = bus_.receive_batch(received_);
+    const std::size_t count = received ? *received : 0;
+    for (std::size_t i = 0; i < count; ++i) {
+      auto message = robstride::decode_reply(received_[i], settings_.host, settings_.motors);
+      if (!message) {
+        ++unexpected_frames_;
+        continue;
+      }
+      apply(*message, now);
+    }
+    if (!bus_.last_batch_full()) break;
+  }
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (sent_[i]) control::record_reply(motors_[i], answered_[i]);
+    answered_[i] = false;
+  }
+}
+
+void MotorLink::apply(const robstride::Message& message, MonotonicTime now) {
+  const robstride::MotorId id = robstride::motor_of(message);
+  std::size_t index = 3;
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (settings_.motors[i].id == id) index = i;
+  }
+  if (index == 3) {
+    ++unexpected_frames_;
+    return;
+  }
+  control::MotorObservation& m = motors_[index];
+  std::visit(Overloaded{
+                 [&](const robstride::Feedback& fb) {
+                   m.seen = true;
+                   m.last_feedback = now;
+                   m.mode = fb.mode;
+                   m.status_faults = fb.faults;
+                   if (const auto position = turns_[index].update(fb.position, now)) {
+                     m.position = *position;  // multi-turn; a lost turn keeps the last known
+                   } else {
+                     m.position_doubt = position.error();
+                   }
+                   m.velocity = fb.velocity;
+                   m.torque = fb.torque;
+                   m.temperature = fb.temperature;
+                   velocity_scales_[index].observe(to_seconds(now), m.position, fb.velocity);
+                   answered_[index] = true;
+                 },
+                 [&](const robstride::FaultReport& report) { m.fault_word = report.faults; },
+                 [&](const auto&) { ++unexpected_frames_; },
+             },
+             message);
+}
+
+std::size_t MotorLink::send(const Outgoing& out) {
+  encode(out);
+  const auto sent = bus_.send_batch(frames_);
+  const std::size_t count = sent ? *sent : 0;
+  for (std::size_t i = 0; i < 3; ++i) sent_[i] = i < count;
+  return count;
+}
+
+void MotorLink::encode(const Outgoing& out) {
+  const robstride::HostId host = settings_.host;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const robstride::BusMotor& motor = settings_.motors[i];
+    switch (out.kind) {
+      case Outgoing::Kind::stop:
+      case Outgoing::Kind::stop_clearing:
+        frames_[i] =
+            robstride::encode_stop(host, motor.id, out.kind == Outgoing::Kind::stop_clearing);
+        break;
+      case Outgoing::Kind::operation_mode: {
+        const auto write = robstride::encode_write_param(host, motor.id, robstride::param::run_mode,
+                                                         robstride::ParamValue{std::uint8_t{0}});
+        frames_[i] = write ? *write : robstride::encode_stop(host, motor.id);
+        break;
+      }
+      case Outgoing::Kind::enable:
+        frames_[i] = robstride::encode_enable(host, motor.id);
+        break;
+      case Outgoing::Kind::operation: {
+        const auto encoded =
+            robstride::encode_operation_control(motor.id, out.commands[i], motor.ranges);
+        frames_[i] = encoded ? encoded->frame : robstride::encode_stop(host, motor.id);
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace bytewrist::loop

@@ -12,13 +12,15 @@
 #include <memory>
 
 #include "bytewrist/control/trajectory.hpp"
+#include "bytewrist/control/trajectory_queue.hpp"
 
 namespace bytewrist::loop {
 
 class TrajectoryExchange {
  public:
-  // The loop follows one and keeps up to two waiting; the socket thread builds one.
-  static constexpr std::size_t kPlans = 4;
+  // The loop follows one and keeps up to kMaxWaitingTrajectories waiting; the socket thread
+  // builds one.
+  static constexpr std::size_t kPlans = control::kMaxWaitingTrajectories + 2;
 
   TrajectoryExchange();
 

@@ -18,22 +18,27 @@ std::array<double, 4> hermite(double p0, double v0, double p1, double v1, double
   return {p0, v0, (3.0 * slope - 2.0 * v0 - v1) / h, (v0 + v1 - 2.0 * slope) / (h * h)};
 }
 
-struct State {
-  double p, v, a;  // position, velocity, acceleration
-};
+// The quintic that takes a difference with value p, rate v and acceleration a to 0 (value, rate
+// and acceleration) over h seconds.
+std::array<double, 6> blend_out(double p, double v, double a, double h) noexcept {
+  const double h2 = h * h;
+  return {p,
+          v,
+          a / 2.0,
+          (-20.0 * p - 12.0 * v * h - 3.0 * a * h2) / (2.0 * h2 * h),
+          (30.0 * p + 16.0 * v * h + 3.0 * a * h2) / (2.0 * h2 * h2),
+          (-12.0 * p - 6.0 * v * h - a * h2) / (2.0 * h2 * h2 * h)};
+}
 
-// The quintic Hermite segment from `from` to `to` over h seconds: position, velocity and
-// acceleration match at both ends.
-std::array<double, 6> quintic(State from, State to, double h) noexcept {
-  const double d = to.p - from.p, h2 = h * h;
-  return {
-      from.p,
-      from.v,
-      from.a / 2.0,
-      (20.0 * d - (8.0 * to.v + 12.0 * from.v) * h - (3.0 * from.a - to.a) * h2) / (2.0 * h2 * h),
-      (-30.0 * d + (14.0 * to.v + 16.0 * from.v) * h + (3.0 * from.a - 2.0 * to.a) * h2) /
-          (2.0 * h2 * h2),
-      (12.0 * d - 6.0 * (to.v + from.v) * h - (from.a - to.a) * h2) / (2.0 * h2 * h2 * h)};
+// The largest |jerk| of a blend over its span: its jerk is a parabola in s.
+double peak_jerk(const std::array<double, 6>& c, double h) noexcept {
+  const auto jerk = [&](double s) { return 6.0 * c[3] + s * (24.0 * c[4] + s * 60.0 * c[5]); };
+  double peak = std::max(std::abs(jerk(0.0)), std::abs(jerk(h)));
+  if (c[5] != 0.0) {
+    const double vertex = -24.0 * c[4] / (120.0 * c[5]);
+    if (vertex > 0.0 && vertex < h) peak = std::max(peak, std::abs(jerk(vertex)));
+  }
+  return peak;
 }
 
 }  // namespace
@@ -170,68 +175,68 @@ void Trajectory::fit_axis(int axis, std::size_t n) noexcept {
 
 TrajectorySample Trajectory::evaluate(std::size_t k, double s) const noexcept {
   TrajectorySample out;
-  const bool join = joined_ && k == first_;
   for (int axis = 0; axis < 3; ++axis) {
-    Quintic c{};
-    if (join) {
-      c = join_[axis];
-    } else {
-      std::copy(cubic_[k][axis].begin(), cubic_[k][axis].end(), c.begin());
-    }
-    out.rpy[axis] = c[0] + s * (c[1] + s * (c[2] + s * (c[3] + s * (c[4] + s * c[5]))));
-    out.rate[axis] = c[1] + s * (2.0 * c[2] + s * (3.0 * c[3] + s * (4.0 * c[4] + s * 5.0 * c[5])));
-    out.acceleration[axis] = 2.0 * c[2] + s * (6.0 * c[3] + s * (12.0 * c[4] + s * 20.0 * c[5]));
+    const Cubic& c = cubic_[k][axis];
+    out.rpy[axis] = c[0] + s * (c[1] + s * (c[2] + s * c[3]));
+    out.rate[axis] = c[1] + s * (2.0 * c[2] + s * 3.0 * c[3]);
+    out.acceleration[axis] = 2.0 * c[2] + s * 6.0 * c[3];
   }
   out.rpy[2] += yaw_offset_;
   return out;
 }
 
+TrajectorySample Trajectory::path(double t) const noexcept {
+  const std::size_t last = knots_ - 1;
+  if (t >= times_[last]) return evaluate(last, 0.0);
+  // The knot at or before `t` (the first one before it).
+  const auto* after = std::upper_bound(&times_[first_], &times_[last], t);
+  const std::size_t k = std::max(first_, static_cast<std::size_t>(after - &times_[0]) - 1);
+  return evaluate(k, t - times_[k]);
+}
+
 std::optional<TrajectorySample> Trajectory::sample(MonotonicTime t) const noexcept {
   if (empty()) return std::nullopt;
   const double now = to_seconds(t);
-  if (now < times_[first_]) {
-    // Before a join's start (a cycle that woke early) the join is continued backwards: it starts
-    // on the reference it took over from, with its pose and rate.
-    if (!joined_) return std::nullopt;
-    return evaluate(first_, now - times_[first_]);
+  // Before its start nothing (the caller holds); once joined, the join continued backwards (a
+  // cycle that woke early): it starts on the reference it took over from.
+  if (!joined_ && now < times_[first_]) return std::nullopt;
+  TrajectorySample out = path(now);
+  if (!joined_ || now >= join_end_) return out;
+  const double s = now - join_start_;
+  for (int axis = 0; axis < 3; ++axis) {
+    const Quintic& c = join_[axis];
+    out.rpy[axis] += c[0] + s * (c[1] + s * (c[2] + s * (c[3] + s * (c[4] + s * c[5]))));
+    out.rate[axis] +=
+        c[1] + s * (2.0 * c[2] + s * (3.0 * c[3] + s * (4.0 * c[4] + s * 5.0 * c[5])));
+    out.acceleration[axis] += 2.0 * c[2] + s * (6.0 * c[3] + s * (12.0 * c[4] + s * 20.0 * c[5]));
   }
-  const std::size_t last = knots_ - 1;
-  if (now >= times_[last]) return evaluate(last, 0.0);
-  // The knot at or before `now`.
-  const auto* after = std::upper_bound(&times_[first_], &times_[last], now);
-  const std::size_t k = static_cast<std::size_t>(after - &times_[0]) - 1;
-  return evaluate(k, now - times_[k]);
+  return out;
 }
 
 void Trajectory::join_from(MonotonicTime t, const TrajectorySample& from) noexcept {
   if (empty()) return;
   const double now = to_seconds(t);
-  const double joined = now + kMinJoinSeconds;
-  // The first knot the join reaches.
-  std::size_t k = static_cast<std::size_t>(
-      std::lower_bound(&times_[first_], &times_[knots_], joined) - &times_[0]);
-  if (k == knots_) {
-    // Past the last point: join it at rest.
-    times_[k] = joined;
-    cubic_[k] = cubic_[k - 1];
-    for (auto& c : cubic_[k]) c = {c[0], 0.0, 0.0, 0.0};
-    ++knots_;
-  }
-  const std::size_t j = k - 1;  // the join's slot (slot 0 when k is the first point)
-  joined_ = false;              // knot k as the plan has it, not as an earlier join does
-  TrajectorySample to = evaluate(k, 0.0);
+  joined_ = false;
+  TrajectorySample to = path(now);
   // Continue the yaw being followed: the plan is taken by whole turns onto it.
   const double turns = std::round((from.rpy[2] - to.rpy[2]) / kTurn);
   yaw_offset_ += turns * kTurn;
   to.rpy[2] += turns * kTurn;
-  const double h = times_[k] - now;
-  for (int axis = 0; axis < 3; ++axis) {
-    const double offset = axis == 2 ? yaw_offset_ : 0.0;
-    join_[axis] = quintic({from.rpy[axis] - offset, from.rate[axis], from.acceleration[axis]},
-                          {to.rpy[axis] - offset, to.rate[axis], to.acceleration[axis]}, h);
+  const Eigen::Vector3d p = from.rpy - to.rpy, v = from.rate - to.rate,
+                        a = from.acceleration - to.acceleration;
+  // The shortest span (from kMinJoinSeconds up, a quarter longer each try) whose blend keeps
+  // every axis's jerk within kJoinJerk.
+  double h = kMinJoinSeconds;
+  for (;; h = std::min(h * 1.25, kMaxJoinSeconds)) {
+    double worst = 0.0;
+    for (int axis = 0; axis < 3; ++axis) {
+      join_[axis] = blend_out(p[axis], v[axis], a[axis], h);
+      worst = std::max(worst, peak_jerk(join_[axis], h));
+    }
+    if (worst <= kJoinJerk || h >= kMaxJoinSeconds) break;
   }
-  times_[j] = now;
-  first_ = j;
+  join_start_ = now;
+  join_end_ = now + h;
   joined_ = true;
 }
 

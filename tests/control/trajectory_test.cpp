@@ -163,8 +163,8 @@ TEST(Trajectory, TakesTheLargestRequest) {
   EXPECT_NEAR(plan->sample(at(kT0 + 10.005))->rpy[0], 0.5 * std::cos(10.005), 1e-9);
 }
 
-// Where a new trajectory takes over, it starts from the reference followed until then: pose and
-// rate, and runs into its own spline at its next knot with the spline's pose and rate.
+// Where a new trajectory takes over, it starts from the reference followed until then (pose and
+// rate), and blends into its own spline.
 TEST(Trajectory, JoinsTheReferenceItTakesOverFromWithPositionAndRateContinuous) {
   auto plan = built(points_of({0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6}, cubic));
   const auto unjoined = built(points_of({0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6}, cubic));
@@ -179,27 +179,29 @@ TEST(Trajectory, JoinsTheReferenceItTakesOverFromWithPositionAndRateContinuous) 
   const auto earlier = plan->sample(at(take_over - 1e-4));
   ASSERT_TRUE(earlier);
   EXPECT_LT((earlier->rpy - (from.rpy - 1e-4 * from.rate)).norm(), 1e-5);
-  // The join ends at the first knot at least kMinJoinSeconds later (0.2 s), on the spline.
-  for (double t : {0.2 - 1e-9, 0.2, 0.25, 0.43}) {
-    const auto joined = plan->sample(at(kT0 + t)), spline = unjoined->sample(at(kT0 + t));
+  // Once the blend is over, the spline itself.
+  const double end = take_over + plan->join_seconds();
+  EXPECT_GT(plan->join_seconds(), kMinJoinSeconds);  // far apart: a longer blend
+  EXPECT_LE(plan->join_seconds(), kMaxJoinSeconds);
+  for (double t : {end, end + 0.01, 0.6 + kT0}) {
+    const auto joined = plan->sample(at(t)), spline = unjoined->sample(at(t));
     EXPECT_LT((joined->rpy - spline->rpy).norm(), 1e-6) << "t " << t;
     EXPECT_LT((joined->rate - spline->rate).norm(), 1e-5) << "t " << t;
   }
 }
 
-TEST(Trajectory, JoinsJustBeforeAKnotToTheKnotAfterIt) {
+TEST(Trajectory, AJoinFromThePlansOwnPathLeavesItUnchanged) {
   const std::vector<double> times{0.0, 0.1, 0.2, 0.3, 0.4, 0.5};
   auto plan = built(points_of(times, cubic));
   plan->join_from(at(kT0 + 0.195), cubic_state(0.195));
-  // 0.2 is nearer than kMinJoinSeconds: the join runs to 0.3, and on the cubic, being one (it
-  // matches pose, rate and acceleration at both ends).
-  for (double t : {0.2, 0.25, 0.3, 0.45}) {
+  EXPECT_NEAR(plan->join_seconds(), kMinJoinSeconds, 1e-12);  // nothing to blend out
+  for (double t : {0.195, 0.2, 0.25, 0.3, 0.45}) {
     EXPECT_LT((plan->sample(at(kT0 + t))->rpy - cubic(t)).norm(), 1e-9) << "t " << t;
   }
 }
 
 TEST(Trajectory, JoinKeepsPoseRateAndAccelerationContinuousAtBothEnds) {
-  auto plan = built(points_of({0.0, 0.1, 0.2, 0.3, 0.4}, cubic));
+  auto plan = built(points_of({0.0, 0.1, 0.2, 0.3, 0.4, 1.0, 2.0}, cubic));
   // Taking over from a reference that moves otherwise: a pose, rate and acceleration of its own.
   const TrajectorySample from{{0.2, -0.1, 0.4}, {0.5, -0.3, 0.2}, {4.0, -2.0, 1.0}};
   plan->join_from(at(kT0 + 0.12), from);
@@ -207,20 +209,41 @@ TEST(Trajectory, JoinKeepsPoseRateAndAccelerationContinuousAtBothEnds) {
   EXPECT_LT((start->rpy - from.rpy).norm(), 1e-12);
   EXPECT_LT((start->rate - from.rate).norm(), 1e-12);
   EXPECT_LT((start->acceleration - from.acceleration).norm(), 1e-9);
-  // The join ends on knot 0.2 as the plan has it.
-  constexpr double kEps =
-      1e-8;  // s; the join's jerk (about 1e4 rad/s³ here) moves the acceleration by 2e-4
-  const auto before = plan->sample(at(kT0 + 0.2 - kEps));
-  const auto after = plan->sample(at(kT0 + 0.2 + kEps));
-  EXPECT_LT((before->rpy - after->rpy).norm(), 1e-6);
-  EXPECT_LT((before->rate - after->rate).norm(), 1e-5);
-  EXPECT_LT((before->acceleration - after->acceleration).norm(), 1e-3);
-  EXPECT_LT((after->acceleration - cubic_acceleration(0.2)).norm(), 1e-3);
+  // The blend ends on the plan's own path: the cubic, with its rate and acceleration.
+  const double end = 0.12 + plan->join_seconds();
+  constexpr double kEps = 1e-6;  // s
+  const auto before = plan->sample(at(kT0 + end - kEps));
+  const auto after = plan->sample(at(kT0 + end + kEps));
+  EXPECT_LT((before->rpy - cubic(end - kEps)).norm(), 1e-9);
+  EXPECT_LT((before->rate - cubic_rate(end - kEps)).norm(), 1e-6);
+  EXPECT_LT((before->acceleration - cubic_acceleration(end - kEps)).norm(), 1e-3);
+  EXPECT_LT((after->acceleration - cubic_acceleration(end + kEps)).norm(), 1e-9);
+}
+
+// The jerk of the reference through a join: the blend's own stays within kJoinJerk, on top of the
+// path's (the cubic's: 0.18 and 0.3 rad/s³).
+TEST(Trajectory, AJoinKeepsTheJerkWithinItsBound) {
+  for (const TrajectorySample& from :
+       {TrajectorySample{{0.2, -0.1, 0.4}, {0.5, -0.3, 0.2}, {4.0, -2.0, 1.0}},
+        TrajectorySample{{0.101, -0.2, 0.5}, {0.2, 0.0, -0.4}, {0.0, 0.0, 0.0}},
+        TrajectorySample{{-0.3, 0.3, 2.0}, {-3.0, 2.0, 1.0}, {-20.0, 15.0, 0.0}}}) {
+    auto plan = built(points_of({0.0, 0.5, 1.0, 1.5, 2.0}, cubic));
+    plan->join_from(at(kT0), from);
+    constexpr double dt = 1e-3;
+    double worst = 0.0;
+    for (double t = 0.0; t < plan->join_seconds(); t += dt) {
+      const auto a = plan->sample(at(kT0 + t)), b = plan->sample(at(kT0 + t + dt));
+      worst = std::max(worst, ((b->acceleration - a->acceleration) / dt).cwiseAbs().maxCoeff());
+    }
+    EXPECT_LT(plan->join_seconds(), kMaxJoinSeconds);
+    EXPECT_LE(worst, kJoinJerk + 1.0) << "from roll " << from.rpy[0];
+    EXPECT_GT(worst, 0.0);
+  }
 }
 
 TEST(Trajectory, JoinsItsLastPointAtRest) {
   auto plan = built(points_of({0.0, 0.1, 0.2, 0.3}, cubic));
-  plan->join_from(at(kT0 + 0.25), TrajectorySample{cubic(0.25), cubic_rate(0.25)});
+  plan->join_from(at(kT0 + 0.25), cubic_state(0.25));
   EXPECT_LT((plan->sample(at(kT0 + 0.3))->rpy - cubic(0.3)).norm(), 1e-12);
   EXPECT_EQ(plan->sample(at(kT0 + 0.3))->rate, Eigen::Vector3d::Zero());
 }
@@ -229,8 +252,8 @@ TEST(Trajectory, JoinsALastPointAlreadyPastAtRest) {
   auto plan = built({{0.0, {0.1, 0.0, 0.0}}, {0.1, {0.2, 0.0, 0.0}}});
   const TrajectorySample from{{0.0, 0.0, 0.0}, {0.5, 0.0, 0.0}};
   plan->join_from(at(kT0 + 0.5), from);
-  EXPECT_EQ(plan->sample(at(kT0 + 0.5))->rate, from.rate);
-  const auto end = plan->sample(at(kT0 + 0.5 + kMinJoinSeconds));
+  EXPECT_LT((plan->sample(at(kT0 + 0.5))->rate - from.rate).norm(), 1e-12);
+  const auto end = plan->sample(at(kT0 + 0.5 + plan->join_seconds() + 1e-6));
   EXPECT_NEAR(end->rpy[0], 0.2, 1e-12);
   EXPECT_EQ(end->rate, Eigen::Vector3d::Zero());
   EXPECT_EQ(plan->t_end(), kT0 + 0.1);  // the client's last point, as it sent it

@@ -2,6 +2,8 @@
 // from a new trajectory's first point on, a setpoint ending it, none kept outside enabled.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "bytewrist/loop/control_loop.hpp"
@@ -148,12 +150,19 @@ TEST(TrajectoryLoop, FollowsNoneWhileNotEnabledAndGivesEveryPlanBack) {
 TEST(TrajectoryLoop, SaysItLagsATrajectoryFasterThanTheRateLimit) {
   LoopRig rig;
   enable(rig);
-  submit(rig, line(0.0, 0.6, 0.1), seconds_of(rig.now));  // 6 rad/s, over max_velocity
-  rig.run(20);
+  // At rest for 0.1 s (the take-over has nothing to blend), then 8 rad/s in yaw: over
+  // max_velocity, reached faster than max_acceleration allows.
+  std::vector<TimedPose> points;
+  for (int i = 0; i <= 10; ++i) {
+    const double t = 0.1 * i;
+    points.push_back({t, {0.0, 0.0, std::clamp(8.0 * (t - 0.1), 0.0, 6.0)}});
+  }
+  submit(rig, points, seconds_of(rig.now));
+  rig.run(300);
   EXPECT_TRUE(rig.snapshot().trajectory.lagging);
-  rig.run(500);
+  rig.run(1000);
   EXPECT_FALSE(rig.snapshot().trajectory.lagging);
-  EXPECT_NEAR(rig.snapshot().rpy_cmd[0], 0.6, 1e-9);
+  EXPECT_NEAR(rig.snapshot().rpy_cmd[2], 6.0, 1e-9);
 }
 
 // A policy's chunks: 1 s at 50 Hz, planned every 0.5 s from an observation 20-40 ms old when they

@@ -4,11 +4,12 @@
 //               per axis through them: C2, exact on cubic polynomials. Allocation-free: it writes
 //               into a plan of fixed capacity that the caller owns (the socket thread builds, the
 //               loop follows; neither allocates).
-//   join_from() the take-over: the part of the plan that is already due when the loop switches to
-//               it is replaced by a quintic Hermite segment from the reference being followed (its
-//               pose, rate and acceleration) to the plan's next knot, so position, velocity and
-//               acceleration stay continuous wherever a new trajectory takes over, and the jerk
-//               stays bounded (docs/trajectories.md).
+//   join_from() the take-over: where the loop switches to the plan, the difference between the
+//               reference followed so far (its pose, rate and acceleration) and the plan is
+//               blended out by a quintic, over as long as it takes to keep its jerk within
+//               kJoinJerk (at least kMinJoinSeconds): position, velocity and acceleration stay
+//               continuous wherever a new trajectory takes over, and the jerk stays bounded
+//               (docs/trajectories.md).
 //   sample()    the reference and its rate at a time: before the start, nothing (the caller holds;
 //               once joined, the join continued backwards); after the end, the last point at rest.
 #pragma once
@@ -28,9 +29,14 @@
 
 namespace bytewrist::control {
 
-// A join spans at least this long (s): a take-over just before a knot joins the knot after it, so
-// that the join never asks for a jump in speed.
+// A join blends the difference out over at least this long (s)...
 inline constexpr double kMinJoinSeconds = 0.01;
+// ...and long enough that the blend's own jerk stays within this (rad/s³, per axis): a hundredth
+// of a radian of disagreement takes about 0.1 s; the acceleration limit's 60 rad/s² would take
+// 0.12 s to build up at this jerk.
+inline constexpr double kJoinJerk = 500.0;
+// However far apart they are, a join lasts at most this long (s).
+inline constexpr double kMaxJoinSeconds = 1.0;
 
 // A command this far behind the trajectory (rad) is reported lagging: a late cycle's brief
 // catching up (a fraction of a milliradian) is not.
@@ -66,12 +72,14 @@ class Trajectory {
                                 const kinematics::Workspace& workspace,
                                 std::uint64_t order) noexcept;
 
-  // Replaces what is due at `t` with a join from `from` (the reference followed until now) to the
-  // first knot at least kMinJoinSeconds later (or to the last point, at rest).
+  // From `t` on, the plan starts at `from` (the reference followed until now) and blends into its
+  // own path (after its last point: its last point, at rest).
   void join_from(MonotonicTime t, const TrajectorySample& from) noexcept;
 
   // The reference at `t`; nothing before the start (once joined: the join continued backwards).
   std::optional<TrajectorySample> sample(MonotonicTime t) const noexcept;
+  // How long the join blends (s; 0 before a join).
+  double join_seconds() const noexcept { return joined_ ? join_end_ - join_start_ : 0.0; }
 
   bool empty() const noexcept { return knots_ == 0; }
   // Valid only when not empty.
@@ -84,14 +92,16 @@ class Trajectory {
 
  private:
   using Cubic = std::array<double, 4>;    // p(s) = c[0] + c[1] s + c[2] s^2 + c[3] s^3
-  using Quintic = std::array<double, 6>;  // the join's, likewise to s^5
-  // Slot 0 is spare (a join at the very first knot goes there), then one per point, then one for a
-  // join that ends after the last point.
-  static constexpr std::size_t kSlots = kMaxTrajectoryPoints + 2;
+  using Quintic = std::array<double, 6>;  // the join's blend, likewise to s^5
+  // One per point, after slot 0.
+  static constexpr std::size_t kSlots = kMaxTrajectoryPoints + 1;
 
   static MonotonicTime at(double seconds) noexcept;
-  // Knot k's cubics at local time s = t - times_[k], and their derivative.
+  // Knot k's cubics at local time s = t - times_[k], and their derivatives.
   TrajectorySample evaluate(std::size_t k, double s) const noexcept;
+  // The plan's own path at `t` (seconds) with its yaw offset, without the join: before the first
+  // knot its first cubic continued backwards, after the last knot the last point.
+  TrajectorySample path(double t) const noexcept;
   void fit_axis(int axis, std::size_t n) noexcept;
 
   // Knot k: its absolute time (s) and, per axis, the cubic from it to the next knot (the last
@@ -99,9 +109,10 @@ class Trajectory {
   std::array<double, kSlots> times_{};
   std::array<std::array<Cubic, 3>, kSlots> cubic_{};
   std::array<Eigen::Vector3d, kSlots> poses_{};  // the clamped, unwrapped points (build only)
-  std::array<Quintic, 3> join_{};                // once joined: knot first_'s segment, per axis
-  std::size_t first_ = 1;                        // the knot in use first (a join moves it)
-  std::size_t knots_ = 0;                        // one past the last knot; 0 = empty
+  std::array<Quintic, 3> join_{};             // once joined: the difference blended out, per axis
+  double join_start_ = 0.0, join_end_ = 0.0;  // the blend's span (s)
+  std::size_t first_ = 1;                     // the first knot
+  std::size_t knots_ = 0;                     // one past the last knot; 0 = empty
   double yaw_offset_ = 0.0;  // whole turns added at a join, to continue the yaw being followed
   bool joined_ = false;
   std::size_t points_ = 0;

@@ -44,17 +44,21 @@ void TrajectoryQueue::clear(ReleasedPlans& released) noexcept {
 std::optional<TrajectoryReference> TrajectoryQueue::advance(MonotonicTime now, MonotonicTime ahead,
                                                             const TrajectorySample& command,
                                                             ReleasedPlans& released) noexcept {
+  // Where the one followed before this cycle's take-overs was at `now` (sampled only when one
+  // takes over).
   std::optional<TrajectorySample> before;
-  if (followed_) before = followed_->sample(now);
+  bool took_over = false;
   while (waiting_count_ > 0 && waiting_[0]->start() <= ahead) {
     Trajectory* next = waiting_[0];
     std::copy(waiting_.begin() + 1, waiting_.begin() + waiting_count_, waiting_.begin());
     --waiting_count_;
     TrajectorySample from = command;
     if (followed_) {
+      if (!took_over) before = followed_->sample(now);
       if (const auto followed = followed_->sample(ahead)) from = *followed;
       released.add(followed_);
     }
+    took_over = true;
     next->join_from(ahead, from);
     followed_ = next;
   }

@@ -116,6 +116,85 @@ def test_overlapping_policy_chunks_join_into_one_motion_on_the_bus(config, bus, 
     kit.limit_check(c, bus)
 
 
+def acceleration_changes_per_cycle(frames, period):
+    """Per motor, the change of the commanded acceleration from one cycle's frame to the next
+    (rad/s^2): the second difference of the commanded velocity over the loop's period. The
+    daemon's step is at most one period however late a cycle is, so the frames' own sequence is
+    the cycles'."""
+    changes = []
+    for motor, commands in commands_per_motor(frames).items():
+        velocities = [v for _, _, v in commands]
+        changes += [abs(c - 2 * b + a) / period
+                    for a, b, c in zip(velocities, velocities[1:], velocities[2:])]
+    return sorted(changes)
+
+
+def test_a_30_hz_policy_streaming_chunks_ahead_is_never_refused_and_its_command_stays_smooth(
+        config, bus, wrist):
+    c = config()
+    w = wrist(c)
+    w.move_to(*figure(0.3))
+    log = StatusLog(c.socket)
+    rng = random.Random(11)
+    start = time.monotonic()
+
+    def policy(now):
+        # A policy at 30 Hz: after 0-10 ms of inference, a 1 s chunk that starts 0.3 s ahead,
+        # overlapping the last by 0.97 s and disagreeing with it by up to 2 mrad.
+        time.sleep(rng.uniform(0.0, 0.01))
+        t0 = now + 0.3
+        bias = rng.uniform(-0.002, 0.002)
+        points = [(k / 50.0, tuple(v + bias for v in figure(t0 - start + k / 50.0)))
+                  for k in range(51)]
+        return t0, points
+
+    sent = []
+    while time.monotonic() < start + 20.0:
+        try:
+            sent += bw.send_chunks(w.client, policy, every=1.0 / 30.0,
+                                   duration=start + 20.0 - time.monotonic())
+        except bw.RequestRefused as refused:
+            # Never for lack of room; only a fault the kit can put down to a host stall (then
+            # cleared, enabled again, and the stream goes on) stops the stream.
+            assert "most trajectories" not in str(refused.reply), refused.reply
+            status = w.status()
+            assert status["state"] == "fault", (refused.reply, status["state"])
+            w.assert_enabled(status)
+    time.sleep(1.5)  # the last chunk runs out
+    rows = log.stop()
+    s = w.assert_enabled()
+    assert len(sent) >= 400, len(sent)
+    assert all(chunk.reply["ok"] for chunk in sent)
+    assert s["trajectory"] is not None and s["trajectory"]["points"] == 51, s["trajectory"]
+
+    followed = [r for r in rows if r["state"] == "enabled" and r.get("trajectory") and
+                r["trajectory"]["started"]]
+    pairs = [(a, b) for a, b in zip(followed, followed[1:])
+             if b["loop"]["cycles"] == a["loop"]["cycles"] + 1]
+    assert len(pairs) > 300, "%d status rows, %d of consecutive cycles" % (len(followed),
+                                                                           len(pairs))
+    for a, b in pairs:
+        jump = max(abs(y - x) for x, y in zip(a["rpy_target"], b["rpy_target"]))
+        assert jump <= 2.5 * (b["t"] - a["t"]) + 1e-3, (
+            "the followed reference jumps between %.4f and %.4f: %s -> %s"
+            % (a["t"], b["t"], a["rpy_target"], b["rpy_target"]))
+
+    w.close()
+    assert w.daemon.stop() == 0
+    frames = bus.frames()
+    changes = acceleration_changes_per_cycle(frames, c.period)
+    assert len(changes) > 20000, len(changes)
+    p95, p99 = changes[int(0.95 * len(changes))], changes[int(0.99 * len(changes))]
+    print("30 Hz chunks, %d sent: the command's change of acceleration per cycle, per motor: "
+          "p95 %.2f, p99 %.2f, largest %.1f rad/s^2 (a host stall's catch-up at the limits makes "
+          "the largest); the largest change of commanded velocity %.3f rad/s"
+          % (len(sent), p95, p99, changes[-1], largest_velocity_step(frames)))
+    # The joins' blends keep the jerk bounded: a join that jumped in acceleration would do so at
+    # every take-over (two cycles in sixteen).
+    assert p95 <= 5.0, p95
+    kit.limit_check(c, bus)
+
+
 def test_a_trajectory_through_points_outside_the_disk_keeps_every_bus_pose_inside(
         config, bus, wrist):
     c = config()

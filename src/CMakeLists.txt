@@ -29,7 +29,8 @@ bytewrist_module(loop DEPS base rt can robstride control config
           trajectory_exchange.cpp)
 bytewrist_module(daemon DEPS base rt can robstride control config ipc loop
   LIBS spdlog::spdlog PkgConfig::SYSTEMD Threads::Threads
-  SOURCES daemon.cpp interface_wait.cpp startup.cpp status.cpp thread_stack.cpp watchdog_rule.cpp)
+  SOURCES daemon.cpp interface_wait.cpp request_handler.cpp startup.cpp status.cpp thread_stack.cpp
+          watchdog_rule.cpp)
 
 # bytewristd: the control daemon, a small main over the daemon module.
 add_executable(bytewristd bytewristd.cpp)

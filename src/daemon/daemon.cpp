@@ -18,6 +18,7 @@
 #include "bytewrist/config/loader.hpp"
 #include "bytewrist/control/controller.hpp"
 #include "bytewrist/daemon/interface_wait.hpp"
+#include "bytewrist/daemon/request_handler.hpp"
 #include "bytewrist/daemon/startup.hpp"
 #include "bytewrist/daemon/status.hpp"
 #include "bytewrist/daemon/thread_stack.hpp"
@@ -66,115 +67,6 @@ void log(spdlog::level::level_enum level, fmt::format_string<Args...> format, Ar
   spdlog::log(level, "{}{}", journal_prefix(level),
               fmt::format(format, std::forward<Args>(args)...));
 }
-
-// The socket side: requests to the loop, status from its snapshot.
-class Handler final : public ipc::RequestHandler {
- public:
-  Handler(loop::LoopChannels& channels, const kinematics::Workspace& workspace,
-          const std::atomic<bool>& realtime)
-      : channels_(channels), workspace_(workspace), realtime_(realtime) {}
-
-  ipc::Reply handle(const ipc::Request& request) override {
-    const loop::StatusRecord now = channels_.snapshot.load();
-    switch (request.command) {
-      case ipc::Command::set:
-        return set(request, now);
-      case ipc::Command::trajectory:
-        return trajectory(request, now);
-      case ipc::Command::enable:
-        return forward(control::Request::enable);
-      case ipc::Command::disable:
-        return forward(control::Request::disable);
-      case ipc::Command::clear_fault:
-        return forward(control::Request::clear_fault);
-      default:
-        return ipc::Reply::refused("not a request the daemon handles here");
-    }
-  }
-
-  nlohmann::json snapshot() override {
-    return to_status(channels_.snapshot.load(), realtime_.load());
-  }
-
- private:
-  ipc::Reply set(const ipc::Request& request, const loop::StatusRecord& now) {
-    if (control::judge(now.state, control::Request::set) == control::Verdict::refused) {
-      return refused(control::Request::set, now.state, nullptr, now);
-    }
-    const Eigen::Vector3d rpy(request.rpy[0], request.rpy[1], request.rpy[2]);
-    const auto clamped = control::clamp_setpoint_from(workspace_, rpy, now.rpy_cmd[2]);
-    if (!clamped) return ipc::Reply::refused(clamped.error().message());
-    channels_.setpoints.write({clamped->rpy[0], clamped->rpy[1], clamped->rpy[2]}, rt::now());
-    ipc::Reply reply;
-    reply.clamped = clamped->clamped;
-    reply.rpy = std::array<double, 3>{clamped->rpy[0], clamped->rpy[1], clamped->rpy[2]};
-    reply.state = to_string(now.state);
-    return reply;
-  }
-
-  // Built here, off the loop, into a plan of the exchange; the loop takes it over at its start.
-  ipc::Reply trajectory(const ipc::Request& request, const loop::StatusRecord& now) {
-    if (now.state != control::DaemonState::enabled) {
-      ipc::Reply reply =
-          ipc::Reply::refused("trajectory refused in state " + std::string(to_string(now.state)) +
-                              ": the wrist follows a trajectory only while enabled");
-      reply.state = to_string(now.state);
-      return reply;
-    }
-    control::Trajectory* plan = channels_.trajectories.acquire();
-    if (plan == nullptr) {
-      return ipc::Reply::refused(
-          "trajectory refused: the loop holds the most trajectories it can (one followed, the "
-          "rest waiting for their start); send a later one when one has started");
-    }
-    const double t0 = request.t0 ? *request.t0 : to_seconds(rt::now());
-    if (auto built = plan->build(request.points, t0, workspace_, channels_.setpoints.written());
-        !built) {
-      return ipc::Reply::refused("trajectory: " + built.error().message(), "bad_field");
-    }
-    ipc::Reply reply;
-    reply.points = plan->points();
-    reply.t0 = plan->t0();
-    reply.t_end = plan->t_end();
-    reply.clamped = plan->clamped();
-    reply.state = to_string(now.state);
-    channels_.trajectories.submit(plan);  // the loop's from here on
-    return reply;
-  }
-
-  ipc::Reply forward(control::Request request) {
-    const auto result = channels_.requests.submit(request, 5000);
-    if (!result) return ipc::Reply::refused("the control loop did not answer in time");
-    if (result->verdict == control::Verdict::refused) {
-      return refused(request, result->state, result->has_cause ? &result->cause : nullptr,
-                     channels_.snapshot.load());
-    }
-    ipc::Reply reply;
-    reply.state = to_string(result->state);
-    return reply;
-  }
-
-  static ipc::Reply refused(control::Request request, control::DaemonState state,
-                            const control::FaultReason* cause, const loop::StatusRecord& now) {
-    std::string why = std::string(to_string(request)) + " refused in state " +
-                      std::string(to_string(state)) + ": ";
-    const std::array<int, 3> ids{now.motors[0].id, now.motors[1].id, now.motors[2].id};
-    if (cause) {
-      why += (request == control::Request::clear_fault ? "the cause is still present: " : "") +
-             cause->describe(ids);
-    } else {
-      why += control::refusal_reason(state, request);
-      if (now.fault_latched) why += " (" + now.fault.describe(ids) + ")";
-    }
-    ipc::Reply reply = ipc::Reply::refused(why);
-    reply.state = to_string(state);
-    return reply;
-  }
-
-  loop::LoopChannels& channels_;
-  const kinematics::Workspace& workspace_;
-  const std::atomic<bool>& realtime_;
-};
 
 // Off the real-time path: logs state changes and faults, writes flight-recorder dumps, tells
 // systemd the state, and feeds the watchdog only while the loop keeps its deadlines.
@@ -417,7 +309,7 @@ int run_daemon(const DaemonOptions& options) {
   loop::ControlLoop& control_loop = wrist.loop;
 
   std::atomic<bool> realtime{false};
-  Handler handler(channels, wrist.controller.workspace(), realtime);
+  LoopRequestHandler handler(channels, wrist.controller.workspace(), realtime);
   ipc::ServerOptions server_options;
   server_options.path = config.ipc.socket;
   server_options.mode = config.ipc.mode;

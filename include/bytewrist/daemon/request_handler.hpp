@@ -1,0 +1,42 @@
+// The socket side of the daemon: each request judged against the loop's newest snapshot and the
+// daemon's state table, setpoints and trajectories handed to the loop through its channels, enable,
+// disable and clear_fault forwarded to the loop's mailbox (and its answer awaited), status served
+// from the snapshot. Runs on the socket thread only.
+#pragma once
+
+#include <atomic>
+
+#include "bytewrist/ipc/server.hpp"
+#include "bytewrist/kinematics/workspace.hpp"
+#include "bytewrist/loop/control_loop.hpp"
+
+namespace bytewrist::daemon {
+
+class LoopRequestHandler final : public ipc::RequestHandler {
+ public:
+  // How long enable, disable and clear_fault wait for the loop's answer.
+  static constexpr int kAnswerTimeoutMs = 5000;
+
+  // `realtime`: whether the loop thread runs SCHED_FIFO (for the status object).
+  LoopRequestHandler(loop::LoopChannels& channels, const kinematics::Workspace& workspace,
+                     const std::atomic<bool>& realtime, int answer_timeout_ms = kAnswerTimeoutMs)
+      : channels_(channels),
+        workspace_(workspace),
+        realtime_(realtime),
+        answer_timeout_ms_(answer_timeout_ms) {}
+
+  ipc::Reply handle(const ipc::Request& request) override;
+  nlohmann::json snapshot() override;
+
+ private:
+  ipc::Reply set(const ipc::Request& request, const loop::StatusRecord& now);
+  ipc::Reply trajectory(const ipc::Request& request, const loop::StatusRecord& now);
+  ipc::Reply forward(control::Request request);
+
+  loop::LoopChannels& channels_;
+  const kinematics::Workspace& workspace_;
+  const std::atomic<bool>& realtime_;
+  int answer_timeout_ms_;
+};
+
+}  // namespace bytewrist::daemon

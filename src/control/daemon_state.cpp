@@ -30,6 +30,8 @@ std::string_view to_string(Request request) {
       return "clear_fault";
     case Request::set:
       return "set";
+    case Request::trajectory:
+      return "trajectory";
     case Request::shutdown:
       return "shutdown";
   }
@@ -54,6 +56,9 @@ Verdict judge(DaemonState state, Request request) noexcept {
     case Request::set:
       // Stored in ready too (applied after the next enable only if newer than it); never in fault.
       return state == S::fault ? Verdict::refused : Verdict::accepted;
+    case Request::trajectory:
+      // Followed from the commanded pose: never stored for a later enable.
+      return state == S::enabled ? Verdict::accepted : Verdict::refused;
     case Request::shutdown:
       return Verdict::accepted;
   }
@@ -61,6 +66,7 @@ Verdict judge(DaemonState state, Request request) noexcept {
 }
 
 std::string_view refusal_reason(DaemonState state, Request request) noexcept {
+  if (request == Request::trajectory) return "the wrist follows a trajectory only while enabled";
   if (state == DaemonState::stopping) return "the daemon is shutting down";
   if (state == DaemonState::starting) return "start-up has not finished";
   if (state == DaemonState::fault && (request == Request::enable || request == Request::set)) {

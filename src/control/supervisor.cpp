@@ -94,8 +94,9 @@ std::optional<Answer> Supervisor::take(const PendingRequest& pending, const Cycl
     case Request::shutdown:
       enter_stopping(in.now, out);
       break;
-    case Request::set:  // setpoints go through the setpoint slot, judged by the socket side
-      break;
+    case Request::set:
+    case Request::trajectory:
+      break;  // through their own hand-overs, judged by the socket side
   }
   return answer(pending.sequence, Verdict::accepted);
 }

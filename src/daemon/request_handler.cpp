@@ -69,12 +69,8 @@ ipc::Reply LoopRequestHandler::set(const ipc::Request& request, const loop::Stat
 // Built here, off the loop, into a plan of the exchange; the loop takes it over at its start.
 ipc::Reply LoopRequestHandler::trajectory(const ipc::Request& request,
                                           const loop::StatusRecord& now) {
-  if (now.state != control::DaemonState::enabled) {
-    ipc::Reply reply =
-        ipc::Reply::refused("trajectory refused in state " + std::string(to_string(now.state)) +
-                            ": the wrist follows a trajectory only while enabled");
-    reply.state = to_string(now.state);
-    return reply;
+  if (control::judge(now.state, control::Request::trajectory) != control::Verdict::accepted) {
+    return refused(control::Request::trajectory, now.state, nullptr, now);
   }
   control::Trajectory* plan = channels_.trajectories.acquire();
   if (plan == nullptr) {

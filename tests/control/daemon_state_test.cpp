@@ -27,6 +27,17 @@ TEST(DaemonState, AcceptsSetpointsWhenReadyOrEnabled) {
   EXPECT_EQ(judge(DaemonState::enabled, Request::set), Verdict::accepted);
 }
 
+TEST(DaemonState, AcceptsTrajectoriesOnlyWhileEnabled) {
+  EXPECT_EQ(judge(DaemonState::enabled, Request::trajectory), Verdict::accepted);
+  for (DaemonState s : {DaemonState::starting, DaemonState::ready, DaemonState::enabling,
+                        DaemonState::fault, DaemonState::stopping}) {
+    EXPECT_EQ(judge(s, Request::trajectory), Verdict::refused) << to_string(s);
+    EXPECT_EQ(refusal_reason(s, Request::trajectory),
+              "the wrist follows a trajectory only while enabled")
+        << to_string(s);
+  }
+}
+
 TEST(DaemonState, AcceptsDisableWhileEnablingOrEnabled) {
   EXPECT_EQ(judge(DaemonState::enabling, Request::disable), Verdict::accepted);
   EXPECT_EQ(judge(DaemonState::enabled, Request::disable), Verdict::accepted);
@@ -39,7 +50,8 @@ TEST(DaemonState, AcceptsClearFaultOnlyInFault) {
 }
 
 TEST(DaemonState, RefusesEverythingButShutdownWhileStopping) {
-  for (Request r : {Request::enable, Request::disable, Request::clear_fault, Request::set}) {
+  for (Request r : {Request::enable, Request::disable, Request::clear_fault, Request::set,
+                    Request::trajectory}) {
     EXPECT_EQ(judge(DaemonState::stopping, r), Verdict::refused) << to_string(r);
   }
   EXPECT_EQ(judge(DaemonState::stopping, Request::shutdown), Verdict::already);

@@ -164,6 +164,14 @@ TEST_F(RequestHandlerTest, RefusesATrajectoryInEveryStateButEnabled) {
   EXPECT_EQ(channels_.trajectories.take(), nullptr);
 }
 
+TEST_F(RequestHandlerTest, NamesTheLatchedFaultWhenRefusingATrajectory) {
+  latch_over_temperature_on_motor_2();
+  write_snapshot(DaemonState::fault);
+  EXPECT_EQ(trajectory({{0.0, {0.1, 0.0, 0.0}}}).error,
+            "trajectory refused in state fault: the wrist follows a trajectory only while enabled "
+            "(motor_fault_bits: motor 2 (id 12) status faults over_temperature)");
+}
+
 TEST_F(RequestHandlerTest, HandsAnAcceptedTrajectoryToTheLoop) {
   write_snapshot(DaemonState::enabled);
   const ipc::Reply reply = trajectory({{0.0, {0.1, 0.0, 0.0}}, {1.0, {0.0, 0.9, 0.0}}});

@@ -1,6 +1,6 @@
 // The daemon's states and which requests each accepts (pure). control::Supervisor owns the state
 // and takes every transition through judge(); the socket side asks the same table before it
-// forwards a setpoint, so one table answers the client and drives the loop.
+// forwards a setpoint or a trajectory, so one table answers the client and drives the loop.
 //
 //   starting ──► ready ──enable──► enabling ──all motors in run──► enabled
 //                  ▲  ◄──disable──────┴──────────────────disable────────┘
@@ -17,7 +17,7 @@ enum class DaemonState : std::uint8_t { starting, ready, enabling, enabled, faul
 std::string_view to_string(DaemonState state);
 
 // shutdown comes from SIGTERM/SIGINT, the others from clients.
-enum class Request : std::uint8_t { enable, disable, clear_fault, set, shutdown };
+enum class Request : std::uint8_t { enable, disable, clear_fault, set, trajectory, shutdown };
 std::string_view to_string(Request request);
 
 enum class Verdict : std::uint8_t {

@@ -80,7 +80,7 @@ class ServiceMonitor {
   }
 
   void start() {
-    thread_.emplace(kServiceMonitorStack, [this] { run(); });
+    thread_.emplace(kServiceMonitorStack, "bw-monitor", [this] { run(); });
   }
   void stop() {
     done_ = true;
@@ -214,7 +214,8 @@ class SignalWatcher {
 
   std::atomic<bool>& shutdown_;
   std::atomic<bool> done_{false};
-  SizedThread thread_{kSignalWatcherStack, [this] { run(); }};  // last: it uses the members above
+  SizedThread thread_{kSignalWatcherStack, "bw-signals",
+                      [this] { run(); }};  // last: it uses the members above
 };
 
 void block_signals() {
@@ -326,7 +327,7 @@ int run_daemon(const DaemonOptions& options) {
   monitor.start();
   SignalWatcher signals(channels.shutdown);
 
-  SizedThread loop_thread(kLoopStack, [&] {
+  SizedThread loop_thread(kLoopStack, "bw-loop", [&] {
     prefault_stack();  // resident before the first cycle, whether or not memory is locked
     const rt::RtOutcome rt = rt::apply_rt_setup(loop::loop_rt_request(config));
     for (const std::string& warning : rt.warnings) log(spdlog::level::warn, "{}", warning);

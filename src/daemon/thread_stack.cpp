@@ -7,6 +7,8 @@
 #include <system_error>
 #include <utility>
 
+#include "bytewrist/rt/thread_name.hpp"
+
 namespace bytewrist::daemon {
 
 namespace {
@@ -23,8 +25,8 @@ std::size_t at_least_minimum(std::size_t bytes) {
 
 }  // namespace
 
-SizedThread::SizedThread(std::size_t stack_bytes, std::function<void()> body)
-    : body_(std::move(body)) {
+SizedThread::SizedThread(std::size_t stack_bytes, std::string_view name, std::function<void()> body)
+    : name_(name), body_(std::move(body)) {
   pthread_attr_t attr;
   check(pthread_attr_init(&attr), "pthread_attr_init");
   int error = pthread_attr_setstacksize(&attr, at_least_minimum(stack_bytes));
@@ -46,7 +48,9 @@ void SizedThread::join() {
 
 // noexcept: an exception escaping the body ends the process, as with std::thread.
 void* SizedThread::trampoline(void* self) noexcept {
-  static_cast<SizedThread*>(self)->body_();
+  auto* thread = static_cast<SizedThread*>(self);
+  rt::name_this_thread(thread->name_);
+  thread->body_();
   return nullptr;
 }
 

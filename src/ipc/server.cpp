@@ -17,6 +17,7 @@
 
 #include "bytewrist/ipc/server.hpp"
 #include "bytewrist/rt/clock.hpp"
+#include "bytewrist/rt/thread_name.hpp"
 #include "unix_listener.hpp"
 
 namespace bytewrist::ipc {
@@ -80,6 +81,7 @@ struct Server::Impl {
 };
 
 void Server::Impl::run() {
+  rt::name_this_thread("bw-socket");
   epoll_event events[64];
   bool running = true;
   while (running) {

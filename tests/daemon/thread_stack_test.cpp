@@ -1,5 +1,6 @@
-// Sized threads get the stack they ask for, run their body once and are joined; the default stack
-// applies to threads started without one; a pre-faulted stack is resident page by page.
+// Sized threads get the stack they ask for and their name, run their body once and are joined;
+// the default stack applies to threads started without one; a pre-faulted stack is resident page
+// by page.
 #include "bytewrist/daemon/thread_stack.hpp"
 
 #include <gtest/gtest.h>
@@ -7,8 +8,11 @@
 #include <unistd.h>
 
 #include <cstdint>
+#include <string>
 #include <thread>
 #include <vector>
+
+#include "bytewrist/rt/thread_name.hpp"
 
 namespace bytewrist::daemon {
 namespace {
@@ -51,7 +55,7 @@ std::size_t resident_pages(std::uintptr_t lowest, std::size_t bytes) {
 
 TEST(SizedThread, HasTheStackSizeItAskedFor) {
   std::size_t size = 0;
-  SizedThread thread(kMeasured, [&] { size = this_threads_stack().size; });
+  SizedThread thread(kMeasured, "measured", [&] { size = this_threads_stack().size; });
   thread.join();
   // At least what it asked for, and not the 8 MiB default (a sanitizer's pthread_create may hand
   // out a cached larger stack: ThreadSanitizer gave 900 KiB for 192 KiB).
@@ -63,7 +67,7 @@ TEST(SizedThread, RunsItsBodyOnceOnAnotherThreadAndIsJoinedOnDestruction) {
   int runs = 0;
   std::thread::id ran_on;
   {
-    SizedThread thread(kSmall, [&] {
+    SizedThread thread(kSmall, "once", [&] {
       ++runs;
       ran_on = std::this_thread::get_id();
     });
@@ -72,8 +76,15 @@ TEST(SizedThread, RunsItsBodyOnceOnAnotherThreadAndIsJoinedOnDestruction) {
   EXPECT_NE(ran_on, std::this_thread::get_id());
 }
 
+TEST(SizedThread, IsNamedBeforeItsBodyRuns) {
+  std::string name;
+  SizedThread thread(kSmall, "bw-test-thread", [&] { name = rt::this_threads_name(); });
+  thread.join();
+  EXPECT_EQ(name, "bw-test-thread");
+}
+
 TEST(SizedThread, JoinTwiceIsHarmless) {
-  SizedThread thread(kSmall, [] {});
+  SizedThread thread(kSmall, "twice", [] {});
   thread.join();
   thread.join();
 }
@@ -91,7 +102,7 @@ TEST(DefaultThreadStack, AppliesToThreadsStartedWithoutAStackSize) {
 
 TEST(PrefaultStack, MakesTheWholeStackBelowTheCallerResident) {
   std::size_t before = 0, after = 0, pages = 0;
-  SizedThread thread(kPrefaulted, [&] {
+  SizedThread thread(kPrefaulted, "prefaulted", [&] {
     const Stack stack = this_threads_stack();
     // The lower half of the stack is far below this frame and was never touched.
     pages = stack.size / 2 / page_size();

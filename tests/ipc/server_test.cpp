@@ -2,10 +2,13 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "bytewrist/ipc/server.hpp"
 #include "ipc/test_socket.hpp"
@@ -51,6 +54,26 @@ TEST_F(ServerTest, AnswersStatusWithTheDaemonsSnapshot) {
   EXPECT_EQ(reply["state"], "ready");
   EXPECT_EQ(reply["id"], 1);
   EXPECT_TRUE(reply.contains("motors"));
+}
+
+// Each thread's name, as top -H and a debugger show it.
+std::vector<std::string> names_of_this_process_threads() {
+  std::vector<std::string> names;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+    std::ifstream comm(task.path() / "comm");
+    std::string name;
+    std::getline(comm, name);
+    names.push_back(name);
+  }
+  return names;
+}
+
+TEST_F(ServerTest, NamesItsThreadBwSocket) {
+  start();
+  ASSERT_TRUE(eventually([] {
+    const auto names = names_of_this_process_threads();
+    return std::find(names.begin(), names.end(), "bw-socket") != names.end();
+  }));
 }
 
 TEST_F(ServerTest, HandsSetToTheDaemonAndRelaysItsClampingReply) {

@@ -57,6 +57,17 @@ def test_startup_finds_sets_up_each_motor_in_order_and_reaches_ready(config, bus
     assert w.daemon.stop() == 0
 
 
+def test_each_thread_of_the_daemon_is_named_for_its_job(config, wrist):
+    w = wrist(config(), enable=False)
+    tasks = "/proc/%d/task" % w.daemon.pid
+    names = set()
+    for task in os.listdir(tasks):
+        with open(os.path.join(tasks, task, "comm")) as comm:
+            names.add(comm.read().strip())
+    assert {"bw-loop", "bw-socket", "bw-monitor", "bw-signals"} <= names, names
+    assert w.daemon.stop() == 0
+
+
 def test_startup_with_a_motor_missing_is_refused_naming_it(config, bus, emulator, daemon):
     c = config()
     elsewhere = config(name="emu.yaml", motors=[dict(m, id=5) if m["id"] == 3 else m

@@ -7,16 +7,18 @@
 
 #include <cstddef>
 #include <functional>
+#include <string>
+#include <string_view>
 
 namespace bytewrist::daemon {
 
 // A joinable thread (joined on destruction) whose stack is stack_bytes (at least
-// PTHREAD_STACK_MIN), above a guard page. Neither copyable nor movable: the thread refers to this
-// object.
+// PTHREAD_STACK_MIN), above a guard page, named `name` (rt::name_this_thread) before its body
+// runs. Neither copyable nor movable: the thread refers to this object.
 class SizedThread {
  public:
   // Throws std::system_error when the thread cannot be started (as std::thread does).
-  SizedThread(std::size_t stack_bytes, std::function<void()> body);
+  SizedThread(std::size_t stack_bytes, std::string_view name, std::function<void()> body);
   ~SizedThread();
   SizedThread(const SizedThread&) = delete;
   SizedThread& operator=(const SizedThread&) = delete;
@@ -26,6 +28,7 @@ class SizedThread {
  private:
   static void* trampoline(void* self) noexcept;
 
+  std::string name_;
   std::function<void()> body_;
   pthread_t thread_{};
   bool joinable_ = false;

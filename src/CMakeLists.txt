@@ -15,7 +15,7 @@ bytewrist_module(emu DEPS base kinematics robstride
           motor_physics.cpp platform_load.cpp)
 
 bytewrist_module(rt DEPS base LIBS Threads::Threads
-  SOURCES clock.cpp schedule.cpp setup.cpp thread_name.cpp)
+  SOURCES clock.cpp schedule.cpp setup.cpp stop_signals.cpp thread_name.cpp)
 bytewrist_module(can DEPS base rt
   SOURCES error_frame.cpp fd_bus.cpp names.cpp socketcan_bus.cpp socketpair_bus.cpp)
 bytewrist_module(config DEPS base kinematics robstride control LIBS yaml-cpp

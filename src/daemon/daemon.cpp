@@ -28,6 +28,7 @@
 #include "bytewrist/robstride/params.hpp"
 #include "bytewrist/rt/clock.hpp"
 #include "bytewrist/rt/setup.hpp"
+#include "bytewrist/rt/stop_signals.hpp"
 #include "thread_stacks.hpp"
 
 namespace bytewrist::daemon {
@@ -197,10 +198,7 @@ class SignalWatcher {
 
  private:
   void run() {
-    sigset_t set;
-    sigemptyset(&set);
-    sigaddset(&set, SIGTERM);
-    sigaddset(&set, SIGINT);
+    const sigset_t set = rt::stop_signals();
     const timespec tick{0, 50'000'000};
     while (!done_) {
       const int signal = sigtimedwait(&set, nullptr, &tick);
@@ -219,10 +217,7 @@ class SignalWatcher {
 };
 
 void block_signals() {
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGTERM);
-  sigaddset(&set, SIGINT);
+  const sigset_t set = rt::stop_signals();
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
   signal(SIGPIPE, SIG_IGN);
 }

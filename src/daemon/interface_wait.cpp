@@ -8,6 +8,7 @@
 #include <ctime>
 
 #include "bytewrist/rt/clock.hpp"
+#include "bytewrist/rt/stop_signals.hpp"
 
 namespace bytewrist::daemon {
 namespace {
@@ -22,10 +23,7 @@ std::string seconds_text(double seconds) {
 
 // Sleeps up to `timeout`; true when a stop signal came instead.
 bool stop_signal_within(std::chrono::nanoseconds timeout) {
-  sigset_t stop;
-  sigemptyset(&stop);
-  sigaddset(&stop, SIGTERM);
-  sigaddset(&stop, SIGINT);
+  const sigset_t stop = rt::stop_signals();
   timespec wait{};
   wait.tv_sec = static_cast<time_t>(timeout.count() / 1'000'000'000);
   wait.tv_nsec = static_cast<long>(timeout.count() % 1'000'000'000);

@@ -27,6 +27,7 @@
 #include "bytewrist/robstride/models.hpp"
 #include "bytewrist/rt/clock.hpp"
 #include "bytewrist/rt/setup.hpp"
+#include "bytewrist/rt/stop_signals.hpp"
 #include "drive_loop.hpp"
 
 namespace {
@@ -35,11 +36,7 @@ using bytewrist::MonotonicClock;
 using bytewrist::MonotonicTime;
 namespace emu = bytewrist::emu;
 
-volatile sig_atomic_t stop_requested = 0;
 volatile sig_atomic_t report_requested = 0;  // SIGUSR1: log the drive loop's system calls
-void on_stop_signal(int) {
-  stop_requested = 1;
-}
 void on_report_signal(int) {
   report_requested = 1;
 }
@@ -265,21 +262,14 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  struct sigaction action {};
-  action.sa_handler = on_stop_signal;
-  sigaction(SIGTERM, &action, nullptr);
-  sigaction(SIGINT, &action, nullptr);
+  const bytewrist::rt::StopSignalCatcher stop;
   struct sigaction report_action {};
   report_action.sa_handler = on_report_signal;
   sigaction(SIGUSR1, &report_action, nullptr);
-  sigset_t stop_signals;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGTERM);
-  sigaddset(&stop_signals, SIGINT);
-  sigaddset(&stop_signals, SIGUSR1);
+  sigset_t caught = bytewrist::rt::stop_signals();
+  sigaddset(&caught, SIGUSR1);
   sigset_t wait_mask;
-  sigprocmask(SIG_BLOCK, &stop_signals,
-              &wait_mask);  // delivered only inside ppoll: no lost wake-up
+  sigprocmask(SIG_BLOCK, &caught, &wait_mask);  // delivered only inside ppoll: no lost wake-up
   sigdelset(&wait_mask, SIGTERM);
   sigdelset(&wait_mask, SIGINT);
   sigdelset(&wait_mask, SIGUSR1);
@@ -317,7 +307,7 @@ int main(int argc, char** argv) {
         }
       },
       wait_mask, start);
-  drives.run(stop_requested, report_requested);
+  drives.run(stop.flag(), report_requested);
   spdlog::info("stopping: drive loop over the whole run: {}", drives.calls().describe());
   if (const auto& motion = emulator.loaded_motion()) {
     spdlog::info("platform load: {} steps without a pose (motors uncoupled)",

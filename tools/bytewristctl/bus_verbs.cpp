@@ -26,6 +26,7 @@
 #include "bytewrist/robstride/params.hpp"
 #include "bytewrist/robstride/protocol.hpp"
 #include "bytewrist/rt/clock.hpp"
+#include "bytewrist/rt/stop_signals.hpp"
 #include "default_paths.hpp"
 #include "verbs.hpp"
 
@@ -231,35 +232,9 @@ struct SweepOptions {
   bool yes = false;
 };
 
-volatile sig_atomic_t interrupted = 0;
-void on_interrupt(int) {
-  interrupted = 1;
-}
-
-// SIGINT and SIGTERM set `interrupted` (no restart of system calls) while it lives.
-class InterruptFlag {
- public:
-  InterruptFlag() {
-    interrupted = 0;
-    struct sigaction action {};
-    action.sa_handler = on_interrupt;
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~InterruptFlag() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  InterruptFlag(const InterruptFlag&) = delete;
-  InterruptFlag& operator=(const InterruptFlag&) = delete;
-
- private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
-};
-
 void throw_if_interrupted() {
-  if (interrupted) throw VerbError(kExitError, "interrupted: motors stopped");
+  if (rt::StopSignalCatcher::flag() != 0)
+    throw VerbError(kExitError, "interrupted: motors stopped");
 }
 
 // Stops every listed motor when it goes out of scope, however the check ends.
@@ -481,7 +456,8 @@ int run_commission(const SweepOptions& options, const CommonOptions& common) {
     }
   }
   auto bus = open_bus(iface, can::robstride_host_filters(host, ids));
-  const InterruptFlag interrupt_flag;
+  const rt::StopSignalCatcher
+      interrupt;  // SIGINT, SIGTERM: throw_if_interrupted() stops the motors
   const StopOnExit stop_on_exit(bus, host, bus_ids);
 
   int exit_code = 0;

@@ -16,6 +16,7 @@
 #include "bytewrist/ipc/status_csv.hpp"
 #include "bytewrist/ipc/trajectory_chunks.hpp"
 #include "bytewrist/rt/clock.hpp"
+#include "bytewrist/rt/stop_signals.hpp"
 #include "circle_path.hpp"
 #include "default_paths.hpp"
 #include "trajectory_csv.hpp"
@@ -218,35 +219,6 @@ constexpr auto kSettle = std::chrono::milliseconds(500);
 // 128 + SIGINT, the shell's status for a program ended by Ctrl-C.
 constexpr int kExitInterrupted = 130;
 
-// Ctrl-C or SIGTERM while a trajectory runs: the daemon would go on with the points already sent,
-// so the verb notices the signal, stops the motion and exits instead of dying on the spot.
-volatile std::sig_atomic_t interrupt_signal = 0;
-void note_interrupt(int signal_number) {
-  interrupt_signal = signal_number;
-}
-
-class InterruptCatcher {
- public:
-  InterruptCatcher() {
-    struct sigaction action {};
-    action.sa_handler = note_interrupt;
-    sigemptyset(&action.sa_mask);
-    ::sigaction(SIGINT, &action, &previous_int_);
-    ::sigaction(SIGTERM, &action, &previous_term_);
-  }
-  ~InterruptCatcher() {
-    ::sigaction(SIGINT, &previous_int_, nullptr);
-    ::sigaction(SIGTERM, &previous_term_, nullptr);
-  }
-  InterruptCatcher(const InterruptCatcher&) = delete;
-  InterruptCatcher& operator=(const InterruptCatcher&) = delete;
-  bool caught() const { return interrupt_signal != 0; }
-
- private:
-  struct sigaction previous_int_ {};
-  struct sigaction previous_term_ {};
-};
-
 // A trajectory starts this far in the future, so that its first chunk arrives before its first
 // point.
 constexpr double kTrajectoryStartDelay_s = 0.2;
@@ -272,7 +244,9 @@ struct TrajectoryOutcome {
 // "enabled" on the way has dropped the motion (exit 4).
 TrajectoryOutcome run_trajectory(ipc::Client& control, const std::vector<TimedPose>& points,
                                  const char* verb) {
-  const InterruptCatcher interrupt;
+  // Ctrl-C or SIGTERM while a trajectory runs: the daemon would go on with the points already
+  // sent, so the verb notices the signal, stops the motion and exits instead of dying on the spot.
+  const rt::StopSignalCatcher interrupt;
   const double t0 = ipc::monotonic_seconds() + kTrajectoryStartDelay_s;
   const auto split = ipc::split_into_chunks(points, t0);
   if (!split)

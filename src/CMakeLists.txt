@@ -15,7 +15,7 @@ bytewrist_module(emu DEPS base kinematics robstride
           motor_physics.cpp platform_load.cpp)
 
 bytewrist_module(rt DEPS base LIBS Threads::Threads
-  SOURCES clock.cpp schedule.cpp setup.cpp)
+  SOURCES clock.cpp schedule.cpp setup.cpp stop_signals.cpp thread_name.cpp)
 bytewrist_module(can DEPS base rt
   SOURCES error_frame.cpp fd_bus.cpp names.cpp socketcan_bus.cpp socketpair_bus.cpp)
 bytewrist_module(config DEPS base kinematics robstride control LIBS yaml-cpp
@@ -29,7 +29,8 @@ bytewrist_module(loop DEPS base rt can robstride control config
           request_mailbox.cpp target_source.cpp trajectory_exchange.cpp)
 bytewrist_module(daemon DEPS base rt can robstride control config ipc loop
   LIBS spdlog::spdlog PkgConfig::SYSTEMD Threads::Threads
-  SOURCES daemon.cpp interface_wait.cpp startup.cpp status.cpp thread_stack.cpp watchdog_rule.cpp)
+  SOURCES daemon.cpp interface_wait.cpp request_handler.cpp startup.cpp status.cpp thread_stack.cpp
+          watchdog_rule.cpp)
 
 # bytewristd: the control daemon, a small main over the daemon module.
 add_executable(bytewristd bytewristd.cpp)

@@ -16,7 +16,7 @@ bytewrist_test(control SOURCES controller_test.cpp daemon_state_test.cpp fault_p
 bytewrist_test(emu SOURCES drive_modes_test.cpp emulated_motor_test.cpp emulator_test.cpp
   fault_injection_test.cpp loaded_motion_test.cpp motor_physics_test.cpp platform_load_test.cpp
   run_modes_test.cpp)
-bytewrist_test(rt SOURCES schedule_test.cpp)
+bytewrist_test(rt SOURCES schedule_test.cpp stop_signals_test.cpp thread_name_test.cpp)
 bytewrist_test(can SOURCES error_frame_test.cpp socketcan_bus_test.cpp socketpair_bus_test.cpp)
 bytewrist_test(config SOURCES config_loader_test.cpp config_schema_test.cpp
   controller_settings_test.cpp)
@@ -25,8 +25,8 @@ bytewrist_test(ipc SOURCES client_test.cpp request_test.cpp server_test.cpp stat
 bytewrist_test(loop SOURCES control_loop_test.cpp flight_recorder_test.cpp no_allocation_test.cpp
   position_wrap_loop_test.cpp seqlock_test.cpp trajectory_exchange_test.cpp trajectory_loop_test.cpp
   HELPERS bytewrist_emu)
-bytewrist_test(daemon SOURCES daemon_status_test.cpp startup_test.cpp status_fields_test.cpp
-  thread_stack_test.cpp watchdog_rule_test.cpp HELPERS bytewrist_emu)
+bytewrist_test(daemon SOURCES daemon_status_test.cpp request_handler_test.cpp startup_test.cpp
+  status_fields_test.cpp thread_stack_test.cpp watchdog_rule_test.cpp HELPERS bytewrist_emu)
 
 # The link check's manifest (tests/cli/test_links.sh): one line per test binary.
 get_property(test_links GLOBAL PROPERTY BYTEWRIST_TEST_LINKS)

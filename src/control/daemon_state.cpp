@@ -16,6 +16,8 @@ std::string_view to_string(DaemonState state) {
       return "fault";
     case DaemonState::stopping:
       return "stopping";
+    case DaemonState::disabling:
+      return "disabling";
   }
   return "unknown";
 }
@@ -34,6 +36,8 @@ std::string_view to_string(Request request) {
       return "trajectory";
     case Request::shutdown:
       return "shutdown";
+    case Request::stop:
+      return "stop";
   }
   return "unknown";
 }
@@ -44,13 +48,17 @@ Verdict judge(DaemonState state, Request request) noexcept {
     return request == Request::shutdown ? Verdict::already : Verdict::refused;
   if (state == S::starting)
     return request == Request::shutdown ? Verdict::accepted : Verdict::refused;
+  const bool moving = state == S::enabling || state == S::enabled || state == S::disabling;
   switch (request) {
     case Request::enable:
       if (state == S::ready) return Verdict::accepted;
-      return state == S::fault ? Verdict::refused : Verdict::already;
+      // A disabling wrist is coming to rest: enabling it again would race the stop.
+      return state == S::fault || state == S::disabling ? Verdict::refused : Verdict::already;
     case Request::disable:
       if (state == S::enabling || state == S::enabled) return Verdict::accepted;
-      return Verdict::already;  // ready or fault: the motors are already stopped
+      return Verdict::already;  // disabling already, or ready or fault: the motors are stopped
+    case Request::stop:
+      return moving ? Verdict::accepted : Verdict::already;
     case Request::clear_fault:
       return state == S::fault ? Verdict::accepted : Verdict::already;
     case Request::set:
@@ -72,7 +80,19 @@ std::string_view refusal_reason(DaemonState state, Request request) noexcept {
   if (state == DaemonState::fault && (request == Request::enable || request == Request::set)) {
     return "a fault is latched; clear_fault first";
   }
+  if (state == DaemonState::disabling && request == Request::enable) {
+    return "the wrist is coming to rest after a disable; enable once it is ready (stop stops it "
+           "at once)";
+  }
   return "not accepted in this state";
+}
+
+bool service_started(DaemonState state) noexcept {
+  return state != DaemonState::starting;
+}
+
+bool service_stopping(DaemonState state) noexcept {
+  return state == DaemonState::stopping;
 }
 
 }  // namespace bytewrist::control

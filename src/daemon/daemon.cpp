@@ -113,11 +113,11 @@ class ServiceMonitor {
       log(spdlog::level::info, "state {} -> {}", to_string(last_state_), to_string(s.state));
       std::string status = "STATUS=" + std::string(to_string(s.state));
       if (s.fault_latched) status += ": " + s.fault.describe(ids);
-      if (s.state == control::DaemonState::ready && !ready_sent_) {
+      if (control::service_started(s.state) && !ready_sent_) {
         status += "\nREADY=1";
         ready_sent_ = true;
       }
-      if (s.state == control::DaemonState::stopping) status += "\nSTOPPING=1";
+      if (control::service_stopping(s.state)) status += "\nSTOPPING=1";
       sd_notify(0, status.c_str());
       last_state_ = s.state;
     }
@@ -332,8 +332,7 @@ int run_daemon(const DaemonOptions& options) {
     control_loop.run();
   });
   if (config.enable_on_start) {
-    for (int i = 0; i < 500 && channels.snapshot.load().state == control::DaemonState::starting;
-         ++i) {
+    for (int i = 0; i < 500 && !control::service_started(channels.snapshot.load().state); ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     const auto result = channels.requests.submit(control::Request::enable, 5000);

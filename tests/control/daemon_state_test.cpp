@@ -30,7 +30,7 @@ TEST(DaemonState, AcceptsSetpointsWhenReadyOrEnabled) {
 TEST(DaemonState, AcceptsTrajectoriesOnlyWhileEnabled) {
   EXPECT_EQ(judge(DaemonState::enabled, Request::trajectory), Verdict::accepted);
   for (DaemonState s : {DaemonState::starting, DaemonState::ready, DaemonState::enabling,
-                        DaemonState::fault, DaemonState::stopping}) {
+                        DaemonState::fault, DaemonState::stopping, DaemonState::disabling}) {
     EXPECT_EQ(judge(s, Request::trajectory), Verdict::refused) << to_string(s);
     EXPECT_EQ(refusal_reason(s, Request::trajectory),
               "the wrist follows a trajectory only while enabled")
@@ -42,6 +42,31 @@ TEST(DaemonState, AcceptsDisableWhileEnablingOrEnabled) {
   EXPECT_EQ(judge(DaemonState::enabling, Request::disable), Verdict::accepted);
   EXPECT_EQ(judge(DaemonState::enabled, Request::disable), Verdict::accepted);
   EXPECT_EQ(judge(DaemonState::ready, Request::disable), Verdict::already);
+}
+
+TEST(DaemonState, RefusesEnableWhileDisablingAndSaysStopStopsAtOnce) {
+  EXPECT_EQ(judge(DaemonState::disabling, Request::enable), Verdict::refused);
+  EXPECT_NE(refusal_reason(DaemonState::disabling, Request::enable).find("stop"),
+            std::string_view::npos);
+  EXPECT_EQ(judge(DaemonState::disabling, Request::disable), Verdict::already);
+}
+
+TEST(DaemonState, AcceptsStopWhileTheWristMayMove) {
+  for (DaemonState s : {DaemonState::enabling, DaemonState::enabled, DaemonState::disabling}) {
+    EXPECT_EQ(judge(s, Request::stop), Verdict::accepted) << to_string(s);
+  }
+  EXPECT_EQ(judge(DaemonState::ready, Request::stop), Verdict::already);
+  EXPECT_EQ(judge(DaemonState::fault, Request::stop), Verdict::already);
+  EXPECT_EQ(judge(DaemonState::stopping, Request::stop), Verdict::refused);
+}
+
+TEST(DaemonState, TellsTheServiceManagerStartedOnceStartUpEndedAndStoppingWhileStopping) {
+  EXPECT_FALSE(service_started(DaemonState::starting));
+  for (DaemonState s : {DaemonState::ready, DaemonState::enabled, DaemonState::fault}) {
+    EXPECT_TRUE(service_started(s)) << to_string(s);
+    EXPECT_FALSE(service_stopping(s)) << to_string(s);
+  }
+  EXPECT_TRUE(service_stopping(DaemonState::stopping));
 }
 
 TEST(DaemonState, AcceptsClearFaultOnlyInFault) {
@@ -59,7 +84,7 @@ TEST(DaemonState, RefusesEverythingButShutdownWhileStopping) {
 
 TEST(DaemonState, AcceptsShutdownFromEveryOtherState) {
   for (DaemonState s : {DaemonState::starting, DaemonState::ready, DaemonState::enabling,
-                        DaemonState::enabled, DaemonState::fault}) {
+                        DaemonState::enabled, DaemonState::fault, DaemonState::disabling}) {
     EXPECT_EQ(judge(s, Request::shutdown), Verdict::accepted) << to_string(s);
   }
 }

@@ -3,8 +3,10 @@
 // forwards a setpoint or a trajectory, so one table answers the client and drives the loop.
 //
 //   starting ──► ready ──enable──► enabling ──all motors in run──► enabled
-//                  ▲  ◄──disable──────┴──────────────────disable────────┘
-//                  └──clear_fault (cause gone)── fault ◄── any fault (from any state but starting)
+//                ▲ ▲ ◄──stop, or disable before any motion────┴───────────┤ disable while moving
+//                │ └── at rest, then damping for timeouts.disable_damping ── disabling ◄─┘
+//                │                         (stop: at once)
+//                └──clear_fault (cause gone)── fault ◄── any fault (from any state but starting)
 //   any state ──SIGTERM/SIGINT──► stopping (ramp to hold, stop all motors, exit)
 #pragma once
 
@@ -13,11 +15,22 @@
 
 namespace bytewrist::control {
 
-enum class DaemonState : std::uint8_t { starting, ready, enabling, enabled, fault, stopping };
+// disabling: a disable while moving brings the motion to rest within the acceleration limit and
+// holds with damping before the drives stop.
+enum class DaemonState : std::uint8_t {
+  starting,
+  ready,
+  enabling,
+  enabled,
+  fault,
+  stopping,
+  disabling,
+};
 std::string_view to_string(DaemonState state);
 
-// shutdown comes from SIGTERM/SIGINT, the others from clients.
-enum class Request : std::uint8_t { enable, disable, clear_fault, set, trajectory, shutdown };
+// shutdown comes from SIGTERM/SIGINT, the others from clients. disable comes to rest first; stop
+// stops the drives at once.
+enum class Request : std::uint8_t { enable, disable, clear_fault, set, trajectory, shutdown, stop };
 std::string_view to_string(Request request);
 
 enum class Verdict : std::uint8_t {
@@ -30,5 +43,10 @@ Verdict judge(DaemonState state, Request request) noexcept;
 
 // Why `request` is refused in `state`, for the reply: "enable refused: a fault is latched (...)".
 std::string_view refusal_reason(DaemonState state, Request request) noexcept;
+
+// What a state tells the service manager: the service is up once start-up has finished (READY),
+// and it is going down while stopping (STOPPING).
+bool service_started(DaemonState state) noexcept;
+bool service_stopping(DaemonState state) noexcept;
 
 }  // namespace bytewrist::control

@@ -64,6 +64,8 @@ timeouts:
   setpoint_stale: 0.5   # setpoints older than this are reported stale; the pose is held (s)
   motor_can_timeout: 0.1  # the motors' own canTimeout: if the daemon dies they drop to reset (s)
   startup: 0.5          # how long start-up waits for each motor's answers (s)
+  disable_damping: 0.5  # after a disable has brought the motion to rest, the drives hold with
+                        # damping this long, then stop (s)
 
 ipc:
   socket: /run/bytewrist/bytewrist.sock

@@ -156,6 +156,12 @@ Schema make_schema() {
       key<&C::timeouts, &TimeoutsConfig::startup>(
           "timeouts.startup", "how long start-up waits for each motor's answers (s)",
           {positive("must be positive (s)")}),
+      // Long enough for the wrist to settle in the drives' damping; short enough that a disable
+      // is done within a few seconds (a shutdown's ramp is bounded likewise).
+      key<&C::timeouts, &TimeoutsConfig::disable_damping>(
+          "timeouts.disable_damping",
+          "after a disable has come to rest, the drives hold with damping this long (s)",
+          {{[](const double& v) { return v >= 0.0 && v <= 5.0; }, "must be in [0, 5] s"}}),
       // sockaddr_un.sun_path holds 108 bytes including the terminating NUL.
       key<&C::ipc, &IpcConfig::socket>(
           "ipc.socket", "path of the Unix socket",

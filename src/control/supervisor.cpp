@@ -5,7 +5,8 @@ namespace bytewrist::control {
 namespace {
 
 bool moving(DaemonState state) {
-  return state == DaemonState::enabling || state == DaemonState::enabled;
+  return state == DaemonState::enabling || state == DaemonState::enabled ||
+         state == DaemonState::disabling;
 }
 
 bool any_in(const MotorObservations& motors, robstride::MotorMode mode) {
@@ -94,8 +95,20 @@ std::optional<Answer> Supervisor::take(const PendingRequest& pending, const Cycl
       out.entered_enabling = true;
       break;
     case Request::disable:
+      if (commanded_) {
+        // Moving: come to rest within the acceleration limit, then damp, then stop.
+        state_ = DaemonState::disabling;
+        ramping_ = true;
+        out.start_ramp = true;
+        stop_deadline_ = in.now + timing_.stop_timeout;
+        break;
+      }
+      state_ = DaemonState::ready;  // nothing was commanded yet: nothing moves
+      break;
+    case Request::stop:
       state_ = DaemonState::ready;
       commanded_ = false;
+      ramping_ = false;
       break;
     case Request::clear_fault:
       // The drives' own latches are cleared first (stop frames with the clear flag); the cause
@@ -118,8 +131,8 @@ void Supervisor::check_own_stall(const CycleInputs& in, Decision& out) noexcept 
   // A stall past the motors' canTimeout, while they could be running (enabled, or enabling with
   // the enable frames out), has stopped them (they will say left_run_mode next): named for what
   // it is, first, against the state the cycle began in.
-  const bool running =
-      state_ == DaemonState::enabled || (state_ == DaemonState::enabling && enable_sent_);
+  const bool running = state_ == DaemonState::enabled || state_ == DaemonState::disabling ||
+                       (state_ == DaemonState::enabling && enable_sent_);
   if (!running || timing_.motor_can_timeout <= std::chrono::nanoseconds(0) ||
       in.own_stall < timing_.motor_can_timeout) {
     return;
@@ -168,7 +181,7 @@ void Supervisor::check_faults(const CycleInputs& in, Decision& out) noexcept {
     latch(*fault, in.now, &out);
     return;
   }
-  if (state_ == DaemonState::enabled) {
+  if (state_ == DaemonState::enabled || state_ == DaemonState::disabling) {
     if (auto fault = check_run_mode(*in.motors, in.now)) {
       latch(*fault, in.now, &out);
       return;
@@ -202,6 +215,16 @@ Drive Supervisor::choose_drive(const CycleInputs& in) noexcept {
       return enable_sent_ ? Drive::hold : Drive::enable;
     case DaemonState::enabled:
       return Drive::follow;
+    case DaemonState::disabling:
+      if (ramping_ && in.now <= stop_deadline_) return Drive::ramp;
+      if (ramping_) {  // the ramp did not come to rest in time: damp from here
+        ramping_ = false;
+        disable_damped_at_ = in.now + timing_.disable_damping;
+      }
+      if (in.now < disable_damped_at_) return Drive::damp;
+      state_ = DaemonState::ready;
+      commanded_ = false;
+      return Drive::stop;
     case DaemonState::fault:
       if (in.now < damping_until_) return Drive::damp;
       return clearing_cycles_ == timing_.clear_cycles ? Drive::stop_clearing : Drive::stop;
@@ -229,7 +252,10 @@ bool Supervisor::report(const SendReport& r) noexcept {
       r.frames > 0) {
     commanded_ = true;
   }
-  if (r.at_rest) ramping_ = false;
+  if (r.at_rest && ramping_) {
+    ramping_ = false;
+    if (state_ == DaemonState::disabling) disable_damped_at_ = r.now + timing_.disable_damping;
+  }
   if (!r.guard_failed) return false;
   if (state_ == DaemonState::stopping) {
     ramping_ = false;

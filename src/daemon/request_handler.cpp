@@ -40,6 +40,8 @@ ipc::Reply LoopRequestHandler::handle(const ipc::Request& request) {
       return forward(control::Request::enable);
     case ipc::Command::disable:
       return forward(control::Request::disable);
+    case ipc::Command::stop:
+      return forward(control::Request::stop);
     case ipc::Command::clear_fault:
       return forward(control::Request::clear_fault);
     default:

@@ -215,6 +215,9 @@ Expected<json, ClientError> Client::enable() {
 Expected<json, ClientError> Client::disable() {
   return request({{"cmd", "disable"}});
 }
+Expected<json, ClientError> Client::stop() {
+  return request({{"cmd", "stop"}});
+}
 Expected<json, ClientError> Client::clear_fault() {
   return request({{"cmd", "clear_fault"}});
 }

@@ -21,6 +21,8 @@ std::string_view to_string(Command command) {
       return "subscribe";
     case Command::trajectory:
       return "trajectory";
+    case Command::stop:
+      return "stop";
   }
   return "unknown";
 }
@@ -71,6 +73,7 @@ constexpr CommandSpec kCommands[] = {
     {Command::set, "set", {"rpy"}},
     {Command::enable, "enable", {}},
     {Command::disable, "disable", {}},
+    {Command::stop, "stop", {}},
     {Command::clear_fault, "clear_fault", {}},
     {Command::subscribe, "subscribe", {"hz"}},
     {Command::trajectory, "trajectory", {"points", "t0"}, kMaxTrajectoryLine},

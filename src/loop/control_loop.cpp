@@ -150,11 +150,9 @@ Outgoing ControlLoop::command(const control::Decision& decision, const CycleTime
       step = controller_.step(targets_.target(), targets_.target_rate(), time.dt);
       break;
     case Drive::ramp:
+      // At rest it still goes out: a disable damps from there, a shutdown stops next cycle.
       step = controller_.step(targets_.target(), time.dt);
-      if (step->has_value() && controller_.at_rest()) {
-        report.at_rest = true;
-        step.reset();
-      }
+      report.at_rest = step->has_value() && controller_.at_rest();
       break;
   }
   if (step && step->has_value()) {

@@ -197,12 +197,85 @@ TEST_F(SupervisorTest, AnEnableThatNoMotorFollowsFailsNamingTheFirstLaggard) {
   EXPECT_EQ(supervisor.latch().reason()->motor, 1);
 }
 
-TEST_F(SupervisorTest, DisableReturnsToReadyAndStopsTheMotors) {
+TEST_F(SupervisorTest, DisableWhileMovingComesToRestThenDampsThenStops) {
   enable();
+  Decision d = step(Request::disable);
+  EXPECT_EQ(d.state, DaemonState::disabling);
+  EXPECT_EQ(d.answer->verdict, Verdict::accepted);
+  EXPECT_TRUE(d.start_ramp);
+  EXPECT_EQ(d.drive, Drive::ramp);
+  EXPECT_FALSE(d.follows_requests);
+  EXPECT_TRUE(d.shows_command);
+  EXPECT_EQ(step().drive, Drive::ramp);  // not at rest yet
+  supervisor.report({now, Drive::ramp, 3, std::nullopt, true});
+  const MonotonicTime rested = now;
+  d = step();
+  EXPECT_EQ(d.drive, Drive::damp);
+  while (now - rested < SupervisorTiming{}.disable_damping) {
+    ASSERT_EQ(d.drive, Drive::damp);
+    ASSERT_EQ(d.state, DaemonState::disabling);
+    d = step();
+  }
+  EXPECT_EQ(d.drive, Drive::stop);
+  EXPECT_EQ(d.state, DaemonState::ready);
+}
+
+TEST_F(SupervisorTest, ADisableRampThatDoesNotComeToRestInTimeDampsAnyway) {
+  enable();
+  step(Request::disable);
+  const MonotonicTime asked = now;
+  Decision d = step();
+  while (d.drive == Drive::ramp) d = step();
+  EXPECT_GT(now - asked, SupervisorTiming{}.stop_timeout);
+  EXPECT_EQ(d.drive, Drive::damp);
+}
+
+TEST_F(SupervisorTest, DisableBeforeAnyCommandWentOutReturnsToReadyAtOnce) {
+  supervisor.begin();
+  step(Request::enable);  // run_mode writes: no operation frame yet
   const Decision d = step(Request::disable);
   EXPECT_EQ(d.state, DaemonState::ready);
   EXPECT_EQ(d.drive, Drive::stop);
+}
+
+TEST_F(SupervisorTest, StopStopsTheDrivesAtOnceWhileEnabledOrDisabling) {
+  enable();
+  Decision d = step(Request::stop);
+  EXPECT_EQ(d.state, DaemonState::ready);
+  EXPECT_EQ(d.drive, Drive::stop);
   EXPECT_EQ(d.answer->verdict, Verdict::accepted);
+  enable();
+  step(Request::disable);
+  d = step(Request::stop);
+  EXPECT_EQ(d.state, DaemonState::ready);
+  EXPECT_EQ(d.drive, Drive::stop);
+}
+
+TEST_F(SupervisorTest, EnableIsRefusedWhileDisabling) {
+  enable();
+  step(Request::disable);
+  const Decision d = step(Request::enable);
+  EXPECT_EQ(d.answer->verdict, Verdict::refused);
+  EXPECT_EQ(d.state, DaemonState::disabling);
+}
+
+TEST_F(SupervisorTest, AFaultWhileDisablingLatchesAndDamps) {
+  enable();
+  step(Request::disable);
+  motors[2].status_faults = 0x01;
+  const Decision d = step();
+  EXPECT_EQ(d.state, DaemonState::fault);
+  EXPECT_TRUE(d.fault_latched);
+  EXPECT_EQ(d.drive, Drive::damp);
+}
+
+TEST_F(SupervisorTest, AMotorLeavingRunModeWhileDisablingIsAFault) {
+  enable();
+  step(Request::disable);
+  motors[0].mode = Mode::reset;
+  const Decision d = step();
+  EXPECT_EQ(d.state, DaemonState::fault);
+  EXPECT_EQ(supervisor.latch().reason()->kind, FaultKind::left_run_mode);
 }
 
 TEST_F(SupervisorTest, AFaultWhileMovingDampsForTheDampingTimeThenStops) {

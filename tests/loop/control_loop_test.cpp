@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <variant>
+#include <vector>
+
 #include "loop/loop_rig.hpp"
 
 namespace bytewrist::loop {
@@ -198,6 +202,56 @@ TEST(ControlLoop, ShutdownRampsToHoldStopsEveryMotorAndFinishesCleanly) {
   EXPECT_TRUE(rig.loop->finished());
   EXPECT_TRUE(rig.loop->stopped_cleanly());
   for (int i = 0; i < 3; ++i) EXPECT_EQ(rig.motors.motor(i).mode(), robstride::MotorMode::reset);
+}
+
+// A disable while moving, frame by frame: operation frames that bring the commanded yaw to rest
+// within the acceleration limit, then damping (no stiffness, at rest), then stop frames.
+TEST(ControlLoop, DisableWhileMovingDeceleratesThenDampsThenStops) {
+  constexpr double kVelocityLsb = 100.0 / 65535.0;  // RS05's ±50 rad/s in 16 bits
+  LoopRig rig;
+  rig.request(control::Request::enable);
+  rig.channels.setpoints.write({0.0, 0.0, 3.0}, rig.now);
+  rig.run(100);  // yawing at the rate limit
+  const std::uint64_t sequence = rig.channels.requests.post(control::Request::disable);
+  enum class Phase { ramp, damp, stop } phase = Phase::ramp;
+  std::vector<double> ramp_velocities;  // motor 1's commanded velocity: the yaw rate
+  int damp_cycles = 0, stop_cycles = 0;
+  for (int i = 0; i < 2000 && stop_cycles < 3; ++i) {
+    const auto sent = rig.step();
+    ASSERT_EQ(sent.size(), 3u);
+    const auto m = decode_request_of(sent[0], 1);
+    ASSERT_TRUE(m);
+    if (const auto* op = std::get_if<robstride::OperationControl>(&*m)) {
+      if (op->command.kp > 0.0) {
+        ASSERT_EQ(phase, Phase::ramp) << "stiff command after the ramp, cycle " << i;
+        ramp_velocities.push_back(op->command.velocity);
+      } else {
+        ASSERT_NE(phase, Phase::stop) << "damping after the stop, cycle " << i;
+        EXPECT_NEAR(op->command.velocity, 0.0, kVelocityLsb);
+        phase = Phase::damp;
+        ++damp_cycles;
+      }
+    } else {
+      ASSERT_TRUE(std::holds_alternative<robstride::Stop>(*m)) << "cycle " << i;
+      phase = Phase::stop;
+      ++stop_cycles;
+    }
+  }
+  ASSERT_TRUE(rig.channels.requests.answer_to(sequence));
+  EXPECT_EQ(rig.channels.requests.answer_to(sequence)->verdict, control::Verdict::accepted);
+  EXPECT_EQ(rig.snapshot().state, control::DaemonState::ready);
+  // Decelerating from the rate limit: at most the acceleration limit's change a cycle (in yaw,
+  // motor 1 turns with the yaw one to one), and down to rest.
+  ASSERT_GT(ramp_velocities.size(), 10u);
+  EXPECT_GT(std::abs(ramp_velocities.front()), 5.0);
+  EXPECT_NEAR(ramp_velocities.back(), 0.0, kVelocityLsb);
+  const double per_cycle = rig.config.limits.max_acceleration * 0.002;
+  for (std::size_t k = 1; k < ramp_velocities.size(); ++k) {
+    EXPECT_LE(std::abs(ramp_velocities[k] - ramp_velocities[k - 1]), per_cycle + 2 * kVelocityLsb)
+        << k;
+  }
+  // Damping for timeouts.disable_damping (0.5 s: 250 cycles), then the stop.
+  EXPECT_NEAR(damp_cycles, 250, 2);
 }
 
 TEST(ControlLoop, TellsItsOwnStallFromASilentMotor) {

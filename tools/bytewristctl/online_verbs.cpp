@@ -438,7 +438,9 @@ void add_online_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run)
     Expected<json, ipc::ClientError> (ipc::Client::*call)();
   } simple[] = {
       {"enable", "enable the motors (from the measured pose)", &ipc::Client::enable},
-      {"disable", "disable the motors", &ipc::Client::disable},
+      {"disable", "bring the motion to rest, hold with damping, then stop the motors",
+       &ipc::Client::disable},
+      {"stop", "stop the motors at once (no ramp: the wrist goes limp)", &ipc::Client::stop},
       {"clear-fault", "clear a latched fault once its cause is gone", &ipc::Client::clear_fault},
   };
   for (const auto& verb : simple) {

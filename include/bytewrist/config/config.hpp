@@ -56,6 +56,8 @@ struct TimeoutsConfig {
       0.5;  // a setpoint older than this is reported stale; the pose is held (s)
   double motor_can_timeout = 0.1;  // the motors' own canTimeout: a dead daemon stops them (s)
   double startup = 0.5;            // how long start-up waits for each motor's answer (s)
+  // After a disable has brought the motion to rest, the drives hold with damping this long (s).
+  double disable_damping = 0.5;
 };
 
 struct IpcConfig {

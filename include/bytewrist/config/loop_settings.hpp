@@ -62,6 +62,7 @@ inline LoopSettings loop_settings(const Config& config) {
   s.faults.max_recent_misses = 32;
   s.timing.enable_timeout = duration_of(config.timeouts.startup);
   s.timing.motor_can_timeout = duration_of(config.timeouts.motor_can_timeout);
+  s.timing.disable_damping = duration_of(config.timeouts.disable_damping);
   return s;
 }
 

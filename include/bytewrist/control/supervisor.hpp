@@ -30,7 +30,7 @@ enum class Drive : std::uint8_t {
   hold,    // operation control to the pose held at the enable (enabling)
   follow,  // operation control to the newest setpoint or the trajectory followed (enabled)
   damp,    // the damping command: the first moments of a fault while moving
-  ramp,    // operation control braking to rest (a shutdown while moving)
+  ramp,    // operation control braking to rest (a shutdown or a disable while moving)
 };
 std::string_view to_string(Drive drive);
 
@@ -38,6 +38,8 @@ struct SupervisorTiming {
   std::chrono::nanoseconds enable_timeout{std::chrono::milliseconds(500)};
   // After a fault while moving: this long of damping before the stop frames.
   std::chrono::nanoseconds damping{std::chrono::milliseconds(100)};
+  // After a disable has brought the motion to rest: this long of damping before the stop frames.
+  std::chrono::nanoseconds disable_damping{std::chrono::milliseconds(500)};
   // Shutdown gives up waiting for the motors to confirm reset after this long.
   std::chrono::nanoseconds stop_timeout{std::chrono::seconds(2)};
   // clear_fault judges the cause this many cycles after its clearing stop frames went out.
@@ -81,7 +83,7 @@ struct SendReport {
   // guard named (-1: none in particular). Latches command_guard while moving; during the shutdown
   // ramp it ends the ramp.
   std::optional<int> guard_failed;
-  bool at_rest = false;  // the shutdown ramp came to rest
+  bool at_rest = false;  // the ramp came to rest
 };
 
 struct Decision {
@@ -92,9 +94,9 @@ struct Decision {
   // The last command is the wrist's commanded pose (enabling, enabled, stopping); otherwise the
   // measured pose stands for it.
   bool shows_command = false;
-  bool idle = false;                // nothing is commanded and no command is kept (starting, ready)
-  bool entered_enabling = false;    // restart the command path at the measured pose
-  bool start_ramp = false;          // head for the stopping pose (the shutdown ramp begins)
+  bool idle = false;              // nothing is commanded and no command is kept (starting, ready)
+  bool entered_enabling = false;  // restart the command path at the measured pose
+  bool start_ramp = false;  // head for the stopping pose (a shutdown's or a disable's ramp begins)
   bool fault_latched = false;       // a fault latched this cycle (dump the flight recorder)
   bool forget_fault_words = false;  // clear_fault began: the motors' type-21 words are stale
   std::optional<Answer> answer;     // for the request of this or an earlier cycle
@@ -145,8 +147,9 @@ class Supervisor {
   int clearing_cycles_ = 0;  // > 0 while a clear_fault is in progress
   std::uint64_t clearing_sequence_ = 0;
   bool ramping_ = false;
-  MonotonicTime stop_deadline_{};
-  int stop_cycles_ = 0;  // cycles of stop frames sent while stopping
+  MonotonicTime stop_deadline_{};      // the ramp's (a shutdown's: the confirmation's too)
+  MonotonicTime disable_damped_at_{};  // a disable's damping ends (set once its ramp ended)
+  int stop_cycles_ = 0;                // cycles of stop frames sent while stopping
   bool finished_ = false;
   bool stopped_cleanly_ = false;
 };

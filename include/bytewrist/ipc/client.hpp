@@ -59,7 +59,9 @@ class Client {
   Expected<nlohmann::json, ClientError> trajectory(const std::vector<TimedPose>& points,
                                                    std::optional<double> t0 = std::nullopt);
   Expected<nlohmann::json, ClientError> enable();
+  // disable brings the motion to rest, damps, then stops; stop stops the drives at once.
   Expected<nlohmann::json, ClientError> disable();
+  Expected<nlohmann::json, ClientError> stop();
   Expected<nlohmann::json, ClientError> clear_fault();
 
   // Turns this connection into a status stream at `hz`; read it with next() until done.

@@ -25,7 +25,7 @@ inline constexpr double kMaxSubscribeHz = 1000.0;
 // within it reach the daemon, which clamps them onto the workspace and says so in its reply.
 inline constexpr double kMaxSetpointMagnitude = 1000.0;
 
-enum class Command { status, set, enable, disable, clear_fault, subscribe, trajectory };
+enum class Command { status, set, enable, disable, clear_fault, subscribe, trajectory, stop };
 std::string_view to_string(Command command);  // the wire name: "status", "clear_fault", ...
 
 struct Request {

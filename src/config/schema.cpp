@@ -200,8 +200,13 @@ Schema make_schema() {
           "direction", "+1 or -1: the motor's sense relative to the linkage",
           {{[](const int& v) { return v == 1 || v == -1; }, "must be 1 or -1"}}),
       key<&MotorConfig::zero_offset>("zero_offset", "motor position at the home pose (rad)"),
-      key<&MotorConfig::kp>("kp", "position gain (N*m/rad)"),
-      key<&MotorConfig::kd>("kd", "velocity gain (N*m*s/rad)"),
+      // The gains are the wrist's stiffness: never defaulted (a missing Kp was a silent 0, and
+      // enable gave a limp wrist), and Kp is never 0.
+      key<&MotorConfig::kp>("kp", "position gain (N*m/rad)",
+                            {{[](const double& v) { return v > 0.0; },
+                              "must be positive: a Kp of 0 leaves the enabled wrist limp"}},
+                            true),
+      key<&MotorConfig::kd>("kd", "velocity gain (N*m*s/rad)", {}, true),
   };
   return s;
 }

@@ -110,7 +110,9 @@ TEST(ConfigLoader, AcceptsTheShippedConfigFile) {
 }
 
 TEST(ConfigLoader, FillsAbsentKeysWithTheStructDefaults) {
-  const auto config = parse_config("motors:\n  - {id: 4}\n  - {id: 5}\n  - {id: 6}\n");
+  const auto config = parse_config(
+      "motors:\n  - {id: 4, kp: 20, kd: 0.4}\n  - {id: 5, kp: 20, kd: 0.4}\n"
+      "  - {id: 6, kp: 20, kd: 0.4}\n");
   ASSERT_TRUE(config) << config.error().what();
   const Config defaults;
   EXPECT_EQ(config->motors[1].id, 5);
@@ -307,7 +309,18 @@ TEST(ConfigLoader, AcceptsKpUpToTheLargerRangeOfTheBigModels) {
 
 TEST(ConfigLoader, RejectsANegativeKp) {
   EXPECT_CONFIG_ERROR(with("kp: 20.0, kd: 0.4}\n  - {id: 2", "kp: -1, kd: 0.4}\n  - {id: 2"),
-                      "motors[0].kp", "must be in [0, 500] (the RS05 Kp range), got -1");
+                      "motors[0].kp",
+                      "must be positive: a Kp of 0 leaves the enabled wrist limp, got -1");
+}
+
+TEST(ConfigLoader, RequiresEveryMotorsGainsAndAPositiveKp) {
+  EXPECT_CONFIG_ERROR(with("kp: 20.0, kd: 0.4}\n  - {id: 2", "kd: 0.4}\n  - {id: 2"),
+                      "motors[0].kp", "is required");
+  EXPECT_CONFIG_ERROR(with("kp: 20.0, kd: 0.4}\n  - {id: 2", "kp: 20.0}\n  - {id: 2"),
+                      "motors[0].kd", "is required");
+  EXPECT_CONFIG_ERROR(with("kp: 20.0, kd: 0.4}\n  - {id: 2", "kp: 0, kd: 0.4}\n  - {id: 2"),
+                      "motors[0].kp",
+                      "must be positive: a Kp of 0 leaves the enabled wrist limp, got 0");
 }
 
 TEST(ConfigLoader, RejectsKdBeyondTheModelMaximum) {
@@ -503,9 +516,10 @@ TEST(ConfigLoader, NamesTheKeyAndTheProblemInWhat) {
 
 TEST(ConfigValidation, ChecksAConfigBuiltInCode) {
   Config config;
-  config.motors[0].id = 1;
-  config.motors[1].id = 2;
-  config.motors[2].id = 3;
+  for (int i = 0; i < 3; ++i) {
+    config.motors[i].id = i + 1;
+    config.motors[i].kp = 20.0;  // required: no default
+  }
   EXPECT_TRUE(validate_config(config));
   config.loop.rate_hz = std::numeric_limits<double>::quiet_NaN();
   const auto result = validate_config(config);
@@ -515,9 +529,10 @@ TEST(ConfigValidation, ChecksAConfigBuiltInCode) {
 
 TEST(ConfigValidation, RejectsAnInfiniteLimitBuiltInCode) {
   Config config;
-  config.motors[0].id = 1;
-  config.motors[1].id = 2;
-  config.motors[2].id = 3;
+  for (int i = 0; i < 3; ++i) {
+    config.motors[i].id = i + 1;
+    config.motors[i].kp = 20.0;  // required: no default
+  }
   config.limits.max_velocity = std::numeric_limits<double>::infinity();
   const auto result = validate_config(config);
   ASSERT_FALSE(result);

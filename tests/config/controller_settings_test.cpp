@@ -14,14 +14,18 @@ TEST(VelocityFeedforward, IsOnByDefault) {
 
 TEST(VelocityFeedforward, IsReadFromTheControlSection) {
   const auto config = parse_config(
-      "motors:\n  - {id: 1}\n  - {id: 2}\n  - {id: 3}\ncontrol:\n  velocity_feedforward: false\n");
+      "motors:\n  - {id: 1, kp: 20, kd: 0.4}\n  - {id: 2, kp: 20, kd: 0.4}\n  - {id: 3, kp: 20, "
+      "kd: 0.4}\n"
+      "control:\n  velocity_feedforward: false\n");
   ASSERT_TRUE(config) << config.error().what();
   EXPECT_FALSE(config->control.velocity_feedforward);
 }
 
 TEST(VelocityFeedforward, AnUnknownKeyInTheControlSectionIsRefused) {
   const auto config = parse_config(
-      "motors:\n  - {id: 1}\n  - {id: 2}\n  - {id: 3}\ncontrol:\n  feedforward: false\n");
+      "motors:\n  - {id: 1, kp: 20, kd: 0.4}\n  - {id: 2, kp: 20, kd: 0.4}\n  - {id: 3, kp: 20, "
+      "kd: 0.4}\n"
+      "control:\n  feedforward: false\n");
   ASSERT_FALSE(config);
   EXPECT_NE(config.error().what().find("control"), std::string::npos) << config.error().what();
 }

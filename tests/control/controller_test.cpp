@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include "bytewrist/control/trajectory.hpp"
@@ -322,6 +324,133 @@ TEST(Controller, StillTiltsAtTheYawLimit) {
   }
   EXPECT_LT((controller.shaped_pose() - Eigen::Vector3d(0.3, -0.4, 1.0)).norm(), 1e-9);
   EXPECT_EQ(controller.steps_shortened(), 0u);
+}
+
+// The last guard, each refusal provoked through step() with settings that make it fire (where the
+// shaping cannot keep it from firing) and on the guard itself with a crafted command. A refused
+// step is no command: last_command() stays the one before, so the damping holds where it was.
+
+// A controller at `rpy` for these settings (their own actuation map: zero offsets included).
+Controller started_with(const ControllerSettings& settings, const Eigen::Vector3d& rpy) {
+  const auto kinematics = kinematics::Kinematics::create(settings.geometry, 0.05);
+  const Eigen::Vector3d motors =
+      actuation_of(settings)->motor_from_theta(kinematics->inverse(rpy)->theta);
+  auto controller = *Controller::create(settings);
+  EXPECT_TRUE(controller.measure(motors));
+  EXPECT_TRUE(controller.start_from_measured());
+  return controller;
+}
+
+// Steps towards `target` until a step is refused (returned) or `cycles` pass (nullopt); every
+// command before it is checked to be a proper one.
+std::optional<CycleError> first_refusal(Controller& controller, const Eigen::Vector3d& target,
+                                        int cycles = 2000) {
+  for (int i = 0; i < cycles; ++i) {
+    const auto command = controller.step(target, kDt);
+    if (!command) return command.error();
+    EXPECT_TRUE(controller.guard(*command)) << "step " << i;
+    controller.sent({true, true, true});
+  }
+  return std::nullopt;
+}
+
+TEST(ControllerGuard, RefusesANonFiniteGainNamingItsMotor) {
+  ControllerSettings settings = make_settings();
+  settings.motors[1].kd = std::numeric_limits<double>::infinity();
+  auto controller = started_with(settings, Eigen::Vector3d(0.1, 0.0, 0.0));
+  const auto command = controller.step(Eigen::Vector3d(0.1, 0.0, 0.0), kDt);
+  ASSERT_FALSE(command);
+  EXPECT_EQ(command.error().code, CycleErrc::kNonFinite);
+  EXPECT_EQ(command.error().motor, 1);
+  EXPECT_EQ(command.error().message(), "guard: a command is not finite (motor 2)");
+  EXPECT_FALSE(controller.last_command());
+}
+
+TEST(ControllerGuard, RefusesAMotorDrivenBeyondItsModelsRange) {
+  // Motor 1's zero offset 0.12 rad below the RS05's +12.57 rad: a turn of yaw 0.3 (all of it on
+  // motor 1) takes it past the end, and the guard refuses the first step that would.
+  ControllerSettings settings = make_settings();
+  settings.zero_offsets = {12.45, 0.0, 0.0};
+  auto controller = started_with(settings, Eigen::Vector3d::Zero());
+  const auto refusal = first_refusal(controller, Eigen::Vector3d(0.0, 0.0, 0.3));
+  ASSERT_TRUE(refusal) << "a command beyond the range was sent";
+  EXPECT_EQ(refusal->code, CycleErrc::kMotorOutOfRange);
+  EXPECT_EQ(refusal->motor, 0);
+  ASSERT_TRUE(controller.last_command());
+  const double last = controller.last_command()->motors[0].position;
+  EXPECT_LE(last, 12.57);
+  EXPECT_GT(last, 12.57 - 3.0 * kDt);  // refused at the end, not before: one step's worth
+  EXPECT_DOUBLE_EQ(controller.damping_command()[0].position, last);
+}
+
+TEST(ControllerGuard, RefusesAShapedPoseWithoutAnIkSolution) {
+  // A workspace radius beyond what the linkages reach (the shipped 0.7 is well inside it).
+  ControllerSettings settings = make_settings();
+  settings.workspace_radius = 1.0;
+  auto controller = started_with(settings, Eigen::Vector3d::Zero());
+  const auto refusal = first_refusal(controller, Eigen::Vector3d(1.0, 0.0, 0.0));
+  ASSERT_TRUE(refusal) << "the shaper reached an unreachable pose";
+  EXPECT_EQ(refusal->code, CycleErrc::kIkFailed);
+  EXPECT_EQ(refusal->kinematics.code, kinematics::KinematicsErrc::kUnreachable);
+  ASSERT_TRUE(controller.last_command());
+  EXPECT_GT(controller.last_command()->rpy[0], 0.7);  // it got as far as a solution goes
+}
+
+TEST(ControllerGuard, RefusesACommandedTiltOutsideTheLimit) {
+  auto controller = started_at(Eigen::Vector3d::Zero());
+  auto command = *controller.step(Eigen::Vector3d::Zero(), kDt);
+  ASSERT_TRUE(controller.guard(command));
+  command.rpy = Eigen::Vector3d(0.6, 0.37, 0.0);  // tilt 0.705 > 0.7
+  const auto refused = controller.guard(command);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code, CycleErrc::kOutsideLimit);
+  command.rpy = Eigen::Vector3d(0.0, 0.0, 6.3);  // beyond the yaw range, 6.283185
+  ASSERT_FALSE(controller.guard(command));
+  EXPECT_EQ(controller.guard(command).error().code, CycleErrc::kOutsideLimit);
+}
+
+TEST(ControllerGuard, RefusesANonFinitePoseThetaOrMotorField) {
+  auto controller = started_at(Eigen::Vector3d::Zero());
+  const auto good = *controller.step(Eigen::Vector3d::Zero(), kDt);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto expect_non_finite = [&](CycleCommand command, int motor) {
+    const auto refused = controller.guard(command);
+    ASSERT_FALSE(refused);
+    EXPECT_EQ(refused.error().code, CycleErrc::kNonFinite);
+    EXPECT_EQ(refused.error().motor, motor);
+  };
+  CycleCommand c = good;
+  c.rpy[1] = nan;
+  expect_non_finite(c, -1);
+  c = good;
+  c.theta[2] = nan;
+  expect_non_finite(c, -1);
+  c = good;
+  c.motors[2].position = nan;
+  expect_non_finite(c, 2);
+  c = good;
+  c.motors[0].velocity = -std::numeric_limits<double>::infinity();
+  expect_non_finite(c, 0);
+  c = good;
+  c.motors[1].kp = nan;
+  expect_non_finite(c, 1);
+}
+
+TEST(ControllerGuard, RefusesEachMotorJustBeyondItsRangeAndPassesItAtTheEnd) {
+  auto controller = started_at(Eigen::Vector3d::Zero());
+  const auto good = *controller.step(Eigen::Vector3d::Zero(), kDt);
+  for (int i = 0; i < 3; ++i) {
+    for (const double sign : {1.0, -1.0}) {
+      CycleCommand c = good;
+      c.motors[i].position = sign * 12.57;
+      EXPECT_TRUE(controller.guard(c)) << "motor " << i;
+      c.motors[i].position = sign * 12.5701;
+      const auto refused = controller.guard(c);
+      ASSERT_FALSE(refused) << "motor " << i;
+      EXPECT_EQ(refused.error().code, CycleErrc::kMotorOutOfRange);
+      EXPECT_EQ(refused.error().motor, i);
+    }
+  }
 }
 
 }  // namespace

@@ -137,6 +137,11 @@ class Controller {
   // the last commanded position (or the measured one before any command).
   std::array<robstride::OperationCommand, 3> damping_command() const noexcept;
 
+  // The last guard, which every command of step() passes: finite (pose, theta, every motor's
+  // fields), inside the workspace limit, every motor inside its model's encodable range. Public so
+  // that each of its refusals can be shown, also those step()'s own shaping keeps from it.
+  Status<CycleError> guard(const CycleCommand& command) const noexcept;
+
   const kinematics::Workspace& workspace() const noexcept { return workspace_; }
   const std::optional<CycleCommand>& last_command() const noexcept { return last_; }
 
@@ -145,7 +150,6 @@ class Controller {
              kinematics::ActuationMap actuation, kinematics::Workspace workspace,
              std::array<robstride::ModelRanges, 3> ranges);
 
-  Status<CycleError> guard(const CycleCommand& command) const noexcept;
   // The bus guard: `command` as is when every mix with bus_ is inside the limit, else shortened
   // towards bus_ (the largest fraction of its step for which every mix is).
   void keep_every_bus_mix_inside(CycleCommand& command) noexcept;

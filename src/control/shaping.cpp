@@ -49,6 +49,7 @@ Eigen::Vector3d SetpointShaper::stopping_pose() const noexcept {
 void SetpointShaper::reset(const Eigen::Vector3d& rpy) noexcept {
   pose_ = rpy;
   rate_.setZero();
+  step_rate_.setZero();
 }
 
 const Eigen::Vector3d& SetpointShaper::step(const Eigen::Vector3d& target,
@@ -72,11 +73,13 @@ const Eigen::Vector3d& SetpointShaper::step(const Eigen::Vector3d& target,
   const double a_max = limits_.max_acceleration;
   const double dv_max = a_max * dt;
 
-  if (distance <= dv_max * dt && (rate_ - goal_rate).norm() <= dv_max &&
+  if (distance <= dv_max * dt && (to_target / dt - step_rate_).norm() <= dv_max &&
       goal_rate.norm() <= limits_.max_velocity && to_target.norm() <= limits_.max_velocity * dt) {
-    // On the target within the limits (a velocity change of at most a_max·dt): follow it exactly.
+    // On the target within the limits: follow it exactly, a step whose speed differs from the
+    // last step's by at most a_max·dt.
     pose_ += to_target;
     rate_ = goal_rate;
+    step_rate_ = to_target / dt;
     lag_ = 0.0;
     return pose_;
   }
@@ -90,10 +93,12 @@ const Eigen::Vector3d& SetpointShaper::step(const Eigen::Vector3d& target,
   if (distance > 0.0) wanted += error * (closing / distance);
   const double speed = wanted.norm();
   if (speed > limits_.max_velocity) wanted *= limits_.max_velocity / speed;
-  Eigen::Vector3d change = wanted - rate_;
+  // From the pose's own last speed: after a step that followed a moving target that is not rate_.
+  Eigen::Vector3d change = wanted - step_rate_;
   const double change_norm = change.norm();
   if (change_norm > dv_max) change *= dv_max / change_norm;
-  rate_ += change;
+  rate_ = step_rate_ + change;
+  step_rate_ = rate_;
   pose_ += rate_ * dt;
   Eigen::Vector3d behind = target - pose_;
   behind[2] = std::remainder(behind[2], 2.0 * std::numbers::pi);

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 
@@ -240,6 +242,107 @@ TEST(SetpointShaper, NeverTurnsBeyondTheYawLimitGoingTheShortWay) {
   }
   EXPECT_NEAR(shaper.pose()[2], 2.0 * std::numbers::pi, 1e-9);
   EXPECT_NEAR(shaper.rate()[2], 0.0, 1e-9);
+}
+
+// The limits held on what leaves the shaper, its pose, not on its own rate: the pose's first
+// difference over dt is its speed, the change of that from step to step over dt its acceleration.
+// At the shipped limits (6 rad/s, 60 rad/s^2), for targets that jump and targets that move.
+constexpr ShapingLimits kShipped{6.0, 60.0};
+
+struct PoseDifferences {
+  explicit PoseDifferences(const Eigen::Vector3d& start) : previous(start) {}
+  // The next shaped pose, dt after the previous one.
+  void add(const Eigen::Vector3d& pose, double dt) {
+    const Eigen::Vector3d speed = (pose - previous) / dt;
+    max_speed = std::max(max_speed, speed.norm());
+    if (steps > 0) max_acceleration = std::max(max_acceleration, (speed - last_speed).norm() / dt);
+    last_speed = speed;
+    previous = pose;
+    ++steps;
+  }
+  void expect_within(const ShapingLimits& limits) const {
+    EXPECT_LE(max_speed, limits.max_velocity * (1 + 1e-9));
+    EXPECT_LE(max_acceleration, limits.max_acceleration * (1 + 1e-9));
+  }
+  Eigen::Vector3d previous;
+  // From rest: the pose stood still before its first step.
+  Eigen::Vector3d last_speed = Eigen::Vector3d::Zero();
+  double max_speed = 0, max_acceleration = 0;
+  int steps = 0;
+};
+
+// A deterministic sequence of pseudo-random numbers in [-1, 1) (the same every run).
+struct Sequence {
+  double next() {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) / static_cast<double>(1ULL << 52) - 1.0;
+  }
+  std::uint64_t state = 12345;
+};
+
+TEST(ShapedPose, StaysWithinTheLimitsForTargetsThatJump) {
+  SetpointShaper shaper(kShipped);
+  shaper.reset(Eigen::Vector3d::Zero());
+  PoseDifferences d(shaper.pose());
+  Sequence random;
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 50000; ++k) {
+    // A new target after 1 to 256 steps: far jumps, tiny ones, and yaw across +-pi.
+    if (k % (1 + static_cast<int>(128 * (1 + random.next()))) == 0) {
+      const double scale = random.next() > 0 ? 0.7 : 0.002;
+      target = Eigen::Vector3d(scale * random.next(), scale * random.next(), 4.0 * random.next());
+    }
+    d.add(shaper.step(target, kDt), kDt);
+  }
+  d.expect_within(kShipped);
+  EXPECT_GT(d.max_speed, 0.99 * kShipped.max_velocity);  // the limits were reached, not avoided
+  EXPECT_GT(d.max_acceleration, 0.99 * kShipped.max_acceleration);
+}
+
+TEST(ShapedPose, StaysWithinTheLimitsForTargetsThatMoveAndJumpWhileMoving) {
+  SetpointShaper shaper(kShipped);
+  Sequence random;
+  PoseDifferences d(Eigen::Vector3d::Zero());
+  shaper.reset(Eigen::Vector3d::Zero());
+  // Circles of every speed up to twice the limit, each started at a random phase (a new
+  // trajectory jumps), with the target's rate, also one that does not match its motion.
+  double t = 0, phase = 0, w = 1, r = 0.3, drift = 0;
+  for (int k = 0; k < 50000; ++k) {
+    if (k % 400 == 0) {
+      phase = 3.0 * random.next();
+      w = 1.0 + 19.0 * (0.5 + 0.5 * random.next());  // speed r·w: 0.3 to 6 rad/s and beyond
+      r = 0.15 + 0.45 * (0.5 + 0.5 * random.next());
+      drift = random.next() > 0.5 ? 0.2 * random.next() : 0.0;  // a rate that is not its own
+    }
+    t += kDt;
+    const double a = phase + w * t;
+    const Eigen::Vector3d target(r * std::cos(a), r * std::sin(a), 0.5 * std::sin(0.5 * a));
+    const Eigen::Vector3d rate(-r * w * std::sin(a) + drift, r * w * std::cos(a),
+                               0.25 * w * std::cos(0.5 * a));
+    d.add(shaper.step(target, rate, kDt), kDt);
+  }
+  d.expect_within(kShipped);
+  EXPECT_GT(d.max_speed, 0.99 * kShipped.max_velocity);
+}
+
+// Following exactly, then a target that stops dead: the follow branch must not turn the stop
+// into a pose jump (its velocity change is bounded by the acceleration limit too).
+TEST(ShapedPose, StaysWithinTheLimitsWhenAFollowedTargetStopsOrStarts) {
+  for (const double speed : {0.05, 0.5, 2.0, 5.9}) {
+    SetpointShaper shaper(kShipped);
+    shaper.reset(Eigen::Vector3d::Zero());
+    PoseDifferences d(shaper.pose());
+    double x = 0;
+    for (int k = 0; k < 3000; ++k) {
+      const bool moving = (k / 500) % 2 == 1;  // rests, moves, rests, ...
+      if (moving) x += speed * kDt;
+      d.add(shaper.step(Eigen::Vector3d(x, 0.0, 0.0),
+                        Eigen::Vector3d(moving ? speed : 0.0, 0.0, 0.0), kDt),
+            kDt);
+    }
+    SCOPED_TRACE(speed);
+    d.expect_within(kShipped);
+  }
 }
 
 }  // namespace

@@ -84,6 +84,10 @@ class SetpointShaper {
   ShapingLimits limits_;
   Eigen::Vector3d pose_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d rate_ = Eigen::Vector3d::Zero();
+  // The pose's own speed over the last step (its difference over dt): the limits bound its change.
+  // It is rate_ but while following a moving target exactly (rate_ is then the target's rate, the
+  // feed-forward, and the step its motion).
+  Eigen::Vector3d step_rate_ = Eigen::Vector3d::Zero();
   double lag_ = 0.0;
 };
 

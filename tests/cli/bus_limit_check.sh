@@ -4,7 +4,8 @@
 # commanded poses it checked (one after every frame once each motor has a command); a path that
 # crosses the limit fails naming the frame; an outside pose that lasts only between two frames of
 # one cycle (the cycle ends inside) fails too; a capture without operation-control frames fails
-# (the check cannot pass on nothing).
+# (the check cannot pass on nothing). It reports the largest pose step between consecutive cycles,
+# and with a MAX_STEP fails on a step beyond it.
 set -euo pipefail
 ctl="${BUILD:?}/tools/bytewristctl"
 check="${BUILD:?}/tests/bus_limit_check"
@@ -45,7 +46,21 @@ for i in range(n + 1):
 capture $(path 0 0.66 12) >"$tmp/inside.log"
 out=$("$check" "$config" "$tmp/inside.log" 0.7) || fail "poses inside the limit were refused: $out"
 # 13 poses of 3 frames; the first two frames leave motors without a command yet.
-[ "$out" = 37 ] || fail "expected 37 commanded poses (frames) checked, got '$out'"
+[ "$(head -1 <<<"$out")" = 37 ] || fail "expected 37 commanded poses (frames) checked, got '$out'"
+# Each step: tilt 0.055 and yaw 0.05, 0.0743 rad; 12 steps between 13 cycles.
+grep -qx "pose step per cycle: the largest 0.074[0-9]* rad over 12 cycles" <<<"$out" ||
+  fail "the pose step per cycle is not reported as 0.074 over 12 cycles: $out"
+"$check" "$config" "$tmp/inside.log" 0.7 0.075 >/dev/null || fail "steps of 0.0743 rad exceeded 0.075"
+set +e
+out=$("$check" "$config" "$tmp/inside.log" 0.7 0.07)
+rc=$?
+set -e
+[ "$rc" -eq 1 ] && grep -q "a pose step of 0\.07[0-9]* rad" <<<"$out" ||
+  fail "steps of 0.0743 rad passed a bound of 0.07 (exit $rc): $out"
+# A stop frame between two cycles: a new start, no step across it.
+{ capture 0 0 0; echo "(1700000000.003000) vcan0 0400FD01#0000000000000000"; capture 0.3 0 0; } |
+  sed 's/^(1700000000\.00[0-9]*)/(1700000000.002000)/' >"$tmp/stopped.log"
+out=$("$check" "$config" "$tmp/stopped.log" 0.7 0.01) || fail "a step across a stop counted: $out"
 
 # shellcheck disable=SC2046
 capture $(path 0.6 0.76 8) >"$tmp/outside.log"
@@ -72,4 +87,5 @@ set +e
 rc=$?
 set -e
 [ "$rc" -eq 1 ] || fail "a capture without operation-control frames passed (exit $rc)"
-echo "bus_limit_check: inside passes; outside, outside between two frames, and empty fail"
+echo "bus_limit_check: inside passes; outside, outside between two frames, empty, and a pose step"
+echo "beyond MAX_STEP fail; no step across a stop"

@@ -8,7 +8,12 @@
 // pitch^2 + roll^2 >= RADIUS^2 (or one FK cannot solve), printing the frame that made it; exit 2
 // on bad usage. One process for the whole capture: a `bytewristctl fk` per pose is minutes inside
 // user-mode Linux.
-//   bus_limit_check CONFIG CANDUMP_LOG RADIUS
+// It also reports the commanded pose's step per cycle: between two consecutive complete cycles
+// (an operation frame to motors 1, 2 and 3 in turn, nothing else from the host between them), the
+// norm of the change of roll, pitch and yaw, on a second line ("pose step per cycle: the largest X
+// rad over N cycles"); with MAX_STEP, exit 1 at the first step beyond it.
+//   bus_limit_check CONFIG CANDUMP_LOG RADIUS [MAX_STEP]
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -26,8 +31,8 @@
 using namespace bytewrist;
 
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    std::fprintf(stderr, "usage: bus_limit_check CONFIG CANDUMP_LOG RADIUS\n");
+  if (argc != 4 && argc != 5) {
+    std::fprintf(stderr, "usage: bus_limit_check CONFIG CANDUMP_LOG RADIUS [MAX_STEP]\n");
     return 2;
   }
   auto config = config::load_config_file(argv[1]);
@@ -36,6 +41,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const double radius = std::stod(argv[3]);
+  const double max_step = argc == 5 ? std::stod(argv[4]) : INFINITY;
   auto kinematics = kinematics::Kinematics::create(config->geometry, config->geometry_tolerance);
   std::array<robstride::BusMotor, 3> motors{};
   for (int i = 0; i < 3; ++i) {
@@ -73,6 +79,29 @@ int main(int argc, char** argv) {
     ++checked;
     return true;
   };
+  // The cycles: `burst` counts the operation frames of this one in motor order; `cycle_pose`
+  // is the pose of the last complete one, while nothing else has come from the host since.
+  int burst = 0;
+  std::optional<Eigen::Vector3d> cycle_pose;
+  double largest_step = 0.0;
+  long steps = 0;
+  const auto end_of_cycle = [&]() -> bool {
+    if (!previous) return true;  // the limit check has failed or not yet begun
+    const Eigen::Vector3d pose = previous->rpy;
+    if (cycle_pose) {
+      Eigen::Vector3d change = pose - *cycle_pose;
+      change[2] = std::remainder(change[2], 2.0 * M_PI);
+      largest_step = std::max(largest_step, change.norm());
+      ++steps;
+      if (!(change.norm() <= max_step)) {
+        std::printf("a pose step of %.6f rad in one cycle (more than %.6f) at: %s\n", change.norm(),
+                    max_step, last_line.c_str());
+        return false;
+      }
+    }
+    cycle_pose = pose;
+    return true;
+  };
   for (std::string line; std::getline(capture, line);) {
     auto frame = robstride::parse_candump_line(line);
     if (!frame) continue;
@@ -80,16 +109,25 @@ int main(int argc, char** argv) {
       auto message = robstride::decode_request(*frame, motors[i].id, motors[i].ranges);
       if (!message) continue;
       const auto* control = std::get_if<robstride::OperationControl>(&*message);
+      if (i == 0) {
+        if (burst != 0 && burst != 3) cycle_pose.reset();  // the last cycle lacked a frame
+        burst = control ? 1 : 0;
+      } else {
+        burst = control && burst == i ? i + 1 : 0;
+      }
+      if (burst == 0) cycle_pose.reset();
       if (!control) continue;
       commanded[i] = control->command.position;
       last_line = line;
       if (!check_pose()) return 1;
+      if (burst == 3 && !end_of_cycle()) return 1;
     }
   }
   if (checked == 0) {
     std::printf("no operation-control frame to all three motors in %s\n", argv[2]);
     return 1;
   }
-  std::printf("%ld\n", checked);
+  std::printf("%ld\npose step per cycle: the largest %.6f rad over %ld cycles\n", checked,
+              largest_step, steps);
   return 0;
 }

@@ -60,8 +60,23 @@ foreach(module IN LISTS system_tests)
                    -p no:cacheprovider --rootdir=${CMAKE_CURRENT_SOURCE_DIR}/system
                    --basetemp=${PROJECT_BINARY_DIR}/system-test-${name} ${module})
   set_tests_properties(system.${name} PROPERTIES LABELS "vcan;system" TIMEOUT 900
-    RESOURCE_LOCK vcan_bus ENVIRONMENT "${system_env}")
+    RESOURCE_LOCK vcan_bus ENVIRONMENT "${system_env}" FIXTURES_REQUIRED stall_budget)
 endforeach()
+# The kit excuses a `loop_stalled` only when its stall witness saw the guest stall too, and logs
+# each excuse: the log starts empty with the run, and more excuses than the budget fail it.
+set(stall_budget "$ENV{BYTEWRIST_STALL_BUDGET}")
+if(stall_budget STREQUAL "")
+  set(stall_budget 5)
+endif()
+add_test(NAME system.stall_log_reset
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/stall_budget.py reset)
+add_test(NAME system.zz_stall_budget
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/stall_budget.py check
+                 ${stall_budget})
+set_tests_properties(system.stall_log_reset PROPERTIES LABELS "system" FIXTURES_SETUP stall_budget
+  ENVIRONMENT "${system_env}")
+set_tests_properties(system.zz_stall_budget PROPERTIES LABELS "system" FIXTURES_CLEANUP stall_budget
+  ENVIRONMENT "${system_env}")
 # The service under a real systemd: test_service.py boots its own user-mode Linux, a debootstrapped
 # Debian (cached between runs) with systemd as PID 1 and this build's .deb installed, so it runs
 # outside tools/vcan-run. Root, like the rest of the system suite (debootstrap, chroot).
@@ -71,7 +86,7 @@ add_test(NAME system.service
                  --basetemp=${PROJECT_BINARY_DIR}/system-test-service
                  ${CMAKE_CURRENT_SOURCE_DIR}/system/test_service.py)
 set_tests_properties(system.service PROPERTIES LABELS "vcan;system;service" TIMEOUT 1200
-  RESOURCE_LOCK vcan_bus ENVIRONMENT "${system_env}")
+  RESOURCE_LOCK vcan_bus ENVIRONMENT "${system_env}" FIXTURES_REQUIRED stall_budget)
 # The soak: bench/soak for 60 s at the shipped 500 Hz, SCHED_FIFO 80 and memory locked, streaming
 # the circle; its bus part (bench/soak_run.py) starts the drives and the daemon with the
 # system kit. Overruns, RSS and file descriptors must not grow against the run's own early samples.
@@ -79,11 +94,14 @@ set_tests_properties(system.service PROPERTIES LABELS "vcan;system;service" TIME
 add_test(NAME system.soak COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan-run -- ${PROJECT_SOURCE_DIR}/bench/soak
          60 --rate 500 --rt-priority 80 --build ${PROJECT_BINARY_DIR})
 set_tests_properties(system.soak PROPERTIES LABELS "vcan;system" TIMEOUT 300 RESOURCE_LOCK vcan_bus
-  ENVIRONMENT "${system_env}")
+  ENVIRONMENT "${system_env}" FIXTURES_REQUIRED stall_budget)
 
 # A probe of the SocketCAN transport for the system tests (it prints what the bus reports).
 # The bus capture of the system kit: candump's log format at a cost a 500 Hz bus can afford.
 add_executable(bus_capture system/bus_capture.cpp)
+
+# The system kit's witness of a stall of the whole guest (a SCHED_FIFO 99 sleeper logging its own gaps).
+add_executable(stall_witness system/stall_witness.cpp)
 
 add_executable(can_probe system/can_probe.cpp)
 target_link_libraries(can_probe PRIVATE bytewrist_can)

@@ -12,11 +12,14 @@ the demo (`import bytewrist_kit`), which all need "emulated drives, a daemon, a 
 Every process is started here and stopped by its own PID; every wait polls a condition with a
 bound. The daemon runs at the shipped timing (500 Hz, feedback timeout 20 ms, the motors'
 canTimeout 100 ms) inside user-mode Linux, whose shared host stalls the whole guest now and then:
-the bounds are generous, nothing here asserts a duration, and the daemon's own account of a stall
-(`loop_stalled`, held to its status) is told apart from a fault the test did not ask for
-(stall_behind_fault), never hidden.
+the bounds are generous and nothing here asserts a duration. A `loop_stalled` fault the test did
+not ask for is excused only when the Witness (tests/system/stall_witness.cpp, a SCHED_FIFO 99
+sleeper in the same guest) was itself not run for that long at the same moment: then the whole
+guest stalled, not the daemon. Every excuse is appended to the stall log (STALL_LOG), which the
+ctest entry system.zz_stall_budget holds to a budget for the whole suite.
 """
 
+import atexit
 import copy
 import csv
 import json
@@ -40,6 +43,9 @@ DAEMON = os.path.join(BUILD, "src", "bytewristd")
 LIMIT_CHECK = os.path.join(BUILD, "tests", "bus_limit_check")
 CAN_PROBE = os.path.join(BUILD, "tests", "can_probe")
 BUS_CAPTURE = os.path.join(BUILD, "tests", "bus_capture")
+STALL_WITNESS = os.path.join(BUILD, "tests", "stall_witness")
+# Each excused stall, one line each (test, fault, the loop's gap, the witness's silence in it).
+STALL_LOG = os.environ.get("BYTEWRIST_STALL_LOG") or os.path.join(BUILD, "system-stalls.log")
 
 sys.path.insert(0, os.path.join(SRC, "python"))
 import bytewrist_client  # noqa: E402  (the shipped client, not a copy)
@@ -50,6 +56,13 @@ import yaml  # noqa: E402  (Debian's python3-yaml)
 # and the test's own clients and tools on the guest's one CPU. Not a daemon timing.
 EMULATOR_PRIORITY = 90
 WAIT = 30.0  # seconds: the bound of any one wait for the daemon or the emulator
+# The witness: above everything (the drives too), waking every 5 ms, logging a gap of 20 ms or
+# more. SLACK: how much of the loop's gap the witness may have been running in (its period, the
+# wake-ups of the drives and the loop's own period after the guest runs again).
+WITNESS_PRIORITY = 99
+WITNESS_PERIOD_US = 5000
+WITNESS_MIN_GAP_US = 20000
+WITNESS_SLACK = 0.015  # seconds
 
 
 def merged(base, overrides):
@@ -243,10 +256,12 @@ class Emulator(Process):
 class Daemon(Process):
     """bytewristd with a config; `client()` is the shipped Python client on its socket."""
 
-    def __init__(self, workdir, config, args=(), name="daemon"):
+    def __init__(self, workdir, config, args=(), name="daemon", env=None):
+        """env: variables to add to the daemon's environment (e.g. an sd_notify socket)."""
         self.config = config
         super().__init__([DAEMON, "--config", config.path, "--socket", config.socket] +
-                         list(args), workdir.file(name + ".log"))
+                         list(args), workdir.file(name + ".log"),
+                         env=dict(os.environ, **env) if env else None)
 
     def client(self, timeout=20.0):
         def connected():
@@ -258,6 +273,36 @@ class Daemon(Process):
             except bytewrist_client.DaemonUnreachable:
                 return None
         return wait_until(connected, "the daemon's socket", timeout=40)
+
+    def thread_scheduling(self):
+        """Per thread of the daemon: (name, policy, rt_priority, tid) from
+        /proc/PID/task/*/stat."""
+        out = []
+        for tid in os.listdir("/proc/%d/task" % self.pid):
+            try:
+                with open("/proc/%d/task/%s/stat" % (self.pid, tid)) as f:
+                    stat = f.read()
+            except OSError:
+                continue  # the thread ended
+            name = stat[stat.index("(") + 1:stat.rindex(")")]
+            fields = stat[stat.rindex(")") + 2:].split()  # from field 3 (state) on
+            # fields 41 policy, 40 rt_priority
+            out.append((name, int(fields[38]), int(fields[37]), int(tid)))
+        return out
+
+    def assert_loop_scheduling(self):
+        """Exactly one thread at SCHED_FIFO, at the config's loop.rt_priority (none at 0): a
+        loop that lost its priority makes stalls of its own that look like the host's."""
+        priority = self.config.data["loop"]["rt_priority"]
+
+        def fifo_threads():
+            return [t for t in self.thread_scheduling() if t[1] == os.SCHED_FIFO]
+        if priority != 0:
+            wait_until(fifo_threads, "the loop thread at SCHED_FIFO")
+        fifo = fifo_threads()
+        assert [t[2] for t in fifo] == ([priority] if priority else []), (
+            "not exactly one thread (the loop) at SCHED_FIFO %d: %s" % (
+                priority, self.thread_scheduling()))
 
 
 def recorder_tail(config, rows=12):
@@ -283,22 +328,123 @@ class StallWarning(UserWarning):
     """A fault no test asked for, latched after a stall of the whole guest (stall_behind_fault)."""
 
 
-def stall_behind_fault(config, status):
-    """For a fault the test did not ask for: a sentence when it is the daemon's own account of a
-    stall of the whole guest, or None (a real fault). The daemon tells its own stall from a silent
-    motor (the gap does not count towards the motors' feedback ages), and names a stall longer than
-    the motors' canTimeout while moving `loop_stalled` (the drives have stopped by themselves).
-    That claim is held to the status: its stall counters must show a stall that long."""
-    fault = status.get("fault") or ""
-    if not fault.startswith("loop_stalled"):
+class Witness:
+    """The stall witness (tests/system/stall_witness.cpp) of this process: one for all its
+    scenarios, started on first use, stopped at exit. It logs each time it was not run for
+    WITNESS_MIN_GAP_US or more, as (start, end) in CLOCK_MONOTONIC seconds (time.monotonic())."""
+
+    def __init__(self):
+        shm = "/dev/shm" if os.path.isdir("/dev/shm") else tempfile.gettempdir()
+        fd, self.path = tempfile.mkstemp(prefix="bytewrist-witness.", suffix=".gaps", dir=shm)
+        os.close(fd)
+        self.process = Process([STALL_WITNESS, self.path, str(WITNESS_PERIOD_US),
+                                str(WITNESS_MIN_GAP_US), str(WITNESS_PRIORITY)],
+                               self.path + ".log")
+        wait_until(lambda: self._check_alive() and "ready" in self.process.log_text(),
+                   "the stall witness to come up")
+        assert (os.sched_getscheduler(self.process.pid) == os.SCHED_FIFO and
+                os.sched_getparam(self.process.pid).sched_priority == WITNESS_PRIORITY), (
+            "the stall witness is not at SCHED_FIFO %d" % WITNESS_PRIORITY)
+        self.since = time.monotonic()
+
+    def _check_alive(self):
+        if not self.process.running():
+            raise AssertionError("the stall witness exited: %s" % self.process.log_text())
+        return True
+
+    def gaps(self):
+        with open(self.path) as f:
+            return [tuple(map(float, line.split())) for line in f if len(line.split()) == 2]
+
+    def silence_within(self, start, end):
+        """How long, of [start, end], the witness was not run (seconds): the overlap with its
+        longest gap there."""
+        self._check_alive()
+        assert start >= self.since, "the witness started after the stall it is asked about"
+        return max([min(end, b) - max(start, a) for a, b in self.gaps()] + [0.0])
+
+    def stop(self):
+        self.process.kill()
+        for path in (self.path, self.path + ".log"):
+            try:
+                os.unlink(path)
+            except OSError:
+                pass
+
+
+_witness = None
+
+
+def witness():
+    """This process's stall witness (started here the first time)."""
+    global _witness
+    if _witness is None:
+        _witness = Witness()
+        atexit.register(_witness.stop)
+    return _witness
+
+
+def loop_gap(config, stall_ms, after):
+    """The loop's gap a `loop_stalled` of stall_ms names, as (start, end) in CLOCK_MONOTONIC
+    seconds, or None when the flight recorder's dump does not show it within the wait. The dump
+    freezes in the cycle that latched, the first after the gap, without recording it: its last row
+    is the cycle the gap followed. `after`: the end of a gap already seen (an older dump is not
+    this one's)."""
+    def found():
+        try:
+            with open(config.recorder, newline="") as f:
+                rows = list(csv.DictReader(f))
+        except OSError:
+            return None
+        if not rows or float(rows[-1]["t_s"]) <= after:
+            return None
+        start = float(rows[-1]["t_s"])
+        return (start, start + (stall_ms + 1.0) / 1e3)  # the ms are whole, rounded down
+    try:
+        return wait_until(found, "the flight recorder's dump of the stall")
+    except AssertionError:
         return None
-    limit_ms = config.data["timeouts"]["motor_can_timeout"] * 1e3
-    longest = status["loop"].get("longest_stall_ms", 0.0)
-    assert status["loop"].get("stalls", 0) > 0 and longest >= limit_ms, (
-        "the daemon latched '%s' but its status shows no stall that long (stalls %s, longest "
-        "%.1f ms)" % (fault, status["loop"].get("stalls"), longest))
-    return "'%s' (longest loop stall so far %.0f ms, canTimeout %.0f ms)" % (
-        fault, longest, limit_ms)
+
+
+def current_test():
+    """The running pytest test's id, or the program's name outside pytest."""
+    return os.environ.get("PYTEST_CURRENT_TEST", sys.argv[0]).split(" ")[0]
+
+
+# A test whose name promises this gets no excuse: a stall-caused fault there fails it.
+NO_EXCUSE = re.compile(r"without_a_fault|no_fault|keeps_the_wrist_enabled|stays_enabled|continuous")
+
+
+def stall_behind_fault(config, status, after=0.0):
+    """For a fault the test did not ask for: (sentence, loop gap) when it is a `loop_stalled` that
+    the witness backs, or None (a real fault). The daemon names a stall of its loop longer than
+    the motors' canTimeout while moving `loop_stalled`; it is the host's, not the daemon's, only
+    when the witness, above every thread of the daemon, was itself not run for at least the
+    canTimeout (less WITNESS_SLACK) within the loop's gap. `after`: the end of the last gap
+    excused (a dump of an earlier stall is not this one's)."""
+    fault = status.get("fault") or ""
+    match = re.match(r"loop_stalled: the control loop was not run for (\d+) ms", fault)
+    if not match:
+        return None
+    limit = config.data["timeouts"]["motor_can_timeout"]
+    gap = loop_gap(config, float(match.group(1)), after)
+    if gap is None:
+        raise AssertionError("the daemon latched '%s' but its flight recorder wrote no dump of "
+                             "it\n%s" % (fault, recorder_tail(config)))
+    silence = witness().silence_within(*gap)
+    if silence < limit - WITNESS_SLACK:
+        raise AssertionError(
+            "the daemon latched '%s' but the stall witness ran through it (not run for %.0f ms "
+            "of the loop's %.0f ms gap at %.3f-%.3f, canTimeout %.0f ms): the daemon stalled "
+            "itself\n%s" % (fault, silence * 1e3, (gap[1] - gap[0]) * 1e3, gap[0], gap[1],
+                             limit * 1e3, recorder_tail(config)))
+    return ("'loop_stalled' of %s ms, the witness not run for %.0f ms of it (canTimeout %.0f ms)"
+            % (match.group(1), silence * 1e3, limit * 1e3), gap)
+
+
+def record_stall(reason, gap):
+    with open(STALL_LOG, "a") as f:
+        f.write("%s\t%.3f\t%.3f\t%s\n" % (current_test(), gap[0], gap[1], reason))
 
 
 class Wrist:
@@ -319,6 +465,10 @@ class Wrist:
         self.want_enabled = False
         self.setpoint = None
         self.stalls = []
+        self.last_gap_end = 0.0
+        self.enabled_at = 0.0  # CLOCK_MONOTONIC before the last enable
+        witness()  # watching before anything can stall
+        daemon.assert_loop_scheduling()
 
     def status(self):
         return self.client.status()
@@ -332,14 +482,21 @@ class Wrist:
         """s, after an unexpected fault in it was failed or (stall) recovered from."""
         if s["state"] != "fault" or (s["fault"] or "").startswith(tuple(self.expect_faults)):
             return s
-        reason = stall_behind_fault(self.daemon.config, s)
-        if reason is None:
+        # A dump older than the last enable or the last excused gap is another fault's.
+        excuse = stall_behind_fault(self.daemon.config, s, max(self.last_gap_end,
+                                                               self.enabled_at))
+        if excuse is None:
             raise AssertionError("a fault latched that the test did not ask for: %s\n%s" % (
                 s["fault"], recorder_tail(self.daemon.config)))
+        reason, gap = excuse
+        if NO_EXCUSE.search(current_test()):
+            raise AssertionError("%s: a host stall, but this test promises no fault" % reason)
         if len(self.stalls) >= self.MAX_STALLS:
             raise AssertionError("a %d-th stall-caused fault in one scenario: %s" % (
                 len(self.stalls) + 1, reason))
         self.stalls.append(reason)
+        self.last_gap_end = gap[1]
+        record_stall(reason, gap)
         report = "host stall, not a daemon fault: %s; cleared and %s" % (
             reason, "re-enabled" if self.want_enabled else "left ready")
         print("kit: " + report)
@@ -353,6 +510,7 @@ class Wrist:
         wait_until(cleared, "clear-fault to be accepted after the stall")
         wait_until(lambda: self.client.status()["state"] == "ready", "ready after the stall")
         if self.want_enabled:
+            self.enabled_at = time.monotonic()
             self.client.enable()
             wait_until(lambda: self.checked(self.client.status())["state"] == "enabled",
                        "enabled again after the stall")
@@ -378,6 +536,7 @@ class Wrist:
 
     def enable(self):
         self.want_enabled = True
+        self.enabled_at = time.monotonic()
         self.client.enable()
         return self.wait_state("enabled")
 
@@ -546,13 +705,29 @@ def daemon_cycles_between(frames, t_from, t_to):
                from_daemon(f) and t_from <= f["t"] < t_to)
 
 
-def limit_check(config, bus, radius=0.7):
-    """The C++ check of every commanded pose in the capture; returns how many it checked."""
+# How far a commanded pose decoded from the bus may be off the daemon's: each motor's position
+# field resolves 8π / 65535 = 0.38 mrad, and the three through the FK make up to a few mrad.
+POSE_STEP_SLACK = 0.006  # rad
+
+
+def pose_step_bound(config):
+    """The most the commanded pose may move in one cycle: the shaper's rate limit over a period
+    (a late cycle advances it by one period only), plus the bus's resolution."""
+    return config.data["limits"]["max_velocity"] * config.period + POSE_STEP_SLACK
+
+
+def limit_check(config, bus, radius=0.7, pose_rate=False):
+    """The C++ check of every commanded pose in the capture; returns how many it checked. With
+    pose_rate, also every step of the commanded pose from one cycle to the next within
+    pose_step_bound (the rate limit, on the bus)."""
     capture = bus.save(bus.workdir.file("limit-check.log"))  # kept with the logs
-    result = subprocess.run([LIMIT_CHECK, config.path, capture, str(radius)],
-                            capture_output=True, text=True)
-    assert result.returncode == 0, "a commanded pose on the bus is outside the limit: %s%s" % (
-        result.stdout, result.stderr)
+    argv = [LIMIT_CHECK, config.path, capture, str(radius)]
+    if pose_rate:
+        argv.append(str(pose_step_bound(config)))
+    result = subprocess.run(argv, capture_output=True, text=True)
+    assert result.returncode == 0, "a commanded pose on the bus is outside the limit%s: %s%s" % (
+        " or moved faster than the rate limit" if pose_rate else "", result.stdout, result.stderr)
+    print("kit: the bus's %s" % result.stdout.splitlines()[-1])
     return int(result.stdout.split()[0])
 
 

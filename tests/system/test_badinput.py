@@ -119,7 +119,7 @@ def loop_counts(s):
 @pytest.fixture
 def moving_wrist(config, bus, wrist):
     """An enabled wrist at rest; when the test is done: still enabled, the loop went on cycling,
-    and every commanded pose on the bus inside the limit."""
+    and every commanded pose on the bus inside the limit and within the rate limit."""
     c = config()
     w = wrist(c)
     w.move_to(0.0, 0.0, 0.0)
@@ -130,7 +130,7 @@ def moving_wrist(config, bus, wrist):
     assert ran > 0, "the loop did not cycle"
     # Overruns printed, not bounded: on the shared host one is as often the host's stall.
     print("the loop ran %d cycles, %d overruns" % (ran, late))
-    kit.limit_check(c, bus)
+    kit.limit_check(c, bus, pose_rate=True)
     w.close()
     assert w.daemon.stop() == 0
 

@@ -61,6 +61,10 @@ LATCHED = {
     # feedback timeout (silence is checked before the misses in a row, which count as long).
     "late 300ms": Latched("late 1 300ms", 1, ("motor_silent: motor 1", "replies_missing: motor 1"),
                           detected_by=FEEDBACK_CYCLES + SLACK_CYCLES),
+    # The drive drops to reset by itself (as after its own canTimeout or a power glitch): its next
+    # status says so.
+    "left run mode": Latched("reset 2", 2, "left_run_mode: motor 2 (id 2)",
+                             detected_by=1 + SLACK_CYCLES),
     # Up to 400 ms late, in any order: silences of more than 20 ms within the first cycles.
     "jitter 400ms": Latched("jitter 3 400ms", 3, ("motor_silent: motor 3",
                                                    "replies_missing: motor 3"),
@@ -129,10 +133,23 @@ def test_a_fault_while_moving_latches_stops_every_motor_and_clears_only_without_
         c.recorder) else False, "the flight recorder")
     rows = list(csv.reader(open(c.recorder)))
     assert "rpy_cmd_roll" in rows[0] and len(rows) > 10, rows[:2]
-    # Latched: enable refused, still in fault.
+    # Latched: enable refused, still in fault; a setpoint refused and nothing changes after it:
+    # not the target, not the command, and no stiff frame on the bus.
     with pytest.raises(bw.RequestRefused):
         w.client.enable()
-    assert w.status()["state"] == "fault"
+    before = w.status()
+    assert before["state"] == "fault"
+    with pytest.raises(bw.RequestRefused):
+        w.client.set(0.3, -0.3, 0.6)
+    mark = bus.mark()
+    time.sleep(0.3)
+    after = w.status()
+    assert after["state"] == "fault" and after["loop"]["cycles"] > before["loop"]["cycles"]
+    assert (after["rpy_target"], after["rpy_cmd"]) == (before["rpy_target"], before["rpy_cmd"]), (
+        "a refused set changed the target or the command: %s" % after)
+    stiff = [f for f in kit.decode(bus.lines()[mark:])  # those 0.3 s only: decoding is slow here
+             if f and f["type"] == 1 and kit.from_daemon(f) and f.get("kp", 0) > 0]
+    assert not stiff, "a stiff frame on the bus after the refused set: %s" % stiff[:1]
 
     if case.cause_stays:
         with pytest.raises(bw.RequestRefused) as refused:
@@ -142,7 +159,7 @@ def test_a_fault_while_moving_latches_stops_every_motor_and_clears_only_without_
         refusal = kit.ctl("clear-fault", "--socket", c.socket)
         assert refusal.returncode == 4 and "still present" in refusal.stderr
     if case.silent:
-        kit.limit_check(c, bus)
+        kit.limit_check(c, bus, pose_rate=True)
         w.close()
         assert w.daemon.stop() == 2, "bytewristd claimed a clean stop with a silent motor"
         assert "no reset status confirmed the stop of" in w.daemon.log_text()
@@ -163,7 +180,7 @@ def test_a_fault_while_moving_latches_stops_every_motor_and_clears_only_without_
     w.expect_faults = ()
     w.enable()
     w.move_to(0.1, 0.1, 0.0)
-    kit.limit_check(c, bus)
+    kit.limit_check(c, bus, pose_rate=True)
     w.close()
     assert w.daemon.stop() == 0
 
@@ -254,7 +271,7 @@ def test_a_tolerable_fault_keeps_the_wrist_enabled_and_tracking(injection, misse
     if misses_counted:
         assert s["bus"]["reply_misses"] > misses, "no reply miss counted"
     assert_injection_showed(injection, before_status, s, bus, mark)
-    kit.limit_check(c, bus)
+    kit.limit_check(c, bus, pose_rate=True)
     w.close()
     assert w.daemon.stop() == 0
 
@@ -284,7 +301,7 @@ def test_a_flood_from_another_node_is_tolerated(config, bus, wrist):
     # (Shown, not bounded: a capture that lost frames fails the limit check below.)
     standard = [l for l in bus.text().splitlines() if re.search(r" [0-7][0-9A-F]{2}#", l)]
     print("the capture saw %d of the 2000 standard frames" % len(standard))
-    kit.limit_check(c, bus)
+    kit.limit_check(c, bus, pose_rate=True)
     w.close()
     assert w.daemon.stop() == 0
 
@@ -299,14 +316,18 @@ def test_the_bus_going_down_latches_interface_lost_and_recovers_once_it_is_back(
     w.expect_faults = ("interface_lost",)
     try:
         subprocess.run(["ip", "link", "set", "dev", kit.IFACE, "down"], check=True)
-        with open("/proc/uptime") as f:
-            down_done = float(f.read().split()[0])  # CLOCK_MONOTONIC-like: the recorder's clock
+        down_done = time.monotonic()  # CLOCK_MONOTONIC, the recorder's clock (t_s)
         s = w.wait_state("fault")
         assert s["fault"].startswith("interface_lost"), s["fault"]
         kit.wait_until(lambda: os.path.exists(c.recorder) and
                        os.path.getsize(c.recorder) > 0, "the flight recorder")
         rows = list(csv.DictReader(open(c.recorder)))
+        before = [float(r["t_s"]) for r in rows if float(r["t_s"]) < down_done]
         after = [r for r in rows if float(r["t_s"]) >= down_done]
+        # The same clock on both sides: the recorder ran up to the moment the link went down.
+        assert before and down_done - before[-1] < 1.0, (
+            "no recorder row in the second before the link went down (the last at %s, down at "
+            "%.3f): the clocks do not compare" % (before[-1:] or None, down_done))
         # The recorder freezes in the cycle that latches: its rows after the link went down are
         # the daemon's cycles before the latch.
         assert len(after) + 1 <= 10, "interface_lost latched %d cycles after the link was down" % (
@@ -338,7 +359,7 @@ def test_the_bus_going_down_latches_interface_lost_and_recovers_once_it_is_back(
     w.expect_faults = ()
     w.enable()
     w.move_to(0.1, -0.2, 0.3)
-    kit.limit_check(c, bus)
+    kit.limit_check(c, bus, pose_rate=True)
     w.close()
     assert w.daemon.stop() == 0
 
@@ -372,6 +393,6 @@ def test_over_temperature_building_up_under_load_latches_and_stops(config, bus, 
     react = next((f for f in frames if f["t"] >= sign["t"] and kit.is_reaction(f)), None)
     assert react is not None, "no damping or stop frame after the fault"
     assert kit.daemon_cycles_between(frames, sign["t"], react["t"]) <= 10
-    kit.limit_check(c, bus)
+    kit.limit_check(c, bus, pose_rate=True)
     w.close()
     assert w.daemon.stop() == 0

@@ -23,12 +23,21 @@ def test_every_bus_state_stays_inside_the_limit_while_the_daemon_stalls_mid_circ
     time.sleep(2.0)
     # Stalls of the daemon's whole process at the clamp radius, shorter than the motors'
     # canTimeout (0.1 s): after each the loop goes on from where it was, one period a cycle.
+    commanded = []
     for _ in range(5):
         os.kill(w.daemon.pid, signal.SIGSTOP)
         time.sleep(0.05)
         os.kill(w.daemon.pid, signal.SIGCONT)
         time.sleep(0.5)
-    circle.wait(timeout=60)
+        commanded.append(w.status()["rpy_cmd"])
+    assert circle.wait(timeout=60) == 0, "the circle failed: %s" % circle.stderr.read()
+    # Stalled while going round at the clamp radius, not at rest: every sample out there, and
+    # the samples at different places on the circle.
+    tilts = [math.hypot(r, p) for r, p, _ in commanded]
+    angles = [math.atan2(p, r) for r, p, _ in commanded]
+    spread = max(abs(math.remainder(a - b, 2 * math.pi)) for a in angles for b in angles)
+    assert min(tilts) > 0.6 and spread > 0.5, (
+        "the wrist was not going round the circle when stalled: %s" % commanded)
     s = w.status()
     print("stalls the daemon saw: %d, the longest %.1f ms" % (s["loop"]["stalls"],
                                                               s["loop"]["longest_stall_ms"]))

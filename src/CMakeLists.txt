@@ -5,7 +5,8 @@ bytewrist_module(kinematics DEPS base LIBS Eigen3::Eigen
   SOURCES actuation.cpp errors.cpp geometry_validation.cpp jacobian.cpp kinematics.cpp
           orientation.cpp workspace.cpp)
 bytewrist_module(robstride DEPS base
-  SOURCES decode.cpp encode.cpp faults.cpp frame_text.cpp messages.cpp models.cpp params.cpp
+  SOURCES at_packet.cpp decode.cpp encode.cpp faults.cpp frame_text.cpp interface_address.cpp
+          messages.cpp models.cpp params.cpp
           position_field.cpp scaling.cpp turn_tracker.cpp)
 bytewrist_module(control DEPS base kinematics robstride
   SOURCES controller.cpp daemon_state.cpp fault_policy.cpp shaping.cpp supervisor.cpp

@@ -5,7 +5,8 @@ include(GoogleTest)
 bytewrist_test(kinematics SOURCES actuation_test.cpp forward_kinematics_test.cpp
   geometry_validation_test.cpp inverse_kinematics_test.cpp jacobian_test.cpp
   reference_table_test.cpp round_trip_test.cpp workspace_test.cpp)
-bytewrist_test(robstride SOURCES addressing_test.cpp clamping_test.cpp faults_test.cpp
+bytewrist_test(robstride SOURCES addressing_test.cpp at_packet_test.cpp clamping_test.cpp
+  faults_test.cpp interface_address_test.cpp
   frame_text_test.cpp malformed_frames_test.cpp models_test.cpp params_test.cpp
   position_field_test.cpp round_trip_test.cpp scaling_test.cpp turn_tracker_test.cpp
   worked_frames_test.cpp)

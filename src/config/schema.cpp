@@ -7,6 +7,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "bytewrist/robstride/interface_address.hpp"
 #include "bytewrist/robstride/params.hpp"
 
 namespace bytewrist::config::schema {
@@ -59,11 +60,14 @@ Schema make_schema() {
   using C = Config;
   Schema s;
   s.keys = {
-      // SocketCAN names are limited to IFNAMSIZ - 1 = 15 characters.
       key<&C::can, &CanConfig::interface>(
-          "can.interface", "SocketCAN interface (can0 on the robot)",
-          {{[](const std::string& v) { return !v.empty() && v.size() <= 15; },
-            "must be a network interface name of 1 to 15 characters", Shown::nothing}}),
+          "can.interface",
+          "SocketCAN interface (can0 on the robot), or robstride-usb:DEVICE[@BAUD] for the maker's "
+          "USB-CAN module",
+          {{[](const std::string& v) { return robstride::parse_interface_address(v).has_value(); },
+            "must be a network interface name of 1 to 15 characters, or "
+            "robstride-usb:DEVICE[@BAUD] (e.g. robstride-usb:/dev/ttyUSB0)",
+            Shown::nothing}}),
       key<&C::can, &CanConfig::host_id>(
           "can.host_id", "our node ID in the RobStride private protocol",
           {{[](const int& v) { return v >= 0 && v <= 0xFF; }, "must be 0..255 (an 8-bit node ID)"},

@@ -13,6 +13,8 @@
 #include "bytewrist/config/loader.hpp"
 #include "bytewrist/config/schema.hpp"
 #include "bytewrist/kinematics/geometry_validation.hpp"
+#include "bytewrist/robstride/at_packet.hpp"
+#include "bytewrist/robstride/interface_address.hpp"
 #include "bytewrist/robstride/models.hpp"
 
 namespace bytewrist::config {
@@ -206,16 +208,35 @@ Status<ConfigError> check_timeouts_cover_loop_periods(const Config& config) {
   return Ok{};
 }
 
+// Over the maker's USB-CAN module every frame crosses a serial line and then waits for the USB
+// delivery: a cycle's commands and their replies must make the round trip within the period, or
+// the replies come a cycle late, and the motors look silent.
+Status<ConfigError> check_module_carries_the_rate(const Config& config) {
+  const auto address = robstride::parse_interface_address(config.can.interface);
+  if (!address || address->kind != robstride::InterfaceAddress::Kind::usb_module) return Ok{};
+  const int frames = static_cast<int>(config.motors.size());
+  const double most = robstride::at::max_cycle_rate_hz(address->baud, frames);
+  BYTEWRIST_CHECK(config.loop.rate_hz <= most, "loop.rate_hz",
+                  "is more than the USB-CAN module carries at " + num(address->baud) +
+                      " baud: at most " + num(std::floor(most)) + " Hz (" + std::to_string(frames) +
+                      " commands and " + std::to_string(frames) +
+                      " replies of 17 bytes on its serial line and up to 2 ms of USB delivery a "
+                      "cycle), got " +
+                      num(config.loop.rate_hz));
+  return Ok{};
+}
+
 #undef BYTEWRIST_CHECK
 
 }  // namespace
 
 Status<ConfigError> validate_config(const Config& config) {
   // Every key's own rules first: the relations between keys assume each value is sane.
-  for (auto check : {check_every_key, check_motor_ids_distinct, check_motors_within_their_models,
-                     check_geometry_design_relations, check_actuation_invertible,
-                     check_margin_inside_radius, check_margin_covers_a_cycle,
-                     check_yaw_limit_inside_the_motors_range, check_timeouts_cover_loop_periods}) {
+  for (auto check :
+       {check_every_key, check_motor_ids_distinct, check_motors_within_their_models,
+        check_geometry_design_relations, check_actuation_invertible, check_margin_inside_radius,
+        check_margin_covers_a_cycle, check_yaw_limit_inside_the_motors_range,
+        check_timeouts_cover_loop_periods, check_module_carries_the_rate}) {
     Status<ConfigError> result = check(config);
     if (!result) return result;
   }

@@ -371,24 +371,24 @@ int run_daemon(const DaemonOptions& options) {
   set_up_logging(config.log_level);
 
   std::array<int, 3> ids{config.motors[0].id, config.motors[1].id, config.motors[2].id};
-  can::SocketCanOptions bus_options;
-  bus_options.interface = config.can.interface;
-  bus_options.filters = can::robstride_host_filters(config.can.host_id, ids);
   const double wait = config.can.wait_for_interface;
-  auto bus = open_bus_when_up(bus_options, wait, [&](const std::string& what) {
-    log(spdlog::level::warn, "waiting up to {} s for the CAN bus: {}", wait, what);
-    sd_notifyf(0, "STATUS=waiting up to %g s for CAN interface %s: %s", wait,
-               config.can.interface.c_str(), what.c_str());
-  });
-  if (!bus) {
-    if (bus.error().kind == InterfaceWaitError::Kind::stopped) {
-      log(spdlog::level::info, "{}", bus.error().message);
+  auto opened = open_bus_when_up(
+      config.can.interface, can::robstride_host_filters(config.can.host_id, ids), wait,
+      [&](const std::string& what) {
+        log(spdlog::level::warn, "waiting up to {} s for the CAN bus: {}", wait, what);
+        sd_notifyf(0, "STATUS=waiting up to %g s for CAN interface %s: %s", wait,
+                   config.can.interface.c_str(), what.c_str());
+      });
+  if (!opened) {
+    if (opened.error().kind == InterfaceWaitError::Kind::stopped) {
+      log(spdlog::level::info, "{}", opened.error().message);
       return kExitOk;
     }
-    log(spdlog::level::err, "cannot open the CAN bus: {}", bus.error().message);
-    sd_notifyf(0, "STATUS=cannot open the CAN bus: %s", bus.error().message.c_str());
+    log(spdlog::level::err, "cannot open the CAN bus: {}", opened.error().message);
+    sd_notifyf(0, "STATUS=cannot open the CAN bus: %s", opened.error().message.c_str());
     return kExitUnavailable;
   }
+  can::CanBus* const bus = opened->get();
   auto assembled = loop::assemble(config, *bus);
   if (!assembled) {
     log(spdlog::level::err, "config {}: {}", options.config_path, assembled.error().message());

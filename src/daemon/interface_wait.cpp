@@ -34,20 +34,21 @@ bool stop_signal_within(std::chrono::nanoseconds timeout) {
 
 }  // namespace
 
-Expected<can::SocketCanBus, InterfaceWaitError> open_bus_when_up(
-    const can::SocketCanOptions& options, double wait_seconds, const WaitReporter& report) {
+Expected<std::unique_ptr<can::CanBus>, InterfaceWaitError> open_bus_when_up(
+    const std::string& interface, const std::vector<can::CanFilter>& filters, double wait_seconds,
+    const WaitReporter& report) {
   using Kind = InterfaceWaitError::Kind;
   const MonotonicTime deadline = rt::now() + std::chrono::duration_cast<std::chrono::nanoseconds>(
                                                  std::chrono::duration<double>(wait_seconds));
-  const InterfaceWaitError stopped{
-      Kind::stopped, "stopped while waiting for CAN interface '" + options.interface + "'"};
+  const InterfaceWaitError stopped{Kind::stopped,
+                                   "stopped while waiting for CAN interface '" + interface + "'"};
   std::string waiting_for;  // what the last report said; empty before the wait starts
   for (;;) {
-    auto bus = can::SocketCanBus::open(options);
+    auto bus = can::open_bus(interface, filters);
     std::string missing;
     if (bus) {
-      if (bus->link_is_up()) return std::move(*bus);
-      missing = "interface '" + options.interface + "' is down";
+      if (can::link_is_up(**bus)) return std::move(*bus);
+      missing = "interface '" + interface + "' is down";
     } else if (bus.error().kind == can::OpenError::Kind::no_such_interface) {
       missing = bus.error().message;
     } else {

@@ -282,7 +282,32 @@ TEST(ConfigLoader, RejectsAnUnsupportedBitrate) {
 
 TEST(ConfigLoader, RejectsAnOverlongInterfaceName) {
   EXPECT_CONFIG_ERROR(with("  interface: vcan0", "  interface: a_very_long_interface0"),
-                      "can.interface", "must be a network interface name of 1 to 15 characters");
+                      "can.interface",
+                      "must be a network interface name of 1 to 15 characters, or "
+                      "robstride-usb:DEVICE[@BAUD] (e.g. robstride-usb:/dev/ttyUSB0)");
+}
+
+TEST(ConfigLoader, AcceptsTheUsbCanModuleAsInterfaceAtARateItCarries) {
+  std::string text = with("  interface: vcan0", "  interface: robstride-usb:/dev/ttyUSB0");
+  for (const auto& [from, to] :
+       {std::pair{"rate_hz: 500", "rate_hz: 250"}, std::pair{"margin: 0.02", "margin: 0.03"}}) {
+    text.replace(text.find(from), std::string(from).size(), to);
+  }
+  const auto config = parse_config(text);
+  ASSERT_TRUE(config.has_value()) << config.error().what();
+  EXPECT_EQ(config->can.interface, "robstride-usb:/dev/ttyUSB0");
+}
+
+TEST(ConfigLoader, RefusesARateTheUsbCanModuleCannotCarryAndSaysTheRateItCan) {
+  const std::string module = "  interface: robstride-usb:/dev/ttyUSB0";
+  EXPECT_CONFIG_ERROR(with("  interface: vcan0", module), "loop.rate_hz",
+                      "is more than the USB-CAN module carries at 921600 baud: at most 321 Hz (3 "
+                      "commands and 3 replies of 17 bytes on its serial line and up to 2 ms of USB "
+                      "delivery a cycle), got 500");
+  EXPECT_CONFIG_ERROR(with("  interface: vcan0", module + "@115200"), "loop.rate_hz",
+                      "is more than the USB-CAN module carries at 115200 baud: at most 92 Hz (3 "
+                      "commands and 3 replies of 17 bytes on its serial line and up to 2 ms of USB "
+                      "delivery a cycle), got 500");
 }
 
 TEST(ConfigLoader, RejectsAnUnknownMotorModel) {

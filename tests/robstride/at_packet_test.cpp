@@ -173,10 +173,12 @@ TEST(AtPacketParser, ANonStopStreamOfGarbageNeverFillsTheBuffer) {
   EXPECT_EQ(parse_all(parser, kWorkedExample), std::vector<CanFrame>{*decode(kWorkedExample)});
 }
 
-TEST(AtPacketRate, TheSerialLineCarriesThreeMotorsAtNineHundredHzAt921600Baud) {
+TEST(AtPacketRate, ThreeMotorsRoundTripThroughTheSerialLineAndTheUsbDelivery) {
   EXPECT_NEAR(serial_seconds(8, 921600), 170.0 / 921600, 1e-12);
-  EXPECT_NEAR(max_cycle_rate_hz(921600, 3), 921600.0 / (2 * 3 * 170), 1e-9);
-  EXPECT_LT(max_cycle_rate_hz(115200, 3), 200.0);
+  EXPECT_NEAR(max_cycle_rate_hz(921600, 3), 1.0 / (6 * 170.0 / 921600 + 0.002), 1e-9);
+  EXPECT_GT(max_cycle_rate_hz(921600, 3), 250.0);
+  EXPECT_LT(max_cycle_rate_hz(921600, 3), 333.0);
+  EXPECT_LT(max_cycle_rate_hz(115200, 3), 100.0);
 }
 
 }  // namespace

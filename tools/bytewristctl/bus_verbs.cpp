@@ -18,7 +18,7 @@
 #include <thread>
 #include <vector>
 
-#include "bytewrist/can/socketcan_bus.hpp"
+#include "bytewrist/can/open_bus.hpp"
 #include "bytewrist/config/loader.hpp"
 #include "bytewrist/control/velocity_scale.hpp"
 #include "bytewrist/robstride/faults.hpp"
@@ -42,7 +42,9 @@ struct BusOptions {
 };
 
 void add_bus_options(CLI::App* verb, CommonOptions& common, BusOptions& options) {
-  verb->add_option("--iface", options.iface, "CAN interface (e.g. can0, vcan0)")->required();
+  verb->add_option("--iface", options.iface,
+                   "CAN interface (e.g. can0, vcan0, robstride-usb:/dev/ttyUSB0)")
+      ->required();
   verb->add_option("--host", options.host, "host ID, 0..255 (default: the config's can.host_id)");
   verb->add_option("--config", common.config_path, "configuration for the host ID");
   verb->add_flag("--json", common.json, "one JSON object per line");
@@ -70,11 +72,10 @@ rs::HostId host_id(const BusOptions& options, const CommonOptions& common) {
   return static_cast<rs::HostId>(config->can.host_id);
 }
 
-can::SocketCanBus open_bus(const std::string& iface, std::vector<can::CanFilter> filters) {
-  can::SocketCanOptions options;
-  options.interface = iface;
-  options.filters = std::move(filters);
-  auto bus = can::SocketCanBus::open(options);
+// `iface` in the interface syntax: a SocketCAN interface or robstride-usb:DEVICE[@BAUD].
+std::unique_ptr<can::CanBus> open_or_throw(const std::string& iface,
+                                           std::vector<can::CanFilter> filters) {
+  auto bus = can::open_bus(iface, std::move(filters));
   if (!bus) throw VerbError(kExitError, bus.error().message);
   return std::move(*bus);
 }
@@ -111,7 +112,8 @@ nlohmann::json fault_names(std::uint8_t faults) {
 
 int run_scan(const BusOptions& options, const CommonOptions& common, int pace_ms) {
   const rs::HostId host = host_id(options, common);
-  auto bus = open_bus(options.iface, can::robstride_any_motor_filters(host));
+  auto owned_bus = open_or_throw(options.iface, can::robstride_any_motor_filters(host));
+  can::CanBus& bus = *owned_bus;
   const rs::ModelRanges ranges = *rs::find_model("RS05");  // type 0 carries no scaled values
   std::map<int, rs::DeviceUid> found;
 
@@ -184,7 +186,8 @@ int run_zero(const BusOptions& options, const CommonOptions& common, int id, boo
   }
   const rs::HostId host = host_id(options, common);
   const int motors[] = {id};
-  auto bus = open_bus(options.iface, can::robstride_host_filters(host, motors));
+  auto owned_bus = open_or_throw(options.iface, can::robstride_host_filters(host, motors));
+  can::CanBus& bus = *owned_bus;
   send_or_throw(bus, rs::encode_set_zero(host, static_cast<rs::MotorId>(id)));
 
   const rs::BusMotor expected[] = {{static_cast<rs::MotorId>(id), *model}};
@@ -480,7 +483,8 @@ int run_commission(const SweepOptions& options, const CommonOptions& common) {
       throw VerbError(kExitError, "not confirmed; nothing sent");
     }
   }
-  auto bus = open_bus(iface, can::robstride_host_filters(host, ids));
+  auto owned_bus = open_or_throw(iface, can::robstride_host_filters(host, ids));
+  can::CanBus& bus = *owned_bus;
   const InterruptFlag interrupt_flag;
   const StopOnExit stop_on_exit(bus, host, bus_ids);
 

@@ -1,14 +1,17 @@
 // Start-up's bounded wait for the CAN interface. On a robot can0 may appear or come up after the
 // service starts (systemd-networkd, a USB adapter enumerating late), and systemd's ordering does
-// not wait for a network interface: the daemon opens its bus once the interface exists and is up,
-// trying every 100 ms for at most `can.wait_for_interface` seconds, and says what it waits for.
+// not wait for a network interface: the daemon opens its bus once the interface exists and is up
+// (the USB-CAN module: once its serial device exists), trying every 100 ms for at most
+// `can.wait_for_interface` seconds, and says what it waits for.
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "bytewrist/base/expected.hpp"
-#include "bytewrist/can/socketcan_bus.hpp"
+#include "bytewrist/can/open_bus.hpp"
 
 namespace bytewrist::daemon {
 
@@ -27,7 +30,9 @@ using WaitReporter = std::function<void(const std::string& what)>;
 
 // Opens the bus once its interface exists and is up. SIGTERM and SIGINT must be blocked in the
 // calling thread: the wait takes them (sigtimedwait) and ends as `stopped`.
-Expected<can::SocketCanBus, InterfaceWaitError> open_bus_when_up(
-    const can::SocketCanOptions& options, double wait_seconds, const WaitReporter& report);
+// `interface` in the interface syntax (can/open_bus.hpp).
+Expected<std::unique_ptr<can::CanBus>, InterfaceWaitError> open_bus_when_up(
+    const std::string& interface, const std::vector<can::CanFilter>& filters, double wait_seconds,
+    const WaitReporter& report);
 
 }  // namespace bytewrist::daemon

@@ -34,10 +34,14 @@ std::optional<CanFrame> decode(std::span<const std::uint8_t> packet);
 constexpr double serial_seconds(std::uint8_t len, double baud) {
   return static_cast<double>(packet_size(len)) * 10.0 / baud;
 }
-// The highest loop rate whose frames fit the serial line at `baud`: each cycle's `frames` commands
-// out and as many replies back, one after the other (a reply follows its command), 8-byte frames.
+// The CH340 behind the module delivers to the host in 1 ms USB frames: a reply reaches the host up
+// to 2 ms after it crossed the serial line.
+constexpr double kUsbDeliverySeconds = 0.002;
+// The highest loop rate whose round trip fits a period through the module at `baud`: each cycle's
+// `frames` commands out on the serial line, as many replies back on it (a reply follows its
+// command), and the USB delivery of the last, at worst; 8-byte frames.
 constexpr double max_cycle_rate_hz(double baud, int frames) {
-  return 1.0 / (2.0 * frames * serial_seconds(8, baud));
+  return 1.0 / (2.0 * frames * serial_seconds(8, baud) + kUsbDeliverySeconds);
 }
 
 class PacketParser {

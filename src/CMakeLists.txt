@@ -13,6 +13,7 @@ bytewrist_module(control DEPS base kinematics robstride
   trajectory.cpp velocity_scale.cpp)
 bytewrist_module(emu DEPS base kinematics robstride
   SOURCES drive_modes.cpp emulated_motor.cpp emulator.cpp fault_injection.cpp loaded_motion.cpp
+          usb_module_link.cpp
           motor_physics.cpp platform_load.cpp)
 
 bytewrist_module(rt DEPS base LIBS Threads::Threads

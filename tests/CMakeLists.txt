@@ -14,6 +14,7 @@ bytewrist_test(control SOURCES controller_test.cpp daemon_state_test.cpp fault_p
   shaping_test.cpp supervisor_test.cpp trajectory_test.cpp velocity_feedforward_test.cpp
   velocity_scale_test.cpp)
 bytewrist_test(emu SOURCES drive_modes_test.cpp emulated_motor_test.cpp emulator_test.cpp
+  usb_module_link_test.cpp
   fault_injection_test.cpp loaded_motion_test.cpp motor_physics_test.cpp platform_load_test.cpp
   run_modes_test.cpp)
 bytewrist_test(rt SOURCES schedule_test.cpp)

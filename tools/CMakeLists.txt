@@ -13,7 +13,8 @@ install(TARGETS bytewristctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # bytewrist-emu: virtual RobStride motors over the emu module; shares the codec, nothing of the
 # controller.
-add_executable(bytewrist-emu bytewrist-emu/drive_loop.cpp bytewrist-emu/main.cpp)
+add_executable(bytewrist-emu bytewrist-emu/adapter_loop.cpp bytewrist-emu/drive_loop.cpp
+  bytewrist-emu/main.cpp)
 target_link_libraries(bytewrist-emu PRIVATE bytewrist_emu bytewrist_config bytewrist_can
   bytewrist_rt spdlog::spdlog CLI11::CLI11)
 install(TARGETS bytewrist-emu RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

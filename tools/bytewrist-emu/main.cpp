@@ -1,5 +1,6 @@
-// bytewrist-emu --config FILE [--iface IF]: one emulated RobStride motor for each motor of the
-// config, on a SocketCAN interface, in the foreground until SIGTERM/SIGINT; logs to stderr. With
+// bytewrist-emu --config FILE [--iface IF | --adapter-pty PATH]: one emulated RobStride motor for
+// each motor of the config, on a SocketCAN interface or behind an emulated USB-CAN module (a
+// pseudo-terminal linked at PATH), in the foreground until SIGTERM/SIGINT; logs to stderr. With
 // --load platform the platform's inertia and weight load the motors through the config's geometry
 // and actuation map.
 #include <fcntl.h>
@@ -17,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "adapter_loop.hpp"
 #include "bytewrist/can/socketcan_bus.hpp"
 #include "bytewrist/config/controller_settings.hpp"
 #include "bytewrist/config/loader.hpp"
@@ -24,6 +26,7 @@
 #include "bytewrist/emu/platform_load.hpp"
 #include "bytewrist/kinematics/kinematics.hpp"
 #include "bytewrist/robstride/frame_text.hpp"
+#include "bytewrist/robstride/interface_address.hpp"
 #include "bytewrist/robstride/models.hpp"
 #include "bytewrist/rt/clock.hpp"
 #include "bytewrist/rt/setup.hpp"
@@ -126,7 +129,17 @@ int main(int argc, char** argv) {
   int rt_priority = 0;
   app.add_option("--config", config_path, "wrist configuration (motors, models, host ID)")
       ->required();
-  app.add_option("--iface", iface, "CAN interface (default: the config's can.interface)");
+  std::string adapter_pty;
+  std::uint32_t adapter_baud = bytewrist::robstride::kUsbModuleDefaultBaud;
+  auto* iface_option =
+      app.add_option("--iface", iface, "CAN interface (default: the config's can.interface)");
+  app.add_option("--adapter-pty", adapter_pty,
+                 "answer as the maker's USB-CAN module on a pseudo-terminal linked at PATH "
+                 "(serial noise and an unplug are control lines: 'garbage N', 'unplug')")
+      ->excludes(iface_option);
+  app.add_option("--adapter-baud", adapter_baud,
+                 "the module's serial baud rate (with --adapter-pty)")
+      ->check(CLI::Range(1200, 4000000));
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
   app.add_option("--control", control_path,
@@ -191,7 +204,16 @@ int main(int argc, char** argv) {
     spdlog::error("{}: {}", config_path, config.error().what());
     return 78;
   }
-  if (iface.empty()) iface = config->can.interface;
+  if (iface.empty() && adapter_pty.empty()) {
+    // A config on the module: its device is where the emulated module goes.
+    auto address = bytewrist::robstride::parse_interface_address(config->can.interface);
+    if (address && address->kind == bytewrist::robstride::InterfaceAddress::Kind::usb_module) {
+      adapter_pty = address->name;
+      if (app.count("--adapter-baud") == 0) adapter_baud = address->baud;
+    } else {
+      iface = config->can.interface;
+    }
+  }
   for (const std::string& warning :
        bytewrist::rt::apply_rt_setup({rt_priority, -1, false}).warnings)
     spdlog::warn("{}", warning);
@@ -252,13 +274,6 @@ int main(int argc, char** argv) {
     spdlog::info("injected: {}", line);
   }
 
-  bytewrist::can::SocketCanOptions options;
-  options.interface = iface;  // no filters: a motor sees every frame and picks its own
-  auto bus = bytewrist::can::SocketCanBus::open(options);
-  if (!bus) {
-    spdlog::error("{}", bus.error().message);
-    return 1;
-  }
   ControlFifo control;
   if (!control_path.empty() && !control.open(control_path)) {
     spdlog::error("cannot create the control FIFO {}: {}", control_path, std::strerror(errno));
@@ -302,6 +317,36 @@ int main(int argc, char** argv) {
     }
   };
 
+  if (!adapter_pty.empty()) {
+    auto pty = bytewrist::emu_program::AdapterPty::create(adapter_pty);
+    if (!pty) {
+      spdlog::error("--adapter-pty {}: {}", adapter_pty, pty.error());
+      return 1;
+    }
+    emu::UsbModuleTiming timing;
+    timing.baud = adapter_baud;
+    timing.can_bitrate = static_cast<std::uint32_t>(config->can.bitrate);
+    spdlog::info(
+        "emulating {} motor(s) behind the USB-CAN module at {} ({}, {} baud, CAN {} bit/s)",
+        setups.size(), adapter_pty, pty->device(), adapter_baud, timing.can_bitrate);
+    bytewrist::emu_program::AdapterLoop module(
+        emulator, *pty, timing, control.fd(), [&] { return control.read_lines(); },
+        [&](const std::string& line, MonotonicTime now) { apply(emulator, line, now); },
+        log_changes, wait_mask, seed, start);
+    module.run(stop_requested);
+    spdlog::info(
+        "stopping: {} frames from the host, {} replies to it, {} dropped by the module, "
+        "{} bytes skipped",
+        module.frames_in(), module.frames_out(), module.dropped(), module.skipped_bytes());
+    return 0;
+  }
+  bytewrist::can::SocketCanOptions options;
+  options.interface = iface;  // no filters: a motor sees every frame and picks its own
+  auto bus = bytewrist::can::SocketCanBus::open(options);
+  if (!bus) {
+    spdlog::error("{}", bus.error().message);
+    return 1;
+  }
   spdlog::info("emulating {} motor(s) on {}", setups.size(), iface);
   bytewrist::can::BusState last_state = bus->state();
   bytewrist::emu_program::DriveLoop drives(

@@ -53,7 +53,8 @@ endforeach()
 set(system_env "BUILD=${PROJECT_BINARY_DIR};SRC=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
   "PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin")
 file(GLOB system_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/system/test_*.py)
-list(REMOVE_ITEM system_tests ${CMAKE_CURRENT_SOURCE_DIR}/system/test_service.py)
+list(REMOVE_ITEM system_tests ${CMAKE_CURRENT_SOURCE_DIR}/system/test_service.py
+  ${CMAKE_CURRENT_SOURCE_DIR}/system/test_usb_adapter.py)
 foreach(module IN LISTS system_tests)
   get_filename_component(name ${module} NAME_WE)
   string(REGEX REPLACE "^test_" "" name ${name})
@@ -64,6 +65,16 @@ foreach(module IN LISTS system_tests)
   set_tests_properties(system.${name} PROPERTIES LABELS "vcan;system" TIMEOUT 900
     RESOURCE_LOCK vcan_bus ENVIRONMENT "${system_env}")
 endforeach()
+# The chain over the maker's USB-CAN module: the emulated module is a pseudo-terminal, which needs
+# no CAN, so it runs natively on the host, beside the vcan tests.
+add_test(NAME system.usb_adapter
+         COMMAND /usr/bin/python3 -m pytest -v -rP -p no:cacheprovider
+                 --rootdir=${CMAKE_CURRENT_SOURCE_DIR}/system
+                 --basetemp=${PROJECT_BINARY_DIR}/system-test-usb_adapter
+                 ${CMAKE_CURRENT_SOURCE_DIR}/system/test_usb_adapter.py)
+set_tests_properties(system.usb_adapter PROPERTIES LABELS "system;usb" TIMEOUT 300
+  ENVIRONMENT "${system_env}")
+
 # The service under a real systemd: test_service.py boots its own user-mode Linux, a debootstrapped
 # Debian (cached between runs) with systemd as PID 1 and this build's .deb installed, so it runs
 # outside tools/vcan-run. Root, like the rest of the system suite (debootstrap, chroot).

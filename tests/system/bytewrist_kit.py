@@ -198,9 +198,12 @@ class Emulator(Process):
     """bytewrist-emu for a config's motors, with `inject(line)` at run time (its FIFO)."""
 
     def __init__(self, workdir, config, inject=(), args=(), log_level="info", name="emu",
-                 iface=IFACE):
+                 iface=IFACE, adapter_pty=None):
+        """adapter_pty: answer as the USB-CAN module on a pseudo-terminal linked there instead
+        of on the CAN interface `iface`."""
         self.control = workdir.file(name + ".control")
-        argv = [EMU, "--config", config.path, "--iface", iface, "--control", self.control,
+        bus = ["--adapter-pty", adapter_pty] if adapter_pty else ["--iface", iface]
+        argv = [EMU, "--config", config.path] + bus + ["--control", self.control,
                 "--log-level", log_level, "--rt-priority", str(EMULATOR_PRIORITY)]
         for line in inject:
             argv += ["--inject", line]

@@ -211,6 +211,12 @@ void AdapterLoop::write_garbage(std::size_t count) {
     }
   }
   bytes.resize(count);
+  // The last bytes are a lead cut short: the packet after the noise starts inside what looks like
+  // a packet, and only a receiver that searches on one byte later finds it.
+  const std::uint8_t cut[] = {'A', 'T', 0x90, 0x07};
+  for (std::size_t i = 0; i < std::min(count, sizeof cut); ++i) {
+    bytes[count - std::min(count, sizeof cut) + i] = cut[i];
+  }
   write_all(bytes);
 }
 

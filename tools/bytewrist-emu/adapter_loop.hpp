@@ -3,8 +3,9 @@
 // it reach the drives when the module's timing (emu/usb_module_link.hpp: the serial line at its
 // baud, the CAN bus at its bit rate, USB delivery in 1 ms frames) says, and the drives' replies
 // come back as packets at the time the host could read them. Besides the drives' fault
-// injections, the control lines "garbage N" (N bytes of serial noise, AT leads among them, to the
-// host) and "unplug" (the device goes away: the pty closes, the link is removed).
+// injections, the control lines "garbage N" (N bytes of serial noise to the host, AT leads among
+// them, ending in one cut short) and "unplug" (the device goes away: the pty closes, the link is
+// removed).
 #pragma once
 
 #include <signal.h>

@@ -110,6 +110,7 @@ def test_noise_on_the_serial_line_loses_no_reply_and_the_wrist_keeps_tracking(mo
     bursts = 40
     for _ in range(bursts):  # each ends in a cut lead just before the next reply's packet
         w.emulator.inject("garbage 300")
+        time.sleep(4 * w.config.period)  # replies come between the bursts
     after = unanswered(w)
     print("replies unanswered before the noise %d, after %d bursts %d" % (before, bursts, after))
     assert after - before <= 3, "%d replies lost in %d bursts of noise" % (after - before, bursts)

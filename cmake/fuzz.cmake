@@ -13,6 +13,7 @@ add_link_options(-fsanitize=${BYTEWRIST_FUZZ_SANITIZERS})
 
 # Each harness names the module it exercises.
 set(BYTEWRIST_FUZZ_TARGETS
+    "at_packet_parser:robstride"
     "frame_decoder:robstride"
     "frame_text:robstride"
     "ipc_request:ipc"

@@ -127,4 +127,29 @@ rc=$?
 set -e
 [[ $rc -eq 1 && ! -s "$tmp/out" ]] || fail "--model RS99 gave exit $rc with output $(cat "$tmp/out")"
 grep -q 'unknown RobStride model' "$tmp/err" || fail "no message for an unknown model"
+# The USB-CAN module's AT packets: the manual's worked example, recognised by its 41 54 lead.
+out=$("$ctl" decode --json "41 54 90 07 e8 0c 08 05 70 00 00 01 00 00 00 0d 0a")
+check "$out" \
+  'len(objs) == 1 and objs[0]["type"] == 18 and objs[0]["host"] == 0xFD and objs[0]["motor"] == 1' \
+  'objs[0]["param"] == "run_mode" and objs[0]["value"] == 1' \
+  'objs[0]["frame"] == "1200FD01#0570000001000000"'
+
+# A capture on stdin with --at: noise before the first packet, a packet across two lines; each frame
+# decoded as usual (a "type 2" feedback, not the "type 0x14" of an ID read without the >> 3).
+out=$(printf '00 ff 41
+54 90 07 e8 0c 08 05 70 00 00 01 00 00 00 0d 0a
+41 54 14 00 0f ec 08 7e 28 75 10 7d 99 00 e6 0d 0a
+' |
+  "$ctl" decode --json --at --model RS03)
+check "$out" 'len(objs) == 2 and objs[0]["name"] == "write_param"' \
+  'objs[1]["type"] == 2 and objs[1]["name"] == "feedback" and objs[1]["motor"] == 1' \
+  'near(objs[1]["position"], -0.1809, 5e-4) and objs[1]["temperature"] == 23.0'
+
+# Hex that holds no packet is not a capture (exit 1).
+set +e
+"$ctl" decode --at "00 01 02" > "$tmp/out"
+rc=$?
+set -e
+[[ $rc -eq 1 ]] || fail "hex without an AT packet gave exit $rc"
+grep -q 'no AT packet' "$tmp/out" || fail "no message for hex without a packet: $(cat "$tmp/out")"
 echo "decode_verb: ok"

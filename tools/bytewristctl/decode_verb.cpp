@@ -2,16 +2,22 @@
 // as candump lines on stdin (both `candump -L` and the default format), decoded one object per
 // frame. A CAN frame that is not RobStride private protocol (another node's on a shared bus, a
 // standard 11-bit frame, a malformed payload) gives an object with "type": null and "error", and
-// decoding goes on. The exit status is 1 only if some input was not a CAN frame at all.
+// decoding goes on. The USB-CAN module's AT packets are read too (--at, or input that starts with
+// the 41 54 lead): hex bytes, one packet or a whole capture (arguments, or lines on stdin, a packet
+// may span lines); bytes that are no packet are skipped, as the module's receiver does. The exit
+// status is 1 only if some input was not a CAN frame at all.
 #include <cstdio>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "bytewrist/config/loader.hpp"
+#include "bytewrist/robstride/at_packet.hpp"
 #include "bytewrist/robstride/faults.hpp"
 #include "bytewrist/robstride/frame_text.hpp"
 #include "bytewrist/robstride/protocol.hpp"
@@ -267,6 +273,80 @@ void decode_text(std::string_view text, Parse parse, const ModelChoice& models, 
   printer.print_frame(decode_frame(*frame, text, models));
 }
 
+// "41 54 90 07 ..." (spaces, colons or commas between bytes, or none) as bytes; empty when the text
+// holds anything but whole hex bytes.
+std::optional<std::vector<std::uint8_t>> hex_of(std::string_view text) {
+  std::vector<std::uint8_t> bytes;
+  int high = -1;
+  for (const char c : text) {
+    if (c == ' ' || c == '\t' || c == ':' || c == ',' || c == '\r') {
+      if (high >= 0) return std::nullopt;  // half a byte
+      continue;
+    }
+    const char lower = static_cast<char>(c | 0x20);
+    const int digit = c >= '0' && c <= '9'           ? c - '0'
+                      : lower >= 'a' && lower <= 'f' ? lower - 'a' + 10
+                                                     : -1;
+    if (digit < 0) return std::nullopt;
+    if (high < 0) {
+      high = digit;
+    } else {
+      bytes.push_back(static_cast<std::uint8_t>(high << 4 | digit));
+      high = -1;
+    }
+  }
+  if (high >= 0 || bytes.empty()) return std::nullopt;
+  return bytes;
+}
+
+// Whether text starts with the AT packets' lead, 41 54.
+bool has_at_lead(std::string_view text) {
+  const auto bytes = hex_of(text);
+  return bytes && bytes->size() >= 2 && (*bytes)[0] == 'A' && (*bytes)[1] == 'T';
+}
+
+// A stream of the module's serial bytes: each frame decoded as it completes.
+class AtCapture {
+ public:
+  AtCapture(const ModelChoice& models, Printer& printer) : models_(models), printer_(printer) {}
+
+  void add(std::string_view text) {
+    const auto bytes = hex_of(text);
+    if (!bytes) {
+      printer_.print_not_a_frame(
+          error_object(nullptr, text, "not hex bytes of the USB-CAN module's AT packets"));
+      return;
+    }
+    std::span<const std::uint8_t> rest(*bytes);
+    while (!rest.empty()) {
+      rest = rest.subspan(parser_.feed(rest));
+      while (auto frame = parser_.next()) {
+        rs::at::Packet packet{};
+        const std::size_t n = rs::at::encode(*frame, packet);
+        const std::string input = hex_bytes(packet.data(), n);
+        Json out = decode_frame(*frame, input, models_);
+        out["packet"] = input;
+        printer_.print_frame(out);
+        ++frames_;
+      }
+    }
+  }
+
+  // At the end: input that held no packet at all is not a capture.
+  void finish() {
+    if (frames_ == 0) {
+      printer_.print_not_a_frame(
+          error_object(nullptr, "", "no AT packet (41 54 ... 0D 0A) in the input"));
+    }
+  }
+
+ private:
+  const ModelChoice& models_;
+  Printer& printer_;
+  rs::at::PacketParser parser_;
+  std::size_t frames_ = 0;
+};
+
 ModelChoice choose_models(const std::string& model, const std::string& config_path) {
   ModelChoice choice;
   if (!config_path.empty()) {
@@ -291,24 +371,43 @@ ModelChoice choose_models(const std::string& model, const std::string& config_pa
 struct DecodeOptions {
   std::string model;
   std::vector<std::string> frames;
+  bool at = false;
 };
 
 int run_decode(const CommonOptions& common, const DecodeOptions& options) {
   // Only a --config given reads a config: without one, frames decode as RS05.
   const ModelChoice models = choose_models(options.model, common.config_path);
   Printer printer(common.json);
+  AtCapture capture(models, printer);
+  const bool at = options.at || (!options.frames.empty() && has_at_lead(options.frames[0]));
   if (!options.frames.empty()) {
     for (const std::string& text : options.frames) {
-      decode_text(text, rs::parse_cansend, models, printer);
+      if (at) {
+        capture.add(text);
+      } else {
+        decode_text(text, rs::parse_cansend, models, printer);
+      }
     }
+    if (at) capture.finish();
     return printer.exit_code();
   }
   std::string line;
+  bool at_stream = options.at;
+  bool first = true;
   while (std::getline(std::cin, line)) {
+    if (first && line.find_first_not_of(" \t\r") != std::string::npos) {
+      at_stream = at_stream || has_at_lead(line);
+      first = false;
+    }
+    if (at_stream) {
+      if (line.find_first_not_of(" \t\r") != std::string::npos) capture.add(line);
+      continue;
+    }
     const auto parsed = rs::parse_candump_line(line);
     if (!parsed && parsed.error().kind == rs::FrameTextErrorKind::empty) continue;
     decode_text(line, rs::parse_candump_line, models, printer);
   }
+  if (at_stream) capture.finish();
   return printer.exit_code();
 }
 
@@ -317,10 +416,15 @@ int run_decode(const CommonOptions& common, const DecodeOptions& options) {
 void add_decode_verb(CLI::App& app, CommonOptions& common, const VerbSink& run) {
   auto options = std::make_shared<DecodeOptions>();
   CLI::App* verb = app.add_subcommand(
-      "decode", "decode RobStride frames (ID#DATA arguments, or candump lines on stdin)");
-  verb->add_option("frames", options->frames, "frames as cansend ID#DATA");
+      "decode",
+      "decode RobStride frames (ID#DATA arguments, or candump lines on stdin; or the USB-CAN "
+      "module's AT packets as hex bytes)");
+  verb->add_option("frames", options->frames, "frames as cansend ID#DATA (or AT packets' hex)");
   verb->add_option("--model", options->model,
                    "motor model for every frame (default: per motor from --config, else RS05)");
+  verb->add_flag("--at", options->at,
+                 "the input is hex bytes of the USB-CAN module's AT packets, one packet or a "
+                 "capture (also recognised by the 41 54 lead)");
   verb->add_flag("--json", common.json, "one JSON object per line");
   verb->add_option("--config", common.config_path, "config file: the model of each motor ID");
   verb->callback([&common, options, run] {

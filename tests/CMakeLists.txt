@@ -18,7 +18,8 @@ bytewrist_test(emu SOURCES drive_modes_test.cpp emulated_motor_test.cpp emulator
   fault_injection_test.cpp loaded_motion_test.cpp motor_physics_test.cpp platform_load_test.cpp
   run_modes_test.cpp)
 bytewrist_test(rt SOURCES schedule_test.cpp)
-bytewrist_test(can SOURCES error_frame_test.cpp socketcan_bus_test.cpp socketpair_bus_test.cpp)
+bytewrist_test(can SOURCES error_frame_test.cpp socketcan_bus_test.cpp socketpair_bus_test.cpp
+  usb_module_bus_test.cpp)
 bytewrist_test(config SOURCES config_loader_test.cpp config_schema_test.cpp
   controller_settings_test.cpp)
 bytewrist_test(ipc SOURCES client_test.cpp request_test.cpp server_test.cpp status_csv_test.cpp

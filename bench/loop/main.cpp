@@ -4,7 +4,9 @@
 // recorder's per-cycle samples, as percentiles. The bus is either the socketpair test double with
 // the emulated drives of bytewrist-emu answering on the other end in a thread of this process
 // (--bus socketpair, for the host), or a SocketCAN interface with bytewrist-emu running as its own
-// process (--bus vcan0). A measuring program: it reports numbers, it judges none.
+// process (--bus vcan0), or the maker's USB-CAN module (--bus robstride-usb:DEVICE, e.g. the one
+// bytewrist-emu --adapter-pty emulates; --rate may then exceed what bytewristd would accept over
+// it, to measure where it stops holding). A measuring program: it reports numbers, it judges none.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
@@ -16,7 +18,7 @@
 #include <thread>
 #include <vector>
 
-#include "bytewrist/can/socketcan_bus.hpp"
+#include "bytewrist/can/open_bus.hpp"
 #include "bytewrist/can/socketpair_bus.hpp"
 #include "bytewrist/config/loader.hpp"
 #include "bytewrist/control/controller.hpp"
@@ -106,7 +108,8 @@ int main(int argc, char** argv) {
   std::string samples_path;
   app.add_option("--config", config_path, "wrist configuration")->required();
   app.add_option("--bus", bus_name,
-                 "socketpair (the test double, drives in-process) or an interface");
+                 "socketpair (the test double, drives in-process) or an interface (interface "
+                 "syntax: vcan0, robstride-usb:DEVICE)");
   app.add_option("--rate", rate, "loop rate (Hz), overrides loop.rate_hz")
       ->check(CLI::Range(1.0, 10000.0));
   app.add_option("--seconds", seconds, "measured time (s)")->check(CLI::PositiveNumber);
@@ -155,16 +158,13 @@ int main(int argc, char** argv) {
     });
   } else {
     std::array<int, 3> ids{config.motors[0].id, config.motors[1].id, config.motors[2].id};
-    can::SocketCanOptions options;
-    options.interface = bus_name;
-    options.filters = can::robstride_host_filters(config.can.host_id, ids);
-    auto opened = can::SocketCanBus::open(options);
+    auto opened = can::open_bus(bus_name, can::robstride_host_filters(config.can.host_id, ids));
     if (!opened) {
       std::fprintf(stderr, "cannot open %s: %s\n", bus_name.c_str(),
                    opened.error().message.c_str());
       return 69;
     }
-    bus = std::make_unique<can::SocketCanBus>(std::move(*opened));
+    bus = std::move(*opened);
   }
   auto stop_peer_thread = [&] {
     stop_peer = true;

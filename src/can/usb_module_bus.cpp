@@ -107,6 +107,15 @@ void UsbModuleBus::mark_down(int error) {
   out_size_ = 0;
 }
 
+void UsbModuleBus::io_failed(int error) {
+  if (is_device_gone(error)) {
+    mark_down(error);
+    return;
+  }
+  last_errno_ = error;
+  ++counters_.io_errors;
+}
+
 void UsbModuleBus::try_reopen() {
   const MonotonicTime now = rt::now();
   if (now < next_reopen_) return;
@@ -146,12 +155,7 @@ bool UsbModuleBus::read_once() {
   // A non-blocking terminal with nothing to read says EAGAIN; 0 is a hang-up.
   const int error = n == 0 ? EIO : errno;
   if (error == EAGAIN || error == EINTR) return false;
-  if (is_device_gone(error)) {
-    mark_down(error);
-  } else {
-    last_errno_ = error;
-    ++counters_.io_errors;
-  }
+  io_failed(error);
   return false;
 }
 
@@ -161,12 +165,7 @@ bool UsbModuleBus::flush() {
   if (n < 0) {
     const int error = errno;
     if (error == EAGAIN || error == EINTR) return true;  // the line is full: the bytes wait
-    if (is_device_gone(error)) {
-      mark_down(error);
-    } else {
-      last_errno_ = error;
-      ++counters_.io_errors;
-    }
+    io_failed(error);
     return false;
   }
   const auto written = static_cast<std::size_t>(n);

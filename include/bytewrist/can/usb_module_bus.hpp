@@ -56,6 +56,8 @@ class UsbModuleBus final : public CanBus {
   // One write() of out_; what it could not take stays in out_.
   bool flush();
   void mark_down(int error);
+  // A failed read or write: the device gone, or an error counted.
+  void io_failed(int error);
   void try_reopen();
 
   int fd_ = -1;

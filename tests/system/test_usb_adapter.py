@@ -26,8 +26,9 @@ MARGIN = 0.03
 def module_config(config, workdir, **overrides):
     """The shipped config on the emulated module at this workdir's pty, at RATE_HZ."""
     device = workdir.file("ttyRS")
-    return config(can={"interface": "robstride-usb:" + device}, loop={"rate_hz": RATE_HZ},
-                  workspace={"margin": MARGIN}, **overrides), device
+    return config(**kit.merged({"can": {"interface": "robstride-usb:" + device},
+                                "loop": {"rate_hz": RATE_HZ}, "workspace": {"margin": MARGIN}},
+                               overrides)), device
 
 
 @pytest.fixture
@@ -140,6 +141,18 @@ def test_the_bus_verbs_reach_the_motors_through_the_module(workdir, config, emul
                    check=True)
     found = sorted(json.loads(line)["id"] for line in scan.stdout.splitlines() if line.strip())
     assert found == [1, 2, 3], scan.stdout
+
+
+def test_start_up_waits_for_the_module_to_be_plugged_in(workdir, config, emulator, daemon):
+    c, device = module_config(config, workdir, can={"wait_for_interface": 20})
+    d = daemon(c)
+    kit.wait_until(lambda: "waiting up to" in d.log_text(), "the daemon to wait for the module")
+    assert "no device " + device in d.log_text()
+    assert d.running()
+    emulator(c, adapter_pty=device)
+    w = kit.Wrist(d)
+    w.wait_state("ready", timeout=40)
+    w.close()
 
 
 def test_the_daemon_refuses_a_rate_the_module_cannot_carry_and_says_the_rate_it_can(

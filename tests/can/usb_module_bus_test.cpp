@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -141,6 +142,32 @@ TEST(UsbModuleBus, AnUnpluggedModuleIsTheInterfaceDown) {
   const auto sent = bus.send_batch(std::array<CanFrame, 1>{worked_frame()});
   ASSERT_FALSE(sent.has_value());
   EXPECT_EQ(sent.error(), SendError::interface_down);
+}
+
+TEST(UsbModuleBus, AModulePluggedInAgainIsUpAgain) {
+  const std::string link = ::testing::TempDir() + "usb_module_bus_replug";
+  auto module = std::make_unique<ModuleEnd>();
+  ::unlink(link.c_str());
+  ASSERT_EQ(::symlink(module->device().c_str(), link.c_str()), 0);
+  auto opened = UsbModuleBus::open({link, 921600, {}});
+  ASSERT_TRUE(opened.has_value()) << opened.error().message;
+  UsbModuleBus& bus = *opened;
+  module.reset();  // unplugged
+  std::array<CanFrame, 4> batch{};
+  EXPECT_FALSE(bus.receive_batch(batch).has_value());
+  EXPECT_EQ(bus.state(), BusState::interface_down);
+  module = std::make_unique<ModuleEnd>();  // plugged in again, at the same path
+  ::unlink(link.c_str());
+  ASSERT_EQ(::symlink(module->device().c_str(), link.c_str()), 0);
+  const MonotonicTime deadline = rt::now() + std::chrono::seconds(2);
+  while (bus.state() == BusState::interface_down && rt::now() < deadline) {
+    (void)bus.receive_batch(batch);  // the bus tries the device again now and then
+    ::usleep(10000);
+  }
+  EXPECT_EQ(bus.state(), BusState::ok);
+  module->write(kWorkedExample);
+  EXPECT_EQ(receive(bus, 1), std::vector<CanFrame>{worked_frame()});
+  ::unlink(link.c_str());
 }
 
 TEST(UsbModuleBus, TheFactoryOpensTheModuleByItsInterfaceString) {

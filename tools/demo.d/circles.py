@@ -7,7 +7,8 @@ the paper's circle (radius 0.68 rad) at periods 4, 2, 1 and 0.5 s, each in both 
   circles.py OUT   recordings OUT/circle-<T>s-<mode>.csv; logs OUT/emu.log, OUT/daemon.log,
                    OUT/ctl.log; the config used OUT/demo.yaml, its changes from the shipped one
                    OUT/config-changes.txt
-The shipped config's timing unchanged, natively and inside user-mode Linux alike.
+The shipped config's timing unchanged, natively and inside user-mode Linux alike; with
+BYTEWRIST_DEMO_ADAPTER=robstride-usb over the emulated USB-CAN module instead, natively, at 250 Hz.
 """
 
 import os
@@ -48,9 +49,23 @@ def flattened(overrides, prefix=""):
             yield "%s%s: %s" % (prefix, key, str(value).lower() if isinstance(value, bool) else value)
 
 
+# BYTEWRIST_DEMO_ADAPTER=robstride-usb: the drives behind the emulated USB-CAN module (a pty),
+# at the highest rate the module holds (docs/adapters.md), with a margin covering its cycle.
+ADAPTER = os.environ.get("BYTEWRIST_DEMO_ADAPTER", "")
+MODULE_RATE_HZ, MODULE_MARGIN = 250, 0.03
+
+
+def module_device(run):
+    return os.path.join(run, "ttyRS")
+
+
 def demo_config(work, out, run):
     overrides = {"recorder": {"path": os.path.join(out, "flight-recorder.csv")},
                  "ipc": {"socket": os.path.join(run, "bytewrist.sock")}}
+    if ADAPTER == "robstride-usb":
+        overrides.update({"can": {"interface": "robstride-usb:" + module_device(run)},
+                          "loop": {"rate_hz": MODULE_RATE_HZ},
+                          "workspace": {"margin": MODULE_MARGIN}})
     changes = list(flattened(overrides))
     config = kit.Config(work, name="demo.yaml", **overrides)
     with open(os.path.join(out, "config-changes.txt"), "w") as f:
@@ -114,7 +129,8 @@ def demo(work, out, ctl_log, run):
     try:
         # BYTEWRIST_DEMO_EMU_ARGS: more options for bytewrist-emu, e.g. "--load platform".
         emu_args = shlex.split(os.environ.get("BYTEWRIST_DEMO_EMU_ARGS", ""))
-        emulator = kit.Emulator(work, config, args=emu_args)
+        emulator = kit.Emulator(work, config, args=emu_args,
+                                adapter_pty=module_device(run) if ADAPTER else None)
         say("emulated motors up (pid %d)%s" % (emulator.pid,
                                                " with " + " ".join(emu_args) if emu_args else ""))
         daemon = kit.Daemon(work, config)

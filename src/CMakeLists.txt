@@ -10,14 +10,14 @@ bytewrist_module(robstride DEPS base
           position_field.cpp scaling.cpp turn_tracker.cpp)
 bytewrist_module(control DEPS base kinematics robstride
   SOURCES controller.cpp daemon_state.cpp fault_policy.cpp shaping.cpp supervisor.cpp
-  trajectory.cpp velocity_scale.cpp)
+  trajectory.cpp trajectory_queue.cpp velocity_scale.cpp)
 bytewrist_module(emu DEPS base kinematics robstride
   SOURCES drive_modes.cpp emulated_motor.cpp emulator.cpp fault_injection.cpp loaded_motion.cpp
           usb_module_link.cpp
           motor_physics.cpp platform_load.cpp)
 
 bytewrist_module(rt DEPS base LIBS Threads::Threads
-  SOURCES clock.cpp schedule.cpp setup.cpp)
+  SOURCES clock.cpp schedule.cpp setup.cpp stop_signals.cpp thread_name.cpp)
 bytewrist_module(can DEPS base rt robstride
   SOURCES error_frame.cpp fd_bus.cpp names.cpp open_bus.cpp socketcan_bus.cpp socketpair_bus.cpp
           usb_module_bus.cpp)
@@ -28,11 +28,12 @@ bytewrist_module(ipc DEPS base rt LIBS nlohmann_json::nlohmann_json Threads::Thr
   SOURCES client.cpp reply.cpp request.cpp server.cpp status_csv.cpp trajectory_chunks.cpp
           unix_listener.cpp)
 bytewrist_module(loop DEPS base rt can robstride control config
-  SOURCES assembly.cpp control_loop.cpp flight_recorder.cpp request_mailbox.cpp
-          trajectory_exchange.cpp)
+  SOURCES assembly.cpp control_loop.cpp cycle_timer.cpp flight_recorder.cpp motor_link.cpp
+          request_mailbox.cpp target_source.cpp trajectory_exchange.cpp)
 bytewrist_module(daemon DEPS base rt can robstride control config ipc loop
   LIBS spdlog::spdlog PkgConfig::SYSTEMD Threads::Threads
-  SOURCES daemon.cpp interface_wait.cpp startup.cpp status.cpp thread_stack.cpp watchdog_rule.cpp)
+  SOURCES daemon.cpp interface_wait.cpp request_handler.cpp startup.cpp status.cpp thread_stack.cpp
+          watchdog_rule.cpp)
 
 # bytewristd: the control daemon, a small main over the daemon module.
 add_executable(bytewristd bytewristd.cpp)

@@ -5,19 +5,22 @@ bytewrist_module(kinematics DEPS base LIBS Eigen3::Eigen
   SOURCES actuation.cpp errors.cpp geometry_validation.cpp jacobian.cpp kinematics.cpp
           orientation.cpp workspace.cpp)
 bytewrist_module(robstride DEPS base
-  SOURCES decode.cpp encode.cpp faults.cpp frame_text.cpp messages.cpp models.cpp params.cpp
+  SOURCES at_packet.cpp decode.cpp encode.cpp faults.cpp frame_text.cpp interface_address.cpp
+          messages.cpp models.cpp params.cpp
           position_field.cpp scaling.cpp turn_tracker.cpp)
 bytewrist_module(control DEPS base kinematics robstride
   SOURCES controller.cpp daemon_state.cpp fault_policy.cpp shaping.cpp supervisor.cpp
   trajectory.cpp trajectory_queue.cpp velocity_scale.cpp)
 bytewrist_module(emu DEPS base kinematics robstride
   SOURCES drive_modes.cpp emulated_motor.cpp emulator.cpp fault_injection.cpp loaded_motion.cpp
+          usb_module_link.cpp
           motor_physics.cpp platform_load.cpp)
 
 bytewrist_module(rt DEPS base LIBS Threads::Threads
   SOURCES clock.cpp schedule.cpp setup.cpp stop_signals.cpp thread_name.cpp)
-bytewrist_module(can DEPS base rt
-  SOURCES error_frame.cpp fd_bus.cpp names.cpp socketcan_bus.cpp socketpair_bus.cpp)
+bytewrist_module(can DEPS base rt robstride
+  SOURCES error_frame.cpp fd_bus.cpp names.cpp open_bus.cpp socketcan_bus.cpp socketpair_bus.cpp
+          usb_module_bus.cpp)
 bytewrist_module(config DEPS base kinematics robstride control LIBS yaml-cpp
   SOURCES loader.cpp schema.cpp validation.cpp value_text.cpp
           yaml_reader.cpp)

@@ -5,7 +5,8 @@ include(GoogleTest)
 bytewrist_test(kinematics SOURCES actuation_test.cpp forward_kinematics_test.cpp
   geometry_validation_test.cpp inverse_kinematics_test.cpp jacobian_test.cpp paper_method_test.cpp
   reference_table_test.cpp round_trip_test.cpp workspace_test.cpp)
-bytewrist_test(robstride SOURCES addressing_test.cpp clamping_test.cpp faults_test.cpp
+bytewrist_test(robstride SOURCES addressing_test.cpp at_packet_test.cpp clamping_test.cpp
+  faults_test.cpp interface_address_test.cpp
   frame_text_test.cpp malformed_frames_test.cpp models_test.cpp params_test.cpp
   position_field_test.cpp round_trip_test.cpp scaling_test.cpp turn_tracker_test.cpp
   worked_frames_test.cpp)
@@ -14,10 +15,12 @@ bytewrist_test(control SOURCES controller_test.cpp daemon_state_test.cpp fault_p
   velocity_feedforward_test.cpp
   velocity_scale_test.cpp)
 bytewrist_test(emu SOURCES drive_modes_test.cpp emulated_motor_test.cpp emulator_test.cpp
+  usb_module_link_test.cpp
   fault_injection_test.cpp loaded_motion_test.cpp motor_physics_test.cpp platform_load_test.cpp
   run_modes_test.cpp)
 bytewrist_test(rt SOURCES schedule_test.cpp stop_signals_test.cpp thread_name_test.cpp)
-bytewrist_test(can SOURCES error_frame_test.cpp socketcan_bus_test.cpp socketpair_bus_test.cpp)
+bytewrist_test(can SOURCES error_frame_test.cpp socketcan_bus_test.cpp socketpair_bus_test.cpp
+  usb_module_bus_test.cpp)
 bytewrist_test(config SOURCES config_loader_test.cpp config_schema_test.cpp
   controller_settings_test.cpp)
 bytewrist_test(ipc SOURCES client_test.cpp request_test.cpp server_test.cpp status_csv_test.cpp
@@ -52,7 +55,8 @@ endforeach()
 set(system_env "BUILD=${PROJECT_BINARY_DIR};SRC=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
   "PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin")
 file(GLOB system_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/system/test_*.py)
-list(REMOVE_ITEM system_tests ${CMAKE_CURRENT_SOURCE_DIR}/system/test_service.py)
+list(REMOVE_ITEM system_tests ${CMAKE_CURRENT_SOURCE_DIR}/system/test_service.py
+  ${CMAKE_CURRENT_SOURCE_DIR}/system/test_usb_adapter.py)
 foreach(module IN LISTS system_tests)
   get_filename_component(name ${module} NAME_WE)
   string(REGEX REPLACE "^test_" "" name ${name})
@@ -78,6 +82,16 @@ set_tests_properties(system.stall_log_reset PROPERTIES LABELS "system" FIXTURES_
   ENVIRONMENT "${system_env}")
 set_tests_properties(system.zz_stall_budget PROPERTIES LABELS "system" FIXTURES_CLEANUP stall_budget
   ENVIRONMENT "${system_env}")
+# The chain over the maker's USB-CAN module: the emulated module is a pseudo-terminal, which needs
+# no CAN, so it runs natively on the host, beside the vcan tests.
+add_test(NAME system.usb_adapter
+         COMMAND /usr/bin/python3 -m pytest -v -rP -p no:cacheprovider
+                 --rootdir=${CMAKE_CURRENT_SOURCE_DIR}/system
+                 --basetemp=${PROJECT_BINARY_DIR}/system-test-usb_adapter
+                 ${CMAKE_CURRENT_SOURCE_DIR}/system/test_usb_adapter.py)
+set_tests_properties(system.usb_adapter PROPERTIES LABELS "system;usb" TIMEOUT 300
+  ENVIRONMENT "${system_env}")
+
 # The service under a real systemd: test_service.py boots its own user-mode Linux, a debootstrapped
 # Debian (cached between runs) with systemd as PID 1 and this build's .deb installed, so it runs
 # outside tools/vcan-run. Root, like the rest of the system suite (debootstrap, chroot).

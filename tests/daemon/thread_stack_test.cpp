@@ -18,11 +18,12 @@ namespace bytewrist::daemon {
 namespace {
 
 // glibc gives a new thread the cached stack of a finished one when that is at most 4x the size
-// asked for: the stack sizes in this file are more than 4x apart, so each thread gets its own.
+// asked for: the stack sizes in this file are more than 4x apart, so each thread gets its own, and
+// kDefault is above the 8 MiB of the std::threads that other tests of this binary ran before.
 constexpr std::size_t kSmall = 16 * 1024;
 constexpr std::size_t kMeasured = 192 * 1024;
 constexpr std::size_t kPrefaulted = 1024 * 1024;
-constexpr std::size_t kDefault = 6 * 1024 * 1024;
+constexpr std::size_t kDefault = 12 * 1024 * 1024;
 
 struct Stack {
   std::uintptr_t lowest = 0;

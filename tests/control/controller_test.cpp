@@ -289,14 +289,10 @@ TEST(Controller, KeepsEveryCommandOfABulgingTrajectoryInsideTheLimit) {
   }
   auto plan = std::make_unique<Trajectory>();
   ASSERT_TRUE(plan->build(points, 0.0, *kinematics::Workspace::create(0.7, 0.02), 0));
-  const auto at = [](double t) {
-    return MonotonicTime(
-        std::chrono::duration_cast<MonotonicClock::duration>(std::chrono::duration<double>(t)));
-  };
   double bulge = 0.0;
   auto controller = started_at(Eigen::Vector3d(0.68, 0.0, 0.0));
   for (double t = 0.0; t <= 3.0; t += kDt) {
-    const auto sample = plan->sample(at(t));
+    const auto sample = plan->sample(from_seconds(t));
     ASSERT_TRUE(sample);
     bulge = std::max(bulge, std::hypot(sample->rpy[0], sample->rpy[1]));
     const auto command = controller.step(sample->rpy, sample->rate, kDt);

@@ -12,11 +12,6 @@ namespace {
 
 constexpr double kT0 = 1000.0;  // s on the monotonic clock
 
-MonotonicTime at(double seconds) {
-  return MonotonicTime(
-      std::chrono::duration_cast<MonotonicClock::duration>(std::chrono::duration<double>(seconds)));
-}
-
 kinematics::Workspace workspace() {
   return *kinematics::Workspace::create(0.7, 0.02);
 }
@@ -50,7 +45,7 @@ std::unique_ptr<Trajectory> built(const std::vector<TimedPose>& points, double t
 TEST(Trajectory, IsExactOnACubicThroughUnevenlySpacedPoints) {
   const auto plan = built(points_of({0.0, 0.1, 0.35, 0.5, 0.9, 1.2, 1.6, 2.0}, cubic));
   for (double t = 0.0; t <= 2.0; t += 0.0137) {
-    const auto s = plan->sample(at(kT0 + t));
+    const auto s = plan->sample(from_seconds(kT0 + t));
     ASSERT_TRUE(s);
     EXPECT_LT((s->rpy - cubic(t)).norm(), 1e-9) << "t " << t;
     EXPECT_LT((s->rate - cubic_rate(t)).norm(), 1e-8) << "t " << t;
@@ -64,13 +59,13 @@ Eigen::Vector3d parabola(double t) {
 TEST(Trajectory, ThreePointsGiveTheParabolaThroughThem) {
   const auto plan = built(points_of({0.0, 0.3, 1.0}, parabola));
   for (double t : {0.05, 0.3, 0.61, 0.99}) {
-    EXPECT_LT((plan->sample(at(kT0 + t))->rpy - parabola(t)).norm(), 1e-12) << "t " << t;
+    EXPECT_LT((plan->sample(from_seconds(kT0 + t))->rpy - parabola(t)).norm(), 1e-12) << "t " << t;
   }
 }
 
 TEST(Trajectory, TwoPointsGiveTheLineBetweenThem) {
   const auto plan = built({{0.0, {0.0, 0.0, 0.0}}, {2.0, {0.2, -0.4, 1.0}}});
-  const auto s = plan->sample(at(kT0 + 0.5));
+  const auto s = plan->sample(from_seconds(kT0 + 0.5));
   EXPECT_LT((s->rpy - Eigen::Vector3d(0.05, -0.1, 0.25)).norm(), 1e-12);
   EXPECT_LT((s->rate - Eigen::Vector3d(0.1, -0.2, 0.5)).norm(), 1e-12);
 }
@@ -86,10 +81,12 @@ TEST(Trajectory, IsTwiceContinuouslyDifferentiableAtItsKnots) {
   const double e = 1e-7;
   for (std::size_t i = 1; i + 1 < points.size(); ++i) {
     const double knot = kT0 + points[i].t;
-    const auto before = plan->sample(at(knot - e)), after = plan->sample(at(knot + e));
+    const auto before = plan->sample(from_seconds(knot - e)),
+               after = plan->sample(from_seconds(knot + e));
     EXPECT_LT((before->rpy - after->rpy).norm(), 1e-6) << "knot " << i;
     EXPECT_LT((before->rate - after->rate).norm(), 1e-4) << "knot " << i;
-    const auto before2 = plan->sample(at(knot - 1e-4)), after2 = plan->sample(at(knot + 1e-4));
+    const auto before2 = plan->sample(from_seconds(knot - 1e-4)),
+               after2 = plan->sample(from_seconds(knot + 1e-4));
     const Eigen::Vector3d slope_before = (before->rate - before2->rate) / (1e-4 - e);
     const Eigen::Vector3d slope_after = (after2->rate - after->rate) / (1e-4 - e);
     EXPECT_LT((slope_before - slope_after).norm(), 0.5) << "knot " << i;
@@ -98,8 +95,8 @@ TEST(Trajectory, IsTwiceContinuouslyDifferentiableAtItsKnots) {
 
 TEST(Trajectory, HoldsNothingBeforeItsFirstPointAndTheLastPointAtRestAfterIt) {
   const auto plan = built({{0.5, {0.1, 0.0, 0.0}}, {1.0, {0.2, 0.1, 0.3}}});
-  EXPECT_FALSE(plan->sample(at(kT0 + 0.4)));
-  const auto after = plan->sample(at(kT0 + 7.0));
+  EXPECT_FALSE(plan->sample(from_seconds(kT0 + 0.4)));
+  const auto after = plan->sample(from_seconds(kT0 + 7.0));
   ASSERT_TRUE(after);
   EXPECT_EQ(after->rpy, Eigen::Vector3d(0.2, 0.1, 0.3));
   EXPECT_EQ(after->rate, Eigen::Vector3d::Zero());
@@ -111,7 +108,7 @@ TEST(Trajectory, HoldsNothingBeforeItsFirstPointAndTheLastPointAtRestAfterIt) {
 TEST(Trajectory, ClampsEveryPointOntoTheWorkspaceAndSaysSo) {
   const auto plan = built({{0.0, {0.0, 0.0, 0.0}}, {1.0, {0.9, 0.0, 0.0}}, {2.0, {0.0, 0.0, 0}}});
   EXPECT_TRUE(plan->clamped());
-  EXPECT_NEAR(plan->sample(at(kT0 + 1.0))->rpy[0], 0.68, 1e-12);
+  EXPECT_NEAR(plan->sample(from_seconds(kT0 + 1.0))->rpy[0], 0.68, 1e-12);
   const auto inside = built({{0.0, {0.1, 0.1, 0.0}}, {1.0, {0.2, 0.2, 0.0}}});
   EXPECT_FALSE(inside->clamped());
 }
@@ -119,8 +116,8 @@ TEST(Trajectory, ClampsEveryPointOntoTheWorkspaceAndSaysSo) {
 TEST(Trajectory, TurnsYawTheShortWayBetweenNeighbours) {
   const auto plan = built({{0.0, {0.0, 0.0, 3.1}}, {1.0, {0.0, 0.0, -3.1}}});
   const double expected = 3.1 + std::remainder(-6.2, 2 * std::numbers::pi);
-  EXPECT_NEAR(plan->sample(at(kT0 + 1.0))->rpy[2], expected, 1e-12);
-  EXPECT_GT(plan->sample(at(kT0 + 0.5))->rpy[2], 3.1);  // through pi, not through 0
+  EXPECT_NEAR(plan->sample(from_seconds(kT0 + 1.0))->rpy[2], expected, 1e-12);
+  EXPECT_GT(plan->sample(from_seconds(kT0 + 0.5))->rpy[2], 3.1);  // through pi, not through 0
 }
 
 TEST(Trajectory, RefusesBadPointsAndKeepsNothingOfThem) {
@@ -143,7 +140,7 @@ TEST(Trajectory, RefusesBadPointsAndKeepsNothingOfThem) {
   const std::vector<TimedPose> many(kMaxTrajectoryPoints + 1);
   EXPECT_EQ(plan.build(many, kT0, ws, 0).error().code, TrajectoryErrc::kTooManyPoints);
   EXPECT_TRUE(plan.empty());
-  EXPECT_FALSE(plan.sample(at(kT0)));
+  EXPECT_FALSE(plan.sample(from_seconds(kT0)));
 }
 
 TEST(Trajectory, TakesTheLargestRequest) {
@@ -154,7 +151,7 @@ TEST(Trajectory, TakesTheLargestRequest) {
   }
   const auto plan = built(points);
   EXPECT_EQ(plan->points(), kMaxTrajectoryPoints);
-  EXPECT_NEAR(plan->sample(at(kT0 + 10.005))->rpy[0], 0.5 * std::cos(10.005), 1e-9);
+  EXPECT_NEAR(plan->sample(from_seconds(kT0 + 10.005))->rpy[0], 0.5 * std::cos(10.005), 1e-9);
 }
 
 // Where a new trajectory takes over, it starts from the reference followed until then: pose and
@@ -164,18 +161,19 @@ TEST(Trajectory, JoinsTheReferenceItTakesOverFromWithPositionAndRateContinuous) 
   const auto unjoined = built(points_of({0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6}, cubic));
   const TrajectorySample from{{0.2, -0.1, 0.4}, {1.0, -0.5, 0.0}};
   const double take_over = kT0 + 0.147;
-  plan->join_from(at(take_over), from);
-  const auto start = plan->sample(at(take_over));
+  plan->join_from(from_seconds(take_over), from);
+  const auto start = plan->sample(from_seconds(take_over));
   ASSERT_TRUE(start);
   EXPECT_LT((start->rpy - from.rpy).norm(), 1e-12);
   EXPECT_LT((start->rate - from.rate).norm(), 1e-12);
   // A moment earlier (a cycle that woke early): the join continued backwards, from's tangent.
-  const auto earlier = plan->sample(at(take_over - 1e-4));
+  const auto earlier = plan->sample(from_seconds(take_over - 1e-4));
   ASSERT_TRUE(earlier);
   EXPECT_LT((earlier->rpy - (from.rpy - 1e-4 * from.rate)).norm(), 1e-5);
   // The join ends at the first knot at least kMinJoinSeconds later (0.2 s), on the spline.
   for (double t : {0.2 - 1e-9, 0.2, 0.25, 0.43}) {
-    const auto joined = plan->sample(at(kT0 + t)), spline = unjoined->sample(at(kT0 + t));
+    const auto joined = plan->sample(from_seconds(kT0 + t)),
+               spline = unjoined->sample(from_seconds(kT0 + t));
     EXPECT_LT((joined->rpy - spline->rpy).norm(), 1e-6) << "t " << t;
     EXPECT_LT((joined->rate - spline->rate).norm(), 1e-5) << "t " << t;
   }
@@ -184,26 +182,26 @@ TEST(Trajectory, JoinsTheReferenceItTakesOverFromWithPositionAndRateContinuous) 
 TEST(Trajectory, JoinsJustBeforeAKnotToTheKnotAfterIt) {
   const std::vector<double> times{0.0, 0.1, 0.2, 0.3, 0.4, 0.5};
   auto plan = built(points_of(times, cubic));
-  plan->join_from(at(kT0 + 0.195), TrajectorySample{cubic(0.195), cubic_rate(0.195)});
+  plan->join_from(from_seconds(kT0 + 0.195), TrajectorySample{cubic(0.195), cubic_rate(0.195)});
   // 0.2 is nearer than kMinJoinSeconds: the join runs to 0.3, and on the cubic, being one.
   for (double t : {0.2, 0.25, 0.3, 0.45}) {
-    EXPECT_LT((plan->sample(at(kT0 + t))->rpy - cubic(t)).norm(), 1e-9) << "t " << t;
+    EXPECT_LT((plan->sample(from_seconds(kT0 + t))->rpy - cubic(t)).norm(), 1e-9) << "t " << t;
   }
 }
 
 TEST(Trajectory, JoinsItsLastPointAtRest) {
   auto plan = built(points_of({0.0, 0.1, 0.2, 0.3}, cubic));
-  plan->join_from(at(kT0 + 0.25), TrajectorySample{cubic(0.25), cubic_rate(0.25)});
-  EXPECT_LT((plan->sample(at(kT0 + 0.3))->rpy - cubic(0.3)).norm(), 1e-12);
-  EXPECT_EQ(plan->sample(at(kT0 + 0.3))->rate, Eigen::Vector3d::Zero());
+  plan->join_from(from_seconds(kT0 + 0.25), TrajectorySample{cubic(0.25), cubic_rate(0.25)});
+  EXPECT_LT((plan->sample(from_seconds(kT0 + 0.3))->rpy - cubic(0.3)).norm(), 1e-12);
+  EXPECT_EQ(plan->sample(from_seconds(kT0 + 0.3))->rate, Eigen::Vector3d::Zero());
 }
 
 TEST(Trajectory, JoinsALastPointAlreadyPastAtRest) {
   auto plan = built({{0.0, {0.1, 0.0, 0.0}}, {0.1, {0.2, 0.0, 0.0}}});
   const TrajectorySample from{{0.0, 0.0, 0.0}, {0.5, 0.0, 0.0}};
-  plan->join_from(at(kT0 + 0.5), from);
-  EXPECT_EQ(plan->sample(at(kT0 + 0.5))->rate, from.rate);
-  const auto end = plan->sample(at(kT0 + 0.5 + kMinJoinSeconds));
+  plan->join_from(from_seconds(kT0 + 0.5), from);
+  EXPECT_EQ(plan->sample(from_seconds(kT0 + 0.5))->rate, from.rate);
+  const auto end = plan->sample(from_seconds(kT0 + 0.5 + kMinJoinSeconds));
   EXPECT_NEAR(end->rpy[0], 0.2, 1e-12);
   EXPECT_EQ(end->rate, Eigen::Vector3d::Zero());
   EXPECT_EQ(plan->t_end(), kT0 + 0.1);  // the client's last point, as it sent it
@@ -212,9 +210,10 @@ TEST(Trajectory, JoinsALastPointAlreadyPastAtRest) {
 TEST(Trajectory, ContinuesTheYawTurnItTakesOverOnByWholeTurns) {
   auto plan = built({{0.0, {0.0, 0.0, 0.1}}, {1.0, {0.0, 0.0, 0.2}}, {2.0, {0.0, 0.0, 0.3}}});
   const double turn = 2 * std::numbers::pi;
-  plan->join_from(at(kT0 + 0.5), TrajectorySample{{0.0, 0.0, 0.15 + 2 * turn}, {0.0, 0.0, 0.1}});
-  EXPECT_NEAR(plan->sample(at(kT0 + 0.5))->rpy[2], 0.15 + 2 * turn, 1e-12);
-  EXPECT_NEAR(plan->sample(at(kT0 + 2.0))->rpy[2], 0.3 + 2 * turn, 1e-12);
+  plan->join_from(from_seconds(kT0 + 0.5),
+                  TrajectorySample{{0.0, 0.0, 0.15 + 2 * turn}, {0.0, 0.0, 0.1}});
+  EXPECT_NEAR(plan->sample(from_seconds(kT0 + 0.5))->rpy[2], 0.15 + 2 * turn, 1e-12);
+  EXPECT_NEAR(plan->sample(from_seconds(kT0 + 2.0))->rpy[2], 0.3 + 2 * turn, 1e-12);
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "bytewrist/base/time.hpp"
 #include "bytewrist/ipc/server.hpp"
 
 namespace bytewrist::ipc::testing_support {
@@ -51,8 +52,7 @@ class FakeDaemon : public RequestHandler {
     return reply;
   }
   nlohmann::json snapshot() override {
-    const double t =
-        std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    const double t = to_seconds(MonotonicClock::now());
     return {{"t", t},
             {"state", "ready"},
             {"motors", nlohmann::json::array()},

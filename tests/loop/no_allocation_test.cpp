@@ -102,7 +102,7 @@ TEST(NoAllocation, LoopCyclesAllocateNothingWhileTakingOverAndFollowingTrajector
   LoopRig rig({0.2, -0.1, 0.1});
   rig.request(control::Request::enable);
   rig.run(10);
-  const double now = std::chrono::duration<double>(rig.now.time_since_epoch()).count();
+  const double now = to_seconds(rig.now);
   // Built and submitted on the test's side, as the socket thread does; taken, joined, sampled and
   // given back inside the counted cycles.
   for (int chunk = 0; chunk < 3; ++chunk) {

@@ -12,10 +12,6 @@ namespace {
 
 using testing::LoopRig;
 
-double seconds_of(MonotonicTime t) {
-  return std::chrono::duration<double>(t.time_since_epoch()).count();
-}
-
 // A plan built and submitted as the daemon's socket thread does.
 void submit(LoopRig& rig, const std::vector<TimedPose>& points, double t0) {
   control::Trajectory* plan = rig.channels.trajectories.acquire();
@@ -43,11 +39,11 @@ void enable(LoopRig& rig) {
 TEST(TrajectoryLoop, CommandsEachCycleThePointOnePeriodAhead) {
   LoopRig rig;
   enable(rig);
-  const double t0 = seconds_of(rig.now) + 0.1;
+  const double t0 = to_seconds(rig.now) + 0.1;
   submit(rig, line(0.0, 0.2, 1.0), t0);  // 0.2 rad/s
   rig.run(300);                          // 0.6 s: well inside the line
   const StatusRecord s = rig.snapshot();
-  const double now = seconds_of(rig.now);
+  const double now = to_seconds(rig.now);
   const double period = 0.002;
   EXPECT_NEAR(s.rpy_cmd[0], 0.2 * (now + period - t0), 1e-9);
   EXPECT_NEAR(s.rpy_target[0], 0.2 * (now - t0), 1e-9);  // the reference at the cycle's time
@@ -63,7 +59,7 @@ TEST(TrajectoryLoop, CommandsEachCycleThePointOnePeriodAhead) {
 TEST(TrajectoryLoop, HoldsBeforeTheStartAndTheLastPointAfterTheEnd) {
   LoopRig rig;
   enable(rig);
-  const double t0 = seconds_of(rig.now) + 0.5;
+  const double t0 = to_seconds(rig.now) + 0.5;
   submit(rig, line(0.1, 0.2, 0.2), t0);
   rig.run(100);  // 0.2 s: not started
   EXPECT_NEAR(rig.snapshot().rpy_cmd[0], 0.0, 1e-12);
@@ -77,7 +73,7 @@ TEST(TrajectoryLoop, HoldsBeforeTheStartAndTheLastPointAfterTheEnd) {
 TEST(TrajectoryLoop, ANewTrajectoryTakesOverAtItsFirstPointWithoutAJump) {
   LoopRig rig;
   enable(rig);
-  const double t0 = seconds_of(rig.now) + 0.05;
+  const double t0 = to_seconds(rig.now) + 0.05;
   submit(rig, line(0.0, 0.4, 2.0), t0);  // 0.2 rad/s
   rig.run(100);
   // The second goes the other way from 0.5 s after the first's t0 on.
@@ -91,7 +87,7 @@ TEST(TrajectoryLoop, ANewTrajectoryTakesOverAtItsFirstPointWithoutAJump) {
     const double cmd = rig.snapshot().rpy_cmd[0];
     const double rate = (cmd - previous) / 0.002;
     EXPECT_LT(std::abs(rate - previous_rate), 40.0 * 0.002 + 0.05) << "cycle " << k;
-    if (takeover < 0 && rate < 0.0) takeover = seconds_of(rig.now) - t0;
+    if (takeover < 0 && rate < 0.0) takeover = to_seconds(rig.now) - t0;
     previous = cmd;
     previous_rate = rate;
   }
@@ -105,7 +101,7 @@ TEST(TrajectoryLoop, ANewTrajectoryTakesOverAtItsFirstPointWithoutAJump) {
 TEST(TrajectoryLoop, ASetpointEndsTheTrajectory) {
   LoopRig rig;
   enable(rig);
-  submit(rig, line(0.0, 0.3, 1.0), seconds_of(rig.now));
+  submit(rig, line(0.0, 0.3, 1.0), to_seconds(rig.now));
   rig.run(100);
   rig.channels.setpoints.write({-0.1, 0.0, 0.0}, rig.now);
   rig.run(400);
@@ -118,7 +114,7 @@ TEST(TrajectoryLoop, ATrajectorySentAfterASetpointIsFollowed) {
   enable(rig);
   rig.channels.setpoints.write({-0.1, 0.0, 0.0}, rig.now);
   rig.run(10);
-  submit(rig, line(0.1, 0.1, 0.2), seconds_of(rig.now));
+  submit(rig, line(0.1, 0.1, 0.2), to_seconds(rig.now));
   rig.run(400);
   EXPECT_TRUE(rig.snapshot().trajectory.present);
   EXPECT_NEAR(rig.snapshot().rpy_cmd[0], 0.1, 1e-9);
@@ -126,11 +122,11 @@ TEST(TrajectoryLoop, ATrajectorySentAfterASetpointIsFollowed) {
 
 TEST(TrajectoryLoop, FollowsNoneWhileNotEnabledAndGivesEveryPlanBack) {
   LoopRig rig;
-  submit(rig, line(0.0, 0.3, 0.5), seconds_of(rig.now));
+  submit(rig, line(0.0, 0.3, 0.5), to_seconds(rig.now));
   rig.run(10);
   EXPECT_FALSE(rig.snapshot().trajectory.present);
   enable(rig);
-  submit(rig, line(0.0, 0.3, 5.0), seconds_of(rig.now));
+  submit(rig, line(0.0, 0.3, 5.0), to_seconds(rig.now));
   rig.run(10);
   EXPECT_TRUE(rig.snapshot().trajectory.present);
   rig.request(control::Request::disable);
@@ -148,7 +144,7 @@ TEST(TrajectoryLoop, FollowsNoneWhileNotEnabledAndGivesEveryPlanBack) {
 TEST(TrajectoryLoop, SaysItLagsATrajectoryFasterThanTheRateLimit) {
   LoopRig rig;
   enable(rig);
-  submit(rig, line(0.0, 0.6, 0.1), seconds_of(rig.now));  // 6 rad/s, over max_velocity
+  submit(rig, line(0.0, 0.6, 0.1), to_seconds(rig.now));  // 6 rad/s, over max_velocity
   rig.run(20);
   EXPECT_TRUE(rig.snapshot().trajectory.lagging);
   rig.run(500);
@@ -161,14 +157,14 @@ TEST(TrajectoryLoop, SaysItLagsATrajectoryFasterThanTheRateLimit) {
 TEST(TrajectoryLoop, FollowsLateOverlappingChunksAsOneContinuousMotion) {
   LoopRig rig;
   enable(rig);
-  const double start = seconds_of(rig.now);
+  const double start = to_seconds(rig.now);
   const auto figure = [](double t) {
     return std::array<double, 3>{0.35 * std::sin(3.1 * t), 0.25 * std::sin(6.2 * t), 0.1 * t};
   };
   std::optional<std::array<double, 3>> previous;
   double largest_step = 0.0;
   for (int cycle = 0; cycle < 2500; ++cycle) {
-    const double now = seconds_of(rig.now);
+    const double now = to_seconds(rig.now);
     if (cycle % 250 == 0) {
       const double observed = now - 0.02 - 0.01 * (cycle % 500 == 0);
       std::vector<TimedPose> chunk;

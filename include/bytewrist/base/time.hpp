@@ -25,5 +25,9 @@ constexpr MonotonicTime from_ns(std::int64_t ns) noexcept {
 constexpr double to_seconds(MonotonicTime t) noexcept {
   return std::chrono::duration<double>(t.time_since_epoch()).count();
 }
+constexpr MonotonicTime from_seconds(double seconds) noexcept {
+  return MonotonicTime(
+      std::chrono::duration_cast<MonotonicClock::duration>(std::chrono::duration<double>(seconds)));
+}
 
 }  // namespace bytewrist

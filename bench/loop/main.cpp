@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
       run_peer(*peer, *emulator, stop_peer);
     });
   } else {
-    std::array<int, 3> ids{config.motors[0].id, config.motors[1].id, config.motors[2].id};
+    const std::array<int, 3> ids = config::motor_ids(config);
     can::SocketCanOptions options;
     options.interface = bus_name;
     options.filters = can::robstride_host_filters(config.can.host_id, ids);
@@ -237,8 +237,7 @@ int main(int argc, char** argv) {
               rate, priority, fifo.load() ? 1 : 0, enable_ok ? 1 : 0,
               static_cast<int>(state.size()), state.data());
   if (last.fault_latched) {
-    const std::array<int, 3> ids{config.motors[0].id, config.motors[1].id, config.motors[2].id};
-    std::printf("fault %s\n", last.fault.describe(ids).c_str());
+    std::printf("fault %s\n", last.fault.describe(config::motor_ids(config)).c_str());
   }
   std::printf("wake_late_us n %zu p50 %.1f p99 %.1f max %.1f\n", late.n, late.p50, late.p99,
               late.max);

@@ -100,7 +100,7 @@ class ServiceMonitor {
 
   void poll() {
     const loop::StatusRecord s = channels_.snapshot.load();
-    const std::array<int, 3> ids{s.motors[0].id, s.motors[1].id, s.motors[2].id};
+    const std::array<int, 3> ids = loop::motor_ids(s);
     if (s.fault_latched && (!fault_logged_ || s.fault.at != logged_fault_at_)) {
       log(spdlog::level::err, "fault latched: {}; all motors to damping, then stop",
           s.fault.describe(ids));
@@ -258,7 +258,7 @@ int run_daemon(const DaemonOptions& options) {
   if (options.socket_path) config.ipc.socket = *options.socket_path;
   set_up_logging(config.log_level);
 
-  std::array<int, 3> ids{config.motors[0].id, config.motors[1].id, config.motors[2].id};
+  const std::array<int, 3> ids = config::motor_ids(config);
   can::SocketCanOptions bus_options;
   bus_options.interface = config.can.interface;
   bus_options.filters = can::robstride_host_filters(config.can.host_id, ids);

@@ -14,7 +14,7 @@ ipc::Reply refused(control::Request request, control::DaemonState state,
                    const control::FaultReason* cause, const loop::StatusRecord& now) {
   std::string why =
       std::string(to_string(request)) + " refused in state " + std::string(to_string(state)) + ": ";
-  const std::array<int, 3> ids{now.motors[0].id, now.motors[1].id, now.motors[2].id};
+  const std::array<int, 3> ids = loop::motor_ids(now);
   if (cause) {
     why += (request == control::Request::clear_fault ? "the cause is still present: " : "") +
            cause->describe(ids);

@@ -88,4 +88,9 @@ struct Config {
   bool enable_on_start = false;
 };
 
+// The motors' CAN ids, stages 1, 2, 3.
+inline std::array<int, 3> motor_ids(const Config& config) {
+  return {config.motors[0].id, config.motors[1].id, config.motors[2].id};
+}
+
 }  // namespace bytewrist::config

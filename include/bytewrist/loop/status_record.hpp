@@ -82,6 +82,11 @@ struct StatusRecord {
   BusRecord bus{};
 };
 
+// The motors' CAN ids as the record has them, for FaultReason::describe().
+inline std::array<int, 3> motor_ids(const StatusRecord& r) {
+  return {r.motors[0].id, r.motors[1].id, r.motors[2].id};
+}
+
 // Where a field appears: in the status JSON under `key`, inside `group` ("" = the top level,
 // "loop", "bus", or "motors": the object of motor `motor`, 0..2); in the CSV as `column` (the key
 // when empty), with the motor's number 1..3 appended for a motor field and `parts` for each
@@ -150,8 +155,7 @@ void visit_fields(const StatusRecord& r, Visitor&& visit) {
   visit(FieldName{"", "rpy_target"}, r.rpy_target);
   visit(FieldName{"", "theta_meas", "", -1, kLinkageParts}, r.theta_meas);
   visit(FieldName{"", "measured_valid"}, r.measured_valid);
-  visit(FieldName{"", "fault"},
-        LatchedFault{r.fault_latched, r.fault, {r.motors[0].id, r.motors[1].id, r.motors[2].id}});
+  visit(FieldName{"", "fault"}, LatchedFault{r.fault_latched, r.fault, motor_ids(r)});
   visit(FieldName{"", "setpoint_seen"}, r.setpoint_seen);
   visit(FieldName{"", "setpoint_stale"}, r.setpoint_stale);
   visit(FieldName{"", "setpoint_age_ms"}, AgeMs{r.setpoint_age_ms});

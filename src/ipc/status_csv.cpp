@@ -1,7 +1,10 @@
+#include <array>
 #include <cmath>
 #include <cstdio>
 
 #include "bytewrist/ipc/status_csv.hpp"
+
+#include "bytewrist/base/status_fields.hpp"
 
 namespace bytewrist::ipc {
 namespace {
@@ -29,17 +32,32 @@ const json& element(const json& array, std::size_t i) {
   return array.is_array() && i < array.size() ? array[i] : missing;
 }
 
+// The recorded fields, in column order: the flight recorder's names for the same fields.
+namespace field = status_field;
+constexpr std::array<FieldName, 4> kTriples{field::rpy_cmd, field::rpy_meas, field::rpy_target,
+                                            field::theta_meas};
+constexpr std::array<FieldName, 3> kLast{field::cycles, field::setpoint_stale,
+                                         field::trajectory_lagging};
+
+const json& value_of(const json& status, const FieldName& f) {
+  return at(f.group.empty() ? status : at(status, std::string(f.group).c_str()),
+            std::string(f.key).c_str());
+}
+
 }  // namespace
 
 std::string status_csv_header() {
-  return "t,state,roll_cmd,pitch_cmd,yaw_cmd,roll_meas,pitch_meas,yaw_meas,roll_target,"
-         "pitch_target,yaw_target,theta1_meas,theta2_meas,theta3_meas,cycles,setpoint_stale,"
-         "trajectory_lagging";
+  std::string header = csv_column(field::t) + "," + csv_column(field::state);
+  for (const FieldName& f : kTriples) {
+    for (std::string_view part : f.parts) header += "," + csv_column(f, part);
+  }
+  for (const FieldName& f : kLast) header += "," + csv_column(f);
+  return header;
 }
 
 std::string status_csv_row(const json& status, double t0) {
-  std::string row = cell(at(status, "t"), t0);
-  const json& state = at(status, "state");
+  std::string row = cell(value_of(status, field::t), t0);
+  const json& state = value_of(status, field::state);
   row += ",";
   if (state.is_string()) {
     // State names are identifiers; anything else is kept out of the CSV structure.
@@ -47,19 +65,19 @@ std::string status_csv_row(const json& status, double t0) {
       if (c != ',' && c != '"' && c != '\n' && c != '\r') row += c;
     }
   }
-  for (const char* key : {"rpy_cmd", "rpy_meas", "rpy_target", "theta_meas"}) {
+  for (const FieldName& f : kTriples) {
     for (std::size_t i = 0; i < 3; ++i) {
       // Appended piecewise: `"," + cell(...)` trips GCC 12's -Wrestrict false positive at -O3.
       row += ',';
-      row += cell(element(at(status, key), i));
+      row += cell(element(value_of(status, f), i));
     }
   }
   row += ',';
-  row += cell(at(at(status, "loop"), "cycles"));
-  const json& stale = at(status, "setpoint_stale");
+  row += cell(value_of(status, field::cycles));
+  const json& stale = value_of(status, field::setpoint_stale);
   row += stale.is_boolean() ? (stale.get<bool>() ? ",1" : ",0") : ",";
   // Empty while no trajectory is followed or waiting (a set-point stream, or nothing sent yet).
-  const json& lagging = at(at(status, "trajectory"), "lagging");
+  const json& lagging = at(value_of(status, field::trajectory), "lagging");
   row += lagging.is_boolean() ? (lagging.get<bool>() ? ",1" : ",0") : ",";
   return row;
 }

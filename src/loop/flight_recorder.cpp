@@ -87,7 +87,7 @@ class CsvLine {
   void operator()(const FieldName& f, const TrajectoryRecord& v) {
     // Its points (0: none), then whether the command lags it.
     cell(f, "", "%llu", static_cast<unsigned long long>(v.present ? v.points : 0));
-    cell(FieldName{f.group, "trajectory_lagging"}, "", "%d", v.lagging ? 1 : 0);
+    cell(status_field::trajectory_lagging, "", "%d", v.lagging ? 1 : 0);
   }
 
   const std::string& text() const noexcept { return text_; }
@@ -102,9 +102,7 @@ class CsvLine {
   void cell(const FieldName& f, std::string_view part, const char* format, Args... args) {
     if (cells_++ > 0) text_ += ',';
     if (kind_ == Kind::header) {
-      text_ += f.column.empty() ? f.key : f.column;
-      text_ += part;
-      if (f.motor >= 0) text_ += std::to_string(f.motor + 1);
+      text_ += csv_column(f, part);
       return;
     }
     char buffer[64];

@@ -33,9 +33,9 @@ def setpoint(t, period):
 for period in (4.0, 2.0, 1.0, 0.5):
     for mode, lag in lags.items():
         with open("%s/circle-%gs-%s.csv" % (out, period, mode), "w") as f:
-            f.write("t,state,roll_cmd,pitch_cmd,yaw_cmd,roll_meas,pitch_meas,yaw_meas,roll_target,"
-                    "pitch_target,yaw_target,theta1_meas,theta2_meas,theta3_meas,cycles,"
-                    "setpoint_stale,trajectory_lagging\n")
+            f.write("t_s,state,rpy_cmd_roll,rpy_cmd_pitch,rpy_cmd_yaw,rpy_meas_roll,rpy_meas_pitch,"
+                    "rpy_meas_yaw,rpy_target_roll,rpy_target_pitch,rpy_target_yaw,theta_meas1,"
+                    "theta_meas2,theta_meas3,cycles,setpoint_stale,trajectory_lagging\n")
             total = approach + cycles * period + hold
             end = approach + cycles * period
             for k in range(-20, int(total * 500)):

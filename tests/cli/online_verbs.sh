@@ -155,7 +155,7 @@ expect_exit 0 "$ctl" watch --json --count 3 --hz 50 --socket "$sock"
 [[ $(wc -l < "$tmp/out") -eq 3 ]] || fail "watch --count 3 printed $(wc -l < "$tmp/out") lines"
 
 expect_exit 0 "$ctl" record --duration 0.5 --socket "$sock" "$tmp/record.csv"
-head -1 "$tmp/record.csv" | grep -q '^t,state,roll_cmd,pitch_cmd,yaw_cmd,roll_meas,pitch_meas,yaw_meas' \
+head -1 "$tmp/record.csv" | grep -q '^t_s,state,rpy_cmd_roll,rpy_cmd_pitch,rpy_cmd_yaw,rpy_meas_roll,rpy_meas_pitch,rpy_meas_yaw,rpy_target_roll' \
   || fail "record CSV header: $(head -1 "$tmp/record.csv")"
 rows=$(($(wc -l < "$tmp/record.csv") - 1))
 [[ $rows -ge 5 ]] || fail "record wrote only $rows rows in 0.5 s at 100 Hz"
@@ -166,9 +166,9 @@ python3 - "$tmp/circle.csv" << 'PY' || fail "circle CSV does not hold the circle
 import csv, math, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 assert len(rows) >= 20, len(rows)
-tilt = [math.hypot(float(r["roll_cmd"]), float(r["pitch_cmd"])) for r in rows if r["roll_cmd"]]
+tilt = [math.hypot(float(r["rpy_cmd_roll"]), float(r["rpy_cmd_pitch"])) for r in rows if r["rpy_cmd_roll"]]
 assert max(tilt) > 0.6 and max(tilt) <= 0.68 + 1e-9, max(tilt)
-assert all(r["roll_meas"] != "" for r in rows)
+assert all(r["rpy_meas_roll"] != "" for r in rows)
 PY
 # ask CMD: the fake's answer to {"cmd": CMD} (its own bookkeeping: "sets", "requests").
 ask() {
@@ -246,7 +246,7 @@ import csv, json, sys
 summary, requests = json.load(open(sys.argv[1])), json.loads(sys.argv[2])["requests"]
 rows = list(csv.DictReader(open(sys.argv[3])))[1:]
 assert summary["points"] == 39 and summary["rows"] > 0, summary
-first = [float(rows[0][k]) for k in ("roll_target", "pitch_target", "yaw_target")]
+first = [float(rows[0][k]) for k in ("rpy_target_roll", "rpy_target_pitch", "rpy_target_yaw")]
 assert len(requests) == 1 and requests[0]["n"] == 39 and requests[0]["first"]["rpy"] == first, requests
 PY
 [[ $(($(wc -l < "$tmp/replay.csv") - 1)) -gt 0 ]] || fail "play --record wrote no rows"
@@ -264,7 +264,7 @@ expect_play_error "line 4: t 0.2 is not after line 3's: times must increase" 't,
 expect_play_error "line 2: pitch 'abc' is not a finite number" 't,roll,pitch,yaw\n0,0,abc,0\n'
 expect_play_error "line 2: t 'nan' is not a finite number" 't,roll,pitch,yaw\nnan,0,0,0\n'
 expect_play_error "line 3: 3 cells, the header has 4" 't,roll,pitch,yaw\n0,0,0,0\n1,0,0\n'
-expect_play_error "no row in state enabled to play" 't,state,roll_target,pitch_target,yaw_target\n0,ready,0,0,0\n'
+expect_play_error "no row in state enabled to play" 't_s,state,rpy_target_roll,rpy_target_pitch,rpy_target_yaw\n0,ready,0,0,0\n'
 expect_exit 1 "$ctl" play --socket "$sock" "$tmp/missing.csv"
 grep -qF "play: cannot read $tmp/missing.csv" "$tmp/err" || fail "play of a missing file: $(cat "$tmp/err")"
 [[ $(ask requests) == '{"ok": true, "requests": []}' ]] || fail "a bad file sent a trajectory: $(ask requests)"

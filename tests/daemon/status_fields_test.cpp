@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bytewrist/daemon/status.hpp"
+#include "bytewrist/ipc/status_csv.hpp"
 #include "bytewrist/loop/flight_recorder.hpp"
 #include "bytewrist/loop/status_record.hpp"
 #include "bytewrist/robstride/faults.hpp"
@@ -313,6 +314,19 @@ TEST(StatusFields, ARecordOfDistinctValuesShowsEachUnderItsKeyAndInItsColumn) {
 
 TEST(StatusFields, TheRecordCopiesBytewiseThroughTheSeqlock) {
   EXPECT_TRUE(std::is_trivially_copyable_v<loop::StatusRecord>);
+}
+
+// `bytewristctl record` and the flight recorder speak one CSV vocabulary: each column the record
+// writes is the recorder's column for the same field; "target" is rpy_target in both, and what the
+// shaper heads for is the recorder's "goal".
+TEST(CsvVocabulary, RecordColumnsAreFlightRecorderColumns) {
+  const std::vector<std::string> recorder = cells_of(loop::FlightRecorder::csv_header());
+  const std::set<std::string> known(recorder.begin(), recorder.end());
+  for (const std::string& column : cells_of(ipc::status_csv_header())) {
+    EXPECT_TRUE(known.contains(column)) << column;
+  }
+  EXPECT_TRUE(known.contains("goal_roll"));
+  EXPECT_FALSE(known.contains("target_roll"));
 }
 
 }  // namespace

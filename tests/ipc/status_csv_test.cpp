@@ -8,11 +8,11 @@
 namespace bytewrist::ipc {
 namespace {
 
-TEST(StatusCsv, HeaderNamesTimeCommandedAndMeasuredRpy) {
-  EXPECT_EQ(status_csv_header().rfind("t,state,roll_cmd,pitch_cmd,yaw_cmd,roll_meas,pitch_meas,"
-                                      "yaw_meas,",
-                                      0),
-            0u);
+TEST(StatusCsv, NamesItsColumnsAsTheFlightRecorderDoes) {
+  EXPECT_EQ(status_csv_header(),
+            "t_s,state,rpy_cmd_roll,rpy_cmd_pitch,rpy_cmd_yaw,rpy_meas_roll,rpy_meas_pitch,"
+            "rpy_meas_yaw,rpy_target_roll,rpy_target_pitch,rpy_target_yaw,theta_meas1,theta_meas2,"
+            "theta_meas3,cycles,setpoint_stale,trajectory_lagging");
 }
 
 TEST(StatusCsv, WritesOneCellPerHeaderColumn) {

@@ -220,10 +220,11 @@ def test_the_cli_drives_the_daemon_through_the_circle_and_records_it(config, bus
     kit.ctl("circle", "--period", 2, "--cycles", 2, "--record", out, *sock, check=True)
     rows = list(csv.DictReader(open(out)))
     assert len(rows) > 100, len(rows)
-    for key in ("t", "roll_cmd", "pitch_cmd", "yaw_cmd", "roll_meas", "pitch_meas", "yaw_meas"):
+    for key in ("t_s", "rpy_cmd_roll", "rpy_cmd_pitch", "rpy_cmd_yaw", "rpy_meas_roll",
+                "rpy_meas_pitch", "rpy_meas_yaw"):
         assert all(r[key] != "" for r in rows), "empty %s cells" % key
-    commanded = [math.hypot(float(r["roll_cmd"]), float(r["pitch_cmd"])) for r in rows]
-    measured = [math.hypot(float(r["roll_meas"]), float(r["pitch_meas"])) for r in rows
+    commanded = [math.hypot(float(r["rpy_cmd_roll"]), float(r["rpy_cmd_pitch"])) for r in rows]
+    measured = [math.hypot(float(r["rpy_meas_roll"]), float(r["rpy_meas_pitch"])) for r in rows
                 if r["state"] == "enabled"]
     assert 0.6 < max(commanded) <= 0.7, max(commanded)
     assert 0.6 < max(measured) < 0.7, max(measured)  # the wrist followed the circle
@@ -231,7 +232,7 @@ def test_the_cli_drives_the_daemon_through_the_circle_and_records_it(config, bus
     assert all(b > a for a, b in zip(cycles, cycles[1:])), "a loop cycle recorded twice"
     record = workdir.file("record.csv")
     kit.ctl("record", "--duration", 0.5, *sock, record, check=True)
-    assert open(record).readline().startswith("t,state,roll_cmd")
+    assert open(record).readline().startswith("t_s,state,rpy_cmd_roll")
     w.close()
     assert w.daemon.stop() == 0
     assert kit.ctl("status", *sock).returncode == 3, "status without a daemon must exit 3"

@@ -4,7 +4,10 @@
 #include <charconv>
 #include <cmath>
 #include <optional>
+#include <string>
 #include <string_view>
+
+#include "bytewrist/base/status_fields.hpp"
 
 namespace bytewrist::ctl {
 namespace {
@@ -32,6 +35,8 @@ std::vector<std::string_view> cells_of(std::string_view line) {
     line.remove_prefix(comma + 1);
   }
 }
+
+constexpr std::array<std::string_view, 3> kPlainPose{"roll", "pitch", "yaw"};
 
 std::optional<std::size_t> column(const std::vector<std::string_view>& header,
                                   std::string_view name) {
@@ -85,16 +90,18 @@ Expected<std::vector<TimedPose>, TrajectoryCsvError> read_trajectory_csv(std::is
   header = cells_of(header_text);
   const std::size_t header_line = line;
 
-  const auto t_column = column(header, "t");
-  if (!t_column) return error(Error::Kind::missing_column, header_line, "t");
+  // A record's columns are the status fields' (t_s, rpy_target_roll, ...).
   const bool plain = column(header, "roll") || column(header, "pitch") || column(header, "yaw");
-  const std::array<const char*, 3> names =
-      plain ? std::array<const char*, 3>{"roll", "pitch", "yaw"}
-            : std::array<const char*, 3>{"roll_target", "pitch_target", "yaw_target"};
+  const std::string t_name = plain ? "t" : csv_column(status_field::t);
+  const auto t_column = column(header, t_name);
+  if (!t_column) return error(Error::Kind::missing_column, header_line, t_name);
   std::array<std::size_t, 3> pose_columns{};
   for (std::size_t axis = 0; axis < 3; ++axis) {
-    const auto found = column(header, names[axis]);
-    if (!found) return error(Error::Kind::missing_column, header_line, names[axis]);
+    const std::string name =
+        plain ? std::string(kPlainPose[axis])
+              : csv_column(status_field::rpy_target, status_field::rpy_target.parts[axis]);
+    const auto found = column(header, name);
+    if (!found) return error(Error::Kind::missing_column, header_line, name);
     pose_columns[axis] = *found;
   }
   const auto state_column = column(header, "state");

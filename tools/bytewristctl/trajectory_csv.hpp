@@ -1,7 +1,8 @@
 // The CSV files `bytewristctl play` replays, read into trajectory points. A header line names the
-// columns; the pose is roll,pitch,yaw, or else roll_target,pitch_target,yaw_target (a `record` or
-// `circle --record` file: what the daemon was asked to track). With a state column only the rows in
-// state "enabled" count. Times are the t column's, relative to the first row that counts.
+// columns; the pose is roll,pitch,yaw with the time in t, or else rpy_target_roll,
+// rpy_target_pitch,rpy_target_yaw with the time in t_s (a `record` or `circle --record` file: what
+// the daemon was asked to track). With a state column only the rows in state "enabled" count.
+// Times are relative to the first row that counts.
 #pragma once
 
 #include <cstddef>

@@ -1,7 +1,8 @@
 # Commanded vs measured pitch and roll over time, like Fig. 4(a-c) of the ByteWrist paper.
 # gnuplot -e "datafile='circle-2s-stream.dat'; outfile='circle-2s-stream.png'; period=2;
 #   mode='stream'" tools/demo.d/plot.gp
-# datafile columns: t pitch_cmd pitch_meas roll_cmd roll_meas (tools/demo.d/report writes it).
+# datafile columns: t_s rpy_target_pitch rpy_meas_pitch rpy_target_roll rpy_meas_roll (tools/demo.d/report
+# writes it).
 set terminal pngcairo size 1200,500 font ",11"
 set output outfile
 set title sprintf("Motion-range circle, T = %g s, %s mode (emulated motors)", period, mode)

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "bytewrist/base/status_fields.hpp"
 #include "bytewrist/base/time.hpp"
 #include "bytewrist/can/bus.hpp"
 #include "bytewrist/control/daemon_state.hpp"
@@ -17,6 +18,8 @@
 #include "bytewrist/robstride/messages.hpp"
 
 namespace bytewrist::loop {
+
+using bytewrist::FieldName;  // the status fields' names, shared with the client side
 
 struct MotorRecord {
   int id = 0;
@@ -87,20 +90,6 @@ inline std::array<int, 3> motor_ids(const StatusRecord& r) {
   return {r.motors[0].id, r.motors[1].id, r.motors[2].id};
 }
 
-// Where a field appears: in the status JSON under `key`, inside `group` ("" = the top level,
-// "loop", "bus", or "motors": the object of motor `motor`, 0..2); in the CSV as `column` (the key
-// when empty), with the motor's number 1..3 appended for a motor field and `parts` for each
-// element of a triple.
-struct FieldName {
-  std::string_view group;
-  std::string_view key;
-  std::string_view column = {};
-  int motor = -1;
-  std::array<std::string_view, 3> parts = {"_roll", "_pitch", "_yaw"};
-};
-
-inline constexpr std::array<std::string_view, 3> kLinkageParts = {"1", "2", "3"};
-
 // Values that one member alone does not say; each is one JSON key and one or more CSV columns.
 struct AgeMs {
   double ms = -1.0;  // negative = none (JSON null)
@@ -137,14 +126,15 @@ void visit_fields(const StatusRecord& r, Visitor&& visit) {
     for (int i = 0; i < 3; ++i) visit(FieldName{"motors", key, "", i}, value_of(r.motors[i]));
   };
   using M = const MotorRecord&;
-  visit(FieldName{"", "t", "t_s"}, r.stamp);
+  namespace field = status_field;  // the names `bytewristctl record` shares
+  visit(field::t, r.stamp);
   visit(FieldName{"loop", "period_us"}, r.loop.period);
   visit(FieldName{"loop", "wake_late_us"}, r.loop.wake_late);
-  visit(FieldName{"", "state"}, r.state);
+  visit(field::state, r.state);
   visit(FieldName{"", "rpy_setpoint", "setpoint"}, r.rpy_setpoint);
-  visit(FieldName{"", "rpy_goal", "target"}, r.rpy_goal);
-  visit(FieldName{"", "rpy_cmd"}, r.rpy_cmd);
-  visit(FieldName{"", "rpy_meas"}, r.rpy_meas);
+  visit(field::rpy_goal, r.rpy_goal);
+  visit(field::rpy_cmd, r.rpy_cmd);
+  visit(field::rpy_meas, r.rpy_meas);
   per_motor("cmd_position", [](M m) { return m.cmd_position; });
   per_motor("cmd_velocity", [](M m) { return m.cmd_velocity; });
   per_motor("position", [](M m) { return m.position; });
@@ -152,21 +142,21 @@ void visit_fields(const StatusRecord& r, Visitor&& visit) {
   per_motor("torque", [](M m) { return m.torque; });
   per_motor("mode", [](M m) { return ReportedMode{m.seen, m.mode}; });
   per_motor("faults", [](M m) { return MotorFaults{m.status_faults, m.fault_word}; });
-  visit(FieldName{"", "rpy_target"}, r.rpy_target);
-  visit(FieldName{"", "theta_meas", "", -1, kLinkageParts}, r.theta_meas);
+  visit(field::rpy_target, r.rpy_target);
+  visit(field::theta_meas, r.theta_meas);
   visit(FieldName{"", "measured_valid"}, r.measured_valid);
   visit(FieldName{"", "fault"}, LatchedFault{r.fault_latched, r.fault, motor_ids(r)});
   visit(FieldName{"", "setpoint_seen"}, r.setpoint_seen);
-  visit(FieldName{"", "setpoint_stale"}, r.setpoint_stale);
+  visit(field::setpoint_stale, r.setpoint_stale);
   visit(FieldName{"", "setpoint_age_ms"}, AgeMs{r.setpoint_age_ms});
-  visit(FieldName{"", "trajectory", "trajectory_points"}, r.trajectory);
+  visit(field::trajectory, r.trajectory);
   per_motor("id", [](M m) { return m.id; });
   per_motor("seen", [](M m) { return m.seen; });
   per_motor("temperature", [](M m) { return m.temperature; });
   per_motor("age_ms", [](M m) { return AgeMs{m.age_ms}; });
   per_motor("reply_misses", [](M m) { return m.reply_misses; });
   visit(FieldName{"loop", "rate_hz"}, r.loop.rate_hz);
-  visit(FieldName{"loop", "cycles"}, r.loop.cycles);
+  visit(field::cycles, r.loop.cycles);
   visit(FieldName{"loop", "overruns"}, r.loop.overruns);
   visit(FieldName{"loop", "skipped_deadlines"}, r.loop.skipped_deadlines);
   visit(FieldName{"loop", "period_mean_us"}, r.loop.period_mean_us);

@@ -12,8 +12,7 @@ namespace bytewrist::control {
 namespace {
 
 MonotonicTime at(double seconds) {
-  return MonotonicTime(
-      std::chrono::duration_cast<MonotonicClock::duration>(std::chrono::duration<double>(seconds)));
+  return from_seconds(seconds);
 }
 
 // Plans of a test, on the heap (each is large), built as straight moves in roll.

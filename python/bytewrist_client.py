@@ -237,7 +237,12 @@ class Client:
         return self.request({"cmd": "enable"})
 
     def disable(self):
+        """While moving: the motion comes to rest, the drives damp, then stop (state disabling)."""
         return self.request({"cmd": "disable"})
+
+    def stop(self):
+        """Stops the drives at once (no ramp: the wrist goes limp)."""
+        return self.request({"cmd": "stop"})
 
     def clear_fault(self):
         return self.request({"cmd": "clear_fault"})

@@ -1,4 +1,5 @@
-cmake_minimum_required(VERSION 3.25)
+# The oldest CMake supported is Ubuntu 22.04's (JetPack 6); newer ones build with their own policies.
+cmake_minimum_required(VERSION 3.22...3.31)
 project(bytewrist VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -9,7 +10,9 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(BYTEWRIST_WERROR "Treat warnings as errors" ON)
+# Warnings are errors where the project's own checks build (tools/test, tools/sanitize, CI); a
+# robot's build with another compiler's new warnings still succeeds.
+option(BYTEWRIST_WERROR "Treat warnings as errors" OFF)
 option(BYTEWRIST_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(BYTEWRIST_TSAN "Build with ThreadSanitizer" OFF)
 option(BYTEWRIST_BENCH "Build the benchmarks" ON)

@@ -49,6 +49,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 include(cmake/modules.cmake)
+include(cmake/version.cmake)
 # The library's modules (src/CMakeLists.txt), then the programs over them.
 add_subdirectory(src)
 add_subdirectory(tools)

@@ -28,7 +28,7 @@ bytewrist_module(loop DEPS base rt can robstride control config
   SOURCES assembly.cpp control_loop.cpp flight_recorder.cpp request_mailbox.cpp
           trajectory_exchange.cpp)
 bytewrist_module(daemon DEPS base rt can robstride control config ipc loop
-  LIBS spdlog::spdlog PkgConfig::SYSTEMD Threads::Threads
+  LIBS spdlog::spdlog PkgConfig::SYSTEMD Threads::Threads bytewrist_version
   SOURCES daemon.cpp interface_wait.cpp startup.cpp status.cpp thread_stack.cpp watchdog_rule.cpp)
 
 # bytewristd: the control daemon, a small main over the daemon module.

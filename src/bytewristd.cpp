@@ -3,9 +3,11 @@
 #include <CLI/CLI.hpp>
 
 #include "bytewrist/daemon/daemon.hpp"
+#include "bytewrist/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"bytewristd: the real-time controller daemon of a ByteWrist"};
+  app.set_version_flag("--version", std::string("bytewristd ") + bytewrist::version::kText);
   bytewrist::daemon::DaemonOptions options;
   app.add_option("--config", options.config_path, "the wrist's YAML configuration")->required();
   std::string socket;

@@ -8,12 +8,13 @@ add_executable(bytewristctl
   bytewristctl/trajectory_csv.cpp)
 target_include_directories(bytewristctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bytewristctl)
 target_link_libraries(bytewristctl PRIVATE bytewrist_config bytewrist_control bytewrist_kinematics bytewrist_rt
-  bytewrist_robstride bytewrist_can bytewrist_ipc CLI11::CLI11 nlohmann_json::nlohmann_json)
+  bytewrist_robstride bytewrist_can bytewrist_ipc bytewrist_version CLI11::CLI11
+  nlohmann_json::nlohmann_json)
 install(TARGETS bytewristctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # bytewrist-emu: virtual RobStride motors over the emu module; shares the codec, nothing of the
 # controller.
 add_executable(bytewrist-emu bytewrist-emu/drive_loop.cpp bytewrist-emu/main.cpp)
 target_link_libraries(bytewrist-emu PRIVATE bytewrist_emu bytewrist_config bytewrist_can
-  bytewrist_rt spdlog::spdlog CLI11::CLI11)
+  bytewrist_rt bytewrist_version spdlog::spdlog CLI11::CLI11)
 install(TARGETS bytewrist-emu RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

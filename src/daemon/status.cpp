@@ -6,6 +6,7 @@
 
 #include "bytewrist/can/bus.hpp"
 #include "bytewrist/robstride/faults.hpp"
+#include "bytewrist/version.hpp"
 
 namespace bytewrist::daemon {
 
@@ -106,6 +107,7 @@ json to_status(const loop::StatusRecord& record, bool realtime) {
   loop::visit_fields(record, status);
   json object = status.take();
   object["loop"]["realtime"] = realtime;
+  object["version"] = version::kVersion;
   return object;
 }
 

@@ -15,6 +15,7 @@
 #include "bytewrist/loop/flight_recorder.hpp"
 #include "bytewrist/loop/status_record.hpp"
 #include "bytewrist/robstride/faults.hpp"
+#include "bytewrist/version.hpp"
 
 namespace bytewrist::daemon {
 namespace {
@@ -141,9 +142,11 @@ TEST(StatusFields, EveryFieldIsAKeyOfTheStatusJson) {
   }
 }
 
-TEST(StatusFields, TheStatusJsonHoldsNoKeyButTheFieldsAndRealtime) {
+TEST(StatusFields, TheStatusJsonHoldsNoKeyButTheFieldsRealtimeAndTheVersion) {
   json status = to_status(loop::StatusRecord{}, false);
   status["loop"].erase("realtime");
+  EXPECT_EQ(status["version"], bytewrist::version::kVersion);
+  status.erase("version");
   std::set<std::string> listed;
   for (const FieldName& f : field_names()) {
     listed.insert(std::string(f.group) + "." + std::string(f.key));

@@ -27,6 +27,7 @@
 #include "bytewrist/robstride/models.hpp"
 #include "bytewrist/rt/clock.hpp"
 #include "bytewrist/rt/setup.hpp"
+#include "bytewrist/version.hpp"
 #include "drive_loop.hpp"
 
 namespace {
@@ -116,6 +117,7 @@ CLI::Option* add_vector(CLI::App& app, const std::string& name, Eigen::Vector3d&
 
 int main(int argc, char** argv) {
   CLI::App app{"bytewrist-emu: emulated RobStride motors on a CAN interface"};
+  app.set_version_flag("--version", std::string("bytewrist-emu ") + bytewrist::version::kText);
   std::string config_path;
   std::string iface;
   std::string log_level = "info";

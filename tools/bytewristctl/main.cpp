@@ -2,12 +2,14 @@
 #include <cstdio>
 #include <exception>
 
+#include "bytewrist/version.hpp"
 #include "options_before_verb.hpp"
 #include "verbs.hpp"
 
 int main(int argc, char** argv) {
   using namespace bytewrist::ctl;
   CLI::App app{"bytewristctl: setpoints, kinematics and maintenance for a ByteWrist"};
+  app.set_version_flag("--version", std::string("bytewristctl ") + bytewrist::version::kText);
   app.require_subcommand(1);
   // Negative numbers are positional values, not options (ik -0.2 0.5 -0.7).
   app.allow_extras(false);

@@ -1,6 +1,6 @@
 // The loop's status record as the socket shows it (docs/protocol.md, "The status object"): every
-// field of loop::visit_fields() under its key, plus "realtime" in "loop", which the daemon knows
-// and the loop does not. Runs on the socket thread, never in the loop.
+// field of loop::visit_fields() under its key, plus "realtime" in "loop" and "version", which the
+// daemon knows and the loop does not. Runs on the socket thread, never in the loop.
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -1,6 +1,7 @@
 """bytewrist_client against a tiny fake daemon: a Unix socket server in a thread that records each
 request line and answers with the replies a test scripts for it."""
 
+import asyncio
 import json
 import os
 import socket
@@ -18,15 +19,20 @@ class FakeDaemon:
     """Accepts connections; for each request line, sends the next scripted reply: bytes, a list of
     byte chunks, or None to hang up."""
 
-    def __init__(self, replies):
+    def __init__(self, replies, tcp=False):
         self.replies = list(replies)
         self.requests = []
         self.lines = []
         self.connections = 0
         self.dir = tempfile.TemporaryDirectory()
-        self.path = os.path.join(self.dir.name, "fake.sock")
-        self.server = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
-        self.server.bind(self.path)
+        if tcp:  # a TCP forward of the socket: path is (host, port)
+            self.server = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+            self.server.bind(("127.0.0.1", 0))
+            self.path = self.server.getsockname()
+        else:
+            self.path = os.path.join(self.dir.name, "fake.sock")
+            self.server = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+            self.server.bind(self.path)
         self.server.listen(4)
         self.thread = threading.Thread(target=self._serve, daemon=True)
         self.thread.start()
@@ -276,6 +282,85 @@ class ClientAgainstFakeDaemon(unittest.TestCase):
         self.assertEqual(len(sent), 1)
         self.assertEqual(fake.requests, [{"cmd": "trajectory",
                                           "points": [{"t": 0.0, "rpy": [0.0, 0.0, 0.0]}]}])
+
+
+class ClientOverTcp(unittest.TestCase):
+    def test_a_host_and_port_address_reaches_a_tcp_forward_of_the_socket(self):
+        fake = FakeDaemon([line(STATUS), [line({"ok": True}), line(dict(STATUS, state="enabled"))]],
+                          tcp=True)
+        self.addCleanup(fake.close)
+        with bw.connect(fake.path) as wrist:
+            self.assertEqual(wrist.status()["state"], "ready")
+            with wrist.subscribe(hz=10) as statuses:
+                self.assertEqual(next(statuses)["state"], "enabled")
+        self.assertEqual([r["cmd"] for r in fake.requests], ["status", "subscribe"])
+        self.assertEqual(fake.connections, 2)
+
+    def test_a_tcp_address_that_is_not_host_and_port_raises_value_error(self):
+        with self.assertRaises(ValueError):
+            bw.connect(("127.0.0.1", "7000"))
+
+
+class AsyncClientAgainstFakeDaemon(unittest.TestCase):
+    def run_async(self, fake, body):
+        import bytewrist.aio
+
+        async def main():
+            async with await bytewrist.aio.connect(fake.path, timeout=2) as wrist:
+                return await body(wrist)
+        return asyncio.run(main())
+
+    def daemon(self, *replies, tcp=False):
+        fake = FakeDaemon(replies, tcp=tcp)
+        self.addCleanup(fake.close)
+        return fake
+
+    def test_requests_are_sent_and_answered_in_order(self):
+        fake = self.daemon(line({"ok": True}), line({"ok": True, "clamped": False}), line(STATUS))
+
+        async def body(wrist):
+            await wrist.enable()
+            reply = await wrist.set(0.1, 0.2, 0.3)
+            return reply, (await wrist.status())["state"]
+        reply, state = self.run_async(fake, body)
+        self.assertEqual((reply["clamped"], state), (False, "ready"))
+        self.assertEqual(fake.requests[:2], [{"cmd": "enable"},
+                                             {"cmd": "set", "rpy": [0.1, 0.2, 0.3]}])
+
+    def test_a_refusal_and_a_hang_up_raise_the_same_errors_as_the_blocking_client(self):
+        fake = self.daemon(line({"ok": False, "error": "not enabled"}), None)
+
+        async def body(wrist):
+            with self.assertRaises(bw.RequestRefused) as refused:
+                await wrist.trajectory([(0.0, (0, 0, 0))])
+            with self.assertRaises(bw.DaemonUnreachable):
+                await wrist.status()
+            return refused.exception.error
+        self.assertEqual(self.run_async(fake, body), "not enabled")
+
+    def test_a_subscription_streams_statuses_on_its_own_connection_over_tcp(self):
+        fake = self.daemon(line({"ok": True}), [line(STATUS), line(dict(STATUS, state="enabled"))],
+                           tcp=True)
+
+        async def body(wrist):
+            await wrist.enable()
+            async with await wrist.subscribe(hz=50) as statuses:
+                return [(await statuses.__anext__())["state"] for _ in range(2)]
+        self.assertEqual(self.run_async(fake, body), ["ready", "enabled"])
+        self.assertEqual(fake.connections, 2)
+
+    def test_send_chunks_awaits_a_coroutine_policy_and_sends_each_chunk(self):
+        fake = self.daemon(*[line({"ok": True, "points": 1})] * 2)
+
+        async def body(wrist):
+            import bytewrist.aio
+
+            async def policy(now):
+                return now, [(0.0, (0.0, 0.1, 0.0))]
+            return await bytewrist.aio.send_chunks(wrist, policy, every=0.05, duration=0.08)
+        sent = self.run_async(fake, body)
+        self.assertEqual(len(sent), 2)
+        self.assertEqual([r["cmd"] for r in fake.requests], ["trajectory"] * 2)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,175 @@
+"""The daemon's wire protocol, shared by the blocking client (bytewrist.client) and the asyncio one
+(bytewrist.aio): request encoding with the checks the daemon would make, reply decoding, the
+errors, and where a daemon is reached. No I/O here."""
+
+import itertools
+import json
+import math
+import os
+import socket
+import time
+from typing import (Any, Dict, Iterable, Iterator, List, Mapping, Optional, Sequence, Tuple,
+                    Union)
+
+__all__ = [
+    "BytewristError",
+    "DaemonUnreachable",
+    "RequestRefused",
+    "ProtocolError",
+    "Address",
+    "Point",
+    "DEFAULT_SOCKET",
+    "MAX_TRAJECTORY_POINTS",
+]
+
+DEFAULT_SOCKET = os.environ.get("BYTEWRIST_SOCKET", "/run/bytewrist/bytewrist.sock")
+
+# The most points a client puts in one trajectory request (the daemon takes at least this many).
+MAX_TRAJECTORY_POINTS = 2000
+
+# A reply longer than this is not something the daemon sends: treat it as a protocol error rather
+# than buffering without bound.
+MAX_LINE = 1 << 20
+
+# Where the daemon is: the path of its Unix socket, or (host, port) of a TCP forward of it (e.g.
+# `ssh -L 7000:/run/bytewrist/left.sock robot`, then ("127.0.0.1", 7000)).
+Address = Union[str, "os.PathLike[str]", Tuple[str, int]]
+# One trajectory point: (t, (roll, pitch, yaw)) or {"t": t, "rpy": [roll, pitch, yaw]}.
+Point = Union[Tuple[float, Sequence[float]], Mapping[str, Any]]
+Reply = Dict[str, Any]
+
+
+class BytewristError(Exception):
+    """Base of every error this package raises about the daemon."""
+
+
+class DaemonUnreachable(BytewristError):
+    """The daemon's socket cannot be reached, the connection broke, or no reply came in time."""
+
+
+class RequestRefused(BytewristError):
+    """The daemon answered the request with "ok": false."""
+
+    def __init__(self, request: Mapping[str, Any], reply: Reply):
+        self.request = request
+        self.reply = reply
+        self.error: str = reply.get("error", "refused without a reason")
+        super().__init__("%s: %s" % (request.get("cmd", "request"), self.error))
+
+
+class ProtocolError(BytewristError):
+    """The daemon sent something that is not a newline-terminated JSON object."""
+
+
+def socket_family(address: Address) -> Tuple[int, Union[str, Tuple[str, int]]]:
+    """(AF_UNIX, path) or (AF_INET/AF_INET6, (host, port)) for an Address."""
+    if isinstance(address, tuple):
+        host, port = address
+        if not isinstance(host, str) or not isinstance(port, int) or not 0 < port < 65536:
+            raise ValueError("a TCP address is (host, port), got %r" % (address,))
+        return (socket.AF_INET6 if ":" in host else socket.AF_INET), (host, port)
+    return socket.AF_UNIX, os.fspath(address)
+
+
+def describe(address: Address) -> str:
+    return "%s:%d" % address if isinstance(address, tuple) else os.fspath(address)
+
+
+def encode(request: Mapping[str, Any]) -> bytes:
+    """One request line; ValueError for what JSON cannot carry (a NaN, an object)."""
+    try:
+        return (json.dumps(request, allow_nan=False, separators=(",", ":")) + "\n").encode()
+    except (TypeError, ValueError) as e:
+        raise ValueError("request cannot be sent as JSON: %s" % e) from e
+
+
+def decode(line: bytes) -> Reply:
+    """The object of one reply line (without its newline)."""
+    try:
+        reply = json.loads(line)
+    except (UnicodeDecodeError, ValueError) as e:
+        raise ProtocolError("reply is not JSON: %r" % line[:200]) from e
+    if not isinstance(reply, dict):
+        raise ProtocolError("reply is not a JSON object: %r" % line[:200])
+    return reply
+
+
+def checked(request: Mapping[str, Any], reply: Reply) -> Reply:
+    """The reply of an accepted request; RequestRefused or ProtocolError otherwise."""
+    ok = reply.get("ok")
+    if ok is False:
+        raise RequestRefused(request, reply)
+    if ok is not True:
+        raise ProtocolError('reply has no boolean "ok": %r' % (reply,))
+    return reply
+
+
+def set_request(roll: float, pitch: float, yaw: float) -> Dict[str, Any]:
+    rpy = [float(roll), float(pitch), float(yaw)]
+    if not all(math.isfinite(v) for v in rpy):
+        raise ValueError("setpoint must be finite, got %r" % (rpy,))
+    return {"cmd": "set", "rpy": rpy}
+
+
+def trajectory_request(points: Iterable[Point], t0: Optional[float] = None) -> Dict[str, Any]:
+    """The trajectory request of points (see Client.trajectory); ValueError for a point the daemon
+    would refuse, before anything is sent."""
+    encoded: List[Dict[str, Any]] = []
+    for i, point in enumerate(points):
+        if isinstance(point, Mapping):
+            t, rpy = point.get("t"), point.get("rpy")
+        else:
+            t, rpy = point
+        try:
+            t = float(t)  # type: ignore[arg-type]
+            rpy = [float(v) for v in rpy]  # type: ignore[union-attr]
+        except (TypeError, ValueError) as e:
+            raise ValueError("trajectory point %d is not (t, (roll, pitch, yaw)): %r"
+                             % (i, point)) from e
+        if len(rpy) != 3 or not all(math.isfinite(v) for v in [t] + rpy):
+            raise ValueError("trajectory point %d needs a finite t and 3 finite angles, got %r"
+                             % (i, point))
+        if i == 0 and t < 0:
+            raise ValueError("trajectory point 0: t must be >= 0, got %r" % t)
+        if encoded and not t > encoded[-1]["t"]:
+            raise ValueError("trajectory point %d: t %r is not after the previous point's %r"
+                             % (i, t, encoded[-1]["t"]))
+        encoded.append({"t": t, "rpy": rpy})
+    if not 1 <= len(encoded) <= MAX_TRAJECTORY_POINTS:
+        raise ValueError("a trajectory request holds 1 to %d points, got %d"
+                         % (MAX_TRAJECTORY_POINTS, len(encoded)))
+    request: Dict[str, Any] = {"cmd": "trajectory"}
+    if t0 is not None:
+        t0 = float(t0)
+        if not math.isfinite(t0):
+            raise ValueError("t0 must be finite, got %r" % t0)
+        request["t0"] = t0
+    request["points"] = encoded
+    return request
+
+
+def subscribe_request(hz: float) -> Dict[str, Any]:
+    if not (isinstance(hz, (int, float)) and math.isfinite(hz) and hz > 0):
+        raise ValueError("hz must be a positive number, got %r" % (hz,))
+    return {"cmd": "subscribe", "hz": int(hz) if hz == int(hz) else hz}
+
+
+def is_status(request: Mapping[str, Any], reply: Reply) -> bool:
+    """For a subscription's stream: a refusal raises; an acknowledgement without a state is not a
+    status."""
+    if "ok" in reply:
+        checked(request, reply)
+    return "state" in reply
+
+
+def schedule(every: float, duration: Optional[float]) -> Iterator[float]:
+    """A chunked policy's absolute due times on time.monotonic(): start, start + every, ..., none
+    at or after start + duration (None: no end). A late caller does not shift the later ones."""
+    if not (isinstance(every, (int, float)) and math.isfinite(every) and every > 0):
+        raise ValueError("every must be a positive number of seconds, got %r" % (every,))
+    start = time.monotonic()
+    for k in itertools.count():
+        due = start + k * every
+        if duration is not None and due - start >= duration:
+            return
+        yield due

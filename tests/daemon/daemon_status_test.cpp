@@ -154,7 +154,7 @@ TEST(DaemonStatus, KeepsTheKeysItHadBeforeByteForByte) {
                           .reply_misses = 42};
   json status = to_status(s, false);
   for (const char* key :
-       {"measured_valid", "rpy_goal", "rpy_setpoint", "setpoint_seen", "trajectory"}) {
+       {"measured_valid", "rpy_goal", "rpy_setpoint", "setpoint_seen", "trajectory", "version"}) {
     status.erase(key);
   }
   for (const char* key :

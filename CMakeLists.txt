@@ -63,4 +63,5 @@ if(BYTEWRIST_BENCH)
 endif()
 
 include(cmake/install.cmake)
+include(cmake/client_package.cmake)
 include(cmake/packaging.cmake)

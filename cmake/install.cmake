@@ -11,8 +11,17 @@ set(BYTEWRIST_TMPFILES_DIR lib/tmpfiles.d)
 # The configuration of each wrist is machine state, read by the unit from /etc/bytewrist/%i.yaml
 # whatever the prefix: an absolute destination (under DESTDIR when one is given).
 set(BYTEWRIST_CONFIG_DIR /etc/bytewrist)
-# Debian's directory for pure-Python modules of the system python3.
-set(BYTEWRIST_PYTHON_DIR lib/python3/dist-packages)
+# The Python client goes where the system's python3 looks below the prefix, decided when the
+# install runs (its prefix is known only then): lib/python3/dist-packages for /usr (Debian's
+# directory for the system python3's pure modules, the .deb's), lib/python3.X/dist-packages for any
+# other (Debian's python3 looks in /usr/local/lib/python3.X/dist-packages). A cross build's target
+# runs the same Debian release, so the host's python3 names X.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)  # the system's, not a version manager's first on PATH
+endif()
+find_package(Python3 COMPONENTS Interpreter)
+set(BYTEWRIST_PYTHON_DIR "" CACHE STRING
+    "The Python client's directory below the prefix (empty: the system python3's, see above)")
 
 # The unit names the installed bytewristd and README. Their directories below the prefix are known
 # now, the prefix only when the install runs: `cmake --install --prefix P` and CPack (prefix /usr)
@@ -59,7 +68,31 @@ install(FILES ${PROJECT_BINARY_DIR}/example.yaml DESTINATION ${BYTEWRIST_CONFIG_
 target_compile_definitions(bytewristctl PRIVATE
   BYTEWRIST_EXAMPLE_CONFIG="${BYTEWRIST_CONFIG_DIR}/example.yaml")
 
-install(FILES python/bytewrist_client.py DESTINATION ${BYTEWRIST_PYTHON_DIR})
+set(_python_minor "${Python3_VERSION_MINOR}")
+install(CODE "
+  set(dir \"${BYTEWRIST_PYTHON_DIR}\")
+  if(NOT dir AND (CMAKE_INSTALL_PREFIX STREQUAL /usr OR \"${_python_minor}\" STREQUAL \"\"))
+    set(dir lib/python3/dist-packages)
+  elseif(NOT dir)
+    set(dir lib/python3.${_python_minor}/dist-packages)
+  endif()
+  file(INSTALL DESTINATION \"\${CMAKE_INSTALL_PREFIX}/\${dir}\" TYPE FILE
+       FILES \"${PROJECT_SOURCE_DIR}/python/bytewrist_client.py\")
+  file(INSTALL DESTINATION \"\${CMAKE_INSTALL_PREFIX}/\${dir}\" TYPE DIRECTORY
+       FILES \"${PROJECT_SOURCE_DIR}/python/bytewrist\" FILES_MATCHING PATTERN *.py PATTERN py.typed)
+")
+
+# bytewrist-post-install: after `cmake --install` (as root), what the .deb's postinst does (the
+# postinst runs it): the service user, /run/bytewrist, and systemd told of the new units.
+set(BYTEWRIST_INSTALLED_PREFIX "@CMAKE_INSTALL_PREFIX@")  # filled in by the install step
+configure_file(cmake/bytewrist-post-install.in ${PROJECT_BINARY_DIR}/bytewrist-post-install.in @ONLY)
+install(CODE "
+  string(MD5 staging \"\$ENV{DESTDIR}|\${CMAKE_INSTALL_PREFIX}\")
+  set(staged \"${PROJECT_BINARY_DIR}/post-install/\${staging}/bytewrist-post-install\")
+  configure_file(\"${PROJECT_BINARY_DIR}/bytewrist-post-install.in\" \"\${staged}\" @ONLY)
+  file(INSTALL DESTINATION \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_SBINDIR}\" TYPE PROGRAM
+       FILES \"\${staged}\")
+")
 
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 file(GLOB _docs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)

@@ -8,8 +8,11 @@
 # status fails only because no daemon listens at the default socket, bytewristd and bytewrist-emu
 # print their usage; and an edit of the extracted example shows in both verbs (they read the
 # package's file, not the checkout's config the build was made from).
+# For a cross build: BUILD=build-arm64 DEB_ARCH=arm64 RUN_WITH=qemu-aarch64-static (tools/arm64-test).
 set -euo pipefail
 BUILD=${BUILD:?BUILD must name the build directory}
+arch=${DEB_ARCH:-$(dpkg --print-architecture)}
+read -r -a run_with <<<"${RUN_WITH:-}"
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 fail() { echo "package_deb: $*" >&2; exit 1; }
@@ -27,10 +30,15 @@ for path in ./usr/bin/bytewristd ./usr/bin/bytewristctl ./usr/bin/bytewrist-emu 
   ./usr/lib/sysusers.d/bytewrist.conf \
   ./usr/lib/tmpfiles.d/bytewrist.conf ./etc/bytewrist/example.yaml \
   ./usr/lib/python3/dist-packages/bytewrist_client.py ./usr/share/doc/bytewrist/README.md \
-  ./usr/share/bytewrist/80-bytewrist-can.network; do
+  ./usr/lib/python3/dist-packages/bytewrist/__init__.py ./usr/lib/python3/dist-packages/bytewrist/aio.py \
+  ./usr/lib/python3/dist-packages/bytewrist/py.typed ./usr/sbin/bytewrist-post-install \
+  ./usr/include/bytewrist/ipc/client.hpp ./usr/lib/cmake/bytewrist/bytewrist-config.cmake \
+  ./usr/lib/libbytewrist_client.a ./usr/share/bytewrist/80-bytewrist-can.network; do
   grep -qx -- "$path" <<<"$contents" || fail "$path is not in the package"
 done
-echo "file list holds the programs, units, config, client and docs"
+echo "file list holds the programs, units, config, clients and docs"
+[ "$(dpkg-deb -f "$deb" Architecture)" = "$arch" ] ||
+  fail "the package is for $(dpkg-deb -f "$deb" Architecture), not $arch"
 
 dpkg-deb -x "$deb" "$out/root"
 grep -q '^ExecStart=/usr/bin/bytewristd ' "$out/root/usr/lib/systemd/system/bytewrist@.service" ||
@@ -42,8 +50,11 @@ depends=$(sed -n 's/^Depends: //p' "$out/control/control")
 for dep in libc6 libstdc++6 systemd; do
   grep -q "$dep" <<<"$depends" || fail "Depends lacks $dep: $depends"
 done
-grep -q 'systemd-sysusers /usr/lib/sysusers.d/bytewrist.conf' "$out/control/postinst" ||
-  fail "postinst does not create the service user"
+grep -qx '  /usr/sbin/bytewrist-post-install' "$out/control/postinst" ||
+  fail "postinst does not run bytewrist-post-install"
+grep -q '^systemd-sysusers "$prefix/lib/sysusers.d/bytewrist.conf"' "$out/root/usr/sbin/bytewrist-post-install" &&
+  grep -qx 'prefix=/usr' "$out/root/usr/sbin/bytewrist-post-install" ||
+  fail "bytewrist-post-install does not create the service user from /usr/lib/sysusers.d"
 echo "Depends: $depends"
 
 # The extracted package's programs, as a new user runs them.
@@ -60,7 +71,7 @@ diff <(grep -v '^  interface:' "$example") <(grep -v '^  interface:' "$SRC/confi
 # run CMD...: CMD's exit status in $rc, stdout and stderr in $out/stdout, $out/stderr.
 run() {
   set +e
-  "$@" >"$out/stdout" 2>"$out/stderr"
+  "${run_with[@]}" "$@" >"$out/stdout" 2>"$out/stderr"
   rc=$?
   set -e
 }
@@ -93,6 +104,12 @@ for program in bytewristd bytewrist-emu; do
   grep -q "^Usage: .*$program" "$out/stdout" || fail "usr/bin/$program --help: $(cat "$out/stdout")"
 done
 echo "usr/bin/bytewristd --help and usr/bin/bytewrist-emu --help: usage"
+for program in bytewristd bytewristctl bytewrist-emu; do
+  run "$root/usr/bin/$program" --version
+  [ "$rc" -eq 0 ] && grep -Eqx "$program [0-9]+\.[0-9]+\.[0-9]+ \(commit [0-9a-f]{12}(-dirty)?, [A-Za-z]+ build\)" "$out/stdout" ||
+    fail "usr/bin/$program --version: exit $rc, $(cat "$out/stdout") $(cat "$out/stderr")"
+done
+echo "--version: $(cat "$out/stdout")"
 
 # The package's own example is what they read: motor 2 reversed and another socket in the extracted
 # copy change the answers.

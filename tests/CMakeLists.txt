@@ -51,7 +51,8 @@ endforeach()
 set(system_env "BUILD=${PROJECT_BINARY_DIR};SRC=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
   "PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin")
 file(GLOB system_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/system/test_*.py)
-list(REMOVE_ITEM system_tests ${CMAKE_CURRENT_SOURCE_DIR}/system/test_service.py)
+list(REMOVE_ITEM system_tests ${CMAKE_CURRENT_SOURCE_DIR}/system/test_service.py
+  ${CMAKE_CURRENT_SOURCE_DIR}/system/test_install.py)
 foreach(module IN LISTS system_tests)
   get_filename_component(name ${module} NAME_WE)
   string(REGEX REPLACE "^test_" "" name ${name})
@@ -72,6 +73,15 @@ add_test(NAME system.service
                  ${CMAKE_CURRENT_SOURCE_DIR}/system/test_service.py)
 set_tests_properties(system.service PROPERTIES LABELS "vcan;system;service" TIMEOUT 1200
   RESOURCE_LOCK vcan_bus ENVIRONMENT "${system_env}")
+# The .deb and a source install, each in a fresh runtime-only Debian root (the service test's
+# cached debootstrap, chroot); the .deb's programs run the wrist on vcan in it (tools/vcan-run).
+add_test(NAME system.install
+         COMMAND /usr/bin/python3 -m pytest -v -rP -p no:cacheprovider
+                 --rootdir=${CMAKE_CURRENT_SOURCE_DIR}/system
+                 --basetemp=${PROJECT_BINARY_DIR}/system-test-install
+                 ${CMAKE_CURRENT_SOURCE_DIR}/system/test_install.py)
+set_tests_properties(system.install PROPERTIES LABELS "vcan;system;service" TIMEOUT 1200
+  RESOURCE_LOCK vcan_bus ENVIRONMENT "${system_env}")
 # The soak: bench/soak for 60 s at the shipped 500 Hz, SCHED_FIFO 80 and memory locked, streaming
 # the circle; its bus part (bench/soak_run.py) starts the drives and the daemon with the
 # system kit. Overruns, RSS and file descriptors must not grow against the run's own early samples.
@@ -91,3 +101,9 @@ target_link_libraries(can_probe PRIVATE bytewrist_can)
 add_executable(bus_limit_check system/bus_limit_check.cpp)
 target_link_libraries(bus_limit_check PRIVATE bytewrist_config bytewrist_control bytewrist_kinematics
   bytewrist_robstride)
+
+# The clients a program outside the tree installs (the CLI tests make them) drive the emulated
+# wrist in system.clients.
+set_tests_properties(cli.python_package PROPERTIES FIXTURES_SETUP python_venv)
+set_tests_properties(cli.cpp_client_package PROPERTIES FIXTURES_SETUP cpp_client)
+set_tests_properties(system.clients PROPERTIES FIXTURES_REQUIRED "python_venv;cpp_client")

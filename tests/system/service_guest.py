@@ -24,8 +24,8 @@ import bytewrist_kit as kit
 SUITE = "bookworm"
 MIRROR = os.environ.get("BYTEWRIST_DEBIAN_MIRROR", "http://deb.debian.org/debian")
 # What the guest needs besides the package's own dependencies: the CAN tools and ip for vcan0,
-# kmod for the CAN modules, procps for ps.
-GUEST_PACKAGES = ["systemd", "iproute2", "can-utils", "kmod", "procps"]
+# kmod for the CAN modules, procps for ps, python3 for the package's client (test_install.py).
+GUEST_PACKAGES = ["systemd", "iproute2", "can-utils", "kmod", "procps", "python3"]
 BOOT_TIMEOUT = 180.0
 UML = shutil.which("linux.uml") or "/usr/bin/linux.uml"
 

@@ -52,6 +52,11 @@ include(cmake/modules.cmake)
 include(cmake/version.cmake)
 # The library's modules (src/CMakeLists.txt), then the programs over them.
 add_subdirectory(src)
+# GCC fuses a*b+c into one multiply-add on arm64 by default, which rounds differently from amd64:
+# the kinematics, held to exact values by its tests, computes the same on both.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+  target_compile_options(bytewrist_kinematics PRIVATE -ffp-contract=off)
+endif()
 add_subdirectory(tools)
 
 include(CTest)

@@ -11,6 +11,9 @@ set(CMAKE_SYSTEM_PROCESSOR aarch64)
 set(CMAKE_LIBRARY_ARCHITECTURE aarch64-linux-gnu)
 set(CMAKE_C_COMPILER aarch64-linux-gnu-gcc)
 set(CMAKE_CXX_COMPILER aarch64-linux-gnu-g++)
+# GCC notes that std::pair passing changed in GCC 10.1 (an ABI note, not a warning): the whole
+# build uses one compiler.
+set(CMAKE_CXX_FLAGS_INIT -Wno-psabi)
 
 if(NOT BYTEWRIST_ARM64_SYSROOT AND DEFINED ENV{BYTEWRIST_ARM64_SYSROOT})
   set(BYTEWRIST_ARM64_SYSROOT "$ENV{BYTEWRIST_ARM64_SYSROOT}")

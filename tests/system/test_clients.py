@@ -23,7 +23,8 @@ MOVE_WRIST = os.path.join(kit.BUILD, "cpp-client", "example", "move-wrist")
 # package can be imported): `SCRIPT blocking|both ADDRESS...`. blocking: the blocking client
 # enables the wrist and moves it; both: then the asyncio client sends two chunks on its schedule
 # and watches its status stream until the pose is reached. One process: in a loaded guest each
-# start of python costs seconds.
+# start of python costs seconds. The replies' bound is 30 s: a forward (socat) is an ordinary
+# process beside the real-time daemon and drives on the guest's one CPU, and waits behind them.
 SCRIPT = """
 import asyncio, sys, time, bytewrist, bytewrist.aio
 mode, where = sys.argv[1], sys.argv[2:]
@@ -33,7 +34,7 @@ assert "site-packages" in bytewrist.__file__, bytewrist.__file__
 def near(rpy, goal):
     return rpy is not None and None not in rpy and max(abs(a - b) for a, b in zip(rpy, goal)) < 0.03
 
-with bytewrist.connect(address, timeout=5) as wrist:
+with bytewrist.connect(address, timeout=30) as wrist:
     wrist.enable()
     wrist.set(0.1, 0.05, 0.0)
     end = time.monotonic() + 60
@@ -44,7 +45,7 @@ with bytewrist.connect(address, timeout=5) as wrist:
     print("blocking reached", s["rpy_meas"], s["version"], bytewrist.__version__)
 
 async def chunks():
-    async with await bytewrist.aio.connect(address, timeout=5) as wrist:
+    async with await bytewrist.aio.connect(address, timeout=30) as wrist:
         def policy(now):  # a chunk to 0.2 rad of pitch, sent twice on the schedule
             return now + 0.05, [(0.0, (0.0, 0.1, 0.0)), (0.4, (0.0, 0.2, 0.0))]
         sent = await bytewrist.aio.send_chunks(wrist, policy, every=0.3, duration=0.5)

@@ -9,22 +9,9 @@ bytewrist.client is the blocking client (re-exported here), bytewrist.aio the as
 speak the protocol of docs/protocol.md and raise the errors of bytewrist.protocol.
 """
 
-from .client import (DEFAULT_SOCKET, MAX_TRAJECTORY_POINTS, BytewristError, Client,
-                     DaemonUnreachable, ProtocolError, RequestRefused, SentChunk, Subscription,
-                     connect, send_chunks)
+from . import client as _client
+from .client import *  # noqa: F401,F403  (the names of bytewrist.client.__all__)
 
 __version__ = "0.1.0"
 
-__all__ = [
-    "BytewristError",
-    "DaemonUnreachable",
-    "RequestRefused",
-    "ProtocolError",
-    "Client",
-    "Subscription",
-    "connect",
-    "send_chunks",
-    "SentChunk",
-    "DEFAULT_SOCKET",
-    "MAX_TRAJECTORY_POINTS",
-]
+__all__ = list(_client.__all__)

@@ -100,7 +100,11 @@ def forward(workdir):
     started = []
 
     def start(argv, ready):
-        process = kit.Process(argv, workdir.file("socat-%d.log" % len(started)))
+        # The hops ssh makes run on other machines; on the guest's one CPU, beside the real-time
+        # daemon and drives, a normal-priority socat waited seconds for the CPU: real-time here,
+        # below both.
+        process = kit.Process(["chrt", "-f", "50"] + argv,
+                              workdir.file("socat-%d.log" % len(started)))
         started.append(process)
         kit.wait_until(lambda: ready() or not process.running(), "socat to listen")
         assert process.running(), "socat exited: %s" % kit.tail(process.log)

@@ -17,6 +17,11 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION misc)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# A cross build's package is for its target, not for the machine that made it (dpkg calls arm64
+# what CMake calls aarch64); dpkg-shlibdeps finds the target's libraries through multiarch.
+if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR STREQUAL aarch64)
+  set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE arm64)
+endif()
 # systemd for the unit, sysusers and tmpfiles; python3 only for the client module; can-utils and
 # iproute2 for bringing up and inspecting the bus.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "systemd")

@@ -31,7 +31,7 @@ bytewrist_module(loop DEPS base rt can robstride control config
   SOURCES assembly.cpp control_loop.cpp cycle_timer.cpp flight_recorder.cpp motor_link.cpp
           request_mailbox.cpp target_source.cpp trajectory_exchange.cpp)
 bytewrist_module(daemon DEPS base rt can robstride control config ipc loop
-  LIBS spdlog::spdlog PkgConfig::SYSTEMD Threads::Threads
+  LIBS spdlog::spdlog PkgConfig::SYSTEMD Threads::Threads bytewrist_version
   SOURCES daemon.cpp interface_wait.cpp request_handler.cpp startup.cpp status.cpp thread_stack.cpp
           watchdog_rule.cpp)
 

@@ -93,16 +93,6 @@ add_test(NAME system.usb_adapter
 set_tests_properties(system.usb_adapter PROPERTIES LABELS "system;usb" TIMEOUT 300
   ENVIRONMENT "${system_env}")
 
-# The service under a real systemd: test_service.py boots its own user-mode Linux, a debootstrapped
-# Debian (cached between runs) with systemd as PID 1 and this build's .deb installed, so it runs
-# outside tools/vcan-run. Root, like the rest of the system suite (debootstrap, chroot).
-add_test(NAME system.service
-         COMMAND /usr/bin/python3 -m pytest -v -rP -p no:cacheprovider
-                 --rootdir=${CMAKE_CURRENT_SOURCE_DIR}/system
-                 --basetemp=${PROJECT_BINARY_DIR}/system-test-service
-                 ${CMAKE_CURRENT_SOURCE_DIR}/system/test_service.py)
-set_tests_properties(system.service PROPERTIES LABELS "vcan;system;service" TIMEOUT 1200
-  RESOURCE_LOCK vcan_bus ENVIRONMENT "${system_env}" FIXTURES_REQUIRED stall_budget)
 # Outside tools/vcan-run, root (debootstrap, chroot), on the service test's cached debootstrapped
 # Debian: system.service boots its own user-mode Linux with systemd as PID 1 and this build's .deb
 # installed; system.install puts the .deb and a source install each into a fresh runtime-only
@@ -114,7 +104,7 @@ foreach(name service install)
                    --basetemp=${PROJECT_BINARY_DIR}/system-test-${name}
                    ${CMAKE_CURRENT_SOURCE_DIR}/system/test_${name}.py)
   set_tests_properties(system.${name} PROPERTIES LABELS "vcan;system;service" TIMEOUT 1200
-    RESOURCE_LOCK vcan_bus ENVIRONMENT "${system_env}")
+    RESOURCE_LOCK vcan_bus ENVIRONMENT "${system_env}" FIXTURES_REQUIRED stall_budget)
 endforeach()
 # The soak: bench/soak for 60 s at the shipped 500 Hz, SCHED_FIFO 80 and memory locked, streaming
 # the circle; its bus part (bench/soak_run.py) starts the drives and the daemon with the

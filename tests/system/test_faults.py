@@ -145,8 +145,10 @@ def test_a_fault_while_moving_latches_stops_every_motor_and_clears_only_without_
     time.sleep(0.3)
     after = w.status()
     assert after["state"] == "fault" and after["loop"]["cycles"] > before["loop"]["cycles"]
-    assert (after["rpy_target"], after["rpy_cmd"]) == (before["rpy_target"], before["rpy_cmd"]), (
-        "a refused set changed the target or the command: %s" % after)
+    # In fault both stand for the measured pose, whose FK (warm-started) moves in its last bits.
+    moved = max(abs(a - b) for key in ("rpy_target", "rpy_cmd", "rpy_goal")
+                for a, b in zip(after[key], before[key]))
+    assert moved < 1e-9, "a refused set changed the target or the command: %s" % after
     stiff = [f for f in kit.decode(bus.lines()[mark:])  # those 0.3 s only: decoding is slow here
              if f and f["type"] == 1 and kit.from_daemon(f) and f.get("kp", 0) > 0]
     assert not stiff, "a stiff frame on the bus after the refused set: %s" % stiff[:1]

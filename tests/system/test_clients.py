@@ -138,7 +138,8 @@ def test_the_pip_installed_package_moves_the_wrist_blocking_and_from_asyncio(con
     # The daemon's status names the version the package has.
     assert out[0].startswith("blocking reached ") and out[0].split()[-2] == out[0].split()[-1], out
     assert out[1].startswith("asyncio reached "), out
-    assert abs(w.status()["rpy_meas"][1] - 0.2) < 0.03
+    # The last chunk ends at 0.2 rad of pitch and holds it.
+    w.wait_status(lambda s: abs(s["rpy_meas"][1] - 0.2) < 0.03, "the wrist held at 0.2 rad")
 
 
 def test_the_out_of_tree_cpp_example_built_against_the_package_moves_the_wrist(config, wrist):
@@ -146,7 +147,9 @@ def test_the_out_of_tree_cpp_example_built_against_the_package_moves_the_wrist(c
     out = run_moving(w, [MOVE_WRIST, w.config.socket, "0", "-0.1", "0.05"])
     assert out.startswith("reached "), out
     assert kit.pose_error(json.loads(out.split(" ", 1)[1]), [0, -0.1, 0.05]) < 0.03
-    assert w.status()["state"] == "ready"  # it disabled the wrist when done
+    # It disabled the wrist when done: the motion comes to rest, damps, and the drives stop.
+    assert w.status()["state"] in ("disabling", "ready")
+    w.wait_state("ready")
 
 
 @pytest.mark.skipif(shutil.which("socat") is None, reason="socat (tools/setup installs it)")

@@ -67,6 +67,23 @@ class StatusLog:
         return self.rows
 
 
+def assert_followed_reference_continuous(rows, min_pairs, after_t0=float("-inf")):
+    """The reference the loop followed, seen in status: between consecutive cycles (the guest's
+    subscriber does not see every one) it moves no faster than 2.5 rad/s (the figure's own speed
+    is below 1.6): a switch without the join would jump by what the chunks disagree on."""
+    followed = [r for r in rows if r["state"] == "enabled" and r.get("trajectory") and
+                r["trajectory"]["started"] and r["trajectory"]["t0"] > after_t0]
+    pairs = [(a, b) for a, b in zip(followed, followed[1:])
+             if b["loop"]["cycles"] == a["loop"]["cycles"] + 1]
+    assert len(pairs) > min_pairs, "%d status rows, %d of consecutive cycles" % (len(followed),
+                                                                                len(pairs))
+    for a, b in pairs:
+        jump = max(abs(y - x) for x, y in zip(a["rpy_target"], b["rpy_target"]))
+        assert jump <= 2.5 * (b["t"] - a["t"]) + 1e-3, (
+            "the followed reference jumps between %.4f and %.4f: %s -> %s (trajectories %s, %s)"
+            % (a["t"], b["t"], a["rpy_target"], b["rpy_target"], a["trajectory"], b["trajectory"]))
+
+
 def test_overlapping_policy_chunks_join_into_one_motion_on_the_bus(config, bus, wrist):
     c = config()
     w = wrist(c)
@@ -94,18 +111,7 @@ def test_overlapping_policy_chunks_join_into_one_motion_on_the_bus(config, bus, 
     # without the join would jump by what the chunks disagree on at that time).
     # From the second chunk on: the first takes over from the wrist at rest and, having started
     # in the past, joins its moving points within a few hundredths of a second.
-    followed = [r for r in rows if r["state"] == "enabled" and r.get("trajectory") and
-                r["trajectory"]["started"] and r["trajectory"]["t0"] > sent[0].t0]
-    # Pairs of consecutive cycles (the guest's subscriber does not see every one).
-    pairs = [(a, b) for a, b in zip(followed, followed[1:])
-             if b["loop"]["cycles"] == a["loop"]["cycles"] + 1]
-    assert len(pairs) > 100, "%d status rows, %d of consecutive cycles" % (len(followed), len(pairs))
-    for a, b in pairs:
-        speed_bound = 2.5  # rad/s: the figure's own speed is below 1.6
-        jump = max(abs(y - x) for x, y in zip(a["rpy_target"], b["rpy_target"]))
-        assert jump <= speed_bound * (b["t"] - a["t"]) + 1e-3, (
-            "the followed reference jumps between %.4f and %.4f: %s -> %s (trajectories %s, %s)"
-            % (a["t"], b["t"], a["rpy_target"], b["rpy_target"], a["trajectory"], b["trajectory"]))
+    assert_followed_reference_continuous(rows, 100, after_t0=sent[0].t0)
 
     w.close()
     assert w.daemon.stop() == 0
@@ -167,17 +173,7 @@ def test_a_30_hz_policy_streaming_chunks_ahead_is_never_refused_and_its_command_
     assert all(chunk.reply["ok"] for chunk in sent)
     assert s["trajectory"] is not None and s["trajectory"]["points"] == 51, s["trajectory"]
 
-    followed = [r for r in rows if r["state"] == "enabled" and r.get("trajectory") and
-                r["trajectory"]["started"]]
-    pairs = [(a, b) for a, b in zip(followed, followed[1:])
-             if b["loop"]["cycles"] == a["loop"]["cycles"] + 1]
-    assert len(pairs) > 300, "%d status rows, %d of consecutive cycles" % (len(followed),
-                                                                           len(pairs))
-    for a, b in pairs:
-        jump = max(abs(y - x) for x, y in zip(a["rpy_target"], b["rpy_target"]))
-        assert jump <= 2.5 * (b["t"] - a["t"]) + 1e-3, (
-            "the followed reference jumps between %.4f and %.4f: %s -> %s"
-            % (a["t"], b["t"], a["rpy_target"], b["rpy_target"]))
+    assert_followed_reference_continuous(rows, 300)
 
     w.close()
     assert w.daemon.stop() == 0

@@ -64,11 +64,6 @@ std::string TrajectoryError::message() const {
   return "bad trajectory";
 }
 
-MonotonicTime Trajectory::at(double seconds) noexcept {
-  return MonotonicTime(
-      std::chrono::duration_cast<MonotonicClock::duration>(std::chrono::duration<double>(seconds)));
-}
-
 Status<TrajectoryError> Trajectory::build(std::span<const TimedPose> points, double t0,
                                           const kinematics::Workspace& workspace,
                                           std::uint64_t order) noexcept {

@@ -83,7 +83,7 @@ class Trajectory {
 
   bool empty() const noexcept { return knots_ == 0; }
   // Valid only when not empty.
-  MonotonicTime start() const noexcept { return at(times_[first_]); }
+  MonotonicTime start() const noexcept { return from_seconds(times_[first_]); }
   double t0() const noexcept { return t0_; }
   double t_end() const noexcept { return t_end_; }  // the last point's time (s, as t0)
   std::size_t points() const noexcept { return points_; }
@@ -96,7 +96,6 @@ class Trajectory {
   // One per point, after slot 0.
   static constexpr std::size_t kSlots = kMaxTrajectoryPoints + 1;
 
-  static MonotonicTime at(double seconds) noexcept;
   // Knot k's cubics at local time s = t - times_[k], and their derivatives.
   TrajectorySample evaluate(std::size_t k, double s) const noexcept;
   // The plan's own path at `t` (seconds) with its yaw offset, without the join: before the first

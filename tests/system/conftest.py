@@ -86,13 +86,14 @@ def bus(request, workdir):
 
 
 @pytest.fixture
-def wrist(request, workdir, bus, emulator, daemon):
-    """wrist(config, inject=..., emu_args=..., enable=True): emulator, daemon ready (and enabled);
-    returns a kit.Wrist (its .client is the shipped Python client) with .emulator and .daemon."""
+def wrist_on_any_bus(emulator, daemon):
+    """wrist_on_any_bus(config, inject=..., emu_args=..., enable=True, **emulator_options): as
+    wrist, with no capture of the bus (the emulated USB-CAN module's pseudo-terminal has none);
+    emulator_options go to the emulator (e.g. adapter_pty=PATH)."""
     made = []
 
-    def start(config, inject=(), emu_args=(), enable=True):
-        emu = emulator(config, inject=inject, args=emu_args)
+    def start(config, inject=(), emu_args=(), enable=True, **emulator_options):
+        emu = emulator(config, inject=inject, args=emu_args, **emulator_options)
         d = daemon(config)
         w = kit.Wrist(d)
         made.append(w)
@@ -104,6 +105,14 @@ def wrist(request, workdir, bus, emulator, daemon):
     yield start
     for w in made:
         w.close()
+
+
+@pytest.fixture
+def wrist(bus, wrist_on_any_bus):
+    """wrist(config, inject=..., emu_args=..., enable=True): emulator, daemon ready (and enabled),
+    the bus captured from before they start; returns a kit.Wrist (its .client is the shipped
+    Python client) with .emulator and .daemon."""
+    return wrist_on_any_bus
 
 
 def pytest_report_header(config):

@@ -32,24 +32,16 @@ def module_config(config, workdir, **overrides):
 
 
 @pytest.fixture
-def module_wrist(workdir, config, emulator, daemon):
+def module_wrist(workdir, config, wrist_on_any_bus):
     """module_wrist(enable=True, inject=()): the emulated module, the daemon on it, ready (and
     enabled); a kit.Wrist with .emulator, .config and .device."""
-    made = []
 
     def start(enable=True, inject=()):
         c, device = module_config(config, workdir)
-        emu = emulator(c, adapter_pty=device, inject=inject)
-        w = kit.Wrist(daemon(c))
-        made.append(w)
-        w.emulator, w.config, w.device = emu, c, device
-        w.wait_state("ready", timeout=40)
-        if enable:
-            w.enable()
+        w = wrist_on_any_bus(c, inject=inject, enable=enable, adapter_pty=device)
+        w.device = device
         return w
-    yield start
-    for w in made:
-        w.close()
+    return start
 
 
 def test_the_daemon_starts_enables_moves_and_stops_on_sigterm_over_the_module(module_wrist):

@@ -48,7 +48,6 @@ Verdict judge(DaemonState state, Request request) noexcept {
     return request == Request::shutdown ? Verdict::already : Verdict::refused;
   if (state == S::starting)
     return request == Request::shutdown ? Verdict::accepted : Verdict::refused;
-  const bool moving = state == S::enabling || state == S::enabled || state == S::disabling;
   switch (request) {
     case Request::enable:
       if (state == S::ready) return Verdict::accepted;
@@ -58,7 +57,7 @@ Verdict judge(DaemonState state, Request request) noexcept {
       if (state == S::enabling || state == S::enabled) return Verdict::accepted;
       return Verdict::already;  // disabling already, or ready or fault: the motors are stopped
     case Request::stop:
-      return moving ? Verdict::accepted : Verdict::already;
+      return may_move(state) ? Verdict::accepted : Verdict::already;
     case Request::clear_fault:
       return state == S::fault ? Verdict::accepted : Verdict::already;
     case Request::set:
@@ -85,6 +84,11 @@ std::string_view refusal_reason(DaemonState state, Request request) noexcept {
            "at once)";
   }
   return "not accepted in this state";
+}
+
+bool may_move(DaemonState state) noexcept {
+  return state == DaemonState::enabling || state == DaemonState::enabled ||
+         state == DaemonState::disabling;
 }
 
 bool service_started(DaemonState state) noexcept {

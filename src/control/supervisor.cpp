@@ -4,11 +4,6 @@ namespace bytewrist::control {
 
 namespace {
 
-bool moving(DaemonState state) {
-  return state == DaemonState::enabling || state == DaemonState::enabled ||
-         state == DaemonState::disabling;
-}
-
 bool any_in(const MotorObservations& motors, robstride::MotorMode mode) {
   for (const auto& m : motors) {
     if (m.mode == mode) return true;
@@ -75,7 +70,7 @@ Decision Supervisor::standing() const noexcept {
   Decision out;
   out.state = state_;
   out.follows_requests = state_ == DaemonState::enabled;
-  out.shows_command = moving(state_) || state_ == DaemonState::stopping;
+  out.shows_command = may_move(state_) || state_ == DaemonState::stopping;
   out.idle = state_ == DaemonState::starting || state_ == DaemonState::ready;
   return out;
 }
@@ -143,7 +138,7 @@ void Supervisor::check_own_stall(const CycleInputs& in, Decision& out) noexcept 
 }
 
 void Supervisor::enter_stopping(MonotonicTime now, Decision& out) noexcept {
-  ramping_ = moving(state_) && commanded_;
+  ramping_ = may_move(state_) && commanded_;
   out.start_ramp = ramping_;
   state_ = DaemonState::stopping;
   stop_deadline_ = now + timing_.stop_timeout;
@@ -167,7 +162,7 @@ std::optional<Answer> Supervisor::finish_clearing(const CycleInputs& in) noexcep
 
 void Supervisor::latch(const FaultReason& reason, MonotonicTime now, Decision* out) noexcept {
   if (!latch_.latch(reason)) return;
-  damping_until_ = moving(state_) && commanded_ ? now + timing_.damping : now;
+  damping_until_ = may_move(state_) && commanded_ ? now + timing_.damping : now;
   state_ = DaemonState::fault;
   if (out) out->fault_latched = true;
 }
@@ -187,7 +182,7 @@ void Supervisor::check_faults(const CycleInputs& in, Decision& out) noexcept {
       return;
     }
   }
-  if (moving(state_) && !in.measured_ok) {
+  if (may_move(state_) && !in.measured_ok) {
     latch(inconsistent(in.now), in.now, &out);
     return;
   }

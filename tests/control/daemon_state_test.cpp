@@ -54,6 +54,11 @@ TEST(DaemonState, RefusesEnableWhileDisablingAndSaysStopStopsAtOnce) {
 TEST(DaemonState, AcceptsStopWhileTheWristMayMove) {
   for (DaemonState s : {DaemonState::enabling, DaemonState::enabled, DaemonState::disabling}) {
     EXPECT_EQ(judge(s, Request::stop), Verdict::accepted) << to_string(s);
+    EXPECT_TRUE(may_move(s)) << to_string(s);
+  }
+  for (DaemonState s :
+       {DaemonState::starting, DaemonState::ready, DaemonState::fault, DaemonState::stopping}) {
+    EXPECT_FALSE(may_move(s)) << to_string(s);
   }
   EXPECT_EQ(judge(DaemonState::ready, Request::stop), Verdict::already);
   EXPECT_EQ(judge(DaemonState::fault, Request::stop), Verdict::already);

@@ -44,6 +44,9 @@ Verdict judge(DaemonState state, Request request) noexcept;
 // Why `request` is refused in `state`, for the reply: "enable refused: a fault is latched (...)".
 std::string_view refusal_reason(DaemonState state, Request request) noexcept;
 
+// The states in which the drives may be commanded to move (enabling, enabled, disabling).
+bool may_move(DaemonState state) noexcept;
+
 // What a state tells the service manager: the service is up once start-up has finished (READY),
 // and it is going down while stopping (STOPPING).
 bool service_started(DaemonState state) noexcept;

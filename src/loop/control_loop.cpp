@@ -48,8 +48,7 @@ void ControlLoop::begin(MonotonicTime now) {
 
 void ControlLoop::cycle(MonotonicTime now) {
   const CycleTime time = timer_.tick(now);
-  link_.discount(time.own_stall > std::chrono::nanoseconds(0) ? time.own_stall - period_
-                                                              : std::chrono::nanoseconds(0));
+  link_.discount(time.unheard);
   link_.read(now);
   measure();
   const control::Decision decision = supervisor_.cycle(inputs(now, time));

@@ -18,6 +18,7 @@ CycleTime CycleTimer::tick(MonotonicTime now) noexcept {
   // A cycle a whole period late or more: this process or the host did not run the loop.
   if (cycles_ > 1 && out.since_last >= 2 * period_) {
     out.own_stall = out.since_last;
+    out.unheard = out.since_last - period_;
     ++stalls_;
     longest_stall_ = std::max(longest_stall_, out.since_last);
   }

@@ -18,8 +18,10 @@ namespace bytewrist::loop {
 struct CycleTime {
   std::chrono::nanoseconds since_last{0};  // since the previous cycle (one period for the first)
   double dt = 0.0;                         // the shaper's step (s): at most one period
-  // The gap since the previous cycle when it was the loop's own stall (else 0).
+  // The gap since the previous cycle when it was the loop's own stall (else 0), and how much of
+  // it lay beyond one period: the time the motors heard nothing from the loop.
   std::chrono::nanoseconds own_stall{0};
+  std::chrono::nanoseconds unheard{0};
 };
 
 class CycleTimer {

@@ -645,6 +645,7 @@ class Bus:
         # frame) follows in the guest: bus_capture takes them in batches, with a receive buffer for
         # seconds of them, and reports any frame it lost, which voids what a test concludes.
         self.process = Process([BUS_CAPTURE, IFACE], self.path)
+        self._markers = 0
         self._decoded = []  # per line of lines(): its Frame, or None (not a RobStride frame)
 
         def recording():
@@ -663,6 +664,16 @@ class Bus:
         text = self.text()
         return [l for l in text[:text.rfind("\n") + 1].splitlines()
                 if re.search(r" [0-9A-F]{8}#", l)]
+
+    def caught_up(self):
+        """Waits until the capture has written every frame sent so far: it sends a marker of its
+        own and waits to see it (vcan keeps frames in order, and the capture writes in batches, so
+        a process that just ended may have frames the file does not hold yet). Returns the bus."""
+        self._markers += 1
+        marker = "124#%016X" % self._markers
+        subprocess.run(["cansend", IFACE, marker], stderr=subprocess.DEVNULL, check=True)
+        wait_until(lambda: marker in self.text(), "the bus capture to catch up")
+        return self
 
     def mark(self):
         """A position in the capture: frames(since=mark) is what came after."""

@@ -38,7 +38,7 @@ def test_commission_finds_that_drives_with_the_models_ranges_agree(config, bus, 
         assert m["travel"] > 0.18, m                 # swept ±0.1 rad
         assert abs(m["returned"]) < 0.01, m          # and back where it started
         assert m["torque_scale"] is None
-    frames = bus.frames()
+    frames = bus.caught_up().frames()
     for motor in (1, 2, 3):
         assert last_host_frame_to(frames, motor)["type"] == 4, "motor %d left enabled" % motor
 
@@ -57,7 +57,7 @@ def test_commission_catches_a_drive_with_a_velocity_range_of_066_times_the_model
         assert ("the drive may use other ranges (e.g. the SDK's) or the config's `model` is "
                 "wrong" in m["verdict"]), m
         assert "RS00" in m["verdict"], m             # ±33 rad/s is the manual's RS00 range
-    frames = bus.frames()
+    frames = bus.caught_up().frames()
     for motor in (1, 2, 3):
         assert last_host_frame_to(frames, motor)["type"] == 4, "motor %d left enabled" % motor
 
@@ -74,7 +74,7 @@ def test_commission_stops_the_motor_it_sweeps_on_ctrl_c(config, bus, emulator):
     out, err = proc.communicate(timeout=kit.WAIT)
     assert proc.returncode == 1, (out, err)
     assert "interrupted" in err
-    frames = bus.frames()
+    frames = bus.caught_up().frames()
     assert last_host_frame_to(frames, 1)["type"] == 4
     statuses = [f for f in frames if kit.is_status(f) and f["motor"] == 1]
     assert statuses[-1]["mode"] == "reset"

@@ -77,7 +77,7 @@ def test_startup_with_a_motor_missing_is_refused_naming_it(config, bus, emulator
     assert d.wait(60) != 0, "bytewristd started without motor 3"
     assert "motor 3 (id 3) did not answer the device-ID request" in d.log_text()
     assert not os.path.exists(c.socket), "the socket exists although start-up failed"
-    assert not [f for f in bus.frames() if f.get("motor") == 3 and f["type"] == 3]
+    assert not [f for f in bus.caught_up().frames() if f.get("motor") == 3 and f["type"] == 3]
 
 
 def test_enable_at_a_non_home_pose_commands_the_measured_positions_first(config, bus, wrist):
@@ -107,7 +107,7 @@ def test_sigterm_while_moving_stops_every_motor_and_exits_0(config, bus, wrist):
     w.wait_status(lambda s: abs(s["rpy_meas"][2]) > 0.2, "the wrist to start moving")
     assert w.daemon.stop() == 0
     assert "all motors stopped" in w.daemon.log_text()
-    frames = bus.frames()
+    frames = bus.caught_up().frames()
     for motor in (1, 2, 3):
         sent = [f for f in frames if f.get("motor") == motor and kit.from_daemon(f)]
         replies = [f for f in frames if f.get("motor") == motor and f["type"] == 2]

@@ -388,7 +388,7 @@ def test_over_temperature_building_up_under_load_latches_and_stops(config, bus, 
     assert peak - start >= 5, "the temperature did not build up in status (%s -> %s)" % (
         start, peak)
     w.wait_status(lambda s: w.stopped_motors(s) == 3, "every motor in reset")
-    frames = bus.frames()
+    frames = bus.caught_up().frames()
     sign = next((f for f in frames if f["type"] == 21 or (f["type"] == 2 and f.get("faults"))),
                 None)
     assert sign is not None, "no over-temperature fault frame on the bus"

@@ -115,7 +115,7 @@ def test_overlapping_policy_chunks_join_into_one_motion_on_the_bus(config, bus, 
 
     w.close()
     assert w.daemon.stop() == 0
-    frames = bus.frames()
+    frames = bus.caught_up().frames()
     step = largest_velocity_step(frames)
     print("largest change of a motor's commanded velocity between two cycles: %.3f rad/s" % step)
     assert step <= MAX_VELOCITY_STEP, step
@@ -177,7 +177,7 @@ def test_a_30_hz_policy_streaming_chunks_ahead_is_never_refused_and_its_command_
 
     w.close()
     assert w.daemon.stop() == 0
-    frames = bus.frames()
+    frames = bus.caught_up().frames()
     changes = acceleration_changes_per_cycle(frames, c.period)
     assert len(changes) > 20000, len(changes)
     p95, p99 = changes[int(0.95 * len(changes))], changes[int(0.99 * len(changes))]

@@ -6,13 +6,15 @@
 // motor without a new frame holds its last command) through the config's actuation map and
 // forward kinematics. Prints how many commanded poses it checked; exit 1 at the first pose with
 // pitch^2 + roll^2 >= RADIUS^2 (or one FK cannot solve), printing the frame that made it; exit 2
-// on bad usage. One process for the whole capture: a `bytewristctl fk` per pose is minutes inside
-// user-mode Linux.
-// It also reports the commanded pose's step per cycle: between two consecutive complete cycles
-// (an operation frame to motors 1, 2 and 3 in turn, nothing else from the host between them), the
-// norm of the change of roll, pitch and yaw, on a second line ("pose step per cycle: the largest X
-// rad over N cycles"); with MAX_STEP, exit 1 at the first step beyond it.
-//   bus_limit_check CONFIG CANDUMP_LOG RADIUS [MAX_STEP]
+// on bad usage. With --poses FILE it also writes each checked pose there, one line each: the
+// capture's line number (from 0) and roll, pitch, yaw, for an oracle that shares none of this code
+// (tests/system/independent_fk.py). One process for the whole capture: a `bytewristctl fk` per pose
+// is minutes inside user-mode Linux. It also reports the commanded pose's step per cycle: between
+// two consecutive complete cycles (an operation frame to motors 1, 2 and 3 in turn, nothing else
+// from the host between them), the norm of the change of roll, pitch and yaw, on a second line
+// ("pose step per cycle: the largest X rad over N cycles"); with MAX_STEP, exit 1 at the first step
+// beyond it.
+//   bus_limit_check [--poses FILE] CONFIG CANDUMP_LOG RADIUS [MAX_STEP]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -31,8 +33,19 @@
 using namespace bytewrist;
 
 int main(int argc, char** argv) {
+  std::FILE* poses = nullptr;
+  if (argc > 2 && std::string(argv[1]) == "--poses") {
+    poses = std::fopen(argv[2], "w");
+    if (!poses) {
+      std::fprintf(stderr, "cannot write %s\n", argv[2]);
+      return 2;
+    }
+    argc -= 2;
+    argv += 2;
+  }
   if (argc != 4 && argc != 5) {
-    std::fprintf(stderr, "usage: bus_limit_check CONFIG CANDUMP_LOG RADIUS [MAX_STEP]\n");
+    std::fprintf(stderr,
+                 "usage: bus_limit_check [--poses FILE] CONFIG CANDUMP_LOG RADIUS [MAX_STEP]\n");
     return 2;
   }
   auto config = config::load_config_file(argv[1]);
@@ -63,6 +76,7 @@ int main(int argc, char** argv) {
   std::optional<kinematics::FkSolution> previous;
   long checked = 0;
   std::string last_line;
+  long line_number = -1;
   // The pose the motors are commanded to once the frame `last_line` has gone out.
   const auto check_pose = [&]() -> bool {
     if (!commanded[0] || !commanded[1] || !commanded[2]) return true;
@@ -77,6 +91,9 @@ int main(int argc, char** argv) {
     }
     previous = *fk;
     ++checked;
+    if (poses)
+      std::fprintf(poses, "%ld %.12f %.12f %.12f\n", line_number, fk->rpy[0], fk->rpy[1],
+                   fk->rpy[2]);
     return true;
   };
   // The cycles: `burst` counts the operation frames of this one in motor order; `cycle_pose`
@@ -103,6 +120,7 @@ int main(int argc, char** argv) {
     return true;
   };
   for (std::string line; std::getline(capture, line);) {
+    ++line_number;
     auto frame = robstride::parse_candump_line(line);
     if (!frame) continue;
     for (int i = 0; i < 3; ++i) {
@@ -123,6 +141,7 @@ int main(int argc, char** argv) {
       if (burst == 3 && !end_of_cycle()) return 1;
     }
   }
+  if (poses) std::fclose(poses);
   if (checked == 0) {
     std::printf("no operation-control frame to all three motors in %s\n", argv[2]);
     return 1;

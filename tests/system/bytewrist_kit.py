@@ -49,6 +49,7 @@ STALL_LOG = os.environ.get("BYTEWRIST_STALL_LOG") or os.path.join(BUILD, "system
 
 sys.path.insert(0, os.path.join(SRC, "python"))
 import bytewrist_client  # noqa: E402  (the shipped client, not a copy)
+import independent_fk  # noqa: E402
 
 import yaml  # noqa: E402  (Debian's python3-yaml)
 
@@ -730,19 +731,52 @@ def pose_step_bound(config):
     return config.data["limits"]["max_velocity"] * config.period + POSE_STEP_SLACK
 
 
-def limit_check(config, bus, radius=0.7, pose_rate=False):
+def limit_check(config, bus, radius=0.7, pose_rate=False, cross_check=False):
     """The C++ check of every commanded pose in the capture; returns how many it checked. With
     pose_rate, also every step of the commanded pose from one cycle to the next within
-    pose_step_bound (the rate limit, on the bus)."""
-    capture = bus.save(bus.workdir.file("limit-check.log"))  # kept with the logs
-    argv = [LIMIT_CHECK, config.path, capture, str(radius)]
+    pose_step_bound (the rate limit, on the bus). With cross_check, every pose it checked is
+    also solved by independent_fk (no code shared with the daemon) and must agree."""
+    capture = bus.caught_up().save(bus.workdir.file("limit-check.log"))  # kept with the logs
+    poses = bus.workdir.file("limit-check-poses.txt")
+    argv = [LIMIT_CHECK] + (["--poses", poses] if cross_check else []) + [
+        config.path, capture, str(radius)]
     if pose_rate:
         argv.append(str(pose_step_bound(config)))
     result = subprocess.run(argv, capture_output=True, text=True)
     assert result.returncode == 0, "a commanded pose on the bus is outside the limit%s: %s%s" % (
         " or moved faster than the rate limit" if pose_rate else "", result.stdout, result.stderr)
     print("kit: the bus's %s" % result.stdout.splitlines()[-1])
-    return int(result.stdout.split()[0])
+    checked = int(result.stdout.split()[0])
+    if cross_check:
+        assert_independent_fk_agrees(config, capture, poses, radius, checked)
+    return checked
+
+
+FK_AGREEMENT = 1e-7  # rad: both solve the same equations to far below this
+
+
+def assert_independent_fk_agrees(config, capture, poses_file, radius, checked):
+    with open(capture) as f:
+        theirs = independent_fk.poses(config.data, f.read().splitlines())
+    with open(poses_file) as f:
+        ours = {int(l.split()[0]): [float(x) for x in l.split()[1:]] for l in f if l.strip()}
+    assert len(ours) == checked, "bus_limit_check wrote %d poses and counted %d" % (
+        len(ours), checked)
+    assert [i for i, _ in theirs] == sorted(ours), (
+        "the independent FK and bus_limit_check checked different frames")
+    worst = 0.0
+    for index, rpy in theirs:
+        assert rpy is not None, "the independent FK found no pose after line %d" % index
+        assert math.hypot(rpy[0], rpy[1]) < radius, (
+            "the independent FK puts line %d outside the limit: %s" % (index, rpy))
+        mine = ours[index]
+        diff = max(abs(rpy[0] - mine[0]), abs(rpy[1] - mine[1]),
+                   abs(math.remainder(rpy[2] - mine[2], 2 * math.pi)))
+        assert diff < FK_AGREEMENT, "line %d: the daemon's FK gives %s, the independent %s" % (
+            index, mine, rpy)
+        worst = max(worst, diff)
+    print("kit: an independent FK agrees with the bus check on %d poses (largest difference "
+          "%.1e rad)" % (len(theirs), worst))
 
 
 def ctl(*args, check=False, timeout=120):

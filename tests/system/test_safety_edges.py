@@ -45,8 +45,9 @@ def test_every_bus_state_stays_inside_the_limit_while_the_daemon_stalls_mid_circ
     w.assert_enabled(s)
     w.close()
     assert w.daemon.stop() == 0
-    # After every single frame: the pose the motors are commanded to, mixes included.
-    assert kit.limit_check(c, bus) > 3000
+    # After every single frame: the pose the motors are commanded to, mixes included; this one
+    # capture of the run also solved by an FK that shares no code with the daemon's.
+    assert kit.limit_check(c, bus, cross_check=True) > 3000
 
 
 def test_a_client_that_keeps_turning_one_way_is_stopped_at_the_yaw_limit_without_a_fault(

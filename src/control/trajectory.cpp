@@ -52,11 +52,11 @@ std::string TrajectoryError::message() const {
     case TrajectoryErrc::kTooManyPoints:
       return "points holds more than " + std::to_string(kMaxTrajectoryPoints) + " points";
     case TrajectoryErrc::kBadStart:
-      return "t0 must be a finite number (CLOCK_MONOTONIC seconds)";
+      return "t0 must be a number of CLOCK_MONOTONIC seconds in [0, 1e9]";
     case TrajectoryErrc::kBadTime:
-      if (point == 0) return at + ".t must be a finite number >= 0";
+      if (point == 0) return at + ".t must be a finite number >= 0, with t0 + t at most 1e9";
       return at + ".t must be a finite number greater than points[" + std::to_string(point - 1) +
-             "].t";
+             "].t, with t0 + t at most 1e9";
     case TrajectoryErrc::kBadPose:
       return at + ".rpy: " + (axis >= 0 && axis < 3 ? kAxes[axis] : "a value") +
              " is not a finite number";
@@ -72,12 +72,14 @@ Status<TrajectoryError> Trajectory::build(std::span<const TimedPose> points, dou
   if (points.size() > kMaxTrajectoryPoints) {
     return unexpected(TrajectoryError{TrajectoryErrc::kTooManyPoints});
   }
-  if (!std::isfinite(t0)) return unexpected(TrajectoryError{TrajectoryErrc::kBadStart});
+  if (!(t0 >= 0.0 && t0 <= kMaxTrajectoryTime)) {
+    return unexpected(TrajectoryError{TrajectoryErrc::kBadStart});
+  }
   bool clamped = false;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const TimedPose& p = points[i];
     const bool in_order = i == 0 ? p.t >= 0.0 : p.t > points[i - 1].t;
-    if (!std::isfinite(p.t) || !in_order || !std::isfinite(t0 + p.t)) {
+    if (!std::isfinite(p.t) || !in_order || !(t0 + p.t <= kMaxTrajectoryTime)) {
       return unexpected(TrajectoryError{TrajectoryErrc::kBadTime, i});
     }
     const auto inside = clamp_setpoint(workspace, Eigen::Vector3d(p.rpy[0], p.rpy[1], p.rpy[2]));

@@ -129,11 +129,13 @@ Expected<std::vector<TimedPose>, std::string> points_of(const json* points) {
     }
     const json* t = field(point, "t");
     const bool in_order = t != nullptr && finite_number(*t) &&
-                          (i == 0 ? t->get<double>() >= 0.0 : t->get<double>() > out.back().t);
+                          (i == 0 ? t->get<double>() >= 0.0 : t->get<double>() > out.back().t) &&
+                          t->get<double>() <= kMaxTrajectoryTime;
     if (!in_order) {
       return unexpected(at + ".t must be a finite number" +
                         (i == 0 ? std::string(" >= 0")
-                                : " greater than points[" + std::to_string(i - 1) + "].t"));
+                                : " greater than points[" + std::to_string(i - 1) + "].t") +
+                        ", at most 1e9");
     }
     auto rpy = pose_of(field(point, "rpy"), at + ".rpy");
     if (!rpy) return unexpected(rpy.error());
@@ -208,9 +210,11 @@ Expected<Request, RequestError> parse_request(std::string_view line) {
     request.hz = hz->get<double>();
   } else if (spec->command == Command::trajectory) {
     if (const json* t0 = field(object, "t0")) {
-      if (!finite_number(*t0)) {
+      if (!finite_number(*t0) || t0->get<double>() < 0.0 ||
+          t0->get<double>() > kMaxTrajectoryTime) {
         return error(RequestErrorKind::bad_field,
-                     "trajectory: t0 must be a number (CLOCK_MONOTONIC seconds)", request.id);
+                     "trajectory: t0 must be a number of CLOCK_MONOTONIC seconds in [0, 1e9]",
+                     request.id);
       }
       request.t0 = t0->get<double>();
     }

@@ -134,7 +134,9 @@ TEST(Trajectory, RefusesBadPointsAndKeepsNothingOfThem) {
   const auto error = plan.build(backwards, kT0, ws, 0).error();
   EXPECT_EQ(error.code, TrajectoryErrc::kBadTime);
   EXPECT_EQ(error.point, 2u);
-  EXPECT_EQ(error.message(), "points[2].t must be a finite number greater than points[1].t");
+  EXPECT_EQ(
+      error.message(),
+      "points[2].t must be a finite number greater than points[1].t, with t0 + t at most 1e9");
   EXPECT_TRUE(plan.empty());
   const std::vector<TimedPose> negative{{-0.1, {}}};
   EXPECT_EQ(plan.build(negative, kT0, ws, 0).error().code, TrajectoryErrc::kBadTime);
@@ -143,6 +145,21 @@ TEST(Trajectory, RefusesBadPointsAndKeepsNothingOfThem) {
   EXPECT_EQ(pose_error.code, TrajectoryErrc::kBadPose);
   EXPECT_EQ(pose_error.axis, 1);
   EXPECT_EQ(plan.build(negative, std::nan(""), ws, 0).error().code, TrajectoryErrc::kBadStart);
+}
+
+// Times the loop converts to integer nanoseconds: beyond about 9.2e9 s that overflows (undefined).
+TEST(Trajectory, RefusesTimesBeyondWhatTheClockConversionHolds) {
+  Trajectory plan;
+  const kinematics::Workspace ws = workspace();
+  const std::vector<TimedPose> one{{0.0, {}}};
+  EXPECT_EQ(plan.build(one, 1e300, ws, 0).error().code, TrajectoryErrc::kBadStart);
+  EXPECT_EQ(plan.build(one, -1.0, ws, 0).error().code, TrajectoryErrc::kBadStart);
+  const std::vector<TimedPose> far{{0.0, {}}, {1e300, {}}};
+  const auto error = plan.build(far, kT0, ws, 0).error();
+  EXPECT_EQ(error.code, TrajectoryErrc::kBadTime);
+  EXPECT_EQ(error.point, 1u);
+  EXPECT_TRUE(plan.empty());
+  EXPECT_TRUE(plan.build(one, kMaxTrajectoryTime, ws, 0).has_value());
   const std::vector<TimedPose> many(kMaxTrajectoryPoints + 1);
   EXPECT_EQ(plan.build(many, kT0, ws, 0).error().code, TrajectoryErrc::kTooManyPoints);
   EXPECT_TRUE(plan.empty());

@@ -202,8 +202,23 @@ TEST(ParseRequest, RejectsTrajectoryTimesThatDoNotIncrease) {
       R"({"cmd":"trajectory","points":[{"t":0.5,"rpy":[0,0,0]},{"t":0.5,"rpy":[0,0,0]}]})");
   ASSERT_FALSE(request);
   EXPECT_EQ(request.error().kind, RequestErrorKind::bad_field);
+  EXPECT_EQ(
+      request.error().message,
+      "trajectory: points[1].t must be a finite number greater than points[0].t, at most 1e9");
+}
+
+TEST(ParseRequest, RefusesATrajectoryWhoseTimesOverflowTheLoopsClock) {
+  const auto request =
+      parse_request(R"({"cmd":"trajectory","t0":1e300,"points":[{"t":0,"rpy":[0,0,0]}]})");
+  ASSERT_FALSE(request);
+  EXPECT_EQ(request.error().kind, RequestErrorKind::bad_field);
   EXPECT_EQ(request.error().message,
-            "trajectory: points[1].t must be a finite number greater than points[0].t");
+            "trajectory: t0 must be a number of CLOCK_MONOTONIC seconds in [0, 1e9]");
+  EXPECT_EQ(kind_of(R"({"cmd":"trajectory","t0":-1,"points":[{"t":0,"rpy":[0,0,0]}]})"),
+            RequestErrorKind::bad_field);
+  EXPECT_EQ(
+      kind_of(R"({"cmd":"trajectory","points":[{"t":0,"rpy":[0,0,0]},{"t":1e300,"rpy":[0,0,0]}]})"),
+      RequestErrorKind::bad_field);
 }
 
 TEST(ParseRequest, RejectsATrajectoryStartingBeforeItsT0) {

@@ -45,8 +45,9 @@ inline constexpr double kLaggingTolerance = 0.005;
 enum class TrajectoryErrc : std::uint8_t {
   kNoPoints,       // an empty list
   kTooManyPoints,  // more than kMaxTrajectoryPoints
-  kBadStart,       // t0 not finite
-  kBadTime,        // a point's t not finite, the first negative, or not strictly increasing
+  kBadStart,       // t0 not finite, or outside [0, kMaxTrajectoryTime]
+  kBadTime,        // a point's t not finite, the first negative, not strictly increasing, or
+                   // t0 + t beyond kMaxTrajectoryTime
   kBadPose,        // a point's rpy not finite
 };
 

@@ -1,8 +1,18 @@
 #include "bytewrist/robstride/interface_address.hpp"
 
+#include <algorithm>
 #include <charconv>
 
 namespace bytewrist::robstride {
+
+namespace {
+
+bool blank_or_control(char c) {
+  const auto u = static_cast<unsigned char>(c);
+  return u <= 0x20 || u == 0x7F;
+}
+
+}  // namespace
 
 std::string InterfaceAddressError::message() const {
   switch (kind) {
@@ -15,6 +25,9 @@ std::string InterfaceAddressError::message() const {
              "robstride-usb:/dev/ttyUSB0";
     case Kind::bad_baud:
       return "'" + text + "' has no baud rate 1200..4000000 after '@' (the module runs at 921600)";
+    case Kind::bad_character:  // not echoed: the text may hold a newline
+      return "holds whitespace, a control character, or '/' or ':' in an interface name: give a "
+             "SocketCAN interface (can0) or robstride-usb:DEVICE[@BAUD]";
   }
   return "'" + text + "' is not an interface";
 }
@@ -25,7 +38,9 @@ Expected<InterfaceAddress, InterfaceAddressError> parse_interface_address(std::s
     return unexpected(InterfaceAddressError{kind, std::string(text)});
   };
   if (text.empty()) return fail(Kind::empty);
+  if (std::any_of(text.begin(), text.end(), blank_or_control)) return fail(Kind::bad_character);
   if (!text.starts_with(kUsbModulePrefix)) {
+    if (text.find_first_of("/:") != std::string_view::npos) return fail(Kind::bad_character);
     if (text.size() > 15) return fail(Kind::name_too_long);
     return InterfaceAddress{InterfaceAddress::Kind::socketcan, std::string(text), 0};
   }

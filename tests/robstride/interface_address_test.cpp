@@ -38,6 +38,17 @@ TEST(InterfaceAddress, AnAtInsideTheDevicePathIsNoBaud) {
   EXPECT_EQ(address->baud, 921600u);
 }
 
+// A newline in the interface went into the service's notify status as a line of its own.
+TEST(InterfaceAddress, RefusesWhitespaceControlCharactersAndPathSeparatorsInANameOrDevice) {
+  for (const char* text : {"can0\nSTATUS=ready", "can 0", "can\t0", "can/0", "can:0", "can\x7f",
+                           "robstride-usb:/dev/ttyUSB0\nX", "robstride-usb:/dev/tty USB0"}) {
+    const auto address = parse_interface_address(text);
+    ASSERT_FALSE(address.has_value()) << text;
+    EXPECT_EQ(address.error().kind, ErrorKind::bad_character) << text;
+    EXPECT_EQ(address.error().message().find('\n'), std::string::npos) << text;
+  }
+}
+
 TEST(InterfaceAddress, RefusalsSayWhatIsWrong) {
   EXPECT_EQ(parse_interface_address("").error().kind, ErrorKind::empty);
   EXPECT_EQ(parse_interface_address("a_name_of_16_chr").error().kind, ErrorKind::name_too_long);

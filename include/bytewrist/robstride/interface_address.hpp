@@ -27,6 +27,9 @@ struct InterfaceAddressError {
     name_too_long,  // a SocketCAN name beyond IFNAMSIZ - 1 = 15 characters
     no_device,      // robstride-usb: without a device path
     bad_baud,       // @BAUD not a whole number 1200..4000000
+    // a control character or whitespace anywhere, or '/' or ':' in a SocketCAN name (the
+    // kernel's own rule): such a string would also break the lines it is logged and reported in
+    bad_character,
   };
   Kind kind = Kind::empty;
   std::string text;  // the offending string

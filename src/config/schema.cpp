@@ -65,8 +65,9 @@ Schema make_schema() {
           "SocketCAN interface (can0 on the robot), or robstride-usb:DEVICE[@BAUD] for the maker's "
           "USB-CAN module",
           {{[](const std::string& v) { return robstride::parse_interface_address(v).has_value(); },
-            "must be a network interface name of 1 to 15 characters, or "
-            "robstride-usb:DEVICE[@BAUD] (e.g. robstride-usb:/dev/ttyUSB0)",
+            "must be a network interface name of 1 to 15 characters (no whitespace, control "
+            "characters, '/' or ':'), or robstride-usb:DEVICE[@BAUD] (e.g. "
+            "robstride-usb:/dev/ttyUSB0)",
             Shown::nothing}}),
       key<&C::can, &CanConfig::host_id>(
           "can.host_id", "our node ID in the RobStride private protocol",
@@ -125,12 +126,16 @@ Schema make_schema() {
           "workspace.yaw_limit",
           "setpoints and trajectories are clamped into |yaw| <= yaw_limit (rad)",
           {positive("must be a positive angle (rad)")}),
-      key<&C::limits, &LimitsConfig::max_velocity>("limits.max_velocity",
-                                                   "orientation-space speed limit (rad/s)",
-                                                   {positive("must be a positive rate (rad/s)")}),
+      key<&C::limits, &LimitsConfig::max_velocity>(
+          "limits.max_velocity", "orientation-space speed limit (rad/s)",
+          // Beyond this the command is a step to the drives whatever the model (the motors' own
+          // ranges bound it further: validation.cpp).
+          {positive("must be a positive rate (rad/s)"),
+           {[](const double& v) { return v <= 20.0; }, "must be at most 20 rad/s"}}),
       key<&C::limits, &LimitsConfig::max_acceleration>(
           "limits.max_acceleration", "orientation-space acceleration limit (rad/s^2)",
-          {positive("must be a positive rate (rad/s^2)")}),
+          {positive("must be a positive rate (rad/s^2)"),
+           {[](const double& v) { return v <= 1000.0; }, "must be at most 1000 rad/s^2"}}),
       key<&C::control, &ControlConfig::velocity_feedforward>(
           "control.velocity_feedforward", "send the shaped pose's rate as the velocity target"),
       key<&C::loop, &LoopConfig::rate_hz>(
@@ -146,11 +151,17 @@ Schema make_schema() {
                                         "must be a CPU number 0..1023 or -1 (no pinning)"}}),
       key<&C::loop, &LoopConfig::lock_memory>("loop.lock_memory",
                                               "mlockall so the loop never page-faults"),
-      key<&C::timeouts, &TimeoutsConfig::feedback>("timeouts.feedback",
-                                                   "a motor silent this long latches a fault (s)"),
+      // Longer, a motor that stopped answering goes unnoticed while the other two drive the
+      // wrist against it.
+      key<&C::timeouts, &TimeoutsConfig::feedback>(
+          "timeouts.feedback", "a motor silent this long latches a fault (s)",
+          {{[](const double& v) { return v <= 0.5; },
+            "must be at most 0.5 s: longer leaves a silent motor unnoticed while the others "
+            "drive the wrist"}}),
       key<&C::timeouts, &TimeoutsConfig::setpoint_stale>(
           "timeouts.setpoint_stale", "an older setpoint is reported stale; the pose is held (s)",
-          {positive("must be positive (s)")}),
+          {positive("must be positive (s)"),
+           {[](const double& v) { return v <= 60.0; }, "must be at most 60 s"}}),
       key<&C::timeouts, &TimeoutsConfig::motor_can_timeout>(
           "timeouts.motor_can_timeout", "the motors' own canTimeout: a dead daemon stops them (s)",
           {positive("must be positive: 0 disables the motors' own watchdog"),
@@ -159,7 +170,10 @@ Schema make_schema() {
                 value_text(kMaxMotorCanTimeout) + " s)"}}),
       key<&C::timeouts, &TimeoutsConfig::startup>(
           "timeouts.startup", "how long start-up waits for each motor's answers (s)",
-          {positive("must be positive (s)")}),
+          // The service's TimeoutStartSec=30s bounds the whole start-up (several waits of this).
+          {positive("must be positive (s)"),
+           {[](const double& v) { return v <= 2.0; },
+            "must be at most 2 s: the service's TimeoutStartSec=30s bounds the whole start-up"}}),
       // Long enough for the wrist to settle in the drives' damping; short enough that a disable
       // is done within a few seconds (a shutdown's ramp is bounded likewise).
       key<&C::timeouts, &TimeoutsConfig::disable_damping>(

@@ -181,6 +181,27 @@ Status<ConfigError> check_yaw_limit_inside_the_motors_range(const Config& config
   return Ok{};
 }
 
+// Over the tilt disk a motor turns up to about 2.7 times as fast as the platform (the nested
+// stages add up); a rate limit that asks more than a drive's velocity range of any motor is one the
+// drive cannot follow, whose velocity targets would be clipped on the wire.
+constexpr double kMotorRatePerPlatformRate = 3.0;
+
+Status<ConfigError> check_rate_limit_within_the_motors_range(const Config& config) {
+  for (std::size_t i = 0; i < config.motors.size(); ++i) {
+    const auto model = robstride::find_model(config.motors[i].model);
+    if (!model) continue;
+    const double most = model->velocity / kMotorRatePerPlatformRate;
+    BYTEWRIST_CHECK(config.limits.max_velocity <= most, "limits.max_velocity",
+                    "asks more of " + motor_key(i).substr(0, motor_key(i).size() - 1) + " (" +
+                        config.motors[i].model + ", " + num(model->velocity) +
+                        " rad/s) than it can turn: at most " + num(most) +
+                        " rad/s (a motor turns up to about 2.7 times as fast as the platform), "
+                        "got " +
+                        num(config.limits.max_velocity));
+  }
+  return Ok{};
+}
+
 // The three frames of a cycle are not sent at once: for a moment the bus holds some motors at
 // this cycle's positions and some at the last one's. The margin between the clamp circle and the
 // limit covers that mix only if one cycle moves the command less than the margin.
@@ -235,8 +256,9 @@ Status<ConfigError> validate_config(const Config& config) {
   for (auto check :
        {check_every_key, check_motor_ids_distinct, check_motors_within_their_models,
         check_geometry_design_relations, check_actuation_invertible, check_margin_inside_radius,
-        check_margin_covers_a_cycle, check_yaw_limit_inside_the_motors_range,
-        check_timeouts_cover_loop_periods, check_module_carries_the_rate}) {
+        check_margin_covers_a_cycle, check_rate_limit_within_the_motors_range,
+        check_yaw_limit_inside_the_motors_range, check_timeouts_cover_loop_periods,
+        check_module_carries_the_rate}) {
     Status<ConfigError> result = check(config);
     if (!result) return result;
   }

@@ -285,8 +285,15 @@ TEST(ConfigLoader, RejectsAnUnsupportedBitrate) {
 TEST(ConfigLoader, RejectsAnOverlongInterfaceName) {
   EXPECT_CONFIG_ERROR(with("  interface: vcan0", "  interface: a_very_long_interface0"),
                       "can.interface",
-                      "must be a network interface name of 1 to 15 characters, or "
-                      "robstride-usb:DEVICE[@BAUD] (e.g. robstride-usb:/dev/ttyUSB0)");
+                      "must be a network interface name of 1 to 15 characters (no whitespace, "
+                      "control characters, '/' or ':'), or robstride-usb:DEVICE[@BAUD] (e.g. "
+                      "robstride-usb:/dev/ttyUSB0)");
+}
+
+// The interface goes into log lines and the service's notify status, one field a line.
+TEST(ConfigLoader, RejectsAnInterfaceHoldingANewline) {
+  EXPECT_EQ(error_of(with("  interface: vcan0", "  interface: \"vcan0\\nSTATUS=ready\"")).key,
+            "can.interface");
 }
 
 TEST(ConfigLoader, AcceptsTheUsbCanModuleAsInterfaceAtARateItCarries) {
@@ -467,6 +474,38 @@ TEST(ConfigLoader, RejectsACpuBelowMinusOne) {
 TEST(ConfigLoader, RejectsAFeedbackTimeoutShorterThanTwoLoopPeriods) {
   EXPECT_CONFIG_ERROR(with("  feedback: 0.02", "  feedback: 0.003"), "timeouts.feedback",
                       "must be at least 2 loop periods (0.004 s at 500 Hz), got 0.003");
+}
+
+// Values that would switch a safety check off in effect, or overflow the conversion of seconds to
+// integer nanoseconds (near 9.2e9 s), are bounded.
+TEST(ConfigLoader, RejectsAFeedbackTimeoutThatLeavesASilentMotorUnnoticed) {
+  EXPECT_CONFIG_ERROR(with("  feedback: 0.02", "  feedback: 1e10"), "timeouts.feedback",
+                      "must be at most 0.5 s: longer leaves a silent motor unnoticed while the "
+                      "others drive the wrist, got 10000000000");
+}
+
+TEST(ConfigLoader, RejectsTimeoutsBeyondTheirBounds) {
+  EXPECT_EQ(error_of(with("  setpoint_stale: 0.5", "  setpoint_stale: 1e10")).key,
+            "timeouts.setpoint_stale");
+  EXPECT_EQ(error_of(with("  startup: 0.5", "  startup: 10")).key, "timeouts.startup");
+}
+
+TEST(ConfigLoader, RejectsRateAndAccelerationLimitsBeyondTheirBounds) {
+  EXPECT_EQ(error_of(with("  max_velocity: 3.0", "  max_velocity: 1e10")).key,
+            "limits.max_velocity");
+  EXPECT_EQ(error_of(with("  max_acceleration: 40.0", "  max_acceleration: 1e10")).key,
+            "limits.max_acceleration");
+}
+
+// An RS04 turns at most 15 rad/s: the shipped 6 rad/s asks up to about 16 of a motor.
+TEST(ConfigLoader, RejectsARateLimitFasterThanAMotorCanTurn) {
+  std::string text = with("id: 2, model: RS05", "id: 2, model: RS04");
+  text.replace(text.find("max_velocity: 3.0"), 17, "max_velocity: 6.0");
+  const ConfigError e = error_of(text);
+  EXPECT_EQ(e.key, "limits.max_velocity");
+  EXPECT_EQ(e.message,
+            "asks more of motors[1] (RS04, 15 rad/s) than it can turn: at most 5 rad/s (a motor "
+            "turns up to about 2.7 times as fast as the platform), got 6");
 }
 
 TEST(ConfigLoader, RejectsANonPositiveSetpointStaleness) {

@@ -7,6 +7,8 @@ can:
   interface: vcan0      # SocketCAN interface (can0 on the robot)
   host_id: 0xFD         # our node ID in the RobStride private protocol
   bitrate: 1000000      # bus rate assumed for the bus-load budget (set on the interface, not here)
+  bus_share: 1.0        # the part of the bus this wrist may use; less when an arm shares it (each
+                        # cycle is 6 frames of up to 160 bits: 500 Hz needs 480 kbit/s)
   wait_for_interface: 20.0  # start-up waits this long (s) for the interface to exist and be up
 
 # One motor per stage, in stage order. Stage 1 is fixed to the base; stage 2 rides on linkage 1 and

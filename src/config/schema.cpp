@@ -79,6 +79,11 @@ Schema make_schema() {
           "can.bitrate", "bus rate assumed for the bus-load budget (set on the interface)",
           {{[](const int& v) { return v == 125000 || v == 250000 || v == 500000 || v == 1000000; },
             "must be one of the RobStride rates 125000, 250000, 500000, 1000000"}}),
+      key<&C::can, &CanConfig::bus_share>(
+          "can.bus_share",
+          "the part of the bus left for this wrist: 1 alone on it, less when an arm's drives and "
+          "their controller share it",
+          {{[](const double& v) { return v > 0.0 && v <= 1.0; }, "must be in (0, 1]"}}),
       // The unit's TimeoutStartSec (30 s) bounds the whole start-up; the motors' part of it needs
       // a few seconds after the wait.
       key<&C::can, &CanConfig::wait_for_interface>(

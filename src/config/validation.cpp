@@ -229,6 +229,25 @@ Status<ConfigError> check_timeouts_cover_loop_periods(const Config& config) {
   return Ok{};
 }
 
+// Each cycle puts a command to every motor and its reply on the bus: extended frames of 8 bytes,
+// 160 bits at most with worst-case bit stuffing and the interframe space. The wrist's share of the
+// bus must carry them, or commands queue behind each other and replies come a cycle late.
+constexpr double kBitsPerFrame = 160.0;
+
+Status<ConfigError> check_bus_budget(const Config& config) {
+  const double frames = 2.0 * static_cast<double>(config.motors.size());
+  const double load = frames * kBitsPerFrame * config.loop.rate_hz;
+  const double budget = config.can.bus_share * config.can.bitrate;
+  const double most = std::floor(budget / (frames * kBitsPerFrame));
+  BYTEWRIST_CHECK(load <= budget, "loop.rate_hz",
+                  "needs " + num(load / 1000.0) + " kbit/s of the bus (" + num(frames) +
+                      " frames of up to 160 bits a cycle), more than can.bitrate " +
+                      num(config.can.bitrate / 1000.0) + " kbit/s x can.bus_share " +
+                      num(config.can.bus_share) + " leaves: at most " + num(most) + " Hz, got " +
+                      num(config.loop.rate_hz));
+  return Ok{};
+}
+
 // Over the maker's USB-CAN module every frame crosses a serial line and then waits for the USB
 // delivery: a cycle's commands and their replies must make the round trip within the period, or
 // the replies come a cycle late, and the motors look silent.
@@ -258,7 +277,7 @@ Status<ConfigError> validate_config(const Config& config) {
         check_geometry_design_relations, check_actuation_invertible, check_margin_inside_radius,
         check_margin_covers_a_cycle, check_rate_limit_within_the_motors_range,
         check_yaw_limit_inside_the_motors_range, check_timeouts_cover_loop_periods,
-        check_module_carries_the_rate}) {
+        check_bus_budget, check_module_carries_the_rate}) {
     Status<ConfigError> result = check(config);
     if (!result) return result;
   }

@@ -282,6 +282,23 @@ TEST(ConfigLoader, RejectsAnUnsupportedBitrate) {
                       "800000");
 }
 
+// 6 frames of up to 160 bits a cycle: 1 kHz needs 960 kbit/s.
+TEST(ConfigLoader, RejectsALoopRateTheBusCannotCarry) {
+  std::string text = with("  bitrate: 1000000", "  bitrate: 500000");
+  text.replace(text.find("rate_hz: 500"), 12, "rate_hz: 1000");
+  EXPECT_CONFIG_ERROR(text, "loop.rate_hz",
+                      "needs 960 kbit/s of the bus (6 frames of up to 160 bits a cycle), more than "
+                      "can.bitrate 500 kbit/s x can.bus_share 1 leaves: at most 520 Hz, got 1000");
+}
+
+TEST(ConfigLoader, RejectsALoopRateTooFastForTheWristsShareOfTheBus) {
+  const std::string text = with("  bitrate: 1000000", "  bitrate: 1000000\n  bus_share: 0.4");
+  EXPECT_EQ(error_of(text).key, "loop.rate_hz");
+  const auto config =
+      parse_config(with("  bitrate: 1000000", "  bitrate: 1000000\n  bus_share: 0.5"));
+  EXPECT_TRUE(config) << config.error().what();
+}
+
 TEST(ConfigLoader, RejectsAnOverlongInterfaceName) {
   EXPECT_CONFIG_ERROR(with("  interface: vcan0", "  interface: a_very_long_interface0"),
                       "can.interface",

@@ -22,7 +22,8 @@ struct MotorConfig {
 struct CanConfig {
   std::string interface = "vcan0";
   int host_id = 0xFD;
-  int bitrate = 1000000;  // assumed bus rate, for the bus-load budget
+  int bitrate = 1000000;   // assumed bus rate, for the bus-load budget
+  double bus_share = 1.0;  // the part of the bus left for this wrist (others' traffic: the rest)
   // Start-up waits this long for the interface to exist and be up (a robot's can0 may come up
   // after the service starts); 0: fail at once.
   double wait_for_interface = 20.0;

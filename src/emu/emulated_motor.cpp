@@ -421,6 +421,9 @@ void EmulatedMotor::inject(const Injection& injection, MonotonicTime now,
     case Kind::reset:
       mode_ = rs::MotorMode::reset;  // the next status says so; nothing is latched
       break;
+    case Kind::jam:
+      physics_.set_jammed(injection.on);
+      break;
     case Kind::position:
       physics_.set_position(injection.value);
       break;
@@ -435,6 +438,7 @@ void EmulatedMotor::inject(const Injection& injection, MonotonicTime now,
       break;
     case Kind::clear:
       silent_ = mit_protocol_ = under_voltage_ = false;
+      physics_.set_jammed(false);
       late_ = jitter_ = nanoseconds{0};
       drop_fraction_ = 0;
       break;

@@ -79,6 +79,7 @@ std::string joined(std::initializer_list<std::string_view> pieces) {
 std::string usage(std::string_view verb) {
   if (verb == "blackout-after-zero") return "usage: blackout-after-zero on|off";
   if (verb == "silent") return "usage: silent ID [on|off]";
+  if (verb == "jam") return "usage: jam ID [on|off]";
   if (verb == "late" || verb == "jitter") {
     return joined({"usage: ", verb, " ID DURATION (e.g. 5ms, 300us; at most 60s)"});
   }
@@ -135,8 +136,8 @@ Expected<Injection, InjectionError> parse_injection(std::string_view line) {
   const std::string_view arg = words.size() > 2 ? words[2] : std::string_view{};
   const bool one_arg = words.size() == 3;
 
-  if (verb == "silent") {
-    injection.kind = Injection::Kind::silent;
+  if (verb == "silent" || verb == "jam") {
+    injection.kind = verb == "silent" ? Injection::Kind::silent : Injection::Kind::jam;
     if (words.size() > 3 || (words.size() == 3 && !parse_on_off(arg, injection.on))) {
       return bad_arguments();
     }

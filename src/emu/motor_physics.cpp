@@ -54,6 +54,7 @@ void MotorPhysics::integrate(double tau) {
 
 void MotorPhysics::take_step(double tau, double v) {
   const double dt = params_.step;
+  if (jammed_) v = 0.0;
   state_.torque = tau;
   state_.velocity = v;
   state_.position += v * dt;

@@ -115,6 +115,20 @@ TEST(EmulatedMotor, MovesTowardThePositionSetpointWhenEnabled) {
   EXPECT_NEAR(drive.motor.state().position, 0.5, 0.01);
 }
 
+TEST(EmulatedMotor, StaysPutWhileJammedAndMovesOnceTheJamIsCleared) {
+  Drive drive;
+  drive.send(rs::encode_enable(0xFD, 1), t0);
+  drive.inject("jam 1", t0 + milliseconds(1));
+  drive.send(operation(0.5, 20, 0.4), t0 + milliseconds(2));
+  drive.tick(t0 + milliseconds(500));
+  EXPECT_EQ(drive.motor.state().position, 0.0);
+  EXPECT_GT(std::abs(drive.motor.state().torque), 5.0);  // it pushes, at its torque limit
+  drive.inject("clear 1", t0 + milliseconds(501));
+  drive.send(operation(0.5, 20, 0.4), t0 + milliseconds(502));
+  drive.tick(t0 + milliseconds(1000));
+  EXPECT_NEAR(drive.motor.state().position, 0.5, 0.01);
+}
+
 TEST(EmulatedMotor, EncodesItsVelocityWithItsOwnRangeWhenScaled) {
   // A drive whose velocity range is 0.66 of the model's: decoded with the model's range, its
   // reported velocity is its true velocity / 0.66, while its position stays right.

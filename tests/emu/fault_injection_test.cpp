@@ -43,6 +43,13 @@ TEST(FaultInjection, ParsesResetWithItsMotorAndNothingElse) {
   EXPECT_EQ(parse_injection("reset 3 now").error().message(), "usage: reset ID");
 }
 
+TEST(FaultInjection, ParsesJamWithAndWithoutOnOff) {
+  EXPECT_EQ(parse_injection("jam 2")->kind, Kind::jam);
+  EXPECT_TRUE(parse_injection("jam 2")->on);
+  EXPECT_FALSE(parse_injection("jam 2 off")->on);
+  EXPECT_EQ(parse_injection("jam 2 now").error().message(), "usage: jam ID [on|off]");
+}
+
 TEST(FaultInjection, ParsesAllAsEveryMotor) {
   EXPECT_EQ(parse_injection("clear all")->motor, -1);
 }

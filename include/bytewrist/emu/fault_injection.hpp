@@ -8,6 +8,8 @@
 //                               encoder
 //   reset ID                    leaves run mode for reset on its own, no fault (a brown-out,
 //                               another host's stop frame); an enable brings it back
+//   jam ID [on|off]             the shaft is held where it is (a jammed linkage): the drive
+//                               still applies its torque and heats, nothing moves
 //   position ID RAD             moves the shaft to RAD (e.g. a start position; beyond ±4π its
 //                               reports wrap, the shaft does not)
 //   temperature ID CELSIUS      sets the winding temperature
@@ -37,6 +39,7 @@ struct Injection {
     drop,
     fault,
     reset,
+    jam,
     position,
     temperature,
     protocol_mit,
@@ -45,7 +48,7 @@ struct Injection {
   };
   Kind kind = Kind::clear;
   int motor = -1;  // -1 = all motors
-  bool on = true;  // silent, protocol_mit (false = private), blackout_after_zero
+  bool on = true;  // silent, jam, protocol_mit (false = private), blackout_after_zero
   std::chrono::nanoseconds duration{0};  // late, jitter
   double value = 0;                      // drop fraction, position, temperature
   InjectedFault fault = InjectedFault::over_temperature;

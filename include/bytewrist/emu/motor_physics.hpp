@@ -54,6 +54,11 @@ class MotorPhysics {
 
   void set_position(double position) { state_.position = position; }
   void set_temperature(double temperature) { state_.temperature = temperature; }
+  // A jammed shaft stays where it is whatever the torque (the torque still heats the winding).
+  void set_jammed(bool jammed) {
+    jammed_ = jammed;
+    if (jammed) state_.velocity = 0.0;
+  }
 
   // The operation-control law's torque at the present state (0 with the drive disabled).
   double torque_of(const TorqueCommand& command) const;
@@ -67,6 +72,7 @@ class MotorPhysics {
   void step(const TorqueCommand& command);
   PhysicsParams params_;
   MotorState state_;
+  bool jammed_ = false;
 };
 
 }  // namespace bytewrist::emu

@@ -51,6 +51,11 @@ workspace:
 limits:
   max_velocity: 6.0     # orientation-space speed limit of the shaped command (rad/s)
   max_acceleration: 60.0  # orientation-space acceleration limit (rad/s^2)
+  # A motor further than this from its command for longer than following_time latches
+  # following_error: a jammed linkage, a drive in another mode, another program commanding it.
+  # 0.3 rad is many times the lag at the rate limit; at kp 20 it asks more than an RS05's peak.
+  following_window: 0.3  # rad, motor side
+  following_time: 0.2    # s
 
 control:
   velocity_feedforward: true  # motors get the shaped pose's rate as velocity target (off: 0)

@@ -141,6 +141,17 @@ Schema make_schema() {
           "limits.max_acceleration", "orientation-space acceleration limit (rad/s^2)",
           {positive("must be a positive rate (rad/s^2)"),
            {[](const double& v) { return v <= 1000.0; }, "must be at most 1000 rad/s^2"}}),
+      // Wide enough for the lag of a motor at the rate limit, a stall's catching up and the
+      // emulator's friction; narrow enough that a jammed linkage is caught before its drive has
+      // pushed at its peak torque for long (kp 20 N*m/rad: 0.3 rad asks 6 N*m, past an RS05's 5.5).
+      key<&C::limits, &LimitsConfig::following_window>(
+          "limits.following_window",
+          "a motor this far from its command (rad) for longer than following_time is not following",
+          {{[](const double& v) { return v > 0.0 && v <= 1.0; }, "must be in (0, 1] rad"}}),
+      key<&C::limits, &LimitsConfig::following_time>(
+          "limits.following_time",
+          "how long a motor may stay beyond following_window before following_error latches (s)",
+          {{[](const double& v) { return v > 0.0 && v <= 2.0; }, "must be in (0, 2] s"}}),
       key<&C::control, &ControlConfig::velocity_feedforward>(
           "control.velocity_feedforward", "send the shaped pose's rate as the velocity target"),
       key<&C::loop, &LoopConfig::rate_hz>(

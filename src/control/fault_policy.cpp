@@ -1,6 +1,7 @@
 #include "bytewrist/control/fault_policy.hpp"
 
 #include <bit>
+#include <cstdio>
 
 #include "bytewrist/robstride/faults.hpp"
 
@@ -30,6 +31,8 @@ std::string_view to_string(FaultKind kind) {
       return "loop_stalled";
     case FaultKind::position_ambiguous:
       return "position_ambiguous";
+    case FaultKind::following_error:
+      return "following_error";
   }
   return "unknown";
 }
@@ -50,6 +53,13 @@ std::string FaultReason::describe(const std::array<int, 3>& motor_ids) const {
     out += ": the control loop was not run for " + std::to_string(bits) +
            " ms (a stall of this process or the host, not of the motors), longer than the "
            "motors' canTimeout: they dropped to reset by themselves";
+  }
+  if (kind == FaultKind::following_error) {
+    char error[32];
+    std::snprintf(error, sizeof error, "%.3f", bits / 1000.0);
+    out += std::string(": ") + error +
+           " rad from its command for longer than limits.following_time (a jammed linkage, a "
+           "drive in another mode or protocol, or another program commanding it)";
   }
   if (kind == FaultKind::position_ambiguous) {
     out += bits == static_cast<std::uint32_t>(robstride::PositionDoubt::reports_interrupted)

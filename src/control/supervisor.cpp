@@ -181,6 +181,13 @@ void Supervisor::check_faults(const CycleInputs& in, Decision& out) noexcept {
       latch(*fault, in.now, &out);
       return;
     }
+    const FollowingLimits window{limits_.following_window, limits_.following_time};
+    if (auto fault = following_.check(*in.motors, window, in.now)) {
+      latch(*fault, in.now, &out);
+      return;
+    }
+  } else {
+    following_.reset();  // the enable's hold starts from the measured pose: nothing to follow yet
   }
   if (may_move(state_) && !in.measured_ok) {
     latch(inconsistent(in.now), in.now, &out);

@@ -113,7 +113,13 @@ std::size_t MotorLink::send(const Outgoing& out) {
   encode(out);
   const auto sent = bus_.send_batch(frames_);
   const std::size_t count = sent ? *sent : 0;
-  for (std::size_t i = 0; i < 3; ++i) sent_[i] = i < count;
+  for (std::size_t i = 0; i < 3; ++i) {
+    sent_[i] = i < count;
+    if (!sent_[i]) continue;  // the motor goes on with what it was sent last
+    const robstride::OperationCommand& c = out.commands[i];
+    motors_[i].commanded = out.kind == Outgoing::Kind::operation && c.kp > 0.0;
+    motors_[i].command = c.position;
+  }
   return count;
 }
 

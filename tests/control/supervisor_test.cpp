@@ -32,6 +32,8 @@ class SupervisorTest : public ::testing::Test {
     l.feedback_timeout = milliseconds(20);
     l.max_misses_in_a_row = 10;
     l.max_recent_misses = 32;
+    l.following_window = 0.3;
+    l.following_time = milliseconds(200);
     return l;
   }
 
@@ -310,6 +312,29 @@ TEST_F(SupervisorTest, AMotorLeavingRunModeWhileEnabledLatchesLeftRunMode) {
   EXPECT_EQ(step().state, DaemonState::fault);
   EXPECT_EQ(supervisor.latch().reason()->kind, FaultKind::left_run_mode);
   EXPECT_EQ(supervisor.latch().reason()->motor, 2);
+}
+
+TEST_F(SupervisorTest, AMotorThatDoesNotFollowItsCommandWhileEnabledLatchesFollowingError) {
+  enable();
+  motors[1].commanded = true;
+  motors[1].command = 1.0;  // the motor stays at 0
+  for (int i = 0; i <= 100; ++i) ASSERT_EQ(step().state, DaemonState::enabled) << i;  // 200 ms
+  EXPECT_EQ(step().state, DaemonState::fault);
+  EXPECT_EQ(supervisor.latch().reason()->kind, FaultKind::following_error);
+  EXPECT_EQ(supervisor.latch().reason()->motor, 1);
+  EXPECT_EQ(supervisor.latch().reason()->bits, 1000u);  // 1 rad, in mrad
+}
+
+TEST_F(SupervisorTest, AFollowingErrorBuiltUpBeforeTheEnableIsNotCounted) {
+  supervisor.begin();
+  motors[0].commanded = true;
+  motors[0].command = 1.0;
+  for (int i = 0; i < 200; ++i) step();  // ready: nothing is followed
+  ASSERT_EQ(step(Request::enable).state, DaemonState::enabling);
+  set_modes(Mode::run);
+  step();
+  ASSERT_EQ(step().state, DaemonState::enabled);
+  EXPECT_EQ(step().state, DaemonState::enabled);  // the window's clock starts now
 }
 
 TEST_F(SupervisorTest, AnInvalidMeasurementWhileEnabledLatchesAKinematicInconsistency) {

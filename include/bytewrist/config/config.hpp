@@ -38,6 +38,10 @@ struct WorkspaceConfig {
 struct LimitsConfig {
   double max_velocity = 6.0;       // orientation-space rate limit (rad/s)
   double max_acceleration = 60.0;  // orientation-space acceleration limit (rad/s^2)
+  // A motor further than following_window (rad) from its command for longer than following_time
+  // (s) latches following_error.
+  double following_window = 0.3;
+  double following_time = 0.2;
 };
 
 struct ControlConfig {

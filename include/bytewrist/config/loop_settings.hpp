@@ -60,6 +60,8 @@ inline LoopSettings loop_settings(const Config& config) {
   s.faults.max_misses_in_a_row = std::max<std::uint32_t>(
       3, static_cast<std::uint32_t>(config.timeouts.feedback * config.loop.rate_hz));
   s.faults.max_recent_misses = 32;
+  s.faults.following_window = config.limits.following_window;
+  s.faults.following_time = duration_of(config.limits.following_time);
   s.timing.enable_timeout = duration_of(config.timeouts.startup);
   s.timing.motor_can_timeout = duration_of(config.timeouts.motor_can_timeout);
   s.timing.disable_damping = duration_of(config.timeouts.disable_damping);

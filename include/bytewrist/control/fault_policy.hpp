@@ -29,6 +29,7 @@ enum class FaultKind : std::uint8_t {
   loop_stalled,  // the loop itself was not run for longer than the motors' canTimeout (bits: ms)
   position_ambiguous,  // a motor's turn count across its position field's wraps is lost (bits:
                        // the robstride::PositionDoubt); only a restart re-establishes it
+  following_error,     // a motor stayed out of its command's window too long (bits: error, mrad)
 };
 std::string_view to_string(FaultKind kind);
 
@@ -58,6 +59,10 @@ struct MotorObservation {
   std::uint32_t misses_in_a_row = 0;  // commands whose reply did not arrive before the next one
   std::uint64_t recent_misses = 0;    // bit i = the i-th most recent command went unanswered
   std::uint64_t total_misses = 0;
+  // The position of the last operation command with a position gain that went out to it; false
+  // while it gets none (stop, damping): nothing to follow.
+  bool commanded = false;
+  double command = 0;
 };
 using MotorObservations = std::array<MotorObservation, 3>;
 
@@ -70,6 +75,10 @@ struct FaultLimits {
   std::chrono::nanoseconds feedback_timeout{0};
   std::uint32_t max_misses_in_a_row = 0;
   std::uint32_t max_recent_misses = 0;  // of the last 64 commands
+  // A motor out of this window (rad) around its command for longer than this time is not
+  // following: limits.following_window and limits.following_time.
+  double following_window = 0.0;
+  std::chrono::nanoseconds following_time{0};
 };
 
 // Records whether the command just before this cycle was answered.

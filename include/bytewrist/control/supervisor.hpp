@@ -16,6 +16,7 @@
 #include "bytewrist/base/time.hpp"
 #include "bytewrist/control/daemon_state.hpp"
 #include "bytewrist/control/fault_policy.hpp"
+#include "bytewrist/control/following_error.hpp"
 
 namespace bytewrist::control {
 
@@ -136,6 +137,7 @@ class Supervisor {
 
   FaultLimits limits_;
   SupervisorTiming timing_;
+  FollowingWatch following_;
   DaemonState state_ = DaemonState::starting;
   FaultLatch latch_;
 

@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
-# The README matches the tree: the module table (under Architecture) names exactly the modules that
-# src/CMakeLists.txt declares, each with its folders and, as "uses", exactly the DEPS and LIBS it
-# declares there; the Layout section's folder table names every top-level folder the repository
+# docs/architecture.md matches the tree: the module table (under Modules) names exactly the modules
+# that src/CMakeLists.txt declares, each with its folders and, as "uses", exactly the DEPS and LIBS
+# it declares there; the Layout section's folder table names every top-level folder the repository
 # tracks, and no folder that does not exist.
 set -euo pipefail
 cd "${SRC:?}"
 fail() { echo "FAIL: $*" >&2; exit 1; }
-section() { awk -v title="## $1" '$0 == title {on=1; next} /^## /{on=0} on' README.md; }
-architecture=$(section Architecture)
+doc=docs/architecture.md
+section() { awk -v title="## $1" '$0 == title {on=1; next} /^## /{on=0} on' "$doc"; }
+architecture=$(section Modules)
 layout=$(section Layout)
-[ -n "$architecture" ] || fail "README.md has no Architecture section"
-[ -n "$layout" ] || fail "README.md has no Layout section"
+[ -n "$architecture" ] || fail "$doc has no Modules section"
+[ -n "$layout" ] || fail "$doc has no Layout section"
 
 # Each bytewrist_module(...) call of src/CMakeLists.txt on one line: NAME DEPS ... LIBS ... SOURCES ...
 modules=$(awk '/^bytewrist_module\(/{call=""; on=1} on{call=call" "$0} on && /\)/{print call; on=0}' \
@@ -18,7 +19,7 @@ modules=$(awk '/^bytewrist_module\(/{call=""; on=1} on{call=call" "$0} on && /\)
 declared=$(cut -d' ' -f1 <<<"$modules" | sort)
 rows=$(grep '^| `[a-z]*` | ' <<<"$architecture" || true)
 listed=$(sed -n 's/^| `\([a-z]*\)` | .*/\1/p' <<<"$rows" | sort)
-[ "$declared" = "$listed" ] || fail "modules declared: $(echo $declared); in the README's table: $(echo $listed)"
+[ "$declared" = "$listed" ] || fail "modules declared: $(echo $declared); in $doc's table: $(echo $listed)"
 
 # words_after KEYWORD "CALL": the words that follow KEYWORD up to the next keyword.
 words_after() {
@@ -32,10 +33,10 @@ while read -r module rest; do
   uses_listed=$(awk -F' \\| ' '{print $4}' <<<"$row" | sed 's/ |$//')
   [ -n "$uses_declared" ] || uses_declared="—"
   [ "$uses_declared" = "$uses_listed" ] ||
-    fail "module $module uses '$uses_declared' in src/CMakeLists.txt, the README's table says '$uses_listed'"
+    fail "module $module uses '$uses_declared' in src/CMakeLists.txt, $doc's table says '$uses_listed'"
   [ -d "include/bytewrist/$module" ] || fail "module $module has no include/bytewrist/$module/"
   for where in $(awk -F' \\| ' '{print $2}' <<<"$row" | grep -o '`[^`]*`' | tr -d '`'); do
-    [ -e "$where" ] || fail "the README's table puts module $module in $where, which does not exist"
+    [ -e "$where" ] || fail "$doc's table puts module $module in $where, which does not exist"
   done
 done <<<"$modules"
 [ "$(ls -d include/bytewrist/*/ | xargs -n1 basename | sort)" = "$declared" ] ||
@@ -48,4 +49,4 @@ done
 for named in $(grep -o '^| `[^`]*`' <<<"$layout" | sed 's/^| `//; s/`$//' | grep /); do
   [[ "$named" == *"<"* ]] || [ -e "$named" ] || fail "the Layout section names $named, which does not exist"
 done
-echo "README: $(wc -w <<<"$declared") modules with what they use, and $(wc -w <<<"$folders") top-level folders match the tree"
+echo "$doc: $(wc -w <<<"$declared") modules with what they use, and $(wc -w <<<"$folders") top-level folders match the tree"

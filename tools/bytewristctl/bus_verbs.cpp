@@ -166,7 +166,9 @@ bool confirmed(int id) {
 // The model of motor `id`: --model if given, else the config's model of that motor, else RS05.
 std::string model_of(int id, const std::string& given, const CommonOptions& common) {
   if (!given.empty()) return given;
-  if (auto config = config::load_config_file(config_path(common))) {
+  const auto path = optional_config_path(common);
+  if (!path) return "RS05";
+  if (auto config = config::load_config_file(*path)) {
     for (const auto& motor : config->motors) {
       if (motor.id == id) return motor.model;
     }

@@ -21,22 +21,51 @@ std::string ipc_socket_of(const std::string& path) {
   return config->ipc.socket;
 }
 
+bool same_folder(const fs::path& a, const fs::path& b) {
+  std::error_code error;
+  return fs::equivalent(a, b, error) && !error;
+}
+
 }  // namespace
 
-std::string installed_config_path() {
+std::vector<std::string> example_config_candidates() {
   const fs::path installed = BYTEWRIST_EXAMPLE_CONFIG;
   std::error_code error;
   const fs::path program = fs::read_symlink("/proc/self/exe", error);
-  if (error) return installed;
+  if (error) return {installed.string()};
   // The .deb installs the programs into usr/bin below the root it is installed or extracted at.
   const fs::path bin_dir = program.parent_path();
   const fs::path usr_dir = bin_dir.parent_path();
-  if (bin_dir.filename() != "bin" || usr_dir.filename() != "usr") return installed;
-  return (usr_dir.parent_path() / installed.relative_path()).string();
+  if (bin_dir.filename() == "bin" && usr_dir.filename() == "usr") {
+    return {(usr_dir.parent_path() / installed.relative_path()).string()};
+  }
+  if (same_folder(bin_dir, BYTEWRIST_BUILD_PROGRAM_DIR)) {
+    return {installed.string(), BYTEWRIST_BUILD_EXAMPLE_CONFIG};
+  }
+  return {installed.string()};
+}
+
+std::optional<std::string> example_config_path() {
+  for (const std::string& candidate : example_config_candidates()) {
+    std::error_code error;
+    if (fs::exists(candidate, error)) return candidate;
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> optional_config_path(const CommonOptions& common) {
+  if (!common.config_path.empty()) return common.config_path;
+  return example_config_path();
 }
 
 std::string config_path(const CommonOptions& common) {
-  return common.config_path.empty() ? installed_config_path() : common.config_path;
+  if (auto path = optional_config_path(common)) return *path;
+  std::string tried;
+  for (const std::string& candidate : example_config_candidates()) {
+    tried += (tried.empty() ? "" : ", ") + candidate;
+  }
+  throw VerbError(kExitConfig, "no --config given and no example configuration found (tried " +
+                                   tried + "): give --config FILE");
 }
 
 std::string socket_path(const CommonOptions& common) {
@@ -46,9 +75,7 @@ std::string socket_path(const CommonOptions& common) {
       from_environment != nullptr && *from_environment != '\0') {
     return from_environment;
   }
-  const std::string installed = installed_config_path();
-  std::error_code error;
-  if (fs::exists(installed, error)) return ipc_socket_of(installed);
+  if (auto example = example_config_path()) return ipc_socket_of(*example);
   return config::IpcConfig{}.socket;
 }
 

@@ -2,22 +2,33 @@
 // bytewristctl never reads a source tree: its defaults are the files its package installs.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "verbs.hpp"
 
 namespace bytewrist::ctl {
 
-// The example configuration the package installs. Run as ROOT/usr/bin/bytewristctl (the .deb's
-// layout, installed at / or extracted under any ROOT) it is ROOT/etc/bytewrist/example.yaml; run
-// from anywhere else (another install prefix, the build tree) it is /etc/bytewrist/example.yaml.
-std::string installed_config_path();
+// The example configurations tried, in order, when no --config is given. Run as
+// ROOT/usr/bin/bytewristctl (the .deb's layout, installed at / or extracted under any ROOT): only
+// ROOT/etc/bytewrist/example.yaml. Run from anywhere else: /etc/bytewrist/example.yaml, and then,
+// for the program in its own build tree, the example that build made for the package
+// (BUILD/example.yaml), so that a build with nothing installed still has one.
+std::vector<std::string> example_config_candidates();
 
-// The configuration of the offline and bus verbs: --config, else installed_config_path().
+// The first of example_config_candidates() that exists.
+std::optional<std::string> example_config_path();
+
+// The configuration of the offline and bus verbs: --config, else example_config_path(); without
+// either, a VerbError (exit 78) naming every path tried.
 std::string config_path(const CommonOptions& common);
 
+// --config, else example_config_path(): for a verb that has a fallback of its own.
+std::optional<std::string> optional_config_path(const CommonOptions& common);
+
 // The daemon's socket: --socket; else the ipc.socket of --config; else $BYTEWRIST_SOCKET; else the
-// ipc.socket of installed_config_path() if that file exists; else /run/bytewrist/bytewrist.sock.
+// ipc.socket of example_config_path() if there is one; else /run/bytewrist/bytewrist.sock.
 std::string socket_path(const CommonOptions& common);
 
 }  // namespace bytewrist::ctl

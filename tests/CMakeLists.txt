@@ -92,6 +92,13 @@ add_test(NAME system.usb_adapter
                  ${CMAKE_CURRENT_SOURCE_DIR}/system/test_usb_adapter.py)
 set_tests_properties(system.usb_adapter PROPERTIES LABELS "system;usb" TIMEOUT 300
   ENVIRONMENT "${system_env}")
+# The README's quick starts run as written, and docs/protocol.md's status table held to a live
+# daemon's status: real processes over the emulated module's pseudo-terminal, natively, as above.
+foreach(name readme_quickstarts docs_status_fields)
+  add_test(NAME system.${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system/${name}.sh)
+  set_tests_properties(system.${name} PROPERTIES LABELS "system;usb" TIMEOUT 700
+    ENVIRONMENT "${system_env}")
+endforeach()
 
 # Outside tools/vcan-run, root (debootstrap, chroot), on the service test's cached debootstrapped
 # Debian: system.service boots its own user-mode Linux with systemd as PID 1 and this build's .deb

@@ -27,7 +27,7 @@ timeouts: {motor_can_timeout: 0.5}
 ipc: {socket: "$tmp/wrist.sock"}
 recorder: {path: "$tmp/recorder.csv"}
 EOF
-"$BUILD/tools/bytewrist-emu" --config "$tmp/wrist.yaml" --adapter-pty "$tmp/tty" --rt-priority 60 \
+"$BUILD/tools/bytewrist-emu" --config "$tmp/wrist.yaml" --adapter-pty "$tmp/tty" --rt-priority 90 \
   > "$tmp/emu.log" 2>&1 &
 pids+=($!)
 "$BUILD/src/bytewristd" --config "$tmp/wrist.yaml" > "$tmp/daemon.log" 2>&1 &

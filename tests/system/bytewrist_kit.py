@@ -531,8 +531,9 @@ class Wrist:
         try:
             wait_until(check, what, timeout)
         except AssertionError as e:
+            s = last.get("s", {})  # none if no status came in time
             raise AssertionError("%s; last status: state %s, fault %s, rpy_meas %s" % (
-                e, last["s"].get("state"), last["s"].get("fault"), last["s"].get("rpy_meas")))
+                e, s.get("state"), s.get("fault"), s.get("rpy_meas")))
         return last["s"]
 
     def wait_state(self, state, timeout=WAIT):

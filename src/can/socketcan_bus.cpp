@@ -112,6 +112,14 @@ std::vector<CanFilter> robstride_host_filters(int host_id, std::span<const int> 
   return filters;
 }
 
+std::vector<CanFilter> robstride_controller_filters(int host_id, std::span<const int> motor_ids) {
+  std::vector<CanFilter> filters = robstride_host_filters(host_id, motor_ids);
+  for (const int motor : motor_ids) {
+    filters.push_back({static_cast<std::uint32_t>(motor & 0xFF), 0xFF, true});
+  }
+  return filters;
+}
+
 std::vector<CanFilter> robstride_any_motor_filters(int host_id) {
   return {{static_cast<std::uint32_t>(host_id & 0xFF), 0xFF, true}, {0xFEu, 0xFF, true}};
 }

@@ -33,6 +33,8 @@ std::string_view to_string(FaultKind kind) {
       return "position_ambiguous";
     case FaultKind::following_error:
       return "following_error";
+    case FaultKind::foreign_commander:
+      return "foreign_commander";
   }
   return "unknown";
 }
@@ -60,6 +62,14 @@ std::string FaultReason::describe(const std::array<int, 3>& motor_ids) const {
     out += std::string(": ") + error +
            " rad from its command for longer than limits.following_time (a jammed linkage, a "
            "drive in another mode or protocol, or another program commanding it)";
+  }
+  if (kind == FaultKind::foreign_commander) {
+    char frame[64];
+    std::snprintf(frame, sizeof frame, ": frame 0x%08X (type %u) ", static_cast<unsigned>(bits),
+                  static_cast<unsigned>((bits >> 24) & 0x1F));
+    out += std::string(frame) +
+           "came from another controller on the bus: make sure nothing else commands this "
+           "wrist's motors (another daemon, a bus verb with --force, the maker's tool)";
   }
   if (kind == FaultKind::position_ambiguous) {
     out += bits == static_cast<std::uint32_t>(robstride::PositionDoubt::reports_interrupted)

@@ -82,6 +82,9 @@ std::optional<Answer> Supervisor::take(const PendingRequest& pending, const Cycl
   switch (pending.request) {
     case Request::enable:
       if (!in.measured_ok) return answer(pending.sequence, Verdict::refused, inconsistent(in.now));
+      if (last_foreign_ && in.now - last_foreign_->at < kForeignQuiet) {
+        return answer(pending.sequence, Verdict::refused, last_foreign_);
+      }
       state_ = DaemonState::enabling;
       enable_started_ = in.now;
       mode_sent_ = false;
@@ -175,6 +178,14 @@ void Supervisor::check_faults(const CycleInputs& in, Decision& out) noexcept {
   if (auto fault = check_motors(*in.motors, in.bus, limits_, in.now)) {
     latch(*fault, in.now, &out);
     return;
+  }
+  if (in.foreign) {
+    last_foreign_ =
+        FaultReason{FaultKind::foreign_commander, in.foreign->motor, in.foreign->can_id, in.now};
+    if (may_move(state_)) {  // someone else commands the motors this daemon drives
+      latch(*last_foreign_, in.now, &out);
+      return;
+    }
   }
   if (state_ == DaemonState::enabled || state_ == DaemonState::disabling) {
     if (auto fault = check_run_mode(*in.motors, in.now)) {

@@ -261,7 +261,7 @@ int run_daemon(const DaemonOptions& options) {
   const std::array<int, 3> ids = config::motor_ids(config);
   const double wait = config.can.wait_for_interface;
   auto opened = open_bus_when_up(
-      config.can.interface, can::robstride_host_filters(config.can.host_id, ids), wait,
+      config.can.interface, can::robstride_controller_filters(config.can.host_id, ids), wait,
       [&](const std::string& what) {
         log(spdlog::level::warn, "waiting up to {} s for the CAN bus: {}", wait, what);
         sd_notifyf(0, "STATUS=waiting up to %g s for CAN interface %s: %s", wait,

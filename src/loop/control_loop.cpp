@@ -87,6 +87,7 @@ control::CycleInputs ControlLoop::inputs(MonotonicTime now, const CycleTime& tim
   in.measured_ok = measured_ok_;
   in.shutdown = channels_.shutdown.load(std::memory_order_acquire);
   in.own_stall = time.own_stall;
+  in.foreign = link_.foreign();
   control::Request request{};
   std::uint64_t sequence = 0;
   if (channels_.requests.take(request, sequence)) {
@@ -245,6 +246,7 @@ void ControlLoop::publish(MonotonicTime now, const CycleTime& time,
   s.bus.tx_dropped = counters.tx_dropped;
   s.bus.error_frames = counters.error_frames;
   s.bus.unexpected_frames = link_.unexpected_frames();
+  s.bus.foreign_frames = link_.foreign_frames();
   channels_.snapshot.store(s);
   if (recorder_) recorder_->record(s);
 }

@@ -56,6 +56,7 @@ void MotorLink::read(MonotonicTime now) {
   // a stall of the loop itself then never looks like a silent motor.
   // Normally one batch; a burst (error frames count towards a batch) is drained a few batches
   // deep, so that the replies never queue behind it.
+  foreign_.reset();
   for (int batch = 0; batch < kMaxReadBatches; ++batch) {
     const auto received = bus_.receive_batch(received_);
     const std::size_t count = received ? *received : 0;
@@ -63,6 +64,7 @@ void MotorLink::read(MonotonicTime now) {
       auto message = robstride::decode_reply(received_[i], settings_.host, settings_.motors);
       if (!message) {
         ++unexpected_frames_;
+        note_if_foreign(received_[i]);
         continue;
       }
       apply(*message, now);
@@ -72,6 +74,17 @@ void MotorLink::read(MonotonicTime now) {
   for (std::size_t i = 0; i < 3; ++i) {
     if (sent_[i]) control::record_reply(motors_[i], answered_[i]);
     answered_[i] = false;
+  }
+}
+
+void MotorLink::note_if_foreign(const CanFrame& frame) noexcept {
+  const auto motor = robstride::commanded_motor(frame);
+  if (!motor) return;
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (settings_.motors[i].id == *motor) {
+      ++foreign_frames_;
+      foreign_ = control::ForeignCommand{static_cast<int>(i), frame.id};
+    }
   }
 }
 

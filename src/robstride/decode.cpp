@@ -317,6 +317,27 @@ Result decode_reply(const CanFrame& frame, HostId host, std::span<const BusMotor
   return decode_checked(frame, Direction::motor_to_host, motor->ranges);
 }
 
+std::optional<MotorId> commanded_motor(const CanFrame& frame) noexcept {
+  if (!frame.extended) return std::nullopt;
+  switch (static_cast<CommType>((frame.id >> 24) & 0x1F)) {
+    case CommType::operation_control:
+    case CommType::enable:
+    case CommType::stop:
+    case CommType::set_zero:
+    case CommType::set_can_id:
+    case CommType::write_param:
+    case CommType::save:
+    case CommType::set_baud_rate:
+    case CommType::set_protocol: {
+      const auto motor = static_cast<MotorId>(frame.id & 0xFF);
+      if (motor <= 127) return motor;
+      return std::nullopt;
+    }
+    default:
+      return std::nullopt;
+  }
+}
+
 Expected<Feedback, DecodeError> decode_feedback(const CanFrame& frame, const ModelRanges& ranges) {
   if (auto ok = check_format(frame); !ok) return unexpected(ok.error());
   const std::uint8_t type = split_id(frame.id).type;

@@ -52,6 +52,19 @@ TEST(RobstrideFilters, AcceptRepliesFromEachMotorToTheHostAndTheirTypeZeroAnswer
   }
 }
 
+// Commands to the wrist's motors from anyone (bits 7..0 name the motor): another controller.
+TEST(RobstrideFilters, TheControllerAlsoSeesEveryFrameThatNamesOneOfItsMotors) {
+  const int motors[] = {1, 2};
+  const auto filters = robstride_controller_filters(0xFD, motors);
+  ASSERT_EQ(filters.size(), 6u);
+  EXPECT_EQ(filters[4].id, 0x01u);
+  EXPECT_EQ(filters[5].id, 0x02u);
+  for (std::size_t i = 4; i < 6; ++i) {
+    EXPECT_EQ(filters[i].mask, 0xFFu);
+    EXPECT_TRUE(filters[i].extended);
+  }
+}
+
 TEST(RobstrideFilters, ForAScanAcceptEveryMotorByHostByte) {
   const auto filters = robstride_any_motor_filters(0xAA);
   ASSERT_EQ(filters.size(), 2u);

@@ -39,7 +39,8 @@ class SupervisorTest : public ::testing::Test {
 
   // One cycle at the next period: the motors answered (fresh feedback) unless told otherwise.
   Decision step(std::optional<Request> request = std::nullopt, bool shutdown = false,
-                std::chrono::nanoseconds stall = std::chrono::nanoseconds(0)) {
+                std::chrono::nanoseconds stall = std::chrono::nanoseconds(0),
+                std::optional<ForeignCommand> foreign = std::nullopt) {
     now += stall > kPeriod ? stall : std::chrono::nanoseconds(kPeriod);
     for (auto& m : motors) {
       if (answering) m.last_feedback = now;
@@ -51,6 +52,7 @@ class SupervisorTest : public ::testing::Test {
     in.measured_ok = measured_ok;
     in.shutdown = shutdown;
     in.own_stall = stall;
+    in.foreign = foreign;
     if (request) in.request = PendingRequest{*request, ++sequence};
     Decision d = supervisor.cycle(in);
     supervisor.report({now, d.drive, 3, std::nullopt, false});
@@ -335,6 +337,38 @@ TEST_F(SupervisorTest, AFollowingErrorBuiltUpBeforeTheEnableIsNotCounted) {
   step();
   ASSERT_EQ(step().state, DaemonState::enabled);
   EXPECT_EQ(step().state, DaemonState::enabled);  // the window's clock starts now
+}
+
+TEST_F(SupervisorTest, AnotherControllersCommandWhileEnabledLatchesForeignCommander) {
+  enable();
+  const Decision d =
+      step(std::nullopt, false, std::chrono::nanoseconds(0), ForeignCommand{1, 0x017FFF02});
+  EXPECT_EQ(d.state, DaemonState::fault);
+  EXPECT_TRUE(d.fault_latched);
+  const FaultReason reason = *supervisor.latch().reason();
+  EXPECT_EQ(reason.kind, FaultKind::foreign_commander);
+  EXPECT_EQ(reason.motor, 1);
+  EXPECT_EQ(reason.describe({1, 2, 3}),
+            "foreign_commander: motor 2 (id 2): frame 0x017FFF02 (type 1) came from another "
+            "controller on the bus: make sure nothing else commands this wrist's motors (another "
+            "daemon, a bus verb with --force, the maker's tool)");
+}
+
+TEST_F(SupervisorTest, AnotherControllersCommandWhileReadyRefusesAnEnableForTwoSeconds) {
+  supervisor.begin();
+  EXPECT_EQ(
+      step(std::nullopt, false, std::chrono::nanoseconds(0), ForeignCommand{2, 0x0300FE03}).state,
+      DaemonState::ready);               // nothing moves: no fault
+  for (int i = 0; i < 900; ++i) step();  // 1.8 s
+  const Decision refused = step(Request::enable);
+  ASSERT_TRUE(refused.answer);
+  EXPECT_EQ(refused.answer->verdict, Verdict::refused);
+  ASSERT_TRUE(refused.answer->cause);
+  EXPECT_EQ(refused.answer->cause->kind, FaultKind::foreign_commander);
+  EXPECT_EQ(refused.answer->cause->motor, 2);
+  EXPECT_EQ(refused.state, DaemonState::ready);
+  for (int i = 0; i < 100; ++i) step();  // 2 s after it
+  EXPECT_EQ(step(Request::enable).state, DaemonState::enabling);
 }
 
 TEST_F(SupervisorTest, AnInvalidMeasurementWhileEnabledLatchesAKinematicInconsistency) {

@@ -162,6 +162,7 @@ TEST(DaemonStatus, KeepsTheKeysItHadBeforeByteForByte) {
     status["loop"].erase(key);
   }
   status["bus"].erase("unexpected_frames");
+  status["bus"].erase("foreign_frames");
   for (json& motor : status["motors"]) {
     for (const char* key : {"seen", "reply_misses", "cmd_position", "cmd_velocity",
                             "velocity_scale", "velocity_scale_warning"}) {

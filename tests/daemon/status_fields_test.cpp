@@ -87,6 +87,7 @@ loop::StatusRecord distinct_record() {
   r.bus.tx_dropped = count();
   r.bus.error_frames = count();
   r.bus.unexpected_frames = count();
+  r.bus.foreign_frames = count();
   r.bus.reply_misses = count();
   return r;
 }

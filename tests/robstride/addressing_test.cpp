@@ -34,6 +34,24 @@ TEST(Addressing, EmulatorReportsAnotherMotorsStatusAsWrongDirection) {
   EXPECT_EQ(decoded.error().kind, DecodeErrorKind::wrong_direction);
 }
 
+// What another controller sends the wrist's motors: commands name the motor in bits 0-7.
+TEST(Addressing, NamesTheMotorACommandFrameCommandsWhoeverSentIt) {
+  EXPECT_EQ(commanded_motor(frame("017FFF02#80007FFF0A3D147A")), MotorId{2});  // operation
+  EXPECT_EQ(commanded_motor(frame("0300FE02#0000000000000000")), MotorId{2});  // enable, host FE
+  EXPECT_EQ(commanded_motor(frame("0400AA03#0000000000000000")), MotorId{3});  // stop
+  EXPECT_EQ(commanded_motor(frame("12000701#0570000000000000")), MotorId{1});  // write run_mode
+}
+
+TEST(Addressing, NamesNoMotorForRepliesReadsAndStandardFrames) {
+  EXPECT_FALSE(commanded_motor(frame("028002FD#7FFF7FDA803100F0")));  // a status reply
+  EXPECT_FALSE(commanded_motor(frame("1100AA02#0570000000000000")));  // another host's read
+  EXPECT_FALSE(commanded_motor(frame("0000FD02#0000000000000000")));  // a device-ID request
+  EXPECT_FALSE(commanded_motor(frame("1800FD02#0102030405060100")));  // a report setting
+  CanFrame standard{};
+  standard.id = 0x103;
+  EXPECT_FALSE(commanded_motor(standard));
+}
+
 TEST(Addressing, EmulatorChecksTheAddressBeforeThePayload) {
   // A malformed stop to motor 1 is simply not motor 2's business.
   const auto decoded = decode_request(frame("0400FD01#0900000000000000"), 0x02, rs03());

@@ -183,6 +183,8 @@ def test_an_enable_takes_a_motor_put_in_csp_after_start_up_back_to_operation_con
     w = wrist(c, enable=False)
     # Another tool switches motor 3 to CSP while the daemon is ready (it stops it every cycle).
     send(write("run_mode", 5, motor=3))
+    # The daemon saw that foreign command: an enable sooner than 2 s after it is refused.
+    time.sleep(2.1)
     mark = bus.mark()
     w.enable()
     to_3 = [f for f in bus.frames(mark) if f["id"].endswith("FD03") and kit.from_daemon(f) or

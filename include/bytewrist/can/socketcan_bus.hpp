@@ -62,6 +62,9 @@ class SocketCanBus final : public FdCanBus {
 // Filters for a host talking to RobStride motors: replies carry the motor ID in bits 15..8 and the
 // host ID in bits 7..0 (type 0 replies carry 0xFE there instead of the host ID).
 std::vector<CanFilter> robstride_host_filters(int host_id, std::span<const int> motor_ids);
+// The controller's filters: the host's, and every frame that names one of its motors in bits 7..0
+// (commands to them, whoever sends them: another controller on the bus).
+std::vector<CanFilter> robstride_controller_filters(int host_id, std::span<const int> motor_ids);
 // Filters for a host that wants every reply to it, from any motor (scan).
 std::vector<CanFilter> robstride_any_motor_filters(int host_id);
 

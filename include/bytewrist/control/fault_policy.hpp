@@ -30,6 +30,8 @@ enum class FaultKind : std::uint8_t {
   position_ambiguous,  // a motor's turn count across its position field's wraps is lost (bits:
                        // the robstride::PositionDoubt); only a restart re-establishes it
   following_error,     // a motor stayed out of its command's window too long (bits: error, mrad)
+  foreign_commander,   // a command frame to one of the motors that this daemon did not send (bits:
+                       // its CAN ID)
 };
 std::string_view to_string(FaultKind kind);
 
@@ -67,6 +69,13 @@ struct MotorObservation {
 using MotorObservations = std::array<MotorObservation, 3>;
 
 enum class BusHealth : std::uint8_t { ok, bus_off, interface_lost };
+
+// A command frame to one of the wrist's motors that this daemon did not send (its own frames are
+// not looped back to it): another controller on the bus.
+struct ForeignCommand {
+  int motor = 0;             // 0..2
+  std::uint32_t can_id = 0;  // the frame's identifier
+};
 
 // A motor whose newest miss streak is at most this long still counts as answering (window rule).
 inline constexpr std::uint32_t kStillAnsweringMisses = 8;

@@ -72,7 +72,11 @@ struct CycleInputs {
   // (0: it ran on time): the motors heard nothing from it for that long.
   std::chrono::nanoseconds own_stall{0};
   std::optional<PendingRequest> request;
+  std::optional<ForeignCommand> foreign;  // the newest one received since the last cycle
 };
+
+// An enable this soon after another controller commanded one of the motors is refused.
+inline constexpr std::chrono::seconds kForeignQuiet{2};
 
 // What the loop's send of a Decision did.
 struct SendReport {
@@ -138,6 +142,7 @@ class Supervisor {
   FaultLimits limits_;
   SupervisorTiming timing_;
   FollowingWatch following_;
+  std::optional<FaultReason> last_foreign_;  // the newest foreign command seen
   DaemonState state_ = DaemonState::starting;
   FaultLatch latch_;
 

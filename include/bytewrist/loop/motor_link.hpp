@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 
 #include "bytewrist/base/can_frame.hpp"
 #include "bytewrist/base/time.hpp"
@@ -62,9 +63,14 @@ class MotorLink {
   can::BusState bus_state() const { return bus_.state(); }
   const can::BusCounters& bus_counters() const { return bus_.counters(); }
   std::uint64_t unexpected_frames() const noexcept { return unexpected_frames_; }
+  // Command frames to the wrist's motors that this daemon did not send: how many in all, and the
+  // newest of the last read().
+  std::uint64_t foreign_frames() const noexcept { return foreign_frames_; }
+  const std::optional<control::ForeignCommand>& foreign() const noexcept { return foreign_; }
 
  private:
   void apply(const robstride::Message& message, MonotonicTime now);
+  void note_if_foreign(const CanFrame& frame) noexcept;
   void encode(const Outgoing& out);
 
   config::LinkSettings settings_;
@@ -78,6 +84,8 @@ class MotorLink {
   std::array<CanFrame, 16> received_{};
   std::array<CanFrame, 3> frames_{};
   std::uint64_t unexpected_frames_ = 0;
+  std::uint64_t foreign_frames_ = 0;
+  std::optional<control::ForeignCommand> foreign_;
 };
 
 }  // namespace bytewrist::loop

@@ -53,7 +53,8 @@ struct LoopTiming {
 struct BusRecord {
   can::BusState state = can::BusState::ok;
   std::uint64_t tx = 0, rx = 0, tx_dropped = 0, error_frames = 0, unexpected_frames = 0;
-  std::uint64_t reply_misses = 0;  // of all three motors
+  std::uint64_t foreign_frames = 0;  // command frames to the motors that this daemon did not send
+  std::uint64_t reply_misses = 0;    // of all three motors
 };
 
 // The trajectory followed, or else the first one waiting for its start.
@@ -171,6 +172,7 @@ void visit_fields(const StatusRecord& r, Visitor&& visit) {
   visit(FieldName{"bus", "tx_errors"}, r.bus.tx_dropped);
   visit(FieldName{"bus", "error_frames"}, r.bus.error_frames);
   visit(FieldName{"bus", "unexpected_frames"}, r.bus.unexpected_frames);
+  visit(FieldName{"bus", "foreign_frames"}, r.bus.foreign_frames);
   visit(FieldName{"bus", "reply_misses", "bus_reply_misses"}, r.bus.reply_misses);
   per_motor("velocity_scale", [](M m) {
     return VelocityScale{m.velocity_scale_known, m.velocity_scale};

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string_view>
 
@@ -133,6 +134,11 @@ struct BusMotor {
 // come from one of `motors`, decoded with that motor's ranges.
 Expected<Message, DecodeError> decode_reply(const CanFrame& frame, HostId host,
                                             std::span<const BusMotor> motors);
+
+// The motor a frame commands, if it is a command only a host sends (operation control, enable,
+// stop, zero, new ID, parameter write, save, baud rate, protocol): identifier bits 0-7 name the
+// motor. Reads (17), device-ID requests (0) and report settings (24) command nothing.
+std::optional<MotorId> commanded_motor(const CanFrame& frame) noexcept;
 
 // Type 2 / 24 status only: anything else, the firmware-version answer included, is
 // unexpected_type.

@@ -3,7 +3,7 @@
 bytewrist_module(base HEADER_ONLY)
 bytewrist_module(kinematics DEPS base LIBS Eigen3::Eigen
   SOURCES actuation.cpp errors.cpp geometry_validation.cpp jacobian.cpp kinematics.cpp
-          orientation.cpp workspace.cpp)
+          linkage.cpp orientation.cpp workspace.cpp)
 bytewrist_module(robstride DEPS base
   SOURCES at_packet.cpp decode.cpp encode.cpp faults.cpp frame_text.cpp interface_address.cpp
           messages.cpp models.cpp params.cpp

@@ -4,7 +4,7 @@ include(GoogleTest)
 # Unit tests, one binary per module: each links its module and the named test helpers only.
 bytewrist_test(kinematics SOURCES actuation_test.cpp forward_kinematics_test.cpp
   geometry_validation_test.cpp inverse_kinematics_test.cpp jacobian_test.cpp paper_method_test.cpp
-  reference_table_test.cpp round_trip_test.cpp workspace_test.cpp)
+  linkage_test.cpp reference_table_test.cpp round_trip_test.cpp workspace_test.cpp)
 bytewrist_test(robstride SOURCES addressing_test.cpp at_packet_test.cpp clamping_test.cpp
   faults_test.cpp interface_address_test.cpp
   frame_text_test.cpp malformed_frames_test.cpp models_test.cpp params_test.cpp

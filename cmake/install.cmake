@@ -63,13 +63,17 @@ string(REPLACE "${_vcan_line}"
                _example "${_example}")
 file(WRITE ${PROJECT_BINARY_DIR}/example.yaml "${_example}")
 install(FILES ${PROJECT_BINARY_DIR}/example.yaml DESTINATION ${BYTEWRIST_CONFIG_DIR})
-# bytewristctl's default --config (and the socket from it) is this example where the package put
-# it, never the source tree; the program in this build tree falls back to the build's own copy
-# (tools/bytewristctl/default_paths.hpp).
-target_compile_definitions(bytewristctl PRIVATE
-  BYTEWRIST_EXAMPLE_CONFIG="${BYTEWRIST_CONFIG_DIR}/example.yaml"
-  BYTEWRIST_BUILD_PROGRAM_DIR="$<TARGET_FILE_DIR:bytewristctl>"
-  BYTEWRIST_BUILD_EXAMPLE_CONFIG="${PROJECT_BINARY_DIR}/example.yaml")
+# bytewristctl's and bytewrist-view's default --config (and the socket from it) is this example
+# where the package put it, never the source tree; a program in this build tree falls back to the
+# build's own copy (tools/bytewristctl/default_paths.hpp).
+foreach(_program bytewristctl bytewrist-view)
+  if(TARGET ${_program})
+    target_compile_definitions(${_program} PRIVATE
+      BYTEWRIST_EXAMPLE_CONFIG="${BYTEWRIST_CONFIG_DIR}/example.yaml"
+      BYTEWRIST_BUILD_PROGRAM_DIR="$<TARGET_FILE_DIR:${_program}>"
+      BYTEWRIST_BUILD_EXAMPLE_CONFIG="${PROJECT_BINARY_DIR}/example.yaml")
+  endif()
+endforeach()
 
 set(_python_minor "${Python3_VERSION_MINOR}")
 install(CODE "

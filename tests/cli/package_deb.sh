@@ -25,7 +25,10 @@ deb=${debs[0]}
 echo "built $(basename "$deb") ($(stat -c %s "$deb") bytes)"
 
 contents=$(dpkg-deb -c "$deb" | awk '{print $6}')
-for path in ./usr/bin/bytewristd ./usr/bin/bytewristctl ./usr/bin/bytewrist-emu \
+# The live view where the build has it (a cross build leaves it out).
+view=()
+[ ! -x "$BUILD/tools/bytewrist-view" ] || view=(bytewrist-view)
+for path in "${view[@]/#/./usr/bin/}" ./usr/bin/bytewristd ./usr/bin/bytewristctl ./usr/bin/bytewrist-emu \
   ./usr/lib/systemd/system/bytewrist@.service ./usr/lib/systemd/system/bytewrist-restart@.service \
   ./usr/lib/sysusers.d/bytewrist.conf \
   ./usr/lib/tmpfiles.d/bytewrist.conf ./etc/bytewrist/example.yaml \
@@ -98,13 +101,13 @@ run "$ctl" status
   fail "usr/bin/bytewristctl status: $(cat "$out/stderr")"
 echo "usr/bin/bytewristctl status: exit 3, $(cat "$out/stderr")"
 
-for program in bytewristd bytewrist-emu; do
+for program in bytewristd bytewrist-emu "${view[@]}"; do
   run "$root/usr/bin/$program" --help
   [ "$rc" -eq 0 ] || fail "usr/bin/$program --help exited $rc: $(cat "$out/stderr")"
   grep -q "^Usage: .*$program" "$out/stdout" || fail "usr/bin/$program --help: $(cat "$out/stdout")"
 done
 echo "usr/bin/bytewristd --help and usr/bin/bytewrist-emu --help: usage"
-for program in bytewristd bytewristctl bytewrist-emu; do
+for program in bytewristd bytewristctl bytewrist-emu "${view[@]}"; do
   run "$root/usr/bin/$program" --version
   [ "$rc" -eq 0 ] && grep -Eqx "$program [0-9]+\.[0-9]+\.[0-9]+ \(commit [0-9a-f]{12}(-dirty)?, [A-Za-z]+ build\)" "$out/stdout" ||
     fail "usr/bin/$program --version: exit $rc, $(cat "$out/stdout") $(cat "$out/stderr")"

@@ -204,17 +204,35 @@ json Replay::summary() const {
       series[column].push_back(v ? json(*v) : json(nullptr));
     }
   }
-  json fault = nullptr;
-  const std::string fault_column = csv_column(FieldName{"", "fault"});
-  for (std::size_t i = 0; i < cells_.size() && fault.is_null(); ++i) {
-    const std::string* kind = text(i, fault_column);
-    if (kind != nullptr && !kind->empty()) {
-      fault = {{"row", i}, {"t", number(i, t_column).value_or(t0) - t0}, {"name", *kind}};
-    }
-  }
   return {{"file", path_},     {"rows", cells_.size()},      {"t0", t0},
           {"t", std::move(t)}, {"row_of", std::move(index)}, {"series", std::move(series)},
-          {"fault", fault}};
+          {"fault", fault()}};
+}
+
+json Replay::fault() const {
+  const std::string t_column = csv_column(status_field::t);
+  const double t0 = number(0, t_column).value_or(0.0);
+  const auto at = [&](std::size_t i, json name, const char* kind) {
+    return json{
+        {"row", i}, {"t", number(i, t_column).value_or(t0) - t0}, {"name", name}, {"kind", kind}};
+  };
+  const std::string fault_column = csv_column(FieldName{"", "fault"});
+  const std::string state_column = csv_column(status_field::state);
+  for (std::size_t i = 0; i < cells_.size(); ++i) {
+    const std::string* kind = text(i, fault_column);
+    if (kind != nullptr && !kind->empty()) return at(i, *kind, "latched");
+  }
+  // A record file names the state only; the daemon's state code for fault is the recorder's.
+  const auto fault_code = static_cast<double>(control::DaemonState::fault);
+  for (std::size_t i = 0; i < cells_.size(); ++i) {
+    const std::string* state = text(i, state_column);
+    if (state != nullptr && (*state == "fault" || number(i, state_column) == fault_code)) {
+      return at(i, nullptr, "state");
+    }
+  }
+  // A dump is written when a fault latches, of the cycles before the one that latched it.
+  if (column_.contains(fault_column)) return at(cells_.size() - 1, nullptr, "dump_end");
+  return nullptr;
 }
 
 Expected<json, std::string> Replay::row(std::size_t i) const {

@@ -21,12 +21,18 @@ class Replay {
   static Expected<Replay, std::string> load(const std::string& path);
 
   // {"file", "rows", "t": [seconds from the first row], "series": {column: [values]} of the
-  //  plotted columns, "fault": null or {"row", "t", "name"} of the first row with a latched fault}
+  //  plotted columns, "fault": fault()}
   nlohmann::json summary() const;
   // Row i as a status object (the keys its file has); a message when there is no row i.
   Expected<nlohmann::json, std::string> row(std::size_t i) const;
   // The wrist at row i: from the motor positions where the file has them, else from theta_meas.
   Expected<nlohmann::json, std::string> pose(std::size_t i, const WristDrawing& drawing) const;
+
+  // Where the file shows a fault: {"row", "t", "name", "kind"}: "latched" (the first row whose
+  // fault column names it), "state" (the first row in state fault; the file does not name it) or
+  // "dump_end" (a flight-recorder dump with no fault in it: it ends in the cycle before the one
+  // that latched); null when the file shows none.
+  nlohmann::json fault() const;
 
   std::size_t rows() const { return cells_.size(); }
 

@@ -368,19 +368,21 @@ async function setupReplay() {
       left: p.valToPos(summary.t[k], 'x'), top: 10 }));
   };
   slider.addEventListener('input', () => show(Number(slider.value)));
-  if (summary.fault) {
-    $('replay-summary').textContent = 'fault ' + summary.fault.name + ' latched at t ' +
-      summary.fault.t.toFixed(3) + ' s (row ' + summary.fault.row + ')';
+  const f = summary.fault;
+  const at = f ? 't ' + f.t.toFixed(3) + ' s (row ' + f.row + ')' : '';
+  $('replay-summary').textContent = !f ? 'no fault in this file'
+    : f.kind === 'latched' ? 'fault ' + f.name + ' latched at ' + at
+    : f.kind === 'state' ? 'the wrist is in fault from ' + at + '; this file does not name the fault'
+    : 'a flight-recorder dump ends in the cycle before its fault latched: ' + at +
+      '; the daemon\'s log and status name the fault';
+  const first = f ? f.row : 0;
+  if (f) {
     const go = $('replay-fault');
     go.hidden = false;
-    go.addEventListener('click', () => { slider.value = summary.fault.row;
-      show(summary.fault.row); });
-    slider.value = summary.fault.row;
-    await show(summary.fault.row);
-  } else {
-    $('replay-summary').textContent = 'no fault latched in this file';
-    await show(0);
+    go.addEventListener('click', () => { slider.value = f.row; show(f.row); });
   }
+  slider.value = first;
+  await show(first);
 }
 
 async function start() {

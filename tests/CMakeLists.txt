@@ -57,6 +57,7 @@ set(system_env "BUILD=${PROJECT_BINARY_DIR};SRC=${PROJECT_SOURCE_DIR};PYTHONDONT
 file(GLOB system_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/system/test_*.py)
 list(REMOVE_ITEM system_tests ${CMAKE_CURRENT_SOURCE_DIR}/system/test_service.py
   ${CMAKE_CURRENT_SOURCE_DIR}/system/test_usb_adapter.py
+  ${CMAKE_CURRENT_SOURCE_DIR}/system/test_view.py
   ${CMAKE_CURRENT_SOURCE_DIR}/system/test_install.py)
 foreach(module IN LISTS system_tests)
   get_filename_component(name ${module} NAME_WE)
@@ -84,14 +85,17 @@ set_tests_properties(system.stall_log_reset PROPERTIES LABELS "system" FIXTURES_
 set_tests_properties(system.zz_stall_budget PROPERTIES LABELS "system" FIXTURES_CLEANUP stall_budget
   ENVIRONMENT "${system_env}")
 # The chain over the maker's USB-CAN module: the emulated module is a pseudo-terminal, which needs
-# no CAN, so it runs natively on the host, beside the vcan tests.
-add_test(NAME system.usb_adapter
-         COMMAND /usr/bin/python3 -m pytest -v -rP -p no:cacheprovider
-                 --rootdir=${CMAKE_CURRENT_SOURCE_DIR}/system
-                 --basetemp=${PROJECT_BINARY_DIR}/system-test-usb_adapter
-                 ${CMAKE_CURRENT_SOURCE_DIR}/system/test_usb_adapter.py)
-set_tests_properties(system.usb_adapter PROPERTIES LABELS "system;usb" TIMEOUT 300
-  ENVIRONMENT "${system_env}")
+# no CAN, so it runs natively on the host, beside the vcan tests. The live view's browser test
+# runs the same way (chromium inside user-mode Linux would be too slow to test anything).
+foreach(name usb_adapter view)
+  add_test(NAME system.${name}
+           COMMAND /usr/bin/python3 -m pytest -v -rP -p no:cacheprovider
+                   --rootdir=${CMAKE_CURRENT_SOURCE_DIR}/system
+                   --basetemp=${PROJECT_BINARY_DIR}/system-test-${name}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/system/test_${name}.py)
+  set_tests_properties(system.${name} PROPERTIES LABELS "system;usb" TIMEOUT 300
+    ENVIRONMENT "${system_env}")
+endforeach()
 # The README's quick starts run as written, and docs/protocol.md's status table held to a live
 # daemon's status: real processes over the emulated module's pseudo-terminal, natively, as above.
 foreach(name readme_quickstarts docs_status_fields)

@@ -9,7 +9,8 @@ What it proves: the page loads with no request leaving the view (the browser's o
 entries, and the Content-Security-Policy every answer carries); the plots receive data (their
 series grow); a fault injected in the emulator appears by name within a second; the 3-D wrist's
 platform, as three.js posed it, has the measured orientation; control is refused without
---control, and works with it and the printed token only; the replay of a flight-recorder dump
+--control, and works with it and the printed token only; it runs unprivileged as a member of
+the socket's group (and a user outside it is refused by the socket); the replay of a flight-recorder dump
 shows where its fault latched (a dump ends in the cycle before it) and a record file through a
 fault shows it. Screenshots of the live page and the replay go to build/view-artefacts/."""
 
@@ -18,6 +19,7 @@ import os
 import re
 import socket
 import subprocess
+import tempfile
 import time
 import urllib.error
 import urllib.request
@@ -306,3 +308,40 @@ def test_the_replays_of_a_dump_and_of_a_record_file_show_the_fault(module_wrist,
     assert said.startswith("the wrist is in fault from"), said
     assert page(browser, "document.getElementById('state').textContent") == "fault"
     assert page(browser, "bytewristView.pose && !bytewristView.pose.error")  # from theta_meas
+
+
+def test_the_view_runs_unprivileged_as_a_member_of_the_sockets_group(emulator, daemon):
+    # A folder others may enter (pytest's own are 0700), the socket in the group nogroup.
+    work = kit.Workdir(tempfile.mkdtemp(prefix="bytewrist-view-group."))
+    os.chmod(work.path, 0o755)
+    device = work.file("ttyRS")
+    c = kit.Config(work, can={"interface": "robstride-usb:" + device}, loop={"rate_hz": 250},
+                   workspace={"margin": 0.03}, ipc={"group": "nogroup"})
+    os.chmod(c.path, 0o644)
+    emulator(c, adapter_pty=device)
+    w = kit.Wrist(daemon(c))
+    w.wait_state("ready", timeout=40)
+
+    def link_as(user, group):
+        port = free_port()
+        v = kit.Process(["setpriv", "--reuid=" + user, "--regid=" + group, "--init-groups", VIEW,
+                         "--config", c.path, "--listen", "127.0.0.1:%d" % port],
+                        work.file("view-%s.log" % user))
+        try:
+            kit.wait_until(lambda: "serving" in v.log_text(), "bytewrist-view as " + user)
+            return kit.wait_until(
+                lambda: (lambda link: link if link["connected"] or link["error"] else None)(
+                    http("http://127.0.0.1:%d/api/live?since=0" % port)[2]["link"]),
+                "the view's link as " + user)
+        finally:
+            v.kill()
+    try:
+        member = link_as("nobody", "nogroup")
+        assert member["connected"], member
+        stranger = link_as("daemon", "daemon")
+        assert not stranger["connected"] and "Permission denied" in stranger["error"], stranger
+    finally:
+        w.close()
+        import shutil
+        shutil.rmtree(work.path, ignore_errors=True)
+        shutil.rmtree(work.fast, ignore_errors=True)

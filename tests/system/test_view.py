@@ -269,6 +269,13 @@ def test_control_works_with_control_and_only_with_the_token(module_wrist, view, 
     browser.find_element("id", "send-pose").click()
     w.wait_status(lambda s: kit.pose_error(s["rpy_meas"], [-0.2, 0.3, 0.0]) < 0.03,
                   "the wrist at the page's pose")
+    browser.find_element("id", "stop").click()  # the drives stop at once
+    w.want_enabled = False
+    w.wait_status(lambda s: s["state"] == "ready" and w.stopped_motors(s) == 3,
+                  "stopped: ready, every motor in reset")
+    browser.find_element("id", "enable").click()
+    w.want_enabled = True
+    w.wait_state("enabled")
     browser.find_element("id", "disable").click()
     w.want_enabled = False
     w.wait_state("ready")

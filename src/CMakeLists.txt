@@ -19,7 +19,7 @@ bytewrist_module(emu DEPS base kinematics robstride
 bytewrist_module(rt DEPS base LIBS Threads::Threads
   SOURCES clock.cpp schedule.cpp setup.cpp stop_signals.cpp thread_name.cpp)
 bytewrist_module(can DEPS base rt robstride
-  SOURCES error_frame.cpp fd_bus.cpp names.cpp open_bus.cpp socketcan_bus.cpp socketpair_bus.cpp
+  SOURCES error_frame.cpp fd_bus.cpp interface_lock.cpp names.cpp open_bus.cpp socketcan_bus.cpp socketpair_bus.cpp
           usb_module_bus.cpp)
 bytewrist_module(config DEPS base kinematics robstride control LIBS yaml-cpp
   SOURCES loader.cpp schema.cpp validation.cpp value_text.cpp

@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 #include <systemd/sd-daemon.h>
 
+#include <unistd.h>
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
@@ -14,6 +15,7 @@
 #include <optional>
 #include <thread>
 
+#include "bytewrist/can/interface_lock.hpp"
 #include "bytewrist/can/socketcan_bus.hpp"
 #include "bytewrist/config/loader.hpp"
 #include "bytewrist/control/controller.hpp"
@@ -277,6 +279,10 @@ int run_daemon(const DaemonOptions& options) {
     return kExitUnavailable;
   }
   can::CanBus* const bus = opened->get();
+  // The bus verbs of bytewristctl look for this lock and refuse while it is held.
+  auto interface_lock = can::InterfaceLock::acquire(
+      config.can.interface, {::getpid(), config.ipc.socket, options.config_path, {}});
+  if (!interface_lock) log(spdlog::level::warn, "{}", interface_lock.error());
   auto assembled = loop::assemble(config, *bus);
   if (!assembled) {
     log(spdlog::level::err, "config {}: {}", options.config_path, assembled.error().message());

@@ -46,6 +46,13 @@ constexpr auto kTable = std::to_array<ParamInfo>({
     {param::dcc_set, "dcc_set", float32, RW},
 });
 
+constexpr auto kHostToolTable = std::to_array<ParamInfo>({
+    {host_param::mechOffset, "host.mechOffset", float32, R},
+    {host_param::mechPos, "host.mechPos", float32, R},
+    {host_param::mechVel, "host.mechVel", float32, R},
+    {host_param::torque_fdb, "host.torque_fdb", float32, R},
+});
+
 std::uint32_t load_le(const ParamBytes& b) {
   return std::uint32_t{b[0]} | std::uint32_t{b[1]} << 8 | std::uint32_t{b[2]} << 16 |
          std::uint32_t{b[3]} << 24;
@@ -72,6 +79,10 @@ std::string_view ParamError::message() const {
       return "parameter is read-only";
   }
   return "parameter error";
+}
+
+std::span<const ParamInfo> host_tool_parameters() {
+  return kHostToolTable;
 }
 
 std::span<const ParamInfo> parameter_table() {

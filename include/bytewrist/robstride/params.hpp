@@ -59,6 +59,15 @@ inline constexpr std::uint16_t iq_test = 0x702D;
 inline constexpr std::uint16_t dcc_set = 0x702E;
 }  // namespace param
 
+// The host-tool parameters (Motor Studio's 0x20xx/0x30xx space) that public clients read with type
+// 17 (the maker's Python SDK: 0x2005, 0x3016, 0x3017, 0x302C); floats, read-only here.
+namespace host_param {
+inline constexpr std::uint16_t mechOffset = 0x2005;
+inline constexpr std::uint16_t mechPos = 0x3016;
+inline constexpr std::uint16_t mechVel = 0x3017;
+inline constexpr std::uint16_t torque_fdb = 0x302C;
+}  // namespace host_param
+
 // A parameter value of one of the table's types (the alternative matches ParamType).
 using ParamValue = std::variant<std::uint8_t, std::uint16_t, std::uint32_t, std::int16_t, float>;
 
@@ -82,6 +91,8 @@ struct ParamError {
 std::span<const ParamInfo> parameter_table();
 
 Expected<ParamInfo, ParamError> find_param(std::uint16_t index);
+// The host-tool parameters above, by index; names are prefixed "host." ("host.mechPos").
+std::span<const ParamInfo> host_tool_parameters();
 Expected<ParamInfo, ParamError> find_param(std::string_view name);
 
 std::string_view type_name(ParamType type);  // "uint8", "uint16", "uint32", "int16", "float"

@@ -85,8 +85,8 @@ EmulatedMotor::EmulatedMotor(const MotorSetup& setup, MonotonicTime now)
       last_frame_(now),
       random_(setup.seed * 1000003u + setup.id) {
   ranges_.velocity *= setup.velocity_scale;
-  // A UID that says what it is: "BWEMU" + model digit + ID.
-  uid_ = {'B', 'W', 'E', 'M', 'U', 0, 0, setup.id};
+  // A UID that says what it is: "BWEMU" + model digit + place on the bus + ID at the factory.
+  uid_ = {'B', 'W', 'E', 'M', 'U', 0, static_cast<std::uint8_t>(setup.slot), setup.id};
   uid_[5] = static_cast<std::uint8_t>(ranges_.name.size() > 3 ? ranges_.name[3] : 0);
   for (const rs::ParamInfo& info : rs::parameter_table()) params_[info.index] = zero_of(info.type);
   const auto set = [this](std::string_view name, rs::ParamValue value) {
@@ -109,6 +109,32 @@ EmulatedMotor::EmulatedMotor(const MotorSetup& setup, MonotonicTime now)
   set("limit_spd", 10.0f);
   set("limit_cur", static_cast<float>(ranges_.torque / kTorqueConstant));
   set("EPScan_time", std::uint16_t{1});
+  flash_ = {id_, 0.0, params_};
+  if (setup.flash) {
+    flash_ = *setup.flash;
+    for (const auto& [index, value] : setup.flash->params) {
+      if (params_.count(index) != 0) params_[index] = value;
+    }
+    flash_.params = params_;
+    id_ = flash_.id;
+    zero_offset_ = flash_.zero_offset;
+  }
+  physics_.set_position(setup.shaft_angle - zero_offset_);
+}
+
+void EmulatedMotor::power_cycle(MonotonicTime now) {
+  advance_to(now);
+  const double shaft = shaft_angle();
+  zero_offset_ = flash_.zero_offset;  // an unsaved zero is lost
+  physics_.set_position(shaft - zero_offset_);
+  id_ = flash_.id;
+  params_ = flash_.params;
+  mode_ = rs::MotorMode::reset;
+  faults_ = 0;
+  command_ = {};
+  active_report_ = false;
+  blackout_start_.reset();
+  last_frame_ = now;
 }
 
 nanoseconds EmulatedMotor::step_length() const {
@@ -256,6 +282,19 @@ nanoseconds EmulatedMotor::report_period() const {
 }
 
 std::optional<rs::ParamBytes> EmulatedMotor::read_param(std::uint16_t index) const {
+  // The host-tool indices the maker's SDK reads (docs/robstride-protocol.md §6).
+  switch (index) {
+    case rs::host_param::mechOffset:
+      return rs::encode_param_value(static_cast<float>(zero_offset_));
+    case rs::host_param::mechPos:
+      return read_param(rs::param::mechPos);
+    case rs::host_param::mechVel:
+      return read_param(rs::param::mechVel);
+    case rs::host_param::torque_fdb:
+      return rs::encode_param_value(static_cast<float>(state().torque));
+    default:
+      break;
+  }
   const auto it = params_.find(index);
   if (it == params_.end()) return std::nullopt;
   switch (index) {            // measured values
@@ -293,8 +332,49 @@ void EmulatedMotor::write_param(std::uint16_t index, const rs::ParamValue& value
   }
 }
 
+// The one MIT-protocol exchange emulated (docs/robstride-protocol.md §8.2): a stop (and a fault
+// read) answered with response 1, so that a host can tell a drive switched to MIT from a silent
+// one. Response 1: standard ID = host; motor ID, position (16 bits), velocity and torque (12 bits),
+// mode, fault flag and temperature x10 (12 bits).
+void EmulatedMotor::on_mit_frame(const CanFrame& frame, MonotonicTime now,
+                                 std::vector<Outgoing>& out) {
+  const auto& d = frame.data;
+  const bool special = frame.len == 8 && frame.id == id_ &&
+                       std::all_of(d.begin(), d.begin() + 6, [](auto b) { return b == 0xFF; });
+  const bool stop = special && d[7] == 0xFD && d[6] == 0xFF;
+  const bool read_faults = special && d[7] == 0xFB && d[6] != 0xFF;
+  if (!(stop || read_faults) || silent_) return;
+  advance_to(now);
+  if (stop) mode_ = rs::MotorMode::reset;
+  const auto code = [](double x, double range, int bits) {
+    const double clamped = std::clamp(x, -range, range);
+    return static_cast<unsigned>((clamped + range) * ((1u << bits) - 1) / (2 * range));
+  };
+  const unsigned p =
+      code(rs::wrap_to_position_field(state().position, ranges_), ranges_.position, 16);
+  const unsigned v = code(state().velocity, ranges_.velocity, 12);
+  const unsigned t = code(state().torque, ranges_.torque, 12);
+  const auto temp = static_cast<unsigned>(std::clamp(state().temperature * 10, 0.0, 4095.0));
+  CanFrame reply;
+  reply.extended = false;
+  reply.id = host_;
+  reply.data = {id_,
+                static_cast<std::uint8_t>(p >> 8),
+                static_cast<std::uint8_t>(p),
+                static_cast<std::uint8_t>(v >> 4),
+                static_cast<std::uint8_t>((v & 0xF) << 4 | t >> 8),
+                static_cast<std::uint8_t>(t),
+                static_cast<std::uint8_t>(static_cast<unsigned>(mode_) << 6 |
+                                          (faults_ != 0 ? 0x20 : 0) | (temp >> 8)),
+                static_cast<std::uint8_t>(temp)};
+  out.push_back({now + timing_.status + late_, reply});
+}
+
 void EmulatedMotor::on_frame(const CanFrame& frame, MonotonicTime now, std::vector<Outgoing>& out) {
-  if (!frame.extended) return;  // standard frames: MIT protocol, which this emulator does not speak
+  if (!frame.extended) {  // standard frames: the MIT protocol, for a drive switched to it
+    if (mit_protocol_) on_mit_frame(frame, now, out);
+    return;
+  }
   auto message = rs::decode_request(frame, id_, ranges_);
   if (!message) return;  // not addressed to this motor, or not a request
   if (silent_ || mit_protocol_ || in_blackout(now)) return;
@@ -335,6 +415,7 @@ void EmulatedMotor::handle(const rs::Message& message, MonotonicTime now,
                 now + timing_.status, out);
         } else if constexpr (std::is_same_v<M, rs::SetZero>) {
           if (run_mode() != RunMode::profile_position) {  // PP ignores it (manual)
+            zero_offset_ += state().position;
             physics_.set_position(0.0);
             // New firmware: the target follows, so the motor does not jump.
             command_.position = 0.0;
@@ -358,6 +439,8 @@ void EmulatedMotor::handle(const rs::Message& message, MonotonicTime now,
           if (m.value) write_param(m.index, *m.value);  // an unknown index changes nothing
           status_in(timing_.status);
         } else if constexpr (std::is_same_v<M, rs::Save>) {
+          flash_ = {id_, zero_offset_, params_};
+          ++saves_;
           status_in(timing_.status);
         } else if constexpr (std::is_same_v<M, rs::SetActiveReport>) {
           active_report_ = m.on;
@@ -432,6 +515,9 @@ void EmulatedMotor::inject(const Injection& injection, MonotonicTime now,
       break;
     case Kind::blackout_after_zero:
       blackout_after_zero_ = injection.on;
+      break;
+    case Kind::power_cycle:
+      power_cycle(now);
       break;
     case Kind::clear:
       silent_ = mit_protocol_ = under_voltage_ = false;

@@ -56,8 +56,11 @@ void Emulator::tick(MonotonicTime now) {
 Status<InjectionError> Emulator::inject(const Injection& injection, MonotonicTime now) {
   advance_loaded(now);
   bool found = false;
-  for (EmulatedMotor& motor : motors_) {
-    if (injection.motor < 0 || motor.id() == injection.motor) {
+  for (std::size_t slot = 0; slot < motors_.size(); ++slot) {
+    EmulatedMotor& motor = motors_[slot];
+    const bool chosen = injection.slot >= 0 ? static_cast<std::size_t>(injection.slot) == slot
+                                            : injection.motor < 0 || motor.id() == injection.motor;
+    if (chosen) {
       motor.inject(injection, now, pending_);
       found = true;
     }

@@ -27,9 +27,18 @@ bool parse_number(std::string_view text, double& out) {
   return ec == std::errc{} && ptr == end && std::isfinite(out);
 }
 
-bool parse_motor(std::string_view text, int& motor) {
+bool parse_motor(std::string_view text, int& motor, int& slot) {
   if (text == "all") {
     motor = -1;
+    return true;
+  }
+  if (text.starts_with('#')) {  // the Nth drive of the config, from 1
+    int n = 0;
+    const char* end = text.data() + text.size();
+    auto [ptr, ec] = std::from_chars(text.data() + 1, end, n);
+    if (ec != std::errc{} || ptr != end || n < 1 || n > 128) return false;
+    motor = -1;
+    slot = n - 1;
     return true;
   }
   const char* end = text.data() + text.size();
@@ -87,6 +96,7 @@ std::string usage(std::string_view verb) {
   if (verb == "position" || verb == "temperature") return joined({"usage: ", verb, " ID VALUE"});
   if (verb == "protocol") return "usage: protocol ID private|mit";
   if (verb == "reset") return "usage: reset ID";
+  if (verb == "power_cycle") return "usage: power_cycle ID";
   return "usage: clear ID";
 }
 
@@ -99,7 +109,7 @@ std::string InjectionError::message() const {
     case InjectionErrc::kUnknownVerb:
       return joined({"unknown injection '", verb, "'"});
     case InjectionErrc::kBadMotor:
-      return joined({"'", verb, "' needs a motor ID 0..127 or 'all'"});
+      return joined({"'", verb, "' needs a motor ID 0..127, 'all' or '#N'"});
     case InjectionErrc::kBadArguments:
       return usage(verb);
     case InjectionErrc::kUnknownFault:
@@ -129,7 +139,7 @@ Expected<Injection, InjectionError> parse_injection(std::string_view line) {
     }
     return injection;
   }
-  if (words.size() < 2 || !parse_motor(words[1], injection.motor)) {
+  if (words.size() < 2 || !parse_motor(words[1], injection.motor, injection.slot)) {
     return fail(InjectionErrc::kBadMotor);
   }
   const std::string_view arg = words.size() > 2 ? words[2] : std::string_view{};
@@ -176,6 +186,9 @@ Expected<Injection, InjectionError> parse_injection(std::string_view line) {
     injection.kind = Injection::Kind::protocol_mit;
     if (!one_arg || (arg != "mit" && arg != "private")) return bad_arguments();
     injection.on = arg == "mit";
+  } else if (verb == "power_cycle") {
+    injection.kind = Injection::Kind::power_cycle;
+    if (words.size() != 2) return bad_arguments();
   } else if (verb == "clear") {
     injection.kind = Injection::Kind::clear;
     if (words.size() != 2) return bad_arguments();

@@ -33,6 +33,7 @@
 #include "bytewrist/rt/stop_signals.hpp"
 #include "bytewrist/version.hpp"
 #include "drive_loop.hpp"
+#include "drive_state_file.hpp"
 
 namespace {
 
@@ -124,6 +125,8 @@ int main(int argc, char** argv) {
   std::string control_path;
   std::vector<std::string> injections;
   std::uint64_t seed = 1;
+  int start_id = -1;
+  std::string state_path;
   emu::PhysicsParams physics;
   int rt_priority = 0;
   app.add_option("--config", config_path, "wrist configuration (motors, models, host ID)")
@@ -146,6 +149,12 @@ int main(int argc, char** argv) {
   app.add_option("--inject", injections,
                  "fault injection at start, e.g. 'silent 2', 'late 1 5ms', 'position 3 0.3'");
   app.add_option("--seed", seed, "seed of the random drops and jitter");
+  app.add_option("--start-id", start_id,
+                 "every drive starts at this CAN ID (127: as from the factory) unless its flash "
+                 "in --state says otherwise")
+      ->check(CLI::Range(0, 127));
+  app.add_option("--state", state_path,
+                 "file of the drives' flash (saved IDs, zeros, parameters) kept across restarts");
   // Hardware drives answer within their reply time whatever the host is doing; on a shared CPU
   // (user-mode Linux has one) the emulator stands in for them only if it runs ahead of the
   // controller under test and of its clients. It sleeps between frames, so a priority is safe.
@@ -217,6 +226,15 @@ int main(int argc, char** argv) {
        bytewrist::rt::apply_rt_setup({rt_priority, -1, false}).warnings)
     spdlog::warn("{}", warning);
 
+  std::vector<std::optional<bytewrist::emu_program::KeptDrive>> kept;
+  if (!state_path.empty()) {
+    auto loaded = bytewrist::emu_program::load_drive_state(state_path);
+    if (!loaded) {
+      spdlog::error("--state: {}", loaded.error());
+      return 2;
+    }
+    kept = std::move(*loaded);
+  }
   const MonotonicTime start = bytewrist::rt::now();
   std::vector<emu::MotorSetup> setups;
   for (const auto& motor : config->motors) {
@@ -226,7 +244,14 @@ int main(int argc, char** argv) {
       return 78;
     }
     emu::MotorSetup setup;
-    setup.id = static_cast<std::uint8_t>(motor.id);
+    setup.id = static_cast<std::uint8_t>(start_id >= 0 ? start_id : motor.id);
+    setup.slot = static_cast<int>(setups.size());
+    if (setups.size() < kept.size() && kept[setups.size()]) {
+      setup.flash = kept[setups.size()]->flash;
+      setup.shaft_angle = kept[setups.size()]->shaft_angle;
+      spdlog::info("drive {}: from {}: ID {}, zero at {:.4f} rad", setup.slot + 1, state_path,
+                   setup.flash->id, setup.flash->zero_offset);
+    }
     setup.ranges = *model;
     setup.velocity_scale = velocity_scale;
     setup.host = static_cast<std::uint8_t>(config->can.host_id);
@@ -298,7 +323,22 @@ int main(int argc, char** argv) {
   };
   std::vector<Seen> seen;
   for (const auto& motor : emulator.motors()) seen.push_back({motor.mode(), motor.faults()});
+  // The state file follows every save, and the shafts' angles at the end.
+  std::vector<unsigned> saves(emulator.motors().size(), 0);
+  const auto keep_state = [&] {
+    if (state_path.empty()) return;
+    if (auto saved = bytewrist::emu_program::save_drive_state(state_path, emulator.motors());
+        !saved) {
+      spdlog::error("--state: {}", saved.error());
+    }
+  };
   const auto log_changes = [&] {
+    bool saved = false;
+    for (std::size_t i = 0; i < saves.size(); ++i) {
+      saved = saved || emulator.motors()[i].saves() != saves[i];
+      saves[i] = emulator.motors()[i].saves();
+    }
+    if (saved) keep_state();
     for (std::size_t i = 0; i < seen.size(); ++i) {
       const auto& motor = emulator.motors()[i];
       if (motor.mode() == seen[i].mode && motor.faults() == seen[i].faults) continue;
@@ -330,6 +370,7 @@ int main(int argc, char** argv) {
         "stopping: {} frames from the host, {} replies to it, {} dropped by the module, "
         "{} bytes skipped",
         module.frames_in(), module.frames_out(), module.dropped(), module.skipped_bytes());
+    keep_state();
     return 0;
   }
   bytewrist::can::SocketCanOptions options;
@@ -356,6 +397,7 @@ int main(int argc, char** argv) {
       wait_mask, start);
   drives.run(stop.flag(), report_requested);
   spdlog::info("stopping: drive loop over the whole run: {}", drives.calls().describe());
+  keep_state();
   if (const auto& motion = emulator.loaded_motion()) {
     spdlog::info("platform load: {} steps without a pose (motors uncoupled)",
                  motion->uncoupled_steps());

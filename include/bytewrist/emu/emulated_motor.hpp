@@ -39,8 +39,22 @@ struct ReplyTiming {
   nanoseconds blackout_length{55'000'000};  // ... and lasts this long
 };
 
+// What a drive keeps across a power cycle: what its last save (type 22) stored, or what it left
+// the factory with.
+struct DriveFlash {
+  robstride::MotorId id = 1;
+  double zero_offset = 0;  // the zero's shaft angle from the encoder's origin (rad)
+  std::map<std::uint16_t, robstride::ParamValue> params;  // the whole table
+  friend bool operator==(const DriveFlash&, const DriveFlash&) = default;
+};
+
 struct MotorSetup {
   robstride::MotorId id = 1;
+  int slot = 0;  // its place on the bus (the config's order): part of its UID
+  // A flash kept from an earlier run (the emulator's state file): its ID, zero and parameters
+  // replace the factory's; the shaft stands at `shaft_angle` from the encoder's origin.
+  std::optional<DriveFlash> flash;
+  double shaft_angle = 0;
   robstride::ModelRanges ranges;
   // The drive's own velocity range as a multiple of the model's, for both directions of its
   // frames: a drive built with other ranges (e.g. 0.66 for an RS05 using the Python SDK's ±33 rad/s
@@ -75,6 +89,13 @@ class EmulatedMotor {
   std::optional<RunMode> run_mode() const;  // none for a value no mode has
   const ModeDrive& drive() const { return drive_; }
   robstride::DeviceUid uid() const { return uid_; }
+  // What a power cycle would keep, and how many saves changed it so far.
+  const DriveFlash& flash() const { return flash_; }
+  unsigned saves() const { return saves_; }
+  // The shaft's angle from the encoder's origin (the reported position is from the zero).
+  double shaft_angle() const { return state().position + zero_offset_; }
+  // Off and on again: the flash's ID, zero and parameters, reset mode, no faults, no reports.
+  void power_cycle(MonotonicTime now);
 
   // The stepping of a loaded emulator, which moves its three motors together (emulator.hpp): the
   // whole steps from the physics' time to `now`; the torque the drive applies in the next step, at
@@ -88,6 +109,7 @@ class EmulatedMotor {
 
  private:
   void advance_to(MonotonicTime now);
+  void on_mit_frame(const CanFrame& frame, MonotonicTime now, std::vector<Outgoing>& out);
   nanoseconds step_length() const;
   void reply(robstride::Message message, MonotonicTime due, std::vector<Outgoing>& out);
   robstride::Feedback status(bool active_report) const;
@@ -103,6 +125,9 @@ class EmulatedMotor {
   bool in_blackout(MonotonicTime now) const;
 
   robstride::MotorId id_;
+  double zero_offset_ = 0;  // rad, as DriveFlash::zero_offset, unsaved changes included
+  DriveFlash flash_;
+  unsigned saves_ = 0;
   robstride::ModelRanges ranges_;
   robstride::HostId host_;
   ReplyTiming timing_;

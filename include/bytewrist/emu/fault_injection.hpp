@@ -14,8 +14,10 @@
 //   protocol ID private|mit     the protocol the motor speaks (mit: ignores private frames)
 //   blackout-after-zero on|off  the ~50 ms silence ~0.55 s after a set-zero
 //                               (docs/robstride-protocol.md §10)
+//   power_cycle ID              off and on: unsaved parameters, ID and zero are lost
 //   clear ID                    removes every injection of the motor (not latched faults)
-// ID is a motor CAN ID or `all`. Pure parsing, no I/O.
+// ID is a motor CAN ID (every drive at that ID), `all`, or `#N`: the Nth drive of the config
+// (from 1), whatever its ID now. Pure parsing, no I/O.
 #pragma once
 
 #include <chrono>
@@ -41,10 +43,12 @@ struct Injection {
     temperature,
     protocol_mit,
     blackout_after_zero,
+    power_cycle,
     clear,
   };
   Kind kind = Kind::clear;
   int motor = -1;  // -1 = all motors
+  int slot = -1;   // >= 0: only the drive at this place (0 = the config's first), `#N`
   bool on = true;  // silent, protocol_mit (false = private), blackout_after_zero
   std::chrono::nanoseconds duration{0};  // late, jitter
   double value = 0;                      // drop fraction, position, temperature

@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
   add_kinematics_verbs(app, common, run);
   add_decode_verb(app, common, run);
   add_bus_verbs(app, common, run);
+  add_bringup_verbs(app, common, run);
+  add_doctor_verb(app, common, run);
   add_config_verbs(app, common, run);
   add_online_verbs(app, common, run);
 

@@ -36,6 +36,10 @@ using VerbSink = std::function<void(VerbBody)>;
 void add_kinematics_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run);
 void add_decode_verb(CLI::App& app, CommonOptions& common, const VerbSink& run);
 void add_bus_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run);
+void add_doctor_verb(CLI::App& app, CommonOptions& common, const VerbSink& run);
+// The commission sweep on `iface` without asking (the doctor's --move); its exit code.
+int run_commission_check(const std::string& iface, const CommonOptions& common);
+void add_bringup_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run);
 void add_config_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run);
 void add_online_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run);
 

@@ -57,6 +57,8 @@ set(system_env "BUILD=${PROJECT_BINARY_DIR};SRC=${PROJECT_SOURCE_DIR};PYTHONDONT
 file(GLOB system_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/system/test_*.py)
 list(REMOVE_ITEM system_tests ${CMAKE_CURRENT_SOURCE_DIR}/system/test_service.py
   ${CMAKE_CURRENT_SOURCE_DIR}/system/test_usb_adapter.py
+  ${CMAKE_CURRENT_SOURCE_DIR}/system/test_bringup_usb.py
+  ${CMAKE_CURRENT_SOURCE_DIR}/system/test_doctor_usb.py
   ${CMAKE_CURRENT_SOURCE_DIR}/system/test_install.py)
 foreach(module IN LISTS system_tests)
   get_filename_component(name ${module} NAME_WE)
@@ -92,6 +94,16 @@ add_test(NAME system.usb_adapter
                  ${CMAKE_CURRENT_SOURCE_DIR}/system/test_usb_adapter.py)
 set_tests_properties(system.usb_adapter PROPERTIES LABELS "system;usb" TIMEOUT 300
   ENVIRONMENT "${system_env}")
+# The bring-up verbs and the doctor over the module, natively likewise.
+foreach(name IN ITEMS bringup_usb doctor_usb)
+  add_test(NAME system.${name}
+           COMMAND /usr/bin/python3 -m pytest -v -rP -p no:cacheprovider
+                   --rootdir=${CMAKE_CURRENT_SOURCE_DIR}/system
+                   --basetemp=${PROJECT_BINARY_DIR}/system-test-${name}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/system/test_${name}.py)
+  set_tests_properties(system.${name} PROPERTIES LABELS "system;usb" TIMEOUT 300
+    ENVIRONMENT "${system_env}")
+endforeach()
 
 # Outside tools/vcan-run, root (debootstrap, chroot), on the service test's cached debootstrapped
 # Debian: system.service boots its own user-mode Linux with systemd as PID 1 and this build's .deb

@@ -179,16 +179,16 @@ def test_a_version_reply_is_never_taken_as_feedback_by_a_daemon_or_the_decoder(c
     type-2 frame whose payload starts 00 C4 56; read as a status it would say ~1050 °C."""
     c = config()
     w = wrist(c, enable=False)
+    mark = bus.mark()
     result = kit.ctl("version", "--id", 2, "--host", "0xFC", "--force", "--iface", kit.IFACE,
                      "--config", c.path)
     assert result.returncode == 0 and result.stdout == "motor 2: firmware 0.5.1.0\n", result
-    frames = bus.caught_up().frames()
-    [reply] = [f for f in frames if f.get("name") == "firmware_version"]
-    assert "temperature" not in reply and "position" not in reply, reply
-    mark = bus.mark()
-    kit.wait_until(lambda: [f for f in bus.caught_up().frames(mark) if kit.is_status(f)
-                            and f["motor"] == 2 and f["host"] == "0xFD"],
-                   "motor 2's next status to the daemon")
+    # Only the frames to host 0xFC are decoded (the whole capture is slow to decode).
+    to_other_host = [l for l in bus.caught_up().lines()[mark:] if re.search(r" 0[0-9A-F]{5}FC#", l)]
+    replies = [f for f in kit.decode(to_other_host) if f and f.get("type") == 2]
+    # The stop's status, then the version answer: the decoder tells them apart.
+    assert [f["name"] for f in replies] == ["feedback", "firmware_version"], replies
+    assert "temperature" not in replies[1] and "position" not in replies[1], replies[1]
     s = w.status()
     assert s["state"] == "ready" and s["fault"] is None, s
     assert all(m["temperature"] < 100 for m in s["motors"]), s["motors"]

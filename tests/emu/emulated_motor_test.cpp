@@ -437,5 +437,64 @@ TEST(EmulatedMotor, AnswersTheSetCanIdFromItsNewId) {
   EXPECT_EQ(drive.motor.id(), 9);
 }
 
+TEST(EmulatedMotor, APowerCycleKeepsOnlyWhatTheLastSaveStored) {
+  using std::chrono::milliseconds;
+  Drive drive(0x7F);
+  drive.inject("position 127 0.4", t0);
+  drive.send(rs::encode_set_zero(0xFD, 0x7F), t0);  // the zero, then saved
+  drive.send(rs::encode_save(0xFD, 0x7F), t0 + milliseconds(1));
+  EXPECT_EQ(drive.motor.saves(), 1u);
+  drive.send(*rs::encode_set_can_id(0xFD, 0x7F, 2), t0 + milliseconds(2));  // not saved
+  drive.send(
+      *rs::encode_write_param(0xFD, 2, rs::param::canTimeout, rs::ParamValue{std::uint32_t{20000}}),
+      t0 + milliseconds(3));
+  drive.inject("position 2 -0.3", t0 + milliseconds(4));
+  drive.send(rs::encode_set_zero(0xFD, 2), t0 + milliseconds(5));  // not saved
+  EXPECT_EQ(drive.motor.id(), 2);
+  EXPECT_NEAR(drive.motor.shaft_angle(), 0.1, 1e-9);
+
+  drive.inject("power_cycle all", t0 + milliseconds(6));
+  EXPECT_EQ(drive.motor.id(), 0x7F);                      // the unsaved ID is lost
+  EXPECT_NEAR(drive.motor.state().position, -0.3, 1e-9);  // and the unsaved zero
+  EXPECT_NEAR(drive.motor.shaft_angle(), 0.1, 1e-9);      // the shaft stays where it is
+  EXPECT_EQ(drive.motor.flash().params.at(rs::param::canTimeout), rs::ParamValue{std::uint32_t{0}});
+  const auto read = drive.send(rs::encode_read_param(0xFD, 0x7F, rs::host_param::mechOffset),
+                               t0 + milliseconds(7));
+  ASSERT_EQ(read.size(), 1u);
+  const auto reply = std::get<rs::ReadParamReply>(decode(read[0]));
+  EXPECT_TRUE(reply.ok);
+  EXPECT_EQ(reply.raw, rs::encode_param_value(0.4f));  // the saved zero's shaft angle
+}
+
+TEST(EmulatedMotor, StartsFromAKeptFlashWithItsIdZeroAndParameters) {
+  MotorSetup setup = Drive::setup(0x7F);
+  DriveFlash flash;
+  flash.id = 3;
+  flash.zero_offset = 0.5;
+  flash.params[rs::param::canTimeout] = std::uint32_t{4000};
+  setup.flash = flash;
+  setup.shaft_angle = 0.7;
+  Drive drive(setup);
+  EXPECT_EQ(drive.motor.id(), 3);
+  EXPECT_NEAR(drive.motor.state().position, 0.2, 1e-9);
+  EXPECT_EQ(drive.motor.flash().params.at(rs::param::canTimeout),
+            rs::ParamValue{std::uint32_t{4000}});
+}
+
+TEST(EmulatedMotor, InTheMitProtocolAnswersOnlyAnMitStop) {
+  Drive drive;
+  drive.inject("protocol 1 mit", t0);
+  EXPECT_TRUE(drive.send(rs::encode_device_id_request(0xFD, 1), t0).empty());
+  CanFrame stop;
+  stop.extended = false;
+  stop.id = 1;
+  stop.data = {0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFD};
+  const auto answer = drive.send(stop, t0);
+  ASSERT_EQ(answer.size(), 1u);
+  EXPECT_FALSE(answer[0].frame.extended);
+  EXPECT_EQ(answer[0].frame.id, 0xFDu);   // response 1: the host's ID
+  EXPECT_EQ(answer[0].frame.data[0], 1);  // the motor's
+}
+
 }  // namespace
 }  // namespace bytewrist::emu

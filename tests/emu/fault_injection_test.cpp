@@ -65,6 +65,15 @@ TEST(FaultInjection, RejectsAnUnknownVerbWithAMessageNamingIt) {
   EXPECT_EQ(parsed.error().message(), "unknown injection 'explode'");
 }
 
+TEST(FaultInjection, ParsesAPowerCycleAndADriveByItsPlace) {
+  const auto cycle = parse_injection("power_cycle #2");
+  ASSERT_TRUE(cycle);
+  EXPECT_EQ(cycle->kind, Injection::Kind::power_cycle);
+  EXPECT_EQ(cycle->slot, 1);
+  EXPECT_EQ(parse_injection("silent #0").error().code, InjectionErrc::kBadMotor);
+  EXPECT_EQ(parse_injection("power_cycle 1 now").error().code, InjectionErrc::kBadArguments);
+}
+
 TEST(FaultInjection, TellsAMalformedArgumentFromABadMotorAndAnUnknownFault) {
   EXPECT_EQ(parse_injection("drop 1 2").error().code, InjectionErrc::kBadArguments);
   EXPECT_EQ(parse_injection("drop 1 2").error().message(), "usage: drop ID FRACTION (0..1)");
@@ -72,7 +81,7 @@ TEST(FaultInjection, TellsAMalformedArgumentFromABadMotorAndAnUnknownFault) {
             "usage: late ID DURATION (e.g. 5ms, 300us; at most 60s)");
   EXPECT_EQ(parse_injection("drop x 0.5").error().code, InjectionErrc::kBadMotor);
   EXPECT_EQ(parse_injection("drop x 0.5").error().message(),
-            "'drop' needs a motor ID 0..127 or 'all'");
+            "'drop' needs a motor ID 0..127, 'all' or '#N'");
   EXPECT_EQ(parse_injection("fault 1 melt").error().code, InjectionErrc::kUnknownFault);
   EXPECT_NE(parse_injection("fault 1 melt").error().message().find("'melt'"), std::string::npos);
   EXPECT_EQ(parse_injection("  ").error().code, InjectionErrc::kEmpty);

@@ -58,6 +58,8 @@ file(GLOB system_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/system/test
 list(REMOVE_ITEM system_tests ${CMAKE_CURRENT_SOURCE_DIR}/system/test_service.py
   ${CMAKE_CURRENT_SOURCE_DIR}/system/test_usb_adapter.py
   ${CMAKE_CURRENT_SOURCE_DIR}/system/test_view.py
+  ${CMAKE_CURRENT_SOURCE_DIR}/system/test_bringup_usb.py
+  ${CMAKE_CURRENT_SOURCE_DIR}/system/test_doctor_usb.py
   ${CMAKE_CURRENT_SOURCE_DIR}/system/test_install.py)
 foreach(module IN LISTS system_tests)
   get_filename_component(name ${module} NAME_WE)
@@ -85,9 +87,10 @@ set_tests_properties(system.stall_log_reset PROPERTIES LABELS "system" FIXTURES_
 set_tests_properties(system.zz_stall_budget PROPERTIES LABELS "system" FIXTURES_CLEANUP stall_budget
   ENVIRONMENT "${system_env}")
 # The chain over the maker's USB-CAN module: the emulated module is a pseudo-terminal, which needs
-# no CAN, so it runs natively on the host, beside the vcan tests. The live view's browser test
-# runs the same way (chromium inside user-mode Linux would be too slow to test anything).
-foreach(name usb_adapter view)
+# no CAN, so it runs natively on the host, beside the vcan tests; so do the bring-up verbs and
+# the doctor over the module. The live view's browser test runs the same way (chromium inside
+# user-mode Linux would be too slow to test anything).
+foreach(name usb_adapter view bringup_usb doctor_usb)
   add_test(NAME system.${name}
            COMMAND /usr/bin/python3 -m pytest -v -rP -p no:cacheprovider
                    --rootdir=${CMAKE_CURRENT_SOURCE_DIR}/system

@@ -72,16 +72,19 @@ def test_stop_stops_the_drives_at_once(config, bus, wrist):
     w.move_to(0.3, 0.0, 0.0)
     w.set(0.3, 0.3, 1.0)
     time.sleep(0.2)
-    asked = bus.mark()
+    asked = bus.caught_up().mark()
     reply = w.client.stop()
+    replied = time.time()  # the capture's clock
     assert reply["state"] == "ready", reply
     w.close()
     assert w.daemon.stop() == 0
     for motor in (1, 2, 3):
-        seen = phases(bus.frames(since=asked), motor)
+        seen = phases(bus.caught_up().frames(since=asked), motor)
         kinds = [kind for kind, _ in seen]
         assert "stop" in kinds, (motor, kinds)
         first_stop = kinds.index("stop")
-        # No damping and at most the frames already in flight before the stop.
+        # At once: the stop frames go out in the cycle that answers the request (a cycle or two
+        # of slack for the capture and the reply's way back), no damping, nothing stiff after.
         assert "damp" not in kinds, (motor, kinds)
-        assert first_stop <= 3, (motor, kinds[:10])
+        assert seen[first_stop][1] <= replied + 0.05, (motor, seen[first_stop][1] - replied)
+        assert set(kinds[first_stop:]) == {"stop"}, (motor, kinds[first_stop:first_stop + 10])

@@ -147,4 +147,11 @@ target_link_libraries(bus_limit_check PRIVATE bytewrist_config bytewrist_control
 # wrist in system.clients.
 set_tests_properties(cli.python_package PROPERTIES FIXTURES_SETUP python_venv)
 set_tests_properties(cli.cpp_client_package PROPERTIES FIXTURES_SETUP cpp_client)
+if(BYTEWRIST_SANITIZE)
+  set_property(TEST cli.cpp_client_package APPEND PROPERTY ENVIRONMENT
+               "SANITIZER_FLAGS=-fsanitize=address,undefined")
+elseif(BYTEWRIST_TSAN)
+  set_property(TEST cli.cpp_client_package APPEND PROPERTY ENVIRONMENT
+               "SANITIZER_FLAGS=-fsanitize=thread")
+endif()
 set_tests_properties(system.clients PROPERTIES FIXTURES_REQUIRED "python_venv;cpp_client")

@@ -26,8 +26,10 @@ echo "installed: the client's 4 headers, lib/libbytewrist_client.a, lib/cmake/by
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 # Only the scratch prefix: the example must not see the source tree or the build tree.
+# A sanitized build's library needs its sanitizer's runtime in the example too ($SANITIZER_FLAGS).
 cmake -S "$SRC/examples/cpp-client" -B "$top/example" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-  -DCMAKE_PREFIX_PATH="$prefix" "${launcher[@]}" >"$top/configure.log" 2>&1 ||
+  -DCMAKE_PREFIX_PATH="$prefix" "${launcher[@]}" -DCMAKE_CXX_FLAGS="${SANITIZER_FLAGS:-}" \
+  -DCMAKE_EXE_LINKER_FLAGS="${SANITIZER_FLAGS:-}" >"$top/configure.log" 2>&1 ||
   fail "configuring examples/cpp-client failed: $(tail -20 "$top/configure.log")"
 grep -q "^bytewrist_DIR:PATH=$prefix/lib/cmake/bytewrist$" "$top/example/CMakeCache.txt" ||
   fail "the example found another bytewrist package: $(grep bytewrist_DIR "$top/example/CMakeCache.txt")"

@@ -35,10 +35,10 @@ def tree_seconds(root):
                 children.setdefault(int(fields[1]), []).append(int(name))
             except OSError:
                 pass
-    total, todo = 0.0, [root]
-    while todo:
-        pid = todo.pop()
-        todo += children.get(pid, [])
+    total, pending = 0.0, [root]
+    while pending:
+        pid = pending.pop()
+        pending += children.get(pid, [])
         try:
             with open("/proc/%d/stat" % pid) as f:
                 fields = f.read().rsplit(")", 1)[1].split()

@@ -5,6 +5,7 @@ import json
 import math
 
 import bytewrist_kit as kit
+import independent_fk
 
 # A heavier tool than the emulator's default, given explicitly: the model below computes the same.
 MASS = 0.5                 # kg
@@ -26,15 +27,6 @@ def cross(a, b):
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-def rotation(roll, pitch, yaw):
-    """R = Rz(yaw) Ry(pitch) Rx(roll), rows."""
-    cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch),
-                              math.cos(yaw), math.sin(yaw))
-    return ((cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr),
-            (sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr),
-            (-sp, cp * sr, cp * cr))
-
-
 def gravity_torque(config, theta, rpy):
     """tau_g = J^T (R c x m g) at the measured pose, J the motor-rate Jacobian: bytewristctl's
     d(omega)/d(theta) times d(theta)/d(q), the nested stages' lower triangle of ones."""
@@ -45,7 +37,7 @@ def gravity_torque(config, theta, rpy):
     lower_ones = ((1, 0, 0), (1, 1, 0), (1, 1, 1))
     j = [[sum(omega[r][k] * lower_ones[k][c] for k in range(3)) for c in range(3)]
          for r in range(3)]
-    r = rotation(*rpy)
+    r = independent_fk.rotation(*rpy)
     centre = [sum(r[i][k] * COM[k] for k in range(3)) for i in range(3)]
     moment = cross(centre, [MASS * g for g in GRAVITY])
     return [sum(j[k][c] * moment[k] for k in range(3)) for c in range(3)]

@@ -23,15 +23,7 @@ sed "s|^  socket: .*|  socket: $tmp/given.sock|" "$SRC/config/bytewrist.yaml" > 
 ctl=$root/usr/bin/bytewristctl
 cd "$tmp/cwd"
 
-# expect_exit CODE CMD...: runs CMD, checks its exit status; stdout and stderr in $tmp/out, $tmp/err.
-expect_exit() {
-  local want=$1; shift
-  set +e
-  "$@" > "$tmp/out" 2> "$tmp/err"
-  local rc=$?
-  set -e
-  [[ $rc -eq $want ]] || fail "$* exited $rc, expected $want; stderr: $(cat "$tmp/err")"
-}
+source "$(dirname "$0")/expect_exit.bash"
 # expect_unreachable SOCKET CMD...: CMD fails with exit 3, naming SOCKET.
 expect_unreachable() {
   local socket=$1; shift

@@ -33,15 +33,11 @@ daemon_code=$(code_codes "$SRC/include/bytewrist/daemon/daemon.hpp")
   fail "README's bytewristd exits: $daemon_table; daemon.hpp exits with: $daemon_code"
 echo "README: bytewristctl exits $ctl_table, bytewristd exits $daemon_table, as the code"
 
-# expect_exit CODE CMD...: runs CMD and checks its exit status.
-expect_exit() {
-  local want=$1; shift
-  set +e
-  "$@" > "$tmp/out" 2> "$tmp/err"
-  local rc=$?
-  set -e
-  [[ $rc -eq $want ]] || fail "$* exited $rc, the table says $want; stderr: $(cat "$tmp/err")"
-  echo "exit $want: $(head -c 150 "$tmp/err" | head -1)"
+source "$(dirname "$0")/expect_exit.bash"
+# expect_exit_said CODE CMD...: expect_exit, then what it said.
+expect_exit_said() {
+  expect_exit "$@"
+  echo "exit $1: $(head -c 150 "$tmp/err" | head -1)"
 }
 ctl=$BUILD/tools/bytewristctl
 daemon=$BUILD/src/bytewristd
@@ -51,9 +47,9 @@ sed "s|^  interface: .*|  interface: nosuchcan7|; s|^  wait_for_interface: .*|  
 grep -q "interface: nosuchcan7$" "$tmp/absent.yaml" && grep -q "wait_for_interface: 0$" "$tmp/absent.yaml" ||
   fail "could not write a config naming an absent interface"
 
-expect_exit 1 "$ctl" ik --config "$SRC/config/bytewrist.yaml" 0 1.5 0
-expect_exit 3 "$ctl" status --socket "$tmp/none.sock"
-expect_exit 78 "$ctl" check-config "$tmp/bad.yaml"
-expect_exit 78 "$daemon" --config "$tmp/bad.yaml"
-expect_exit 64 "$daemon" --config "$tmp/bad.yaml" --no-such-option
-expect_exit 69 "$daemon" --config "$tmp/absent.yaml" --socket "$tmp/d.sock"
+expect_exit_said 1 "$ctl" ik --config "$SRC/config/bytewrist.yaml" 0 1.5 0
+expect_exit_said 3 "$ctl" status --socket "$tmp/none.sock"
+expect_exit_said 78 "$ctl" check-config "$tmp/bad.yaml"
+expect_exit_said 78 "$daemon" --config "$tmp/bad.yaml"
+expect_exit_said 64 "$daemon" --config "$tmp/bad.yaml" --no-such-option
+expect_exit_said 69 "$daemon" --config "$tmp/absent.yaml" --socket "$tmp/d.sock"

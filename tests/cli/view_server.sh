@@ -16,14 +16,7 @@ cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; rm -r
 trap cleanup EXIT
 fail() { echo "view_server: FAIL: $*" >&2; exit 1; }
 
-expect_exit() {
-  local want=$1; shift
-  set +e
-  "$@" >"$tmp/out" 2>"$tmp/err"
-  local rc=$?
-  set -e
-  [ "$rc" -eq "$want" ] || fail "$* exited $rc, not $want: $(cat "$tmp/out" "$tmp/err")"
-}
+source "$(dirname "$0")/expect_exit.bash"
 expect_exit 2 "$view" --listen nowhere
 grep -q -- "--listen nowhere: give ADDR:PORT" "$tmp/err" || fail "bad --listen: $(cat "$tmp/err")"
 printf 'loop:\n  rate_hz: -5\n' >"$tmp/bad.yaml"

@@ -74,11 +74,12 @@ ipc::Reply LoopRequestHandler::trajectory(const ipc::Request& request,
   if (control::judge(now.state, control::Request::trajectory) != control::Verdict::accepted) {
     return refused(control::Request::trajectory, now.state, nullptr, now);
   }
-  control::Trajectory* plan = channels_.trajectories.acquire();
+  control::Trajectory* plan = free_plan();
   if (plan == nullptr) {
     return ipc::Reply::refused(
         "trajectory refused: the loop holds the most trajectories it can (one followed, the "
-        "rest waiting for their start); send a later one when one has started");
+        "rest waiting for their start) and freed none in " +
+        std::to_string(kPlanWaitMs) + " ms; send a later one when one has started");
   }
   const double t0 = request.t0 ? *request.t0 : to_seconds(rt::now());
   if (auto built = plan->build(request.points, t0, workspace_, channels_.setpoints.written());
@@ -93,6 +94,16 @@ ipc::Reply LoopRequestHandler::trajectory(const ipc::Request& request,
   reply.state = to_string(now.state);
   channels_.trajectories.submit(plan);  // the loop's from here on
   return reply;
+}
+
+control::Trajectory* LoopRequestHandler::free_plan() {
+  const MonotonicTime until = rt::now() + std::chrono::milliseconds(kPlanWaitMs);
+  control::Trajectory* plan = channels_.trajectories.acquire();
+  while (plan == nullptr && rt::now() < until) {
+    rt::sleep_until(rt::now() + std::chrono::milliseconds(1));
+    plan = channels_.trajectories.acquire();
+  }
+  return plan;
 }
 
 ipc::Reply LoopRequestHandler::forward(control::Request request) {

@@ -185,7 +185,7 @@ TEST_F(RequestHandlerTest, HandsAnAcceptedTrajectoryToTheLoop) {
   EXPECT_EQ(taken->t0(), 100.0);
 }
 
-TEST_F(RequestHandlerTest, RefusesATrajectoryWhenEveryPlanIsInUse) {
+TEST_F(RequestHandlerTest, RefusesATrajectoryWhenEveryPlanStaysInUse) {
   for (std::size_t i = 0; i < loop::TrajectoryExchange::kPlans; ++i) {
     control::Trajectory* plan = channels_.trajectories.acquire();
     ASSERT_NE(plan, nullptr);
@@ -196,7 +196,37 @@ TEST_F(RequestHandlerTest, RefusesATrajectoryWhenEveryPlanIsInUse) {
   EXPECT_FALSE(reply.ok);
   EXPECT_EQ(reply.error,
             "trajectory refused: the loop holds the most trajectories it can (one followed, the "
-            "rest waiting for their start); send a later one when one has started");
+            "rest waiting for their start) and freed none in 50 ms; send a later one when one "
+            "has started");
+}
+
+TEST_F(RequestHandlerTest, WaitsForThePlanTheLoopFreesInsteadOfRefusing) {
+  for (std::size_t i = 0; i < loop::TrajectoryExchange::kPlans; ++i) {
+    control::Trajectory* plan = channels_.trajectories.acquire();
+    ASSERT_NE(plan, nullptr);
+    channels_.trajectories.submit(plan);
+  }
+  write_snapshot(DaemonState::enabled);
+  std::thread loop([this] {  // a loop late by a few cycles, then taking and freeing one
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    channels_.trajectories.release(channels_.trajectories.take());
+  });
+  const ipc::Reply reply = trajectory({{0.0, {0.1, 0.0, 0.0}}});
+  loop.join();
+  EXPECT_TRUE(reply.ok) << reply.error;
+}
+
+TEST_F(RequestHandlerTest, AcceptsABurstOfChunksTheLoopHasNotYetTaken) {
+  write_snapshot(DaemonState::enabled);
+  // The loop holds one followed and every waiting one; a client catching up sends kInFlight more.
+  for (std::size_t i = 0; i < control::kMaxWaitingTrajectories + 1; ++i) {
+    channels_.trajectories.submit(channels_.trajectories.acquire());
+    ASSERT_NE(channels_.trajectories.take(), nullptr);
+  }
+  for (std::size_t i = 0; i < loop::TrajectoryExchange::kInFlight; ++i) {
+    const ipc::Reply reply = trajectory({{0.0, {0.1, 0.0, 0.0}}});
+    EXPECT_TRUE(reply.ok) << i << ": " << reply.error;
+  }
 }
 
 TEST_F(RequestHandlerTest, RefusesATrajectoryItCannotBuildAsABadField) {

@@ -16,6 +16,9 @@ class LoopRequestHandler final : public ipc::RequestHandler {
  public:
   // How long enable, disable and clear_fault wait for the loop's answer.
   static constexpr int kAnswerTimeoutMs = 5000;
+  // How long a trajectory waits for a free plan: the loop frees one in the cycle it takes one, so
+  // only a loop that has not cycled for this long leaves none.
+  static constexpr int kPlanWaitMs = 50;
 
   // `realtime`: whether the loop thread runs SCHED_FIFO (for the status object).
   LoopRequestHandler(loop::LoopChannels& channels, const kinematics::Workspace& workspace,
@@ -32,6 +35,7 @@ class LoopRequestHandler final : public ipc::RequestHandler {
   ipc::Reply set(const ipc::Request& request, const loop::StatusRecord& now);
   ipc::Reply trajectory(const ipc::Request& request, const loop::StatusRecord& now);
   ipc::Reply forward(control::Request request);
+  control::Trajectory* free_plan();
 
   loop::LoopChannels& channels_;
   const kinematics::Workspace& workspace_;

@@ -18,9 +18,12 @@ namespace bytewrist::loop {
 
 class TrajectoryExchange {
  public:
+  // Plans submitted and not yet taken: a client that catches up after a stall sends its overdue
+  // chunks back to back, faster than the loop's cycle takes them.
+  static constexpr std::size_t kInFlight = 4;
   // The loop follows one and keeps up to kMaxWaitingTrajectories waiting; the socket thread
   // builds one.
-  static constexpr std::size_t kPlans = control::kMaxWaitingTrajectories + 2;
+  static constexpr std::size_t kPlans = control::kMaxWaitingTrajectories + 2 + kInFlight;
 
   TrajectoryExchange();
 

@@ -81,8 +81,11 @@ ipc:
   max_clients: 64
 
 recorder:
-  path: /var/lib/bytewrist/flight-recorder.csv  # written when a fault latches
+  # Each fault's dump beside this path, named for its time (flight-recorder-20261224T051203.120Z.csv);
+  # relative: in the service's state directory, /var/lib/bytewrist/WRIST.
+  path: flight-recorder.csv
   seconds: 5.0          # how much history the ring buffer keeps
+  keep: 20              # the newest dumps kept
 
 log_level: info         # trace, debug, info, warn, error
 enable_on_start: false  # enable the motors as soon as start-up succeeds

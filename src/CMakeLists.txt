@@ -29,12 +29,12 @@ bytewrist_module(ipc DEPS base rt LIBS nlohmann_json::nlohmann_json Threads::Thr
   SOURCES client.cpp reply.cpp request.cpp server.cpp status_csv.cpp trajectory_chunks.cpp
           unix_listener.cpp)
 bytewrist_module(loop DEPS base rt can robstride control config
-  SOURCES assembly.cpp control_loop.cpp cycle_timer.cpp flight_recorder.cpp motor_link.cpp
-          request_mailbox.cpp target_source.cpp trajectory_exchange.cpp)
+  SOURCES assembly.cpp control_loop.cpp cycle_timer.cpp dump_file.cpp flight_recorder.cpp
+          motor_link.cpp request_mailbox.cpp target_source.cpp trajectory_exchange.cpp)
 bytewrist_module(daemon DEPS base rt can robstride control config ipc loop
   LIBS spdlog::spdlog PkgConfig::SYSTEMD Threads::Threads bytewrist_version
-  SOURCES daemon.cpp interface_wait.cpp request_handler.cpp startup.cpp status.cpp thread_stack.cpp
-          watchdog_rule.cpp)
+  SOURCES daemon.cpp dump_writer.cpp fault_archive.cpp interface_wait.cpp request_handler.cpp
+          startup.cpp status.cpp thread_stack.cpp watchdog_rule.cpp)
 
 # bytewristd: the control daemon, a small main over the daemon module.
 add_executable(bytewristd bytewristd.cpp)

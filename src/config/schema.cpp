@@ -209,11 +209,18 @@ Schema make_schema() {
           "ipc.max_clients", "clients served at once",
           {{[](const int& v) { return v >= 1 && v <= 4096; }, "must be in 1..4096"}}),
       key<&C::recorder, &RecorderConfig::path>(
-          "recorder.path", "flight-recorder file, written when a fault latches",
-          {{[](const std::string& v) { return !v.empty(); }, "must not be empty", Shown::nothing}}),
+          "recorder.path",
+          "flight-recorder dumps: each fault's beside this path, named for its time (relative: in "
+          "the service's state directory)",
+          {{[](const std::string& v) { return !v.empty() && v.back() != '/'; }, "must name a file",
+            Shown::nothing}}),
       key<&C::recorder, &RecorderConfig::seconds>(
           "recorder.seconds", "history the ring buffer keeps (s)",
           {{[](const double& v) { return v > 0.0 && v <= 600.0; }, "must be in (0, 600] s"}}),
+      // Old dumps are removed as new ones come: a fault repeated for days does not fill the disk.
+      key<&C::recorder, &RecorderConfig::keep>(
+          "recorder.keep", "the newest flight-recorder dumps kept",
+          {{[](const int& v) { return v >= 1 && v <= 1000; }, "must be in 1..1000"}}),
       key<&C::log_level>("log_level", "trace, debug, info, warn or error",
                          {{[](const std::string& v) {
                              return v == "trace" || v == "debug" || v == "info" || v == "warn" ||

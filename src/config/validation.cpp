@@ -266,6 +266,21 @@ Status<ConfigError> check_module_carries_the_rate(const Config& config) {
   return Ok{};
 }
 
+// The recorder's ring is locked memory, a record of about 730 bytes a cycle, copied once more for
+// a dump: 30000 cycles (60 s at 500 Hz) are some 22 MB, and more would let a config lock most of
+// a small computer's memory.
+constexpr double kMaxRecorderCycles = 30000.0;
+
+Status<ConfigError> check_recorder_fits_in_memory(const Config& config) {
+  const double cycles = config.recorder.seconds * config.loop.rate_hz;
+  BYTEWRIST_CHECK(cycles <= kMaxRecorderCycles, "recorder.seconds",
+                  "keeps at most " + num(kMaxRecorderCycles) + " loop cycles (" +
+                      num(kMaxRecorderCycles / config.loop.rate_hz) + " s at " +
+                      num(config.loop.rate_hz) + " Hz; each is locked memory), got " +
+                      num(config.recorder.seconds));
+  return Ok{};
+}
+
 #undef BYTEWRIST_CHECK
 
 }  // namespace
@@ -277,7 +292,7 @@ Status<ConfigError> validate_config(const Config& config) {
         check_geometry_design_relations, check_actuation_invertible, check_margin_inside_radius,
         check_margin_covers_a_cycle, check_rate_limit_within_the_motors_range,
         check_yaw_limit_inside_the_motors_range, check_timeouts_cover_loop_periods,
-        check_bus_budget, check_module_carries_the_rate}) {
+        check_bus_budget, check_module_carries_the_rate, check_recorder_fits_in_memory}) {
     Status<ConfigError> result = check(config);
     if (!result) return result;
   }

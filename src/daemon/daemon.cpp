@@ -19,6 +19,8 @@
 #include "bytewrist/can/socketcan_bus.hpp"
 #include "bytewrist/config/loader.hpp"
 #include "bytewrist/control/controller.hpp"
+#include "bytewrist/daemon/dump_writer.hpp"
+#include "bytewrist/daemon/fault_archive.hpp"
 #include "bytewrist/daemon/interface_wait.hpp"
 #include "bytewrist/daemon/request_handler.hpp"
 #include "bytewrist/daemon/startup.hpp"
@@ -71,13 +73,18 @@ void log(spdlog::level::level_enum level, fmt::format_string<Args...> format, Ar
               fmt::format(format, std::forward<Args>(args)...));
 }
 
-// Off the real-time path: logs state changes and faults, writes flight-recorder dumps, tells
-// systemd the state, and feeds the watchdog only while the loop keeps its deadlines.
+// Off the real-time path: logs state changes and faults, takes flight-recorder dumps (the writer
+// writes them), tells systemd the state, and feeds the watchdog only while the loop keeps its
+// deadlines.
 class ServiceMonitor {
  public:
   ServiceMonitor(const config::Config& config, loop::LoopChannels& channels,
-                 loop::FlightRecorder& recorder)
-      : config_(config), channels_(channels), recorder_(recorder) {
+                 loop::FlightRecorder& recorder, const FaultArchive& archive, DumpWriter& writer)
+      : config_(config),
+        channels_(channels),
+        recorder_(recorder),
+        archive_(archive),
+        writer_(writer) {
     std::uint64_t usec = 0;
     if (sd_watchdog_enabled(0, &usec) > 0) watchdog_ns_ = static_cast<std::int64_t>(usec) * 1000;
   }
@@ -103,11 +110,17 @@ class ServiceMonitor {
   void poll() {
     const loop::StatusRecord s = channels_.snapshot.load();
     const std::array<int, 3> ids = loop::motor_ids(s);
+    // Asked for before any snapshot showed its fault: taken here at the latest with its log line.
+    if (auto samples = recorder_.take_dump()) {
+      dump_path_ = archive_.next_path(std::chrono::system_clock::now());
+      writer_.post(dump_path_, std::move(*samples));
+    }
     if (s.fault_latched && (!fault_logged_ || s.fault.at != logged_fault_at_)) {
-      log(spdlog::level::err, "fault latched: {}; all motors to damping, then stop",
-          s.fault.describe(ids));
+      log(spdlog::level::err, "fault latched: {}; all motors to damping, then stop{}",
+          s.fault.describe(ids), dump_path_.empty() ? "" : "; flight recorder: " + dump_path_);
       fault_logged_ = true;
       logged_fault_at_ = s.fault.at;
+      dump_path_.clear();
     }
     if (!s.fault_latched) fault_logged_ = false;
     log_stalls(s);
@@ -122,15 +135,6 @@ class ServiceMonitor {
       if (control::service_stopping(s.state)) status += "\nSTOPPING=1";
       sd_notify(0, status.c_str());
       last_state_ = s.state;
-    }
-    if (auto dumped = recorder_.dump_if_requested(config_.recorder.path); !dumped) {
-      log(spdlog::level::warn, "flight recorder: {}", dumped.error().message());
-    } else if (*dumped) {
-      log(spdlog::level::info, "flight recorder written to {}", config_.recorder.path);
-      // The dump's copy of the ring (seconds of records, megabytes) is freed into the heap, where
-      // glibc keeps it; with memory locked that stays resident: give it back, but for the requests'
-      // heap.
-      malloc_trim(kRequestHeap);  // keeping the heap for requests
     }
     watchdog(s);
   }
@@ -175,6 +179,9 @@ class ServiceMonitor {
   const config::Config& config_;
   loop::LoopChannels& channels_;
   loop::FlightRecorder& recorder_;
+  const FaultArchive& archive_;
+  DumpWriter& writer_;
+  std::string dump_path_;  // the dump taken for a fault not yet logged
   std::optional<SizedThread> thread_;
   std::atomic<bool> done_{false};
   control::DaemonState last_state_ = control::DaemonState::starting;
@@ -217,6 +224,20 @@ class SignalWatcher {
   SizedThread thread_{kSignalWatcherStack, "bw-signals",
                       [this] { run(); }};  // last: it uses the members above
 };
+
+void report_dump(const DumpWriter::Outcome& outcome) {
+  if (outcome.dropped) {
+    log(spdlog::level::warn, "flight recorder: {} not written: two dumps were still waiting",
+        outcome.path);
+  } else if (outcome.error) {
+    log(spdlog::level::warn, "flight recorder: {}", outcome.error->message());
+  } else {
+    log(spdlog::level::info, "flight recorder written to {}", outcome.path);
+  }
+  for (const std::string& old : outcome.removed) {
+    log(spdlog::level::info, "flight recorder: removed the older dump {}", old);
+  }
+}
 
 void block_signals() {
   const sigset_t set = rt::stop_signals();
@@ -324,7 +345,11 @@ int run_daemon(const DaemonOptions& options) {
   }
   log(spdlog::level::info, "listening on {}", config.ipc.socket);
 
-  ServiceMonitor monitor(config, channels, wrist.recorder);
+  const FaultArchive archive(config.recorder.path, std::getenv("STATE_DIRECTORY"),
+                             static_cast<std::size_t>(config.recorder.keep));
+  DumpWriter dumps(archive, report_dump, kDumpWriterStack);
+  handler.show_dumps(&dumps);
+  ServiceMonitor monitor(config, channels, wrist.recorder, archive, dumps);
   monitor.start();
   SignalWatcher signals(channels.shutdown);
 

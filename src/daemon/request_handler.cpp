@@ -50,7 +50,10 @@ ipc::Reply LoopRequestHandler::handle(const ipc::Request& request) {
 }
 
 nlohmann::json LoopRequestHandler::snapshot() {
-  return to_status(channels_.snapshot.load(), realtime_.load());
+  nlohmann::json status = to_status(channels_.snapshot.load(), realtime_.load());
+  const std::string dump = dumps_ ? dumps_->last_written() : std::string();
+  status["fault_dump"] = dump.empty() ? nlohmann::json() : nlohmann::json(dump);
+  return status;
 }
 
 ipc::Reply LoopRequestHandler::set(const ipc::Request& request, const loop::StatusRecord& now) {
@@ -79,7 +82,7 @@ ipc::Reply LoopRequestHandler::trajectory(const ipc::Request& request,
     return ipc::Reply::refused(
         "trajectory refused: the loop holds the most trajectories it can (one followed, the "
         "rest waiting for their start) and freed none in " +
-        std::to_string(kPlanWaitMs) + " ms; send a later one when one has started");
+        std::to_string(plan_wait_ms_) + " ms; send a later one when one has started");
   }
   const double t0 = request.t0 ? *request.t0 : to_seconds(rt::now());
   if (auto built = plan->build(request.points, t0, workspace_, channels_.setpoints.written());
@@ -97,7 +100,7 @@ ipc::Reply LoopRequestHandler::trajectory(const ipc::Request& request,
 }
 
 control::Trajectory* LoopRequestHandler::free_plan() {
-  const MonotonicTime until = rt::now() + std::chrono::milliseconds(kPlanWaitMs);
+  const MonotonicTime until = rt::now() + std::chrono::milliseconds(plan_wait_ms_);
   control::Trajectory* plan = channels_.trajectories.acquire();
   while (plan == nullptr && rt::now() < until) {
     rt::sleep_until(rt::now() + std::chrono::milliseconds(1));

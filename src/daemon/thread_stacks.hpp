@@ -13,9 +13,10 @@ namespace bytewrist::daemon {
 // The control loop, pre-faulted: 9.3 KB measured (cycles, the fault, the stop). 128 KiB rather
 // than 4x (37 KB): headroom for batches of CAN frames kept on the stack.
 inline constexpr std::size_t kLoopStack = 128 * 1024;
-// The service monitor (log, flight-recorder dumps, systemd): 10.2 KB measured (the fault log and
-// the CSV dump).
+// The service monitor (log, systemd, the copy of the flight recorder) and the dump writer (the CSV
+// dump): 10.2 KB measured when one thread did both (the fault log and the CSV dump).
 inline constexpr std::size_t kServiceMonitorStack = 64 * 1024;
+inline constexpr std::size_t kDumpWriterStack = 64 * 1024;
 // SIGTERM/SIGINT: 8.5 KB measured (its log line).
 inline constexpr std::size_t kSignalWatcherStack = 64 * 1024;
 // Threads started outside the daemon module: the socket server's, 18.4 KB measured (its 4 KB read

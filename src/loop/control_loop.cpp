@@ -43,7 +43,7 @@ void ControlLoop::begin(MonotonicTime now) {
   link_.start(measured_ok_ ? &positions : nullptr, now);
   targets_.begin(measured_ok_ ? measured->fk.rpy : Eigen::Vector3d::Zero());
   timer_.begin(now);
-  publish(now, CycleTime{}, supervisor_.standing());
+  publish(now, CycleTime{}, supervisor_.standing(), false);
 }
 
 void ControlLoop::cycle(MonotonicTime now) {
@@ -61,8 +61,8 @@ void ControlLoop::cycle(MonotonicTime now) {
   const Outgoing out = command(decision, time, report);
   if (start_failed) report.guard_failed = -1;
   send(out, report);
-  if (supervisor_.report(report) && recorder_) recorder_->request_dump();
-  publish(now, time, decision);
+  const bool guard_latched = supervisor_.report(report);
+  publish(now, time, decision, decision.fault_latched || guard_latched);
 }
 
 void ControlLoop::measure() {
@@ -107,7 +107,6 @@ bool ControlLoop::act_on(const control::Decision& decision) {
     targets_.restart_at(controller_.shaped_pose());
   }
   if (decision.start_ramp) targets_.head_for(controller_.stopping_pose());
-  if (decision.fault_latched && recorder_) recorder_->request_dump();
   if (decision.answer) {
     const control::Answer& a = *decision.answer;
     RequestResult result;
@@ -178,7 +177,7 @@ void ControlLoop::send(const Outgoing& out, control::SendReport& report) {
 }
 
 void ControlLoop::publish(MonotonicTime now, const CycleTime& time,
-                          const control::Decision& decision) {
+                          const control::Decision& decision, bool fault_latched) {
   StatusRecord& s = status_;
   s = StatusRecord{};
   s.stamp = now;
@@ -247,8 +246,13 @@ void ControlLoop::publish(MonotonicTime now, const CycleTime& time,
   s.bus.error_frames = counters.error_frames;
   s.bus.unexpected_frames = link_.unexpected_frames();
   s.bus.foreign_frames = link_.foreign_frames();
+  // The latching cycle is the dump's last row; its dump is asked for before any snapshot shows
+  // the fault, so that whoever sees the fault also finds the dump.
+  if (recorder_) {
+    recorder_->record(s);
+    if (fault_latched) recorder_->request_dump();
+  }
   channels_.snapshot.store(s);
-  if (recorder_) recorder_->record(s);
 }
 
 void ControlLoop::run() {

@@ -1,9 +1,6 @@
 #include "bytewrist/loop/flight_recorder.hpp"
 
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
-#include <fstream>
 #include <string_view>
 
 namespace bytewrist::loop {
@@ -32,10 +29,6 @@ std::vector<StatusRecord> FlightRecorder::copy() const {
 }
 
 namespace {
-
-std::string partial_path(const std::string& path) {
-  return path + ".tmp";
-}
 
 // One CSV line from visit_fields(): the header's column names or a row's cells, from the same
 // calls, so the two cannot disagree.
@@ -117,37 +110,11 @@ class CsvLine {
 
 }  // namespace
 
-std::string DumpError::message() const {
-  const std::string partial = partial_path(path);
-  switch (code) {
-    case DumpErrc::kCannotOpen:
-      return "cannot write " + partial + ": " + std::strerror(sys_errno);
-    case DumpErrc::kWriteFailed:
-      return "writing " + partial + " failed";
-    case DumpErrc::kCannotRename:
-      return "cannot rename " + partial + " to " + path + ": " + std::strerror(sys_errno);
-  }
-  return "cannot dump the flight recorder to " + path;
-}
-
-Expected<bool, DumpError> FlightRecorder::dump_if_requested(const std::string& path) {
-  if (!dump_requested_.exchange(false, std::memory_order_acq_rel)) return false;
-  const std::vector<StatusRecord> samples = copy();
+std::optional<std::vector<StatusRecord>> FlightRecorder::take_dump() {
+  if (!dump_requested_.exchange(false, std::memory_order_acq_rel)) return std::nullopt;
+  std::vector<StatusRecord> samples = copy();
   frozen_.store(false, std::memory_order_release);
-
-  const std::string partial = partial_path(path);
-  {
-    std::ofstream out(partial, std::ios::trunc);
-    if (!out)
-      return unexpected(DumpError{.code = DumpErrc::kCannotOpen, .path = path, .sys_errno = errno});
-    out << csv_header();
-    for (const StatusRecord& s : samples) out << csv_row(s);
-    if (!out.flush()) return unexpected(DumpError{.code = DumpErrc::kWriteFailed, .path = path});
-  }
-  if (std::rename(partial.c_str(), path.c_str()) != 0) {
-    return unexpected(DumpError{.code = DumpErrc::kCannotRename, .path = path, .sys_errno = errno});
-  }
-  return true;
+  return samples;
 }
 
 std::string FlightRecorder::csv_header() {

@@ -60,8 +60,11 @@ rules=(
   "empty socket path#s|^  socket: .*|  socket: \"\"|#ipc.socket: must be a socket path of 1 to 107 characters"
   "socket mode beyond 0777#s|^  mode: 0660|  mode: 01777|#ipc.mode: "
   "zero max clients#s|^  max_clients: 64|  max_clients: 0|#ipc.max_clients: must be in 1..4096, got 0"
-  "empty recorder path#s|^  path: .*|  path: \"\"|#recorder.path: must not be empty"
+  "empty recorder path#s|^  path: .*|  path: \"\"|#recorder.path: must name a file"
+  "recorder path of a directory#s|^  path: .*|  path: /var/lib/bytewrist/|#recorder.path: must name a file"
   "non-positive recorder duration#s|^  seconds: 5.0|  seconds: 0.0|#recorder.seconds: must be in (0, 600] s, got 0"
+  "recorder larger than its memory bound#s|^  seconds: 5.0|  seconds: 300.0|#recorder.seconds: keeps at most 30000 loop cycles (60 s at 500 Hz; each is locked memory), got 300"
+  "no recorder dumps kept#s|^  keep: 20|  keep: 0|#recorder.keep: must be in 1..1000, got 0"
   "unknown log level#s|^log_level: info|log_level: loud|#log_level: must be one of trace, debug, info, warn, error"
 )
 

@@ -211,7 +211,12 @@ TEST_F(RequestHandlerTest, WaitsForThePlanTheLoopFreesInsteadOfRefusing) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     channels_.trajectories.release(channels_.trajectories.take());
   });
-  const ipc::Reply reply = trajectory({{0.0, {0.1, 0.0, 0.0}}});
+  // A wait no host stall outlasts: the test is of the waiting, not of how long it takes.
+  LoopRequestHandler patient{channels_, workspace_, realtime_, 20, 600'000};
+  ipc::Request request;
+  request.command = ipc::Command::trajectory;
+  request.points = {{0.0, {0.1, 0.0, 0.0}}};
+  const ipc::Reply reply = patient.handle(request);
   loop.join();
   EXPECT_TRUE(reply.ok) << reply.error;
 }

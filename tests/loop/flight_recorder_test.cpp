@@ -2,11 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cerrno>
-#include <cstdio>
-#include <fstream>
-#include <string>
-
 #include "loop/loop_rig.hpp"
 
 namespace bytewrist::loop {
@@ -27,32 +22,23 @@ TEST(FlightRecorder, KeepsTheNewestSamplesOldestFirstWhenTheRingWraps) {
   EXPECT_EQ(to_ns(samples.back().stamp), 6);
 }
 
-TEST(FlightRecorder, WritesNothingUntilADumpIsRequested) {
+TEST(FlightRecorder, GivesNothingUntilADumpIsRequested) {
   FlightRecorder recorder(4);
   recorder.record(sample_at(1));
-  const std::string path = ::testing::TempDir() + "/recorder-none.csv";
-  std::remove(path.c_str());
-  const auto written = recorder.dump_if_requested(path);
-  ASSERT_TRUE(written);
-  EXPECT_FALSE(*written);
-  EXPECT_FALSE(std::ifstream(path).good());
+  EXPECT_FALSE(recorder.take_dump());
 }
 
-TEST(FlightRecorder, WritesTheRingAsCsvWhenADumpIsRequested) {
+TEST(FlightRecorder, GivesTheRingOnceWhenADumpIsRequestedAndRecordsAgainAfter) {
   FlightRecorder recorder(8);
-  for (int t = 1; t <= 3; ++t) recorder.record(sample_at(t * 1'000'000'000LL));
+  for (int t = 1; t <= 3; ++t) recorder.record(sample_at(t));
   recorder.request_dump();
-  const std::string path = ::testing::TempDir() + "/recorder.csv";
-  const auto written = recorder.dump_if_requested(path);
-  ASSERT_TRUE(written) << written.error().message();
-  EXPECT_TRUE(*written);
-  std::ifstream in(path);
-  std::string header, line;
-  std::getline(in, header);
-  EXPECT_EQ(header + "\n", FlightRecorder::csv_header());
-  int rows = 0;
-  while (std::getline(in, line)) ++rows;
-  EXPECT_EQ(rows, 3);
+  const auto samples = recorder.take_dump();
+  ASSERT_TRUE(samples);
+  ASSERT_EQ(samples->size(), 3u);
+  EXPECT_EQ(to_ns(samples->back().stamp), 3);
+  EXPECT_FALSE(recorder.take_dump());
+  recorder.record(sample_at(4));
+  EXPECT_EQ(recorder.size(), 4u);
 }
 
 TEST(FlightRecorder, SkipsRecordingWhileADumpIsPending) {
@@ -63,27 +49,18 @@ TEST(FlightRecorder, SkipsRecordingWhileADumpIsPending) {
   EXPECT_EQ(recorder.size(), 1u);
 }
 
-TEST(FlightRecorder, SaysWhyWhenThePathCannotBeWritten) {
-  FlightRecorder recorder(2);
-  recorder.record(sample_at(1));
-  recorder.request_dump();
-  const auto written = recorder.dump_if_requested("/nonexistent-dir/recorder.csv");
-  ASSERT_FALSE(written);
-  EXPECT_EQ(written.error().code, DumpErrc::kCannotOpen);
-  EXPECT_EQ(written.error().sys_errno, ENOENT);
-  EXPECT_NE(written.error().message().find("/nonexistent-dir"), std::string::npos);
-}
-
-TEST(FlightRecorder, IsSignalledByTheLoopWhenAFaultLatches) {
+TEST(FlightRecorder, EndsItsDumpWithTheCycleThatLatchedTheFault) {
   testing::LoopRig rig;
   rig.run(5);
   rig.inject("silent 1");
   rig.run(30);
   ASSERT_EQ(rig.snapshot().state, control::DaemonState::fault);
-  const std::string path = ::testing::TempDir() + "/recorder-fault.csv";
-  const auto written = rig.recorder.dump_if_requested(path);
-  ASSERT_TRUE(written);
-  EXPECT_TRUE(*written);
+  const auto samples = rig.recorder.take_dump();
+  ASSERT_TRUE(samples);
+  ASSERT_GE(samples->size(), 2u);
+  EXPECT_TRUE(samples->back().fault_latched);
+  EXPECT_EQ(samples->back().fault.kind, control::FaultKind::motor_silent);
+  EXPECT_FALSE((*samples)[samples->size() - 2].fault_latched);
 }
 
 }  // namespace

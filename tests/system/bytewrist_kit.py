@@ -22,6 +22,7 @@ ctest entry system.zz_stall_budget holds to a budget for the whole suite.
 import atexit
 import copy
 import csv
+import glob
 import json
 import math
 import os
@@ -154,7 +155,13 @@ class Config:
 
     @property
     def recorder(self):
-        return self.data["recorder"]["path"]
+        """The newest flight-recorder dump: the daemon writes each fault's beside recorder.path,
+        named for its time (flight-recorder-20261224T051203.120Z.csv); recorder.path itself,
+        which never exists, until the first."""
+        base = self.data["recorder"]["path"]
+        stem, ext = os.path.splitext(base)
+        dumps = sorted(glob.glob(glob.escape(stem) + "-" + "[0-9]" * 8 + "T*Z" + ext))
+        return dumps[-1] if dumps else base
 
     @property
     def period(self):
@@ -391,19 +398,20 @@ def witness():
 def loop_gap(config, stall_ms, after):
     """The loop's gap a `loop_stalled` of stall_ms names, as (start, end) in CLOCK_MONOTONIC
     seconds, or None when the flight recorder's dump does not show it within the wait. The dump
-    freezes in the cycle that latched, the first after the gap, without recording it: its last row
-    is the cycle the gap followed. `after`: the end of a gap already seen (an older dump is not
-    this one's)."""
+    ends in the cycle that latched, the first after the gap: its last two rows are the cycles
+    either side of the gap. `after`: the end of a gap already seen (an older dump is not this
+    one's)."""
     def found():
         try:
             with open(config.recorder, newline="") as f:
                 rows = list(csv.DictReader(f))
         except OSError:
             return None
-        if not rows or float(rows[-1]["t_s"]) <= after:
+        if len(rows) < 2 or float(rows[-1]["t_s"]) <= after:
             return None
-        start = float(rows[-1]["t_s"])
-        return (start, start + (stall_ms + 1.0) / 1e3)  # the ms are whole, rounded down
+        if rows[-1]["fault"] != "loop_stalled":
+            raise AssertionError("the dump's last row is no loop_stalled latch: %s" % rows[-1])
+        return (float(rows[-2]["t_s"]), float(rows[-1]["t_s"]))
     try:
         return wait_until(found, "the flight recorder's dump of the stall")
     except AssertionError:

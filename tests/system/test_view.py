@@ -302,8 +302,8 @@ def test_the_replays_of_a_dump_and_of_a_record_file_show_the_fault(module_wrist,
     v = view(w.config, ["--replay", dump])
     open_page(browser, v.url)
     said = kit.wait_until(summary, "the dump's summary")
-    # The daemon's dump holds the cycles before the one that latched the fault.
-    assert said.startswith("a flight-recorder dump ends in the cycle before its fault latched"), said
+    # The daemon's dump ends in the cycle that latched the fault: the replay names it.
+    assert said.startswith("fault motor_fault_bits latched at"), said
     assert min(page(browser, "bytewristView.plotLengths()")) > 10
     kit.wait_until(lambda: page(browser, "bytewristView.pose && !bytewristView.pose.error"),
                    "the 3-D wrist at the dump's last row")

@@ -30,8 +30,8 @@ class Replay {
 
   // Where the file shows a fault: {"row", "t", "name", "kind"}: "latched" (the first row whose
   // fault column names it), "state" (the first row in state fault; the file does not name it) or
-  // "dump_end" (a flight-recorder dump with no fault in it: it ends in the cycle before the one
-  // that latched); null when the file shows none.
+  // "dump_end" (a flight-recorder dump with no fault in it: an older daemon's, which ended in the
+  // cycle before the one that latched); null when the file shows none.
   nlohmann::json fault() const;
 
   std::size_t rows() const { return cells_.size(); }

@@ -73,8 +73,11 @@ struct IpcConfig {
 };
 
 struct RecorderConfig {
-  std::string path = "/var/lib/bytewrist/flight-recorder.csv";  // written when a fault latches
+  // Each fault's dump goes beside it, named for its time; relative: in the service's state
+  // directory ($STATE_DIRECTORY), else the working directory.
+  std::string path = "flight-recorder.csv";
   double seconds = 5.0;
+  int keep = 20;  // the newest dumps kept
 };
 
 struct Config {

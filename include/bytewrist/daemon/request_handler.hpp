@@ -6,6 +6,7 @@
 
 #include <atomic>
 
+#include "bytewrist/daemon/dump_writer.hpp"
 #include "bytewrist/ipc/server.hpp"
 #include "bytewrist/kinematics/workspace.hpp"
 #include "bytewrist/loop/control_loop.hpp"
@@ -22,14 +23,18 @@ class LoopRequestHandler final : public ipc::RequestHandler {
 
   // `realtime`: whether the loop thread runs SCHED_FIFO (for the status object).
   LoopRequestHandler(loop::LoopChannels& channels, const kinematics::Workspace& workspace,
-                     const std::atomic<bool>& realtime, int answer_timeout_ms = kAnswerTimeoutMs)
+                     const std::atomic<bool>& realtime, int answer_timeout_ms = kAnswerTimeoutMs,
+                     int plan_wait_ms = kPlanWaitMs)
       : channels_(channels),
         workspace_(workspace),
         realtime_(realtime),
-        answer_timeout_ms_(answer_timeout_ms) {}
+        answer_timeout_ms_(answer_timeout_ms),
+        plan_wait_ms_(plan_wait_ms) {}
 
   ipc::Reply handle(const ipc::Request& request) override;
   nlohmann::json snapshot() override;
+  // Status then names the newest flight-recorder dump this writer wrote.
+  void show_dumps(const DumpWriter* dumps) noexcept { dumps_ = dumps; }
 
  private:
   ipc::Reply set(const ipc::Request& request, const loop::StatusRecord& now);
@@ -41,6 +46,8 @@ class LoopRequestHandler final : public ipc::RequestHandler {
   const kinematics::Workspace& workspace_;
   const std::atomic<bool>& realtime_;
   int answer_timeout_ms_;
+  int plan_wait_ms_;
+  const DumpWriter* dumps_ = nullptr;
 };
 
 }  // namespace bytewrist::daemon

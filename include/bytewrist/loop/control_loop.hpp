@@ -76,7 +76,8 @@ class ControlLoop {
   Outgoing command(const control::Decision& decision, const CycleTime& time,
                    control::SendReport& report);
   void send(const Outgoing& out, control::SendReport& report);
-  void publish(MonotonicTime now, const CycleTime& time, const control::Decision& decision);
+  void publish(MonotonicTime now, const CycleTime& time, const control::Decision& decision,
+               bool fault_latched);
 
   std::chrono::nanoseconds period_;
   control::Controller& controller_;

@@ -48,8 +48,8 @@ install(FILES systemd/bytewrist.tmpfiles DESTINATION ${BYTEWRIST_TMPFILES_DIR} R
 # an example to copy into /etc/systemd/network/ (README, commissioning).
 install(FILES systemd/80-bytewrist-can.network DESTINATION ${CMAKE_INSTALL_DATADIR}/bytewrist)
 
-# The installed example is the repository's config for a robot's bus: can0, where the repository's
-# own copy names vcan0 for the demo and the tests. Made at configure time; a config whose interface
+# The installed example is the repository's config for a robot's bus: can0 with other programs'
+# frames foreign, where the repository's own copy names vcan0, trusted, for the demo and the tests. Made at configure time; a config whose interface
 # line changed shape stops the configure instead of shipping vcan0.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS config/bytewrist.yaml)  # kept current
 file(READ config/bytewrist.yaml _example)
@@ -60,6 +60,15 @@ if(_at LESS 0)
 endif()
 string(REPLACE "${_vcan_line}"
                "  interface: can0       # SocketCAN interface of the robot's wrist bus (vcan0: emulated)"
+               _example "${_example}")
+# On the robot no other program's frame is a drive's word (docs/SAFETY.md, "Who can reach the bus").
+set(_trusted_line "  local_frames: trusted # frames other programs on this computer send: trusted on vcan (the emulator's)")
+string(FIND "${_example}" "${_trusted_line}" _at)
+if(_at LESS 0)
+  message(FATAL_ERROR "config/bytewrist.yaml: no line '${_trusted_line}' to make the robot's example from")
+endif()
+string(REPLACE "${_trusted_line}"
+               "  local_frames: foreign # frames other programs on this computer send: never a drive's word"
                _example "${_example}")
 file(WRITE ${PROJECT_BINARY_DIR}/example.yaml "${_example}")
 install(FILES ${PROJECT_BINARY_DIR}/example.yaml DESTINATION ${BYTEWRIST_CONFIG_DIR})

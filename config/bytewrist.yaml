@@ -10,6 +10,7 @@ can:
   bus_share: 1.0        # the part of the bus this wrist may use; less when an arm shares it (each
                         # cycle is 6 frames of up to 160 bits: 500 Hz needs 480 kbit/s)
   wait_for_interface: 20.0  # start-up waits this long (s) for the interface to exist and be up
+  local_frames: trusted # frames other programs on this computer send: trusted on vcan (the emulator's)
 
 # One motor per stage, in stage order. Stage 1 is fixed to the base; stage 2 rides on linkage 1 and
 # stage 3 on linkage 2, so each encoder measures its linkage relative to the previous one.

@@ -116,10 +116,13 @@ Expected<std::size_t, SendError> FdCanBus::send_batch(std::span<const CanFrame> 
   return sent;
 }
 
-bool FdCanBus::take_record(const can_frame& raw, CanFrame& out) {
+bool FdCanBus::take_record(const can_frame& raw, int flags, CanFrame& out) {
   std::array<std::uint8_t, 8> data{};
   std::memcpy(data.data(), raw.data, sizeof raw.data);
+  // CAN_RAW sets MSG_DONTROUTE on a frame another local socket sent (never on the bus's own).
+  const bool from_this_host = distrust_local_ && (flags & MSG_DONTROUTE) != 0;
   if (raw.can_id & CAN_ERR_FLAG) {
+    if (from_this_host) return false;  // a program's forgery, not the controller's report
     ++counters_.error_frames;
     state_ = apply_error_frame(state_, raw.can_id & CAN_ERR_MASK, data);
     return false;
@@ -130,6 +133,7 @@ bool FdCanBus::take_record(const can_frame& raw, CanFrame& out) {
   out.id = raw.can_id & (out.extended ? CAN_EFF_MASK : CAN_SFF_MASK);
   out.len = raw.len > CAN_MAX_DLEN ? CAN_MAX_DLEN : raw.len;
   out.data = data;
+  out.from_this_host = from_this_host;
   return true;
 }
 
@@ -184,7 +188,7 @@ Expected<std::size_t, ReceiveError> FdCanBus::read_frames(std::size_t want, Keep
 
 Expected<std::size_t, ReceiveError> FdCanBus::receive_batch(std::span<CanFrame> out) {
   return read_frames(out.size(), [&](std::size_t slot, std::size_t index) {
-    return take_record(batch_frames_[slot], out[index]);
+    return take_record(batch_frames_[slot], batch_headers_[slot].msg_hdr.msg_flags, out[index]);
   });
 }
 
@@ -223,7 +227,10 @@ Expected<std::size_t, ReceiveError> FdCanBus::receive_stamped(std::span<Received
   }
   std::optional<MonotonicTime> read_at;  // without kernel stamps: one clock read per batch
   return read_frames(out.size(), [&](std::size_t slot, std::size_t index) {
-    if (!take_record(batch_frames_[slot], out[index].frame)) return false;
+    if (!take_record(batch_frames_[slot], batch_headers_[slot].msg_hdr.msg_flags,
+                     out[index].frame)) {
+      return false;
+    }
     std::optional<MonotonicTime> arrival;
     if (stamping_) arrival = arrival_of(batch_headers_[slot]);
     if (!arrival) {
@@ -239,10 +246,14 @@ Expected<ReceivedFrame, ReceiveError> FdCanBus::receive(MonotonicTime deadline) 
   recheck_link();
   for (;;) {
     can_frame raw{};
-    const ssize_t n = ::recv(fd_, &raw, sizeof raw, MSG_DONTWAIT);
+    iovec part{&raw, sizeof raw};
+    msghdr header{};
+    header.msg_iov = &part;
+    header.msg_iovlen = 1;
+    const ssize_t n = ::recvmsg(fd_, &header, MSG_DONTWAIT);
     if (n == static_cast<ssize_t>(sizeof raw)) {
       ReceivedFrame received;
-      if (!take_record(raw, received.frame)) continue;
+      if (!take_record(raw, header.msg_flags, received.frame)) continue;
       received.received_at = rt::now();
       return received;
     }

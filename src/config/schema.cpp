@@ -86,6 +86,14 @@ Schema make_schema() {
           {{[](const double& v) { return v > 0.0 && v <= 1.0; }, "must be in (0, 1]"}}),
       // The unit's TimeoutStartSec (30 s) bounds the whole start-up; the motors' part of it needs
       // a few seconds after the wait.
+      // Any local account can open CAN_RAW: what another program on this computer sends is no
+      // drive's word unless the owner says so (docs/SAFETY.md, "Who can reach the bus").
+      key<&C::can, &CanConfig::local_frames>(
+          "can.local_frames",
+          "frames other programs on this computer send: foreign (never feedback; to this wrist's "
+          "motors, a foreign commander) or trusted (vcan, an emulator on this computer)",
+          {{[](const std::string& v) { return v == "foreign" || v == "trusted"; },
+            "must be foreign or trusted", Shown::quoted}}),
       key<&C::can, &CanConfig::wait_for_interface>(
           "can.wait_for_interface",
           "how long start-up waits for the interface to exist and be up (s; 0: not at all)",

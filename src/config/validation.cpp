@@ -266,6 +266,16 @@ Status<ConfigError> check_module_carries_the_rate(const Config& config) {
   return Ok{};
 }
 
+// On vcan every frame is sent by a program on this computer, the emulator's replies included:
+// with local frames foreign the daemon would hear no motor at all.
+Status<ConfigError> check_local_frames_on_vcan(const Config& config) {
+  const bool vcan = config.can.interface.rfind("vcan", 0) == 0;
+  BYTEWRIST_CHECK(!vcan || config.can.local_frames == "trusted", "can.local_frames",
+                  "must be trusted on a vcan interface (" + config.can.interface +
+                      "), where every frame, the motors' replies too, is sent from this computer");
+  return Ok{};
+}
+
 // The recorder's ring is locked memory, a record of about 730 bytes a cycle, copied once more for
 // a dump: 30000 cycles (60 s at 500 Hz) are some 22 MB, and more would let a config lock most of
 // a small computer's memory.
@@ -292,7 +302,8 @@ Status<ConfigError> validate_config(const Config& config) {
         check_geometry_design_relations, check_actuation_invertible, check_margin_inside_radius,
         check_margin_covers_a_cycle, check_rate_limit_within_the_motors_range,
         check_yaw_limit_inside_the_motors_range, check_timeouts_cover_loop_periods,
-        check_bus_budget, check_module_carries_the_rate, check_recorder_fits_in_memory}) {
+        check_bus_budget, check_module_carries_the_rate, check_recorder_fits_in_memory,
+        check_local_frames_on_vcan}) {
     Status<ConfigError> result = check(config);
     if (!result) return result;
   }

@@ -300,6 +300,7 @@ int run_daemon(const DaemonOptions& options) {
     return kExitUnavailable;
   }
   can::CanBus* const bus = opened->get();
+  if (config.can.local_frames == "foreign") bus->distrust_local_frames();
   // The bus verbs of bytewristctl look for this lock and refuse while it is held.
   auto interface_lock = can::InterfaceLock::acquire(
       config.can.interface, {::getpid(), config.ipc.socket, options.config_path, {}});

@@ -42,6 +42,10 @@ class Session {
         if (received.error() != can::ReceiveError::timed_out) receive_error_ = received.error();
         return std::nullopt;
       }
+      if (received->frame.from_this_host) {  // never a drive's reply
+        ++local_ignored_;
+        continue;
+      }
       auto message = robstride::decode_reply(received->frame, host_, motors_);
       if (message && match(*message)) return *message;
     }
@@ -56,6 +60,7 @@ class Session {
       error.code = StartupErrc::kReceiveFailed;
       error.receive_error = *receive_error_;
     }
+    error.local_frames_ignored = local_ignored_;
     return error;
   }
 
@@ -69,6 +74,7 @@ class Session {
   robstride::HostId host_ = robstride::kDefaultHostId;
   std::optional<can::SendError> send_error_;
   std::optional<can::ReceiveError> receive_error_;
+  int local_ignored_ = 0;  // frames sent from this computer, not taken as replies
 };
 
 std::string name_of(int stage, int id) {
@@ -85,37 +91,46 @@ Match feedback_from(robstride::MotorId id) {
 }  // namespace
 
 std::string StartupError::message() const {
-  const std::string who = name_of(stage, motor_id);
-  const std::string within = " within " + std::to_string(timeout) + " s";
-  switch (code) {
-    case StartupErrc::kNoDeviceId:
-      return who + " did not answer the device-ID request (type 0)" + within + " on " + interface +
-             ": missing, unpowered or on another ID";
-    case StartupErrc::kNoParameterRead:
-      return who + " answers the device-ID request but not a private-protocol parameter read of " +
-             "run_mode (type 17)" + within + ": is it set to the MIT or CANopen protocol?";
-    case StartupErrc::kNoStopReply:
-      return who + " did not answer the stop frame (type 4)" + within;
-    case StartupErrc::kRunModeNotConfirmed:
-      return who + " did not confirm run_mode = 0 (operation control)" + within;
-    case StartupErrc::kCanTimeoutNotConfirmed:
-      return who + " did not confirm canTimeout = " + std::to_string(value) + within;
-    case StartupErrc::kMotorFaults:
-      return who +
-             " reports faults: " + robstride::bit_names(robstride::status_fault_names(), value);
-    case StartupErrc::kStillRunning:
-      return who + " is still in run mode after the stop frame";
-    case StartupErrc::kImplausiblePose:
-      return "implausible measured pose at start-up: " + plausibility.message() +
-             "; refusing to enable";
-    case StartupErrc::kSendFailed:
-      return who + ": cannot send to it on " + interface + ": " +
-             std::string(can::to_string(send_error));
-    case StartupErrc::kReceiveFailed:
-      return who + ": receiving its reply on " + interface +
-             " failed: " + std::string(can::to_string(receive_error));
+  std::string text = [&]() -> std::string {
+    const std::string who = name_of(stage, motor_id);
+    const std::string within = " within " + std::to_string(timeout) + " s";
+    switch (code) {
+      case StartupErrc::kNoDeviceId:
+        return who + " did not answer the device-ID request (type 0)" + within + " on " +
+               interface + ": missing, unpowered or on another ID";
+      case StartupErrc::kNoParameterRead:
+        return who +
+               " answers the device-ID request but not a private-protocol parameter read of " +
+               "run_mode (type 17)" + within + ": is it set to the MIT or CANopen protocol?";
+      case StartupErrc::kNoStopReply:
+        return who + " did not answer the stop frame (type 4)" + within;
+      case StartupErrc::kRunModeNotConfirmed:
+        return who + " did not confirm run_mode = 0 (operation control)" + within;
+      case StartupErrc::kCanTimeoutNotConfirmed:
+        return who + " did not confirm canTimeout = " + std::to_string(value) + within;
+      case StartupErrc::kMotorFaults:
+        return who +
+               " reports faults: " + robstride::bit_names(robstride::status_fault_names(), value);
+      case StartupErrc::kStillRunning:
+        return who + " is still in run mode after the stop frame";
+      case StartupErrc::kImplausiblePose:
+        return "implausible measured pose at start-up: " + plausibility.message() +
+               "; refusing to enable";
+      case StartupErrc::kSendFailed:
+        return who + ": cannot send to it on " + interface + ": " +
+               std::string(can::to_string(send_error));
+      case StartupErrc::kReceiveFailed:
+        return who + ": receiving its reply on " + interface +
+               " failed: " + std::string(can::to_string(receive_error));
+    }
+    return "start-up failed";
+  }();
+  if (local_frames_ignored > 0) {
+    text += "; " + std::to_string(local_frames_ignored) +
+            " frame(s) that programs on this computer sent were not taken as replies "
+            "(can.local_frames: foreign; trusted is for vcan or an emulator on this computer)";
   }
-  return "start-up failed";
+  return text;
 }
 
 Expected<StartupReport, StartupError> start_up_motors(can::CanBus& bus,

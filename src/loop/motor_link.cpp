@@ -62,7 +62,8 @@ void MotorLink::read(MonotonicTime now) {
     const std::size_t count = received ? *received : 0;
     for (std::size_t i = 0; i < count; ++i) {
       auto message = robstride::decode_reply(received_[i], settings_.host, settings_.motors);
-      if (!message) {
+      // A frame another program on this computer sent is never a drive's reply.
+      if (!message || received_[i].from_this_host) {
         ++unexpected_frames_;
         note_if_foreign(received_[i]);
         continue;

@@ -60,6 +60,8 @@ rules=(
   "empty socket path#s|^  socket: .*|  socket: \"\"|#ipc.socket: must be a socket path of 1 to 107 characters"
   "socket mode beyond 0777#s|^  mode: 0660|  mode: 01777|#ipc.mode: "
   "zero max clients#s|^  max_clients: 64|  max_clients: 0|#ipc.max_clients: must be in 1..4096, got 0"
+  "vcan with other programs' frames foreign#s|^  local_frames: trusted.*|  local_frames: foreign|#can.local_frames: must be trusted on a vcan interface (vcan0), where every frame, the motors' replies too, is sent from this computer"
+  "local frames neither foreign nor trusted#s|^  local_frames: trusted.*|  local_frames: maybe|#can.local_frames: must be foreign or trusted, got \"maybe\""
   "empty recorder path#s|^  path: .*|  path: \"\"|#recorder.path: must name a file"
   "recorder path of a directory#s|^  path: .*|  path: /var/lib/bytewrist/|#recorder.path: must name a file"
   "non-positive recorder duration#s|^  seconds: 5.0|  seconds: 0.0|#recorder.seconds: must be in (0, 600] s, got 0"

@@ -67,10 +67,13 @@ ctl=$root/usr/bin/bytewristctl
 example=$root/etc/bytewrist/example.yaml
 mkdir "$out/cwd"
 cd "$out/cwd"
-# The installed example is for a robot's bus, and otherwise the repository's config.
+# The installed example is for a robot's bus (other programs' frames foreign there), and otherwise
+# the repository's config.
 grep -q '^  interface: can0 ' "$example" || fail "the installed example does not name can0"
-diff <(grep -v '^  interface:' "$example") <(grep -v '^  interface:' "$SRC/config/bytewrist.yaml") >/dev/null ||
-  fail "the installed example differs from config/bytewrist.yaml beyond its interface"
+grep -q '^  local_frames: foreign ' "$example" || fail "the installed example trusts local frames"
+robot_lines='^  \(interface\|local_frames\):'
+diff <(grep -v "$robot_lines" "$example") <(grep -v "$robot_lines" "$SRC/config/bytewrist.yaml") >/dev/null ||
+  fail "the installed example differs from config/bytewrist.yaml beyond its interface and local frames"
 # run CMD...: CMD's exit status in $rc, stdout and stderr in $out/stdout, $out/stderr.
 run() {
   set +e

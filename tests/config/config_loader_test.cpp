@@ -13,6 +13,7 @@ namespace {
 // A complete, valid configuration; each test breaks one thing in it.
 const std::string kValid = R"(can:
   interface: vcan0
+  local_frames: trusted
   host_id: 0xFD
   bitrate: 1000000
 motors:
@@ -85,6 +86,20 @@ ConfigError error_of(const std::string& yaml) {
     EXPECT_EQ(e.key, expected_key);                               \
     EXPECT_EQ(e.message, expected_message);                       \
   } while (false)
+
+TEST(ConfigLoader, TakesOtherProgramsFramesAsForeignUnlessTheConfigTrustsThem) {
+  EXPECT_EQ(Config{}.can.local_frames, "foreign");
+  EXPECT_EQ(Config{}.can.interface, "can0");
+  const auto on_can0 = parse_config(with("  interface: vcan0\n  local_frames: trusted",
+                                         "  interface: can0\n  local_frames: foreign"));
+  ASSERT_TRUE(on_can0) << on_can0.error().what();
+  EXPECT_CONFIG_ERROR(with("  local_frames: trusted", "  local_frames: foreign"),
+                      "can.local_frames",
+                      "must be trusted on a vcan interface (vcan0), where every frame, the "
+                      "motors' replies too, is sent from this computer");
+  EXPECT_CONFIG_ERROR(with("  local_frames: trusted", "  local_frames: sometimes"),
+                      "can.local_frames", "must be foreign or trusted, got \"sometimes\"");
+}
 
 TEST(ConfigLoader, AcceptsTheCompleteValidConfigWithItsValues) {
   const auto config = parse_config(kValid);

@@ -182,6 +182,10 @@ TEST(ConfigSchema, ShippedFileNamesEverySchemaKeyAndNoOther) {
   }
 }
 
+// The repository's file is for vcan and the emulator; omitted, these name the robot's bus, where
+// no other program's frame is a drive's word (the installed example says the same).
+const std::set<std::string> kShippedForTheEmulator = {"can.interface", "can.local_frames"};
+
 TEST(ConfigSchema, ShippedFileGivesEachKeyOutsideTheMotorsItsDefault) {
   const YAML::Node shipped = YAML::LoadFile(kShippedPath);
   const Config defaults;
@@ -189,6 +193,10 @@ TEST(ConfigSchema, ShippedFileGivesEachKeyOutsideTheMotorsItsDefault) {
     const std::string& path = schema::path_of(key);
     const YAML::Node value = shipped_value(shipped, path);
     if (!value) continue;  // a missing key is the test above's failure
+    if (kShippedForTheEmulator.contains(path)) {
+      EXPECT_FALSE(reads_as(key, value, defaults)) << "config/bytewrist.yaml, " << path;
+      continue;
+    }
     EXPECT_TRUE(reads_as(key, value, defaults)) << "config/bytewrist.yaml, " << path;
   }
 }

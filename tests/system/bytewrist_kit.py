@@ -137,7 +137,7 @@ class Config:
             data = yaml.safe_load(f)
         local = {"ipc": {"socket": workdir.file("wrist.sock")},
                  "recorder": {"path": workdir.file("flight-recorder.csv")},
-                 "can": {"interface": IFACE}}
+                 "can": {"interface": IFACE, "local_frames": "trusted"}}
         data = merged(merged(data, local), overrides)
         # YAML 1.1 reads the socket mode 0660 as the number 432: write it back as chmod octal.
         data["ipc"]["mode"] = FileMode(data["ipc"]["mode"])

@@ -30,18 +30,19 @@ def guest(systemd_guest):
     g = systemd_guest
     g.run("useradd --no-create-home --shell /usr/sbin/nologin --groups bytewrist alice && "
           "useradd --no-create-home --shell /usr/sbin/nologin mallory")
-    # The installed example, for the guest's emulated bus, with a recorder file of its own, at
-    # 200 Hz (the margin the config check asks for at that rate: max_velocity / rate_hz = 0.03).
+    # The installed example, for the guest's emulated bus (where the emulator's frames are local),
+    # at 200 Hz (the margin the config check asks for at that rate: max_velocity / rate_hz = 0.03).
     # This guest runs systemd, journald, candump and every tool the test calls on the one CPU of
     # a user-mode Linux where a system call costs ~40 us; at the shipped 500 Hz its loop overran
     # more than one cycle in ten, and the watchdog killed the daemon, as the unit says it must.
     # What is tested here is systemd's side; 500 Hz on the bus is the system suite's.
     g.run(r"sed -e 's/^\(  interface:\) can0 .*/\1 vcan0/' "
-          r"-e 's|/var/lib/bytewrist/flight-recorder.csv|/var/lib/bytewrist/left-flight-recorder.csv|' "
+          r"-e 's/^\(  local_frames:\) foreign .*/\1 trusted/' "
           r"-e 's/^\(  rate_hz:\) 500 /\1 200 /' -e 's/^\(  margin:\) 0.02 /\1 0.03 /' "
           "/etc/bytewrist/example.yaml >/etc/bytewrist/left.yaml && "
           "grep -q '^  rate_hz: 200 ' /etc/bytewrist/left.yaml && "
-          "grep -q '^  margin: 0.03 ' /etc/bytewrist/left.yaml && bytewristctl check-config "
+          "grep -q '^  margin: 0.03 ' /etc/bytewrist/left.yaml && "
+          "grep -q '^  local_frames: trusted' /etc/bytewrist/left.yaml && bytewristctl check-config "
           "/etc/bytewrist/left.yaml")
     return g
 

@@ -26,10 +26,12 @@ finish() {
 trap finish EXIT
 
 sed -e 's/^\(  interface:\) [a-z0-9]* .*/\1 vcan0/' -e "s|^\(  socket:\) .*|\1 $work/wrist.sock|" \
-  -e "s|^\(  path:\) /var/lib/bytewrist/.*|\1 $work/recorder.csv|" \
+  -e 's/^\(  local_frames:\) [a-z]* .*/\1 trusted/' \
+  -e "s|^\(  path:\) flight-recorder.csv.*|\1 $work/recorder.csv|" \
   -e 's/^\(  rate_hz:\) 500 /\1 200 /' -e 's/^\(  margin:\) 0.02 /\1 0.03 /' \
   "${CONFIG:-/etc/bytewrist/example.yaml}" >"$work/wrist.yaml"
-grep -q '^  rate_hz: 200 ' "$work/wrist.yaml" && grep -q '^  interface: vcan0' "$work/wrist.yaml"
+grep -q '^  rate_hz: 200 ' "$work/wrist.yaml" && grep -q '^  interface: vcan0' "$work/wrist.yaml" &&
+  grep -q '^  local_frames: trusted' "$work/wrist.yaml"
 "${with[@]}" "$ctl" check-config "$work/wrist.yaml"
 
 "${with[@]}" "$emu" --config "$work/wrist.yaml" --iface vcan0 --rt-priority 90 >"$work/emu.log" 2>&1 &

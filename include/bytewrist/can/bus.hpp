@@ -104,6 +104,10 @@ class CanBus {
     return got;
   }
   virtual bool last_batch_full() const { return false; }
+  // From now on, frames another socket of this computer sent are marked from_this_host, and
+  // error frames among them are dropped (they cannot be the bus's). A bus with no local senders
+  // (the USB-CAN module) has nothing to mark.
+  virtual void distrust_local_frames() {}
   // Readable when a frame (data or error) or an error condition is pending; for poll/epoll loops.
   virtual int fd() const = 0;
 

@@ -36,6 +36,7 @@ class FdCanBus : public CanBus {
   // when stamp_receptions() is on, else the time of the read (one clock read per batch).
   Expected<std::size_t, ReceiveError> receive_stamped(std::span<ReceivedFrame> out);
   bool last_batch_full() const override { return last_batch_full_; }
+  void distrust_local_frames() override { distrust_local_ = true; }
   // Whether receive_stamped's times are the kernel's arrival stamps (else the time of the read).
   bool stamping() const { return stamping_; }
   int fd() const override { return fd_; }
@@ -58,8 +59,9 @@ class FdCanBus : public CanBus {
   void recheck_link();
   Unexpected<SendError> send_failed(int error);
   // A raw record read from the socket: a data frame into `out` (true), or an error or remote
-  // frame consumed (false).
-  bool take_record(const can_frame& raw, CanFrame& out);
+  // frame consumed (false). `flags`: the record's recvmsg flags (MSG_DONTROUTE: sent from this
+  // computer).
+  bool take_record(const can_frame& raw, int flags, CanFrame& out);
   // One recvmmsg of up to `want` records into the batch buffers: how many came (0 when none).
   Expected<int, ReceiveError> read_batch(std::size_t want);
   // One read_batch; keep(slot, index) turns batch slot `slot` into the caller's out[index] and
@@ -81,6 +83,7 @@ class FdCanBus : public CanBus {
   std::array<StampSpace, kMaxBatch> batch_stamps_{};
   bool stamping_ = false;
   bool last_batch_full_ = false;
+  bool distrust_local_ = false;
   // CLOCK_REALTIME − CLOCK_MONOTONIC, measured now and then: the kernel stamps wall-clock time.
   std::chrono::nanoseconds realtime_offset_{0};
   static constexpr std::chrono::microseconds kMaxOffsetUncertainty{100};

@@ -20,13 +20,17 @@ struct MotorConfig {
 };
 
 struct CanConfig {
-  std::string interface = "vcan0";
+  std::string interface = "can0";  // the robot's bus
   int host_id = 0xFD;
   int bitrate = 1000000;   // assumed bus rate, for the bus-load budget
   double bus_share = 1.0;  // the part of the bus left for this wrist (others' traffic: the rest)
   // Start-up waits this long for the interface to exist and be up (a robot's can0 may come up
   // after the service starts); 0: fail at once.
   double wait_for_interface = 20.0;
+  // Frames another program on this computer sent (SocketCAN marks them): "foreign" (never
+  // feedback; addressed to this wrist's motors, a foreign commander) or "trusted" (as if from the
+  // bus: vcan, where every frame is local, the emulator's replies too).
+  std::string local_frames = "foreign";
 };
 
 struct WorkspaceConfig {

@@ -41,6 +41,7 @@ struct StartupError {
   control::PlausibilityError plausibility{};  // kImplausiblePose
   can::SendError send_error{};                // kSendFailed
   can::ReceiveError receive_error{};          // kReceiveFailed
+  int local_frames_ignored = 0;  // frames from other programs on this computer, not replies
 
   // e.g. "motor 3 (id 3) did not answer the device-ID request (type 0) within 0.5 s on can0: ..."
   std::string message() const;

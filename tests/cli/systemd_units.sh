@@ -3,7 +3,7 @@
 # root (no systemd needs to run here),
 #   - systemd-analyze verify of bytewrist@left.service (its ExecStart must exist in the root) and of
 #     bytewrist-restart@left.service, its OnFailure= restart with the start limit,
-#   - systemd-analyze security --offline: overall exposure at most 2.5, printed,
+#   - systemd-analyze security --offline of both: overall exposure at most 2.5, printed,
 #   - systemd-sysusers creates the bytewrist user, systemd-tmpfiles creates /run/bytewrist and
 #     /var/lib/bytewrist owned by it, mode 0750.
 set -euo pipefail
@@ -41,13 +41,15 @@ for unit in bytewrist@left.service bytewrist-restart@left.service; do
   echo "systemd-analyze verify $unit: ok"
 done
 
-security=$(systemd-analyze security --offline=true --root="$root" --no-pager bytewrist@left.service 2>&1) ||
-  fail "systemd-analyze security failed: $security"
-exposure=$(sed -n 's/.*Overall exposure level for bytewrist@left.service: \([0-9.]*\).*/\1/p' <<<"$security")
-[ -n "$exposure" ] || fail "no exposure level in: $security"
-echo "systemd-analyze security bytewrist@left.service: exposure $exposure (limit 2.5)"
-grep '✗' <<<"$security" | sed 's/^/  /' || true
-awk -v e="$exposure" 'BEGIN { exit !(e <= 2.5) }' || fail "exposure $exposure is above 2.5"
+for unit in bytewrist@left.service bytewrist-restart@left.service; do
+  security=$(systemd-analyze security --offline=true --root="$root" --no-pager "$unit" 2>&1) ||
+    fail "systemd-analyze security $unit failed: $security"
+  exposure=$(sed -n "s/.*Overall exposure level for $unit: \([0-9.]*\).*/\1/p" <<<"$security")
+  [ -n "$exposure" ] || fail "no exposure level in: $security"
+  echo "systemd-analyze security $unit: exposure $exposure (limit 2.5)"
+  grep '✗' <<<"$security" | sed 's/^/  /' || true
+  awk -v e="$exposure" 'BEGIN { exit !(e <= 2.5) }' || fail "$unit: exposure $exposure is above 2.5"
+done
 
 systemd-sysusers --root="$root" bytewrist.conf >/dev/null 2>&1 || fail "systemd-sysusers rejected bytewrist.conf"
 entry=$(grep '^bytewrist:' "$root/etc/passwd") || fail "systemd-sysusers created no bytewrist user"

@@ -261,7 +261,8 @@ def test_a_bad_config_exits_78_and_is_not_restarted(wrist):
         kit.wait_until(lambda: "bytewrist-restart@bad.service" in journal.text(), "OnFailure=")
         time.sleep(5)  # longer than the restart unit's 2 s
         text = journal.text(["bytewrist@bad.service", "bytewrist-restart@bad.service"])
-        assert "bytewrist-restart@bad.service: Skipped due to 'exec-condition'" in text, text
+        assert ("not restarting bytewrist@bad.service: it exited 78, a bad configuration"
+                in text), text
         assert text.count("status=78/CONFIG") == 1, "the daemon ran more than once: %s" % text
         assert "loop.rate_hz" in text, text
     finally:
@@ -285,7 +286,26 @@ def test_a_stop_whose_motors_do_not_confirm_it_exits_2_and_is_not_restarted(wris
         g.run("systemctl kill --signal=CONT bytewrist-emu")
     text = journal.text([UNIT, RESTART])
     assert "no reset status confirmed the stop of" in text, text
-    assert "bytewrist-restart@left.service: Skipped due to 'exec-condition'" in text, text
+    assert ("not restarting bytewrist@left.service: it exited 2, a stop whose motors did not "
+            "confirm it" in text), text
+    assert text.count(STARTING) == 1 and show(g)["ActiveState"] != "active", text
+
+
+def test_a_stop_that_outlasts_its_timeout_is_not_undone_by_the_restart(wrist):
+    # A daemon that does not exit within TimeoutStopSec (here: stopped by SIGSTOP) is killed and
+    # its unit fails with result "timeout"; the owner asked for the stop, so nothing restarts it.
+    g = wrist
+    journal = Window(g)
+    g.run("systemctl start %s" % UNIT, timeout=60)
+    g.run("systemctl kill --signal=STOP %s" % UNIT)
+    g.run("systemctl stop %s" % UNIT, timeout=60, check=False)  # 10 s, then SIGKILL
+    s = show(g)
+    assert s["Result"] == "timeout", s
+    kit.wait_until(lambda: "bytewrist-restart@left.service" in journal.text(), "OnFailure=")
+    time.sleep(5)  # longer than the restart unit's 2 s
+    text = journal.text([UNIT, RESTART])
+    assert ("not restarting bytewrist@left.service: it was being stopped and outlasted its stop "
+            "timeout" in text), text
     assert text.count(STARTING) == 1 and show(g)["ActiveState"] != "active", text
 
 
@@ -327,13 +347,14 @@ def test_only_the_loop_thread_runs_at_sched_fifo_as_the_service_user(wrist):
     assert {t[2] for t in threads} == {"bytewrist"}, threads
 
 
-def test_the_live_unit_is_rated_at_most_2_5_by_systemd_analyze_security(wrist):
+def test_the_live_unit_and_its_restart_are_rated_at_most_2_5_by_systemd_analyze_security(wrist):
     g = wrist
     g.run("systemctl start %s" % UNIT, timeout=60)
-    rated = g.run("systemd-analyze security --no-pager %s" % UNIT, timeout=120).output
-    exposure = re.search(r"Overall exposure level for %s: ([0-9.]+)" % re.escape(UNIT), rated)
-    assert exposure and float(exposure.group(1)) <= 2.5, rated
-    print("systemd-analyze security (live): %s" % exposure.group(0))
+    for unit in (UNIT, RESTART):
+        rated = g.run("systemd-analyze security --no-pager %s" % unit, timeout=120).output
+        exposure = re.search(r"Overall exposure level for %s: ([0-9.]+)" % re.escape(unit), rated)
+        assert exposure and float(exposure.group(1)) <= 2.5, rated
+        print("systemd-analyze security (live): %s" % exposure.group(0))
 
 
 def test_an_instance_started_before_its_interface_waits_for_it(wrist):

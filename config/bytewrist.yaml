@@ -59,6 +59,8 @@ limits:
 
 control:
   velocity_feedforward: true  # motors get the shaped pose's rate as velocity target (off: 0)
+  tuning_factor: 2.0    # gains set at run time (bytewristctl gains, the view) stay within
+                        # [kp / 2, kp * 2] and [kd / 2, kd * 2] of each motor's, and its model's range
 
 loop:
   rate_hz: 500          # control rate (Hz); 1000 is possible on a 1 Mbit/s bus

@@ -154,6 +154,14 @@ Schema make_schema() {
           {{[](const double& v) { return v > 0.0 && v <= 2.0; }, "must be in (0, 2] s"}}),
       key<&C::control, &ControlConfig::velocity_feedforward>(
           "control.velocity_feedforward", "send the shaped pose's rate as the velocity target"),
+      // Tuning by hand may soften or stiffen a commissioned wrist, never make it limp (a factor
+      // keeps kp above 0) nor many times stiffer than commissioned.
+      key<&C::control, &ControlConfig::tuning_factor>(
+          "control.tuning_factor",
+          "run-time gains stay within [kp / f, kp * f] and [kd / f, kd * f] of each motor's",
+          {{[](const double& v) { return v >= 1.0 && v <= 10.0; },
+            "must be in [1, 10]: run-time gains stay within this factor of the configured ones "
+            "(1: none but those)"}}),
       key<&C::loop, &LoopConfig::rate_hz>(
           "loop.rate_hz", "control rate (Hz)",
           {{[](const double& v) { return v >= 50.0 && v <= 2000.0; }, "must be in [50, 2000] Hz"}}),

@@ -17,6 +17,7 @@
 
 #include "bytewrist/can/interface_lock.hpp"
 #include "bytewrist/can/socketcan_bus.hpp"
+#include "bytewrist/config/controller_settings.hpp"
 #include "bytewrist/config/loader.hpp"
 #include "bytewrist/control/controller.hpp"
 #include "bytewrist/daemon/interface_wait.hpp"
@@ -78,6 +79,7 @@ class ServiceMonitor {
   ServiceMonitor(const config::Config& config, loop::LoopChannels& channels,
                  loop::FlightRecorder& recorder)
       : config_(config), channels_(channels), recorder_(recorder) {
+    for (std::size_t i = 0; i < 3; ++i) gains_[i] = {config.motors[i].kp, config.motors[i].kd};
     std::uint64_t usec = 0;
     if (sd_watchdog_enabled(0, &usec) > 0) watchdog_ns_ = static_cast<std::int64_t>(usec) * 1000;
   }
@@ -111,6 +113,7 @@ class ServiceMonitor {
     }
     if (!s.fault_latched) fault_logged_ = false;
     log_stalls(s);
+    log_gains(s, ids);
     if (s.state != last_state_) {
       log(spdlog::level::info, "state {} -> {}", to_string(last_state_), to_string(s.state));
       std::string status = "STATUS=" + std::string(to_string(s.state));
@@ -173,7 +176,22 @@ class ServiceMonitor {
   }
 
   const config::Config& config_;
+  // Run-time gains, logged here off the loop once it has applied them.
+  void log_gains(const loop::StatusRecord& s, const std::array<int, 3>& ids) {
+    if (s.gains_applied == gains_logged_) return;
+    gains_logged_ = s.gains_applied;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const std::array<double, 2> now{s.motors[i].kp, s.motors[i].kd};
+      if (now == gains_[i]) continue;
+      log(spdlog::level::info, "motor {} (id {}) gains now kp {}, kd {} (were kp {}, kd {})", i + 1,
+          ids[i], now[0], now[1], gains_[i][0], gains_[i][1]);
+      gains_[i] = now;
+    }
+  }
+
   loop::LoopChannels& channels_;
+  std::array<std::array<double, 2>, 3> gains_{};  // kp, kd as logged last
+  std::uint64_t gains_logged_ = 0;
   loop::FlightRecorder& recorder_;
   std::optional<SizedThread> thread_;
   std::atomic<bool> done_{false};
@@ -311,7 +329,8 @@ int run_daemon(const DaemonOptions& options) {
   loop::ControlLoop& control_loop = wrist.loop;
 
   std::atomic<bool> realtime{false};
-  LoopRequestHandler handler(channels, wrist.controller.workspace(), realtime);
+  LoopRequestHandler handler(channels, wrist.controller.workspace(), realtime,
+                             LoopRequestHandler::kAnswerTimeoutMs, config::gain_bounds(config));
   ipc::ServerOptions server_options;
   server_options.path = config.ipc.socket;
   server_options.mode = config.ipc.mode;

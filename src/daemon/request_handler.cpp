@@ -44,6 +44,8 @@ ipc::Reply LoopRequestHandler::handle(const ipc::Request& request) {
       return forward(control::Request::stop);
     case ipc::Command::clear_fault:
       return forward(control::Request::clear_fault);
+    case ipc::Command::gains:
+      return gains(request, now);
     default:
       return ipc::Reply::refused("not a request the daemon handles here");
   }
@@ -93,6 +95,41 @@ ipc::Reply LoopRequestHandler::trajectory(const ipc::Request& request,
   reply.clamped = plan->clamped();
   reply.state = to_string(now.state);
   channels_.trajectories.submit(plan);  // the loop's from here on
+  return reply;
+}
+
+// Judged here against the configured bounds, applied by the loop at its next cycle; the reply
+// waits for that cycle's snapshot, so that status shows the new gains once it is given.
+ipc::Reply LoopRequestHandler::gains(const ipc::Request& request, const loop::StatusRecord& now) {
+  if (now.state == control::DaemonState::starting || now.state == control::DaemonState::stopping) {
+    ipc::Reply reply =
+        ipc::Reply::refused("gains refused in state " + std::string(to_string(now.state)) + ": " +
+                            std::string(control::refusal_reason(now.state, control::Request::set)));
+    reply.state = to_string(now.state);
+    return reply;
+  }
+  const int motor = request.motor - 1;  // the parser admits 1..3
+  const loop::MotorRecord& current = now.motors[static_cast<std::size_t>(motor)];
+  const double kp = request.kp.value_or(current.kp), kd = request.kd.value_or(current.kd);
+  if (auto ok = control::check_gains(gain_bounds_[static_cast<std::size_t>(motor)], motor, kp, kd);
+      !ok) {
+    return ipc::Reply::refused("gains refused: " + ok.error().message());
+  }
+  const std::uint64_t change = channels_.gains.write(motor, kp, kd);
+  const MonotonicTime until = rt::now() + std::chrono::milliseconds(answer_timeout_ms_);
+  loop::StatusRecord applied = channels_.snapshot.load();
+  while (applied.gains_applied < change && rt::now() < until) {
+    rt::sleep_until(rt::now() + std::chrono::milliseconds(1));
+    applied = channels_.snapshot.load();
+  }
+  if (applied.gains_applied < change) {
+    return ipc::Reply::refused("the control loop did not answer in time");
+  }
+  ipc::Reply reply;
+  reply.motor = request.motor;
+  reply.kp = applied.motors[static_cast<std::size_t>(motor)].kp;
+  reply.kd = applied.motors[static_cast<std::size_t>(motor)].kd;
+  reply.state = to_string(applied.state);
   return reply;
 }
 

@@ -28,6 +28,9 @@ std::string reply_line(const Reply& reply, const std::string& id) {
   if (reply.t0) object["t0"] = *reply.t0;
   if (reply.t_end) object["t_end"] = *reply.t_end;
   if (reply.clamped) object["clamped"] = *reply.clamped;
+  if (reply.motor) object["motor"] = *reply.motor;
+  if (reply.kp) object["kp"] = *reply.kp;
+  if (reply.kd) object["kd"] = *reply.kd;
   if (reply.rpy) {
     json rpy = json::array();
     for (double value : *reply.rpy) rpy.push_back(std::isfinite(value) ? json(value) : json());

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 
 #include "bytewrist/ipc/request.hpp"
@@ -23,6 +24,8 @@ std::string_view to_string(Command command) {
       return "trajectory";
     case Command::stop:
       return "stop";
+    case Command::gains:
+      return "gains";
   }
   return "unknown";
 }
@@ -60,11 +63,11 @@ Unexpected<RequestError> error(RequestErrorKind kind, std::string message, std::
 struct CommandSpec {
   Command command;
   std::string_view name;
-  std::array<std::string_view, 2> fields;  // the arguments besides "cmd" and "id" ("" = none)
+  std::array<std::string_view, 3> fields;  // the arguments besides "cmd" and "id" ("" = none)
   std::size_t max_line = kMaxRequestLine;
 
   bool takes(std::string_view key) const {
-    return !key.empty() && (key == fields[0] || key == fields[1]);
+    return !key.empty() && (key == fields[0] || key == fields[1] || key == fields[2]);
   }
 };
 
@@ -77,6 +80,7 @@ constexpr CommandSpec kCommands[] = {
     {Command::clear_fault, "clear_fault", {}},
     {Command::subscribe, "subscribe", {"hz"}},
     {Command::trajectory, "trajectory", {"points", "t0"}, kMaxTrajectoryLine},
+    {Command::gains, "gains", {"motor", "kp", "kd"}},
 };
 
 // nlohmann's messages start with "[json.exception.parse_error.101] "; the rest is the useful part.
@@ -110,6 +114,25 @@ Expected<std::array<double, 3>, std::string> pose_of(const json* rpy, const std:
 const json* field(const json& object, const char* key) {
   const auto found = object.find(key);
   return found == object.end() ? nullptr : &*found;
+}
+
+// gains: motor 1..3 and at least one of kp, kd, each a finite number.
+Status<std::string> read_gains(const json& object, Request& request) {
+  const json* motor = field(object, "motor");
+  if (motor == nullptr || !motor->is_number_integer() || motor->get<std::int64_t>() < 1 ||
+      motor->get<std::int64_t>() > 3) {
+    return unexpected(std::string("gains: motor must be 1, 2 or 3 (as status numbers them)"));
+  }
+  request.motor = static_cast<int>(motor->get<std::int64_t>());
+  for (const char* name : {"kp", "kd"}) {
+    const json* gain = field(object, name);
+    if (gain == nullptr) continue;
+    if (!finite_number(*gain))
+      return unexpected("gains: " + std::string(name) + " must be a finite number");
+    (name[1] == 'p' ? request.kp : request.kd) = gain->get<double>();
+  }
+  if (!request.kp && !request.kd) return unexpected(std::string("gains: give kp, kd or both"));
+  return Ok{};
 }
 
 Expected<std::vector<TimedPose>, std::string> points_of(const json* points) {
@@ -221,6 +244,10 @@ Expected<Request, RequestError> parse_request(std::string_view line) {
     auto points = points_of(field(object, "points"));
     if (!points) return error(RequestErrorKind::bad_field, points.error(), request.id);
     request.points = std::move(*points);
+  } else if (spec->command == Command::gains) {
+    if (auto gains = read_gains(object, request); !gains) {
+      return error(RequestErrorKind::bad_field, gains.error(), request.id);
+    }
   }
   return request;
 }

@@ -51,6 +51,7 @@ void ControlLoop::cycle(MonotonicTime now) {
   link_.discount(time.unheard);
   link_.read(now);
   measure();
+  take_gains();
   const control::Decision decision = supervisor_.cycle(inputs(now, time));
   const bool start_failed = act_on(decision);
   targets_.update(decision, now, controller_.workspace(),
@@ -77,6 +78,16 @@ void ControlLoop::measure() {
       controller_
           .measure(Eigen::Vector3d(motors[0].position, motors[1].position, motors[2].position))
           .has_value();
+}
+
+void ControlLoop::take_gains() {
+  GainsTable table;
+  if (!channels_.gains.read(table) || table.sequence == gains_applied_) return;
+  for (int i = 0; i < 3; ++i) {
+    const MotorGains& g = table.motors[static_cast<std::size_t>(i)];
+    if (g.sequence > gains_applied_) controller_.set_gains(i, g.kp, g.kd);
+  }
+  gains_applied_ = table.sequence;
 }
 
 control::CycleInputs ControlLoop::inputs(MonotonicTime now, const CycleTime& time) {
@@ -237,6 +248,8 @@ void ControlLoop::publish(MonotonicTime now, const CycleTime& time,
       out.cmd_velocity = last_command_->motors[i].velocity;
     }
     s.bus.reply_misses += m.total_misses;
+    out.kp = controller_.gains(static_cast<int>(i)).kp;
+    out.kd = controller_.gains(static_cast<int>(i)).kd;
   }
   s.loop = timer_.timing(time.since_last);
   s.bus.state = link_.bus_state();
@@ -247,6 +260,7 @@ void ControlLoop::publish(MonotonicTime now, const CycleTime& time,
   s.bus.error_frames = counters.error_frames;
   s.bus.unexpected_frames = link_.unexpected_frames();
   s.bus.foreign_frames = link_.foreign_frames();
+  s.gains_applied = gains_applied_;
   channels_.snapshot.store(s);
   if (recorder_) recorder_->record(s);
 }

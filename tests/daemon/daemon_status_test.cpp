@@ -165,7 +165,7 @@ TEST(DaemonStatus, KeepsTheKeysItHadBeforeByteForByte) {
   status["bus"].erase("foreign_frames");
   for (json& motor : status["motors"]) {
     for (const char* key : {"seen", "reply_misses", "cmd_position", "cmd_velocity",
-                            "velocity_scale", "velocity_scale_warning"}) {
+                            "velocity_scale", "velocity_scale_warning", "kp", "kd"}) {
       motor.erase(key);
     }
   }

@@ -286,5 +286,111 @@ TEST_F(RequestHandlerTest, ServesStatusFromTheSnapshot) {
   EXPECT_EQ(status["loop"]["realtime"], true);
 }
 
+// The loop's side of the gains: applies each change to the snapshot it publishes, as the loop's
+// next cycle does.
+class GainsApplier {
+ public:
+  GainsApplier(loop::LoopChannels& channels, loop::StatusRecord record)
+      : channels_(channels), record_(record), thread_([this] { run(); }) {}
+  ~GainsApplier() {
+    done_ = true;
+    thread_.join();
+  }
+
+ private:
+  void run() {
+    while (!done_) {
+      loop::GainsTable table;
+      if (channels_.gains.read(table) && table.sequence != record_.gains_applied) {
+        for (std::size_t i = 0; i < 3; ++i) {
+          if (table.motors[i].sequence == 0) continue;
+          record_.motors[i].kp = table.motors[i].kp;
+          record_.motors[i].kd = table.motors[i].kd;
+        }
+        record_.gains_applied = table.sequence;
+        channels_.snapshot.store(record_);
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+  }
+
+  loop::LoopChannels& channels_;
+  loop::StatusRecord record_;
+  std::atomic<bool> done_{false};
+  std::thread thread_;  // last: it uses the members above
+};
+
+class GainsHandlerTest : public RequestHandlerTest {
+ protected:
+  GainsHandlerTest() {
+    for (auto& m : now_.motors) {
+      m.kp = 20.0;
+      m.kd = 0.4;
+    }
+  }
+  ipc::Reply gains(int motor, std::optional<double> kp, std::optional<double> kd) {
+    ipc::Request request;
+    request.command = ipc::Command::gains;
+    request.motor = motor;
+    request.kp = kp;
+    request.kd = kd;
+    return bounded_.handle(request);
+  }
+
+  // The shipped RS05 motors' bounds: kp 20, kd 0.4, factor 2.
+  const control::GainBounds bounds_ = control::gain_bounds(20.0, 0.4, 2.0, 500.0, 5.0);
+  LoopRequestHandler bounded_{channels_, workspace_, realtime_, 2000, {bounds_, bounds_, bounds_}};
+};
+
+TEST_F(GainsHandlerTest, HandsGainsWithinTheBoundsToTheLoopAndRepliesWithThoseApplied) {
+  write_snapshot(DaemonState::enabled);
+  GainsApplier loop(channels_, now_);
+  const ipc::Reply reply = gains(2, 30.0, 0.6);
+  ASSERT_TRUE(reply.ok) << reply.error;
+  EXPECT_EQ(reply.motor, 2);
+  EXPECT_EQ(reply.kp, 30.0);
+  EXPECT_EQ(reply.kd, 0.6);
+  EXPECT_EQ(reply.state, "enabled");
+  const loop::StatusRecord shown = channels_.snapshot.load();
+  EXPECT_EQ(shown.motors[1].kp, 30.0);
+  EXPECT_EQ(shown.motors[0].kp, 20.0);  // the others keep theirs
+}
+
+TEST_F(GainsHandlerTest, KeepsTheMotorsKdWhenOnlyKpIsGiven) {
+  write_snapshot(DaemonState::ready);
+  GainsApplier loop(channels_, now_);
+  const ipc::Reply reply = gains(1, 25.0, std::nullopt);
+  ASSERT_TRUE(reply.ok) << reply.error;
+  EXPECT_EQ(reply.kd, 0.4);
+}
+
+TEST_F(GainsHandlerTest, RefusesAGainOutsideItsBoundsAndChangesNothing) {
+  write_snapshot(DaemonState::enabled);
+  const ipc::Reply reply = gains(3, 45.0, std::nullopt);
+  EXPECT_FALSE(reply.ok);
+  EXPECT_EQ(reply.error,
+            "gains refused: motor 3: kp 45 is outside [10, 40] N·m/rad (control.tuning_factor of "
+            "the configured gain, within the model's range)");
+  loop::GainsTable table;
+  ASSERT_TRUE(channels_.gains.read(table));
+  EXPECT_EQ(table.sequence, 0u);
+}
+
+TEST_F(GainsHandlerTest, RefusesGainsBeforeStartUpHasFinished) {
+  write_snapshot(DaemonState::starting);
+  EXPECT_EQ(gains(1, 25.0, 0.4).error,
+            "gains refused in state starting: start-up has not finished");
+}
+
+TEST_F(GainsHandlerTest, SaysSoWhenTheLoopDoesNotApplyThem) {
+  write_snapshot(DaemonState::enabled);
+  ipc::Request request;
+  request.command = ipc::Command::gains;
+  request.motor = 1;
+  request.kp = 25.0;
+  LoopRequestHandler impatient{channels_, workspace_, realtime_, 20, {bounds_, bounds_, bounds_}};
+  EXPECT_EQ(impatient.handle(request).error, "the control loop did not answer in time");
+}
+
 }  // namespace
 }  // namespace bytewrist::daemon

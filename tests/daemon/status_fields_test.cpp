@@ -66,6 +66,8 @@ loop::StatusRecord distinct_record() {
     m.velocity_scale_known = true;
     m.velocity_scale = real();
     m.velocity_scale_off = true;
+    m.kp = real();
+    m.kd = real();
   }
   r.motors[1].status_faults = robstride::status_fault::over_temperature;
   r.motors[2].fault_word = robstride::fault_word::stall_overload;

@@ -246,5 +246,41 @@ TEST(ParseRequest, HoldsEveryOtherCommandToTheShortLineLimit) {
   EXPECT_EQ(kind_of(line), RequestErrorKind::too_long);
 }
 
+TEST(ParseRequest, ReadsGainsForOneMotor) {
+  const auto request = parse_request(R"({"cmd":"gains","motor":2,"kp":25.5,"kd":0.5})");
+  ASSERT_TRUE(request) << request.error().message;
+  EXPECT_EQ(request->command, Command::gains);
+  EXPECT_EQ(request->motor, 2);
+  EXPECT_EQ(request->kp, 25.5);
+  EXPECT_EQ(request->kd, 0.5);
+}
+
+TEST(ParseRequest, ReadsGainsWithKpAloneLeavingKdUnset) {
+  const auto request = parse_request(R"({"cmd":"gains","motor":1,"kp":30})");
+  ASSERT_TRUE(request) << request.error().message;
+  EXPECT_EQ(request->kp, 30.0);
+  EXPECT_FALSE(request->kd);
+}
+
+TEST(ParseRequest, RejectsGainsForAnUnknownMotorSayingWhichThereAre) {
+  for (const char* line :
+       {R"({"cmd":"gains","motor":4,"kp":20})", R"({"cmd":"gains","motor":0,"kp":20})",
+        R"({"cmd":"gains","motor":1.5,"kp":20})", R"({"cmd":"gains","kp":20})"}) {
+    const auto result = parse_request(line);
+    ASSERT_FALSE(result) << line;
+    EXPECT_EQ(result.error().kind, RequestErrorKind::bad_field);
+    EXPECT_EQ(result.error().message, "gains: motor must be 1, 2 or 3 (as status numbers them)");
+  }
+}
+
+TEST(ParseRequest, RejectsGainsWithoutAGainOrWithANonNumericOne) {
+  EXPECT_EQ(parse_request(R"({"cmd":"gains","motor":1})").error().message,
+            "gains: give kp, kd or both");
+  EXPECT_EQ(parse_request(R"({"cmd":"gains","motor":1,"kd":"0.4"})").error().message,
+            "gains: kd must be a finite number");
+  EXPECT_EQ(kind_of(R"({"cmd":"gains","motor":1,"kp":20,"ki":1})"),
+            RequestErrorKind::unknown_field);
+}
+
 }  // namespace
 }  // namespace bytewrist::ipc

@@ -45,6 +45,29 @@ TEST(ControlLoop, EnablesAndThenCommandsTheMeasuredPose) {
   }
 }
 
+TEST(ControlLoop, CommandsRunTimeGainsFromTheNextCycleOnAndShowsThem) {
+  LoopRig rig;
+  rig.request(control::Request::enable);
+  rig.run(5);
+  const std::uint64_t change = rig.channels.gains.write(1, 32.0, 0.7);
+  const auto sent = rig.step();
+  const StatusRecord s = rig.snapshot();
+  EXPECT_EQ(s.gains_applied, change);
+  EXPECT_EQ(s.motors[1].kp, 32.0);
+  EXPECT_EQ(s.motors[1].kd, 0.7);
+  EXPECT_EQ(s.motors[0].kp, 20.0);
+  ASSERT_EQ(count_type(sent, robstride::CommType::operation_control), 3);
+  for (const CanFrame& f : sent) {
+    const int motor = robstride::split_id(f.id).dest;
+    const auto m = decode_request_of(f, motor);
+    ASSERT_TRUE(m);
+    const auto& control = std::get<robstride::OperationControl>(*m);
+    // The frame's 16-bit fields: 500/65535 and 5/65535 a step.
+    EXPECT_NEAR(control.command.kp, motor == 2 ? 32.0 : 20.0, 0.01) << "motor " << motor;
+    EXPECT_NEAR(control.command.kd, motor == 2 ? 0.7 : 0.4, 1e-4) << "motor " << motor;
+  }
+}
+
 TEST(ControlLoop, IgnoresASetpointSentBeforeTheEnable) {
   LoopRig rig;
   rig.channels.setpoints.write({0.3, 0.0, 0.0}, rig.now);

@@ -46,6 +46,8 @@ struct LimitsConfig {
 
 struct ControlConfig {
   bool velocity_feedforward = true;  // send the shaped pose's rate as the motors' velocity target
+  // Gains changed at run time stay within this factor either way of each motor's kp and kd.
+  double tuning_factor = 2.0;
 };
 
 struct LoopConfig {

@@ -7,7 +7,9 @@
 
 #include "bytewrist/base/expected.hpp"
 #include "bytewrist/config/config.hpp"
+#include "bytewrist/control/gain_bounds.hpp"
 #include "bytewrist/control/settings.hpp"
+#include "bytewrist/robstride/models.hpp"
 
 namespace bytewrist::config {
 
@@ -29,6 +31,21 @@ inline control::ControllerSettings controller_settings(const Config& config) {
                      config.workspace.yaw_limit};
   settings.velocity_feedforward = config.control.velocity_feedforward;
   return settings;
+}
+
+// The bounds of each motor's gains at run time: control.tuning_factor of its configured ones,
+// within its model's range (a validated config names known models).
+inline std::array<control::GainBounds, 3> gain_bounds(const Config& config) {
+  std::array<control::GainBounds, 3> bounds{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const MotorConfig& motor = config.motors[i];
+    const auto model = robstride::find_model(motor.model);
+    const double kp_max = model ? model->kp_max : motor.kp,
+                 kd_max = model ? model->kd_max : motor.kd;
+    bounds[i] =
+        control::gain_bounds(motor.kp, motor.kd, config.control.tuning_factor, kp_max, kd_max);
+  }
+  return bounds;
 }
 
 // How far motor i turns per radian of yaw: a yaw turns every linkage alike, so its actuation row's

@@ -142,6 +142,16 @@ class Controller {
   // that each of its refusals can be shown, also those step()'s own shaping keeps from it.
   Status<CycleError> guard(const CycleCommand& command) const noexcept;
 
+  // Run-time gains of motor 0..2 (validated by the caller): the next step() commands them, and
+  // damping_command() damps with the new kd.
+  void set_gains(int motor, double kp, double kd) noexcept {
+    motors_[static_cast<std::size_t>(motor)].kp = kp;
+    motors_[static_cast<std::size_t>(motor)].kd = kd;
+  }
+  const MotorSettings& gains(int motor) const noexcept {
+    return motors_[static_cast<std::size_t>(motor)];
+  }
+
   const kinematics::Workspace& workspace() const noexcept { return workspace_; }
   const std::optional<CycleCommand>& last_command() const noexcept { return last_; }
 

@@ -4,8 +4,10 @@
 // from the snapshot. Runs on the socket thread only.
 #pragma once
 
+#include <array>
 #include <atomic>
 
+#include "bytewrist/control/gain_bounds.hpp"
 #include "bytewrist/ipc/server.hpp"
 #include "bytewrist/kinematics/workspace.hpp"
 #include "bytewrist/loop/control_loop.hpp"
@@ -20,13 +22,16 @@ class LoopRequestHandler final : public ipc::RequestHandler {
   // only a loop that has not cycled for this long leaves none.
   static constexpr int kPlanWaitMs = 50;
 
-  // `realtime`: whether the loop thread runs SCHED_FIFO (for the status object).
+  // `realtime`: whether the loop thread runs SCHED_FIFO (for the status object). `gain_bounds`:
+  // each motor's run-time gains bounds (none allows no change).
   LoopRequestHandler(loop::LoopChannels& channels, const kinematics::Workspace& workspace,
-                     const std::atomic<bool>& realtime, int answer_timeout_ms = kAnswerTimeoutMs)
+                     const std::atomic<bool>& realtime, int answer_timeout_ms = kAnswerTimeoutMs,
+                     std::array<control::GainBounds, 3> gain_bounds = {})
       : channels_(channels),
         workspace_(workspace),
         realtime_(realtime),
-        answer_timeout_ms_(answer_timeout_ms) {}
+        answer_timeout_ms_(answer_timeout_ms),
+        gain_bounds_(gain_bounds) {}
 
   ipc::Reply handle(const ipc::Request& request) override;
   nlohmann::json snapshot() override;
@@ -34,6 +39,7 @@ class LoopRequestHandler final : public ipc::RequestHandler {
  private:
   ipc::Reply set(const ipc::Request& request, const loop::StatusRecord& now);
   ipc::Reply trajectory(const ipc::Request& request, const loop::StatusRecord& now);
+  ipc::Reply gains(const ipc::Request& request, const loop::StatusRecord& now);
   ipc::Reply forward(control::Request request);
   control::Trajectory* free_plan();
 
@@ -41,6 +47,7 @@ class LoopRequestHandler final : public ipc::RequestHandler {
   const kinematics::Workspace& workspace_;
   const std::atomic<bool>& realtime_;
   int answer_timeout_ms_;
+  std::array<control::GainBounds, 3> gain_bounds_;
 };
 
 }  // namespace bytewrist::daemon

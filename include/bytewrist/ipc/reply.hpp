@@ -23,6 +23,9 @@ struct Reply {
   // trajectory: its number of points and its times (CLOCK_MONOTONIC s)
   std::optional<std::size_t> points;
   std::optional<double> t0, t_end;
+  // gains: the motor (1..3) and the gains the loop now commands it with
+  std::optional<int> motor;
+  std::optional<double> kp, kd;
 
   static Reply refused(std::string why, std::string_view code = {}) {
     Reply reply;

@@ -25,7 +25,17 @@ inline constexpr double kMaxSubscribeHz = 1000.0;
 // within it reach the daemon, which clamps them onto the workspace and says so in its reply.
 inline constexpr double kMaxSetpointMagnitude = 1000.0;
 
-enum class Command { status, set, enable, disable, clear_fault, subscribe, trajectory, stop };
+enum class Command {
+  status,
+  set,
+  enable,
+  disable,
+  clear_fault,
+  subscribe,
+  trajectory,
+  stop,
+  gains
+};
 std::string_view to_string(Command command);  // the wire name: "status", "clear_fault", ...
 
 struct Request {
@@ -37,6 +47,10 @@ struct Request {
   // as for set; t0 (CLOCK_MONOTONIC seconds) finite when given.
   std::vector<TimedPose> points;
   std::optional<double> t0;
+  // gains: the motor (1..3, as status numbers them) and its new kp and/or kd, finite; their
+  // bounds come from the config and are the daemon's to judge.
+  int motor = 0;
+  std::optional<double> kp, kd;
   std::string id;  // the client's optional "id" as JSON text ("" = none), echoed
 };
 

@@ -25,6 +25,7 @@
 #include "bytewrist/control/supervisor.hpp"
 #include "bytewrist/loop/cycle_timer.hpp"
 #include "bytewrist/loop/flight_recorder.hpp"
+#include "bytewrist/loop/gains_slot.hpp"
 #include "bytewrist/loop/motor_link.hpp"
 #include "bytewrist/loop/request_mailbox.hpp"
 #include "bytewrist/loop/seqlock.hpp"
@@ -41,6 +42,7 @@ struct LoopChannels {
   // A trajectory's order is the number of setpoints written before it: a later setpoint ends it.
   TrajectoryExchange trajectories;
   RequestMailbox requests;
+  GainsSlot gains;  // applied at the next cycle; the snapshot's gains_applied says which
   Seqlock<StatusRecord> snapshot;
   std::atomic<bool> shutdown{false};  // set by the signal thread
 };
@@ -67,6 +69,8 @@ class ControlLoop {
 
  private:
   void measure();
+  // Gains changed since the table applied last go to the controller (its next step uses them).
+  void take_gains();
   control::CycleInputs inputs(MonotonicTime now, const CycleTime& time);
   // What a decision changes beyond the frames: the command path restarted at an enable, the
   // ramp's target, fault words forgotten, a recorder dump, the answer to a request. True when an
@@ -88,7 +92,8 @@ class ControlLoop {
   CycleTimer timer_;
   bool measured_ok_ = false;
   std::optional<control::CycleCommand> last_command_;
-  StatusRecord status_{};  // this cycle's, published and recorded
+  std::uint64_t gains_applied_ = 0;  // the sequence of the gains table applied last
+  StatusRecord status_{};            // this cycle's, published and recorded
 };
 
 }  // namespace bytewrist::loop

@@ -35,6 +35,7 @@ struct MotorRecord {
   bool velocity_scale_known = false;
   double velocity_scale = 0;
   bool velocity_scale_off = false;  // persistently away from 1
+  double kp = 0, kd = 0;            // the gains the loop commands it with (config or run time)
 };
 
 struct LoopTiming {
@@ -84,6 +85,7 @@ struct StatusRecord {
   std::array<MotorRecord, 3> motors{};
   LoopTiming loop{};
   BusRecord bus{};
+  std::uint64_t gains_applied = 0;  // the newest run-time gains change applied (GainsSlot)
 };
 
 // The motors' CAN ids as the record has them, for FaultReason::describe().
@@ -180,6 +182,8 @@ void visit_fields(const StatusRecord& r, Visitor&& visit) {
   per_motor("velocity_scale_warning", [](M m) {
     return VelocityScaleWarning{m.velocity_scale_off, m.velocity_scale};
   });
+  per_motor("kp", [](M m) { return m.kp; });
+  per_motor("kd", [](M m) { return m.kd; });
 }
 
 }  // namespace bytewrist::loop

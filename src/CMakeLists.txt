@@ -23,7 +23,7 @@ bytewrist_module(can DEPS base rt robstride
   SOURCES error_frame.cpp fd_bus.cpp interface_lock.cpp names.cpp open_bus.cpp socketcan_bus.cpp socketpair_bus.cpp
           usb_module_bus.cpp)
 bytewrist_module(config DEPS base kinematics robstride control LIBS yaml-cpp
-  SOURCES loader.cpp schema.cpp validation.cpp value_text.cpp
+  SOURCES gains_writer.cpp loader.cpp schema.cpp validation.cpp value_text.cpp
           yaml_reader.cpp)
 bytewrist_module(ipc DEPS base rt LIBS nlohmann_json::nlohmann_json Threads::Threads
   SOURCES client.cpp reply.cpp request.cpp server.cpp status_csv.cpp trajectory_chunks.cpp

@@ -22,7 +22,7 @@ bytewrist_test(rt SOURCES schedule_test.cpp stop_signals_test.cpp thread_name_te
 bytewrist_test(can SOURCES error_frame_test.cpp socketcan_bus_test.cpp socketpair_bus_test.cpp
   usb_module_bus_test.cpp)
 bytewrist_test(config SOURCES config_loader_test.cpp config_schema_test.cpp
-  controller_settings_test.cpp)
+  controller_settings_test.cpp gains_writer_test.cpp)
 bytewrist_test(ipc SOURCES client_test.cpp request_test.cpp server_test.cpp status_csv_test.cpp
   status_test.cpp trajectory_chunks_test.cpp)
 bytewrist_test(loop SOURCES command_guard_loop_test.cpp control_loop_test.cpp

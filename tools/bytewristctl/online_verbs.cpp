@@ -1,6 +1,7 @@
 // bytewristctl: the online verbs, talking to the daemon over its socket through bytewrist::Client.
 // Exit 3 when the daemon cannot be reached, 4 when it refuses (its message on stderr).
 #include <signal.h>
+#include <sys/stat.h>
 
 #include <atomic>
 #include <cmath>
@@ -8,10 +9,13 @@
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
+#include "bytewrist/config/gains_writer.hpp"
 #include "bytewrist/ipc/client.hpp"
 #include "bytewrist/ipc/status_csv.hpp"
 #include "bytewrist/ipc/trajectory_chunks.hpp"
@@ -388,6 +392,92 @@ int run_play(const CommonOptions& common, const std::string& csv_path,
   return 0;
 }
 
+struct GainsOptions {
+  int motor = 0;  // 1..3; 0: show (and --write) only
+  std::optional<double> kp, kd;
+  std::string write_path;
+};
+
+// Each motor's gains as the daemon's status shows them.
+std::array<config::Gains, 3> gains_of(const json& status) {
+  std::array<config::Gains, 3> gains{};
+  const json motors = status.value("motors", json::array());
+  for (std::size_t i = 0; i < 3; ++i) {
+    const json motor = i < motors.size() ? motors[i] : json::object();
+    if (!motor.value("kp", json()).is_number() || !motor.value("kd", json()).is_number()) {
+      throw VerbError(kExitError, "gains: the daemon's status shows no gains for motor " +
+                                      std::to_string(i + 1) + " (an older bytewristd?)");
+    }
+    gains[i] = {motor["kp"].get<double>(), motor["kd"].get<double>()};
+  }
+  return gains;
+}
+
+void write_gains_file(const std::string& path, const std::array<config::Gains, 3>& gains) {
+  std::ifstream in(path);
+  if (!in) throw VerbError(kExitError, "gains: cannot read " + path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto written = config::write_gains(text, gains);
+  if (!written) throw VerbError(kExitConfig, "gains: " + path + ": " + written.error().what());
+  // Beside it, then renamed over it: a reader never sees half a config.
+  const std::string temporary = path + ".gains-tmp";
+  {
+    std::ofstream out(temporary, std::ios::trunc);
+    out << *written;
+    if (!out.flush()) throw VerbError(kExitError, "gains: cannot write " + temporary);
+  }
+  struct stat mode {};
+  if (::stat(path.c_str(), &mode) == 0) (void)::chmod(temporary.c_str(), mode.st_mode & 07777);
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    std::remove(temporary.c_str());
+    throw VerbError(kExitError, "gains: cannot replace " + path);
+  }
+}
+
+int run_gains(const CommonOptions& common, const GainsOptions& options) {
+  if (options.motor == 0 && (options.kp || options.kd)) {
+    throw VerbError(kExitError, "gains: --kp and --kd need --motor N (1, 2 or 3)");
+  }
+  if (options.motor != 0 && !options.kp && !options.kd) {
+    throw VerbError(kExitError, "gains: --motor needs --kp, --kd or both");
+  }
+  ipc::Client client = connect(common);
+  if (options.motor != 0) {
+    json request{{"cmd", "gains"}, {"motor", options.motor}};
+    if (options.kp) request["kp"] = *options.kp;
+    if (options.kd) request["kd"] = *options.kd;
+    const json reply = or_throw(client.request(request));
+    if (common.json) std::printf("%s\n", reply.dump().c_str());
+  }
+  const json status = or_throw(client.status());
+  const std::array<config::Gains, 3> gains = gains_of(status);
+  if (!options.write_path.empty()) write_gains_file(options.write_path, gains);
+  if (common.json) {
+    if (options.motor == 0) {
+      json motors = json::array();
+      for (std::size_t i = 0; i < 3; ++i) {
+        motors.push_back({{"motor", i + 1},
+                          {"id", status["motors"][i].value("id", json())},
+                          {"kp", gains[i].kp},
+                          {"kd", gains[i].kd}});
+      }
+      std::printf("%s\n", json{{"motors", motors}}.dump().c_str());
+    }
+    if (!options.write_path.empty()) {
+      std::printf("%s\n", json{{"written", options.write_path}}.dump().c_str());
+    }
+    return 0;
+  }
+  for (std::size_t i = 0; i < 3; ++i) {
+    std::printf("motor %zu (id %s): kp %g, kd %g\n", i + 1,
+                text_of(status["motors"][i].value("id", json())).c_str(), gains[i].kp, gains[i].kd);
+  }
+  if (!options.write_path.empty()) {
+    std::printf("gains: written into %s (kp and kd only)\n", options.write_path.c_str());
+  }
+  return 0;
+}
+
 void add_common(CLI::App* verb, CommonOptions& common) {
   verb->add_flag("--json", common.json, "one JSON object per line on stdout");
   verb->add_option("--config", common.config_path, "config whose ipc.socket to use");
@@ -507,6 +597,22 @@ void add_online_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run)
   play->add_option("--record", *play_record, "write a CSV of the run");
   play->callback([&common, play_path, play_record, run] {
     run([&common, play_path, play_record] { return run_play(common, *play_path, *play_record); });
+  });
+
+  auto* gains = app.add_subcommand(
+      "gains",
+      "show each motor's gains; with --motor, change them at run time (within the config's "
+      "control.tuning_factor); with --write, write them into a config file");
+  add_common(gains, common);
+  auto gains_options = std::make_shared<GainsOptions>();
+  gains->add_option("--motor", gains_options->motor, "the motor to change: 1, 2 or 3")
+      ->check(CLI::Range(1, 3));
+  gains->add_option("--kp", gains_options->kp, "its new position gain (N*m/rad)");
+  gains->add_option("--kd", gains_options->kd, "its new velocity gain (N*m*s/rad)");
+  gains->add_option("--write", gains_options->write_path,
+                    "write the daemon's gains into this config file (only kp and kd change)");
+  gains->callback([&common, gains_options, run] {
+    run([&common, gains_options] { return run_gains(common, *gains_options); });
   });
 
   auto* record = app.add_subcommand("record", "record the status at loop rate into a CSV");

@@ -127,10 +127,14 @@ def page(browser, script):
     return browser.execute_script("return " + script)
 
 
-def screenshot(browser, name):
+def screenshot(browser, name, element=None):
+    """The page, or one element of it (an id), into the artefacts."""
     os.makedirs(ARTEFACTS, exist_ok=True)
     path = os.path.join(ARTEFACTS, name)
-    browser.save_screenshot(path)
+    if element:
+        browser.find_element("id", element).screenshot(path)
+    else:
+        browser.save_screenshot(path)
     print("screenshot: " + path)
     return path
 
@@ -231,6 +235,10 @@ def test_control_is_refused_without_control(module_wrist, view, browser):
     status, _, body = http(v.url + "api/control", {"cmd": "enable"},
                            {"X-Bytewrist-Token": "guess", "Content-Type": "application/json"})
     assert status == 403 and "without --control" in body["error"], (status, body)
+    status, _, body = http(v.url + "api/control", {"cmd": "gains", "motor": 1, "kp": 25},
+                           {"X-Bytewrist-Token": "guess", "Content-Type": "application/json"})
+    assert status == 403 and "without --control" in body["error"], (status, body)
+    assert [m["kp"] for m in w.status()["motors"]] == [20.0] * 3
     time.sleep(0.5)
     assert w.status()["state"] == "ready"
 
@@ -281,6 +289,53 @@ def test_control_works_with_control_and_only_with_the_token(module_wrist, view, 
     w.wait_state("ready")
 
 
+def test_gains_set_from_the_page_show_in_status_and_its_step_response_is_plotted(
+        module_wrist, view, browser):
+    w = module_wrist()
+    w.want_enabled = True
+    v = view(w.config, ["--control"])
+    open_page(browser, v.url + "#token=" + v.token)
+    row = '#gains-table tr[data-motor="2"] '
+    kit.wait_until(lambda: page(browser, "document.querySelector('%s td.now')?.textContent"
+                                % row) == "20.00, 0.400", "motor 2's gains on the page")
+
+    def set_gains(kp, kd):
+        for name, value in (("kp", kp), ("kd", kd)):
+            field = browser.find_element("css selector", row + "input." + name)
+            field.clear()
+            field.send_keys(value)
+        browser.find_element("css selector", row + "button.apply").click()
+
+    def message():
+        return page(browser, "document.getElementById('control-message').textContent")
+    set_gains("45", "0.4")  # beyond 2 x 20
+    kit.wait_until(lambda: "outside [10, 40]" in message(), "the daemon's refusal on the page")
+    set_gains("30", "0.6")
+    w.wait_status(lambda s: (s["motors"][1]["kp"], s["motors"][1]["kd"]) == (30.0, 0.6),
+                  "motor 2's new gains in status")
+    assert [m["kp"] for m in w.status()["motors"]] == [20.0, 30.0, 20.0]
+    kit.wait_until(lambda: message() == "gains: motor 2 now kp 30, kd 0.6", "the page's answer")
+
+    before = w.status()["rpy_target"]
+    browser.find_element("id", "step-response").click()  # pitch, 0.05 rad, 1 s, then back
+    w.wait_status(lambda s: abs(s["rpy_target"][1] - (before[1] + 0.05)) < 1e-4,
+                  "the step's target")
+    done = kit.wait_until(lambda: page(browser, "bytewristView.step.done && bytewristView.step"),
+                          "the step response's end", timeout=30)
+    w.wait_status(lambda s: abs(s["rpy_target"][1] - before[1]) < 1e-4, "back after the step")
+    # 2 s of samples at the view's 50 Hz; a host stall may take some, never most.
+    assert done["points"] > 40, done["points"]
+    plotted = page(browser, "bytewristView.stepPlotLength()")
+    assert plotted == done["points"], (plotted, done["points"])
+    measured = page(browser, "bytewristView.step.samples.map((x) => x.meas?.[1])"
+                             ".filter((v) => v != null)")
+    assert max(measured) - before[1] > 0.04, "the measured pitch did not follow the step"
+    note = page(browser, "document.getElementById('step-note').textContent")
+    assert note.startswith("pitch step of 0.05 rad: the measured pose peaked at"), note
+    screenshot(browser, "tuning.png", element="control")
+    w.assert_enabled()
+
+
 def test_the_replays_of_a_dump_and_of_a_record_file_show_the_fault(module_wrist, view, browser,
                                                                     workdir):
     w = module_wrist()
@@ -307,6 +362,8 @@ def test_the_replays_of_a_dump_and_of_a_record_file_show_the_fault(module_wrist,
     assert min(page(browser, "bytewristView.plotLengths()")) > 10
     kit.wait_until(lambda: page(browser, "bytewristView.pose && !bytewristView.pose.error"),
                    "the 3-D wrist at the dump's last row")
+    # The whole page, down to the replay's summary of the fault.
+    browser.set_window_size(1400, page(browser, "document.documentElement.scrollHeight") + 140)
     screenshot(browser, "replay.png")
 
     v = view(w.config, ["--replay", record], name="view-record")

@@ -22,6 +22,26 @@ bool same(const std::string& a, const std::string& b) {
   return differ == 0;
 }
 
+// The daemon judges the gains against the config's bounds; the view only passes well-formed ones.
+Expected<json, Refusal> gains_request(const json& body) {
+  const auto motor = body.find("motor");
+  if (motor == body.end() || !motor->is_number_integer() || *motor < 1 || *motor > 3) {
+    return unexpected(bad_request("gains needs \"motor\": 1, 2 or 3"));
+  }
+  json request{{"cmd", "gains"}, {"motor", *motor}};
+  for (const char* name : {"kp", "kd"}) {
+    const auto gain = body.find(name);
+    if (gain == body.end()) continue;
+    if (!gain->is_number() || !std::isfinite(gain->get<double>())) {
+      return unexpected(
+          bad_request(std::string("gains needs \"") + name + "\" as a finite number"));
+    }
+    request[name] = gain->get<double>();
+  }
+  if (request.size() == 2) return unexpected(bad_request("gains needs \"kp\", \"kd\" or both"));
+  return request;
+}
+
 }  // namespace
 
 std::string new_token() {
@@ -57,9 +77,10 @@ Expected<json, Refusal> daemon_request(const json& body, const kinematics::Works
   if (cmd == "enable" || cmd == "disable" || cmd == "stop" || cmd == "clear_fault") {
     return json{{"cmd", cmd}};
   }
+  if (cmd == "gains") return gains_request(body);
   if (cmd != "set") {
     return unexpected(bad_request("unknown control command '" + cmd +
-                                  "' (enable, disable, stop, clear_fault, set)"));
+                                  "' (enable, disable, stop, clear_fault, set, gains)"));
   }
   const auto rpy = body.find("rpy");
   if (rpy == body.end() || !rpy->is_array() || rpy->size() != 3) {

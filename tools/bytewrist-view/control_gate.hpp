@@ -24,8 +24,9 @@ std::string new_token();
 // Why the request may not command the daemon, or nullopt when it may.
 std::optional<Refusal> refusal(bool control, const std::string& token, const std::string& given);
 
-// The daemon request for a page's control body: {"cmd": "enable"|"disable"|"stop"|"clear_fault"}
-// or {"cmd": "set", "rpy": [roll, pitch, yaw]} with a pose inside the workspace.
+// The daemon request for a page's control body: {"cmd": "enable"|"disable"|"stop"|"clear_fault"},
+// {"cmd": "set", "rpy": [roll, pitch, yaw]} with a pose inside the workspace, or {"cmd": "gains",
+// "motor": 1..3, "kp": X, "kd": Y} (either gain may be left out; the daemon judges their bounds).
 Expected<nlohmann::json, Refusal> daemon_request(const nlohmann::json& body,
                                                  const kinematics::Workspace& workspace);
 

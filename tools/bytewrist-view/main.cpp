@@ -9,6 +9,7 @@
 #include <string>
 #include <thread>
 
+#include "bytewrist/config/controller_settings.hpp"
 #include "bytewrist/config/loader.hpp"
 #include "bytewrist/rt/stop_signals.hpp"
 #include "bytewrist/version.hpp"
@@ -55,8 +56,16 @@ std::optional<Address> parse_listen(const std::string& text) {
 json page_info(const Options& options, const config::Config& config, const view::WristDrawing& d,
                const std::string& socket) {
   json motors = json::array();
-  for (const config::MotorConfig& m : config.motors) {
-    motors.push_back({{"id", m.id}, {"model", m.model}, {"kp", m.kp}, {"kd", m.kd}});
+  const auto bounds = config::gain_bounds(config);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const config::MotorConfig& m = config.motors[i];
+    const control::GainBounds& b = bounds[i];
+    motors.push_back({{"id", m.id},
+                      {"model", m.model},
+                      {"kp", m.kp},
+                      {"kd", m.kd},
+                      {"kp_range", {b.kp_min, b.kp_max}},
+                      {"kd_range", {b.kd_min, b.kd_max}}});
   }
   return {{"mode", options.replay.empty() ? "live" : "replay"},
           {"control", options.control},

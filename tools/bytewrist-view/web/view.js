@@ -14,6 +14,7 @@ const view = {
   info: null, seq: 0, samples: [], status: null, pose: null, polls: 0,
   // The number of points each plot holds now (the test watches them grow).
   plotLengths: () => plots.map((p) => p.data[0].length),
+  stepPlotLength: () => stepPlot?.data[0].length ?? 0,
 };
 window.bytewristView = view;
 const plots = [];
@@ -246,6 +247,7 @@ function drawStatus(status) {
   if (fault !== $('fault').textContent) view.faultShownAt = Date.now();  // for the test
   setText($('fault'), fault);
   drawMotors(status);
+  drawGains(status);
   drawLoop(status);
   drawTilt(status);
 }
@@ -272,6 +274,7 @@ async function poll() {
     if (answer.seq < view.seq) view.samples = [];  // a restarted view numbers afresh
     view.seq = answer.seq;
     view.samples.push(...answer.samples);
+    collectStep(answer.samples);
     if (view.samples.length) {
       const keep = view.samples[view.samples.length - 1].t - view.info.history_s;
       const first = view.samples.findIndex((s) => s.t >= keep);
@@ -307,9 +310,11 @@ async function control(body) {
                                'X-Bytewrist-Token': $('token').value.trim() },
     body: JSON.stringify(body) });
   const answer = await res.json();
-  $('control-message').textContent = answer.ok
-    ? body.cmd + ': done' + (answer.reply.clamped ? ' (clamped onto the workspace)' : '')
-    : body.cmd + ' refused (' + res.status + '): ' + answer.error;
+  $('control-message').textContent = !answer.ok
+    ? body.cmd + ' refused (' + res.status + '): ' + answer.error
+    : body.cmd === 'gains' ? 'gains: motor ' + answer.reply.motor + ' now kp ' + answer.reply.kp +
+      ', kd ' + answer.reply.kd
+    : body.cmd + ': done' + (answer.reply.clamped ? ' (clamped onto the workspace)' : '');
   return { status: res.status, answer };
 }
 view.control = control;
@@ -318,6 +323,7 @@ function setupControl() {
   if (!view.info.control) return;
   $('control-off').hidden = true;
   $('control-on').hidden = false;
+  $('control').classList.add('wide');  // room for the tuning table and the step plot
   const fromUrl = () => {
     const token = new URLSearchParams(location.hash.slice(1)).get('token');
     if (token) $('token').value = token;
@@ -338,6 +344,96 @@ function setupControl() {
   }
   $('send-pose').addEventListener('click', () => control({
     cmd: 'set', rpy: ['pose-roll', 'pose-pitch', 'pose-yaw'].map((id) => Number($(id).value)) }));
+  setupTuning();
+}
+
+// --- tuning: each motor's gains, and a step response to judge them by ---------------------------
+const step = { active: false, axis: 1, since: null, samples: [], points: 0 };
+view.step = step;
+let stepPlot = null;
+
+function setupTuning() {
+  const body = $('gains-table').tBodies[0];
+  view.info.motors.forEach((m, i) => {
+    const tr = body.insertRow();
+    tr.dataset.motor = i + 1;
+    const cell = () => tr.insertCell();
+    cell().textContent = 'motor ' + (i + 1);
+    cell().className = 'now';
+    for (const [name, value, range] of [['kp', m.kp, m.kp_range], ['kd', m.kd, m.kd_range]]) {
+      const input = document.createElement('input');
+      Object.assign(input, { type: 'number', step: 'any', value, min: range[0], max: range[1] });
+      input.className = name;
+      cell().appendChild(input);
+    }
+    cell().textContent = [m.kp_range, m.kd_range].map(
+      (r) => r.map((v) => +v.toPrecision(4)).join('–')).join(', ');
+    const apply = document.createElement('button');
+    apply.className = 'apply';
+    apply.textContent = 'Apply';
+    apply.addEventListener('click', () => control({ cmd: 'gains', motor: i + 1,
+      kp: Number(tr.querySelector('.kp').value), kd: Number(tr.querySelector('.kd').value) }));
+    cell().appendChild(apply);
+  });
+  stepPlot = plot($('step-plot'), 'step response (rad, s since the step)', [TARGET, COMMAND,
+                                                                             MEASURED], 160);
+  plots.pop();  // not one of the live plots: it fills during a step only
+  $('step-response').addEventListener('click', stepResponse);
+}
+
+function drawGains(status) {
+  const rows = $('gains-table')?.tBodies[0].rows;
+  if (!rows) return;
+  (status.motors || []).forEach((m, i) => {
+    if (rows[i]) setText(rows[i].cells[1], fmt(m.kp, 2) + ', ' + fmt(m.kd, 3));
+  });
+}
+
+// New samples of a step under way, plotted against the step's own time.
+function collectStep(samples) {
+  if (step.since == null) return;
+  step.samples.push(...samples.filter((x) => x.t >= step.since));
+  const a = step.axis;
+  // Time 0: the first sample whose target has stepped (the click's time until then).
+  const stepped = step.samples.find((x) => Math.abs((x.target?.[a] ?? step.from) - step.from) >
+                                            step.size / 2);
+  const t0 = stepped ? stepped.t : step.since + 0.2;
+  stepPlot.setData([step.samples.map((x) => x.t - t0), ...['target', 'cmd', 'meas'].map(
+    (key) => step.samples.map((x) => x[key]?.[a] ?? null))]);
+  step.points = step.samples.length;
+}
+
+const wait = (s) => new Promise((done) => setTimeout(done, 1000 * s));
+
+// A step of the chosen size in one axis from the current target, held, then back; the plot shows
+// the target, the shaped command and the measured pose (how far it overshoots, how fast it
+// settles: what kp and kd change).
+async function stepResponse() {
+  if (step.active || !view.status) return;
+  const axis = Number($('step-axis').value), size = Number($('step-size').value);
+  const hold = Number($('step-hold').value);
+  const from = (view.status.rpy_target ?? view.status.rpy_meas).map((v) => v ?? 0);
+  const to = from.slice();
+  to[axis] += size;
+  Object.assign(step, { active: true, axis, samples: [], points: 0, done: false,
+    from: from[axis], size,
+    since: view.samples.length ? view.samples[view.samples.length - 1].t - 0.2 : null });
+  setText($('step-note'), 'stepping ' + AXES[axis] + ' by ' + size + ' rad…');
+  const out = await control({ cmd: 'set', rpy: to });
+  if (out.answer.ok) {
+    await wait(hold);
+    await control({ cmd: 'set', rpy: from });
+    await wait(hold);
+  }
+  const meas = step.samples.map((x) => x.meas?.[axis]).filter((v) => v != null);
+  const peak = meas.length ? Math.max(...meas.map((v) => (v - from[axis]) / size)) : NaN;
+  setText($('step-note'), out.answer.ok
+    ? AXES[axis] + ' step of ' + size + ' rad: the measured pose peaked at ' +
+      (100 * peak).toFixed(0) + ' % of it (' + step.points + ' samples)'
+    : 'no step: ' + out.answer.error);
+  step.since = null;
+  step.active = false;
+  step.done = true;
 }
 
 // --- replay ----------------------------------------------------------------------------------

@@ -97,6 +97,19 @@ TEST(NoAllocation, LoopCyclesAllocateNothingWhileEnabledAndTracking) {
   EXPECT_EQ(allocations_over(rig, 500), 0);
 }
 
+TEST(NoAllocation, LoopCyclesAllocateNothingWhileTakingRunTimeGains) {
+  if (!kCountingBuild) GTEST_SKIP() << "operator new is AddressSanitizer\'s in this build";
+  LoopRig rig({0.2, -0.1, 0.1});
+  rig.request(control::Request::enable);
+  rig.run(10);
+  ASSERT_EQ(rig.snapshot().state, control::DaemonState::enabled);
+  rig.channels.setpoints.write({0.4, 0.3, -1.0}, rig.now);
+  rig.channels.gains.write(0, 30.0, 0.6);
+  rig.channels.gains.write(2, 12.0, 0.3);
+  EXPECT_EQ(allocations_over(rig, 500), 0);
+  EXPECT_EQ(rig.snapshot().motors[2].kp, 12.0);
+}
+
 TEST(NoAllocation, LoopCyclesAllocateNothingWhileTakingOverAndFollowingTrajectories) {
   if (!kCountingBuild) GTEST_SKIP() << "operator new is AddressSanitizer\'s in this build";
   LoopRig rig({0.2, -0.1, 0.1});

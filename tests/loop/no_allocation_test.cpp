@@ -67,6 +67,14 @@ long allocations_over(LoopRig& rig, int cycles) {
   return allocations.load();
 }
 
+// Enabled, and a setpoint to track.
+void enable_and_track(LoopRig& rig) {
+  rig.request(control::Request::enable);
+  rig.run(10);
+  ASSERT_EQ(rig.snapshot().state, control::DaemonState::enabled);
+  rig.channels.setpoints.write({0.4, 0.3, -1.0}, rig.now);
+}
+
 TEST(NoAllocation, CountsAnAllocationWhenThereIsOne) {
   if (!kCountingBuild) GTEST_SKIP() << "operator new is AddressSanitizer\'s in this build";
   // The counter itself works: a deliberate allocation inside the window is seen.
@@ -88,10 +96,7 @@ TEST(NoAllocation, LoopCyclesAllocateNothingWhileReady) {
 TEST(NoAllocation, LoopCyclesAllocateNothingWhileEnabledAndTracking) {
   if (!kCountingBuild) GTEST_SKIP() << "operator new is AddressSanitizer\'s in this build";
   LoopRig rig({0.2, -0.1, 0.1});
-  rig.request(control::Request::enable);
-  rig.run(10);
-  ASSERT_EQ(rig.snapshot().state, control::DaemonState::enabled);
-  rig.channels.setpoints.write({0.4, 0.3, -1.0}, rig.now);
+  enable_and_track(rig);
   EXPECT_EQ(allocations_over(rig, 500), 0);
   rig.channels.setpoints.write({-5.0, 5.0, 2.0}, rig.now);  // clamped
   EXPECT_EQ(allocations_over(rig, 500), 0);
@@ -100,10 +105,7 @@ TEST(NoAllocation, LoopCyclesAllocateNothingWhileEnabledAndTracking) {
 TEST(NoAllocation, LoopCyclesAllocateNothingWhileTakingRunTimeGains) {
   if (!kCountingBuild) GTEST_SKIP() << "operator new is AddressSanitizer\'s in this build";
   LoopRig rig({0.2, -0.1, 0.1});
-  rig.request(control::Request::enable);
-  rig.run(10);
-  ASSERT_EQ(rig.snapshot().state, control::DaemonState::enabled);
-  rig.channels.setpoints.write({0.4, 0.3, -1.0}, rig.now);
+  enable_and_track(rig);
   rig.channels.gains.write(0, 30.0, 0.6);
   rig.channels.gains.write(2, 12.0, 0.3);
   EXPECT_EQ(allocations_over(rig, 500), 0);

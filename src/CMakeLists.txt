@@ -9,8 +9,8 @@ bytewrist_module(robstride DEPS base
           messages.cpp models.cpp params.cpp
           position_field.cpp scaling.cpp turn_tracker.cpp)
 bytewrist_module(control DEPS base kinematics robstride
-  SOURCES controller.cpp daemon_state.cpp fault_policy.cpp following_error.cpp shaping.cpp
-          supervisor.cpp
+  SOURCES controller.cpp daemon_state.cpp fault_policy.cpp following_error.cpp gain_bounds.cpp
+          shaping.cpp supervisor.cpp
   trajectory.cpp trajectory_queue.cpp velocity_scale.cpp)
 bytewrist_module(emu DEPS base kinematics robstride
   SOURCES drive_modes.cpp emulated_motor.cpp emulator.cpp fault_injection.cpp loaded_motion.cpp
@@ -23,7 +23,7 @@ bytewrist_module(can DEPS base rt robstride
   SOURCES error_frame.cpp fd_bus.cpp interface_lock.cpp names.cpp open_bus.cpp socketcan_bus.cpp socketpair_bus.cpp
           usb_module_bus.cpp)
 bytewrist_module(config DEPS base kinematics robstride control LIBS yaml-cpp
-  SOURCES loader.cpp schema.cpp validation.cpp value_text.cpp
+  SOURCES gains_writer.cpp loader.cpp schema.cpp validation.cpp value_text.cpp
           yaml_reader.cpp)
 bytewrist_module(ipc DEPS base rt LIBS nlohmann_json::nlohmann_json Threads::Threads
   SOURCES client.cpp reply.cpp request.cpp server.cpp status_csv.cpp trajectory_chunks.cpp

@@ -11,7 +11,7 @@ bytewrist_test(robstride SOURCES addressing_test.cpp at_packet_test.cpp clamping
   position_field_test.cpp round_trip_test.cpp scaling_test.cpp turn_tracker_test.cpp
   worked_frames_test.cpp)
 bytewrist_test(control SOURCES controller_test.cpp daemon_state_test.cpp fault_policy_test.cpp
-  following_error_test.cpp shaping_test.cpp supervisor_test.cpp trajectory_queue_test.cpp trajectory_test.cpp
+  following_error_test.cpp gain_bounds_test.cpp shaping_test.cpp supervisor_test.cpp trajectory_queue_test.cpp trajectory_test.cpp
   velocity_feedforward_test.cpp
   velocity_scale_test.cpp)
 bytewrist_test(emu SOURCES drive_modes_test.cpp emulated_motor_test.cpp emulator_test.cpp
@@ -22,7 +22,7 @@ bytewrist_test(rt SOURCES schedule_test.cpp stop_signals_test.cpp thread_name_te
 bytewrist_test(can SOURCES error_frame_test.cpp socketcan_bus_test.cpp socketpair_bus_test.cpp
   usb_module_bus_test.cpp)
 bytewrist_test(config SOURCES config_loader_test.cpp config_schema_test.cpp
-  controller_settings_test.cpp)
+  controller_settings_test.cpp gains_writer_test.cpp)
 bytewrist_test(ipc SOURCES client_test.cpp request_test.cpp server_test.cpp status_csv_test.cpp
   status_test.cpp trajectory_chunks_test.cpp)
 bytewrist_test(loop SOURCES command_guard_loop_test.cpp control_loop_test.cpp dump_file_test.cpp

@@ -297,8 +297,9 @@ def test_a_stop_that_outlasts_its_timeout_is_not_undone_by_the_restart(wrist):
     g = wrist
     journal = Window(g)
     g.run("systemctl start %s" % UNIT, timeout=60)
-    g.run("systemctl kill --signal=STOP %s" % UNIT)
-    g.run("systemctl stop %s" % UNIT, timeout=60, check=False)  # 10 s, then SIGKILL
+    # In one command: the stop must begin within the 2 s watchdog of the stopped daemon.
+    g.run("systemctl kill --signal=STOP %s && systemctl stop %s" % (UNIT, UNIT), timeout=60,
+          check=False)  # 10 s, then SIGKILL
     s = show(g)
     assert s["Result"] == "timeout", s
     kit.wait_until(lambda: "bytewrist-restart@left.service" in journal.text(), "OnFailure=")

@@ -4,8 +4,10 @@
 // from the snapshot. Runs on the socket thread only.
 #pragma once
 
+#include <array>
 #include <atomic>
 
+#include "bytewrist/control/gain_bounds.hpp"
 #include "bytewrist/daemon/dump_writer.hpp"
 #include "bytewrist/ipc/server.hpp"
 #include "bytewrist/kinematics/workspace.hpp"
@@ -21,15 +23,18 @@ class LoopRequestHandler final : public ipc::RequestHandler {
   // only a loop that has not cycled for this long leaves none.
   static constexpr int kPlanWaitMs = 50;
 
-  // `realtime`: whether the loop thread runs SCHED_FIFO (for the status object).
+  // `realtime`: whether the loop thread runs SCHED_FIFO (for the status object). `gain_bounds`:
+  // each motor's run-time gains bounds (none allows no change).
   LoopRequestHandler(loop::LoopChannels& channels, const kinematics::Workspace& workspace,
                      const std::atomic<bool>& realtime, int answer_timeout_ms = kAnswerTimeoutMs,
-                     int plan_wait_ms = kPlanWaitMs)
+                     int plan_wait_ms = kPlanWaitMs,
+                     std::array<control::GainBounds, 3> gain_bounds = {})
       : channels_(channels),
         workspace_(workspace),
         realtime_(realtime),
         answer_timeout_ms_(answer_timeout_ms),
-        plan_wait_ms_(plan_wait_ms) {}
+        plan_wait_ms_(plan_wait_ms),
+        gain_bounds_(gain_bounds) {}
 
   ipc::Reply handle(const ipc::Request& request) override;
   nlohmann::json snapshot() override;
@@ -39,6 +44,7 @@ class LoopRequestHandler final : public ipc::RequestHandler {
  private:
   ipc::Reply set(const ipc::Request& request, const loop::StatusRecord& now);
   ipc::Reply trajectory(const ipc::Request& request, const loop::StatusRecord& now);
+  ipc::Reply gains(const ipc::Request& request, const loop::StatusRecord& now);
   ipc::Reply forward(control::Request request);
   control::Trajectory* free_plan();
 
@@ -48,6 +54,7 @@ class LoopRequestHandler final : public ipc::RequestHandler {
   int answer_timeout_ms_;
   int plan_wait_ms_;
   const DumpWriter* dumps_ = nullptr;
+  std::array<control::GainBounds, 3> gain_bounds_;
 };
 
 }  // namespace bytewrist::daemon

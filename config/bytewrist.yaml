@@ -13,10 +13,17 @@ can:
 
 # One motor per stage, in stage order. Stage 1 is fixed to the base; stage 2 rides on linkage 1 and
 # stage 3 on linkage 2, so each encoder measures its linkage relative to the previous one.
+# limit_torque: written into each drive at every enable and read back (N·m; at most the model's
+# peak, RS05 5.5; 0: the peak). zero_stored: say true only once the drive's zero is saved and seen
+# to survive a power cycle; otherwise an enable after a drive restarted is refused until it is
+# re-homed (docs/commissioning.md).
 motors:
-  - {id: 1, model: RS05, direction: 1, zero_offset: 0.0, kp: 20.0, kd: 0.4}
-  - {id: 2, model: RS05, direction: 1, zero_offset: 0.0, kp: 20.0, kd: 0.4}
-  - {id: 3, model: RS05, direction: 1, zero_offset: 0.0, kp: 20.0, kd: 0.4}
+  - {id: 1, model: RS05, direction: 1, zero_offset: 0.0, limit_torque: 5.5, zero_stored: false,
+     kp: 20.0, kd: 0.4}
+  - {id: 2, model: RS05, direction: 1, zero_offset: 0.0, limit_torque: 5.5, zero_stored: false,
+     kp: 20.0, kd: 0.4}
+  - {id: 3, model: RS05, direction: 1, zero_offset: 0.0, limit_torque: 5.5, zero_stored: false,
+     kp: 20.0, kd: 0.4}
 
 # Table 1 of the paper. Must satisfy eq. 1: Rl + l2 = h / cos(atan(R1/h)) and Rl + l1 = R2.
 geometry:

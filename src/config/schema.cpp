@@ -241,6 +241,16 @@ Schema make_schema() {
                               "must be positive: a Kp of 0 leaves the enabled wrist limp"}},
                             true),
       key<&MotorConfig::kd>("kd", "velocity gain (N*m*s/rad)", {}, true),
+      // Bounded by the model's peak (checked with the model): below it, it bounds what a bad
+      // command or a jammed linkage can push through the wrist.
+      key<&MotorConfig::limit_torque>(
+          "limit_torque",
+          "torque limit written to the drive at each enable (N*m); 0: the model's peak"),
+      // Not stored by default: the manuals do not say a zero survives a power cycle (some of this
+      // family lose it), and trusting a moved zero drives the wrist into its linkage; an owner who
+      // saved the zero and saw it survive a power cycle says true.
+      key<&MotorConfig::zero_stored>(
+          "zero_stored", "the drive keeps its zero across a power cycle (saved and checked)"),
   };
   return s;
 }

@@ -128,6 +128,11 @@ Status<ConfigError> check_motors_within_their_models(const Config& config) {
                     key + "kd",
                     "must be in [0, " + num(model->kd_max) + "] (the " + motor.model +
                         " Kd range), got " + num(motor.kd));
+    BYTEWRIST_CHECK(std::isfinite(motor.limit_torque) && motor.limit_torque >= 0.0 &&
+                        motor.limit_torque <= model->torque,
+                    key + "limit_torque",
+                    "must be in [0, " + num(model->torque) + "] N*m (the " + motor.model +
+                        " torque range; 0: its peak), got " + num(motor.limit_torque));
   }
   return Ok{};
 }

@@ -40,7 +40,7 @@ out=$("$ctl" decode --json 028001FD#7E2875107D9900E6)
 check "$out" 'objs[0]["model"] == "RS05" and near(objs[0]["velocity"], -1.709 * 50 / 20, 1e-3)'
 
 # --config: the model of each motor ID; motor 2 is an RS03 here, motor 1 stays RS05.
-sed 's/{id: 2, model: RS05, direction: 1, zero_offset: 0.0, kp: 20.0, kd: 0.4}/{id: 2, model: RS03, direction: 1, zero_offset: 0.0, kp: 20.0, kd: 0.4}/' \
+sed 's/{id: 2, model: RS05,/{id: 2, model: RS03,/' \
   "$shipped" > "$tmp/mixed.yaml"
 grep -q 'model: RS03' "$tmp/mixed.yaml" || fail "could not make the mixed-model config"
 out=$("$ctl" decode --json --config "$tmp/mixed.yaml" 028002FD#7E2875107D9900E6 028001FD#7E2875107D9900E6)

@@ -17,6 +17,8 @@ struct MotorConfig {
   double zero_offset = 0.0;    // motor position at the home pose (rad)
   double kp = 0.0;             // operation-control gains (N·m/rad, N·m·s/rad)
   double kd = 0.0;
+  double limit_torque = 0.0;  // N·m written to the drive at each enable; 0: the model's peak
+  bool zero_stored = false;   // its zero survives a power cycle (saved and checked)
 };
 
 struct CanConfig {

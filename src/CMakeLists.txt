@@ -6,7 +6,7 @@ bytewrist_module(kinematics DEPS base LIBS Eigen3::Eigen
           linkage.cpp orientation.cpp workspace.cpp)
 bytewrist_module(robstride DEPS base
   SOURCES at_packet.cpp decode.cpp encode.cpp faults.cpp frame_text.cpp interface_address.cpp
-          messages.cpp models.cpp params.cpp
+          drive_setup.cpp messages.cpp models.cpp params.cpp
           position_field.cpp scaling.cpp turn_tracker.cpp)
 bytewrist_module(control DEPS base kinematics robstride
   SOURCES controller.cpp daemon_state.cpp fault_policy.cpp following_error.cpp shaping.cpp

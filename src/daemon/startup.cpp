@@ -4,6 +4,7 @@
 #include <optional>
 #include <variant>
 
+#include "bytewrist/config/loop_settings.hpp"
 #include "bytewrist/robstride/faults.hpp"
 #include "bytewrist/robstride/params.hpp"
 #include "bytewrist/robstride/protocol.hpp"
@@ -96,10 +97,9 @@ std::string StartupError::message() const {
              "run_mode (type 17)" + within + ": is it set to the MIT or CANopen protocol?";
     case StartupErrc::kNoStopReply:
       return who + " did not answer the stop frame (type 4)" + within;
-    case StartupErrc::kRunModeNotConfirmed:
-      return who + " did not confirm run_mode = 0 (operation control)" + within;
-    case StartupErrc::kCanTimeoutNotConfirmed:
-      return who + " did not confirm canTimeout = " + std::to_string(value) + within;
+    case StartupErrc::kSettingNotConfirmed:
+      return who + " did not confirm " + robstride::describe(setting) +
+             " (written, then read back)" + within;
     case StartupErrc::kMotorFaults:
       return who +
              " reports faults: " + robstride::bit_names(robstride::status_fault_names(), value);
@@ -159,16 +159,25 @@ Expected<StartupReport, StartupError> start_up_motors(can::CanBus& bus,
     if (!session.ask(robstride::encode_stop(session.host(), id), feedback_from(id))) {
       return failure(StartupErrc::kNoStopReply);
     }
-    auto run_mode = robstride::encode_write_param(session.host(), id, robstride::param::run_mode,
-                                                  robstride::ParamValue{std::uint8_t{0}});
-    if (!run_mode || !session.ask(*run_mode, feedback_from(id))) {
-      return failure(StartupErrc::kRunModeNotConfirmed);
+    std::optional<robstride::Message> status;
+    for (const robstride::DriveSetting& setting : config::drive_setup_of(config, i)) {
+      const auto unconfirmed = [&] {
+        auto error = failure(StartupErrc::kSettingNotConfirmed);
+        error.error.setting = setting;
+        return error;
+      };
+      auto write = robstride::encode_write_param(session.host(), id, setting.index, setting.value);
+      status.reset();
+      if (write) status = session.ask(*write, feedback_from(id));
+      if (!status) return unconfirmed();
+      auto read = session.ask(robstride::encode_read_param(session.host(), id, setting.index),
+                              [id, &setting](const robstride::Message& m) {
+                                const auto* r = std::get_if<robstride::ReadParamReply>(&m);
+                                return r && r->motor == id && r->index == setting.index;
+                              });
+      const auto* read_back = read ? std::get_if<robstride::ReadParamReply>(&*read) : nullptr;
+      if (!read_back || !robstride::confirms(setting, *read_back)) return unconfirmed();
     }
-    const std::uint32_t ticks = robstride::can_timeout_ticks(config.timeouts.motor_can_timeout);
-    auto timeout = robstride::encode_write_param(session.host(), id, robstride::param::canTimeout,
-                                                 robstride::ParamValue{ticks});
-    auto status = timeout ? session.ask(*timeout, feedback_from(id)) : std::nullopt;
-    if (!status) return failure(StartupErrc::kCanTimeoutNotConfirmed, ticks);
     const auto& fb = std::get<robstride::Feedback>(*status);
     if (fb.faults != 0) return failure(StartupErrc::kMotorFaults, fb.faults);
     if (fb.mode == robstride::MotorMode::run) return failure(StartupErrc::kStillRunning);

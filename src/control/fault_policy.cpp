@@ -3,9 +3,37 @@
 #include <bit>
 #include <cstdio>
 
+#include "bytewrist/robstride/drive_setup.hpp"
 #include "bytewrist/robstride/faults.hpp"
 
 namespace bytewrist::control {
+
+namespace {
+
+std::string restart_text(std::uint32_t bits) {
+  constexpr std::string_view kWhatToDo =
+      ": re-home it with the commissioning verbs (docs/commissioning.md) and restart the daemon";
+  switch (static_cast<RestartSign>(bits & 0xFF)) {
+    case RestartSign::watchdog_lost:
+      return ": it came back from a power cycle or reset (its canTimeout read back changed, its "
+             "settings were lost); clear_fault, and enable writes them again";
+    case RestartSign::zero_not_stored:
+      return std::string(
+                 ": it came back from a power cycle or reset and its zero is not stored "
+                 "(zero_stored is false in its config), so its position cannot be trusted") +
+             std::string(kWhatToDo);
+    case RestartSign::zero_moved: {
+      char moved[32];
+      std::snprintf(moved, sizeof moved, "%.3f", (bits >> 8) / 1000.0);
+      return std::string(": it came back from a power cycle or reset ") + moved +
+             " rad away from its last known position, so its zero may have moved" +
+             std::string(kWhatToDo);
+    }
+  }
+  return "";
+}
+
+}  // namespace
 
 std::string_view to_string(FaultKind kind) {
   switch (kind) {
@@ -35,6 +63,8 @@ std::string_view to_string(FaultKind kind) {
       return "following_error";
     case FaultKind::foreign_commander:
       return "foreign_commander";
+    case FaultKind::motor_restarted:
+      return "motor_restarted";
   }
   return "unknown";
 }
@@ -70,6 +100,15 @@ std::string FaultReason::describe(const std::array<int, 3>& motor_ids) const {
     out += std::string(frame) +
            "came from another controller on the bus: make sure nothing else commands this "
            "wrist's motors (another daemon, a bus verb with --force, the maker's tool)";
+  }
+  if (kind == FaultKind::motor_restarted) out += restart_text(bits);
+  if (kind == FaultKind::enable_failed && bits > 0 && bits <= 3) {
+    const auto setting = robstride::drive_setup(0, 0.0f)[bits - 1];
+    const auto info = robstride::find_param(setting.index);
+    out += std::string(": it did not confirm the ") +
+           std::string(info ? info->name : std::string_view("parameter")) +
+           " written at the enable (its read-back did not show the value within "
+           "timeouts.startup)";
   }
   if (kind == FaultKind::position_ambiguous) {
     out += bits == static_cast<std::uint32_t>(robstride::PositionDoubt::reports_interrupted)
@@ -137,6 +176,25 @@ std::optional<FaultReason> check_run_mode(const MotorObservations& motors,
     }
   }
   return std::nullopt;
+}
+
+std::optional<FaultReason> check_restarted(const MotorObservations& motors,
+                                           const std::array<bool, 3>& known,
+                                           MonotonicTime now) noexcept {
+  constexpr auto watchdog = std::uint8_t{1} << robstride::kCanTimeoutSetting;
+  for (int i = 0; i < 3; ++i) {
+    if (!known[i] && (motors[i].setup_contradicted & watchdog)) {
+      return FaultReason{FaultKind::motor_restarted, i, restart_bits(RestartSign::watchdog_lost),
+                         now};
+    }
+  }
+  return std::nullopt;
+}
+
+bool FaultLatch::restarted(const FaultReason& reason) noexcept {
+  if (reason_ && reason_->kind == FaultKind::motor_restarted) return false;
+  reason_ = reason;
+  return true;
 }
 
 bool FaultLatch::latch(const FaultReason& reason) noexcept {

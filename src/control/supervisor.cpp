@@ -1,5 +1,8 @@
 #include "bytewrist/control/supervisor.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace bytewrist::control {
 
 namespace {
@@ -23,8 +26,10 @@ std::string_view to_string(Drive drive) {
       return "stop";
     case Drive::stop_clearing:
       return "stop_clearing";
-    case Drive::operation_mode:
-      return "operation_mode";
+    case Drive::configure:
+      return "configure";
+    case Drive::probe:
+      return "probe";
     case Drive::enable:
       return "enable";
     case Drive::hold:
@@ -56,8 +61,15 @@ Decision Supervisor::cycle(const CycleInputs& in) noexcept {
   if (in.request) {
     if (auto answered = take(*in.request, in, out)) out.answer = answered;
   }
+  check_restarts(in, out);
   check_faults(in, out);
+  note_known_positions(in);
   out.drive = choose_drive(in);
+  if (out.drive == Drive::configure) {
+    out.setup_step = setup_step_ < kSetupWrites
+                         ? setup_step_
+                         : kSetupWrites + (setup_step_ - kSetupWrites) % kSetupWrites;
+  }
   const Decision standing_now = standing();
   out.state = standing_now.state;
   out.follows_requests = standing_now.follows_requests;
@@ -85,9 +97,10 @@ std::optional<Answer> Supervisor::take(const PendingRequest& pending, const Cycl
       if (last_foreign_ && in.now - last_foreign_->at < kForeignQuiet) {
         return answer(pending.sequence, Verdict::refused, last_foreign_);
       }
+      if (auto doubt = zero_doubt(in)) return answer(pending.sequence, Verdict::refused, doubt);
       state_ = DaemonState::enabling;
       enable_started_ = in.now;
-      mode_sent_ = false;
+      setup_step_ = 0;
       enable_sent_ = false;
       commanded_ = false;
       out.entered_enabling = true;
@@ -209,22 +222,105 @@ void Supervisor::check_faults(const CycleInputs& in, Decision& out) noexcept {
   for (const auto& m : *in.motors) all_run = all_run && m.mode == robstride::MotorMode::run;
   if (all_run && enable_sent_) {
     state_ = DaemonState::enabled;
+    restarted_ = {};  // set up again and its zero trusted
   } else if (in.now - enable_started_ > timing_.enable_timeout) {
+    // The first motor short of the goal; bits: 0 for run mode, else 1 + the setting that did
+    // not read back.
     int laggard = -1;
+    std::uint32_t missing = 0;
+    for (int i = 0; i < 3 && laggard < 0; ++i) {
+      const MotorObservation& m = (*in.motors)[i];
+      for (int k = 0; k < kSetupWrites && laggard < 0; ++k) {
+        if (!enable_sent_ && !(m.setup_confirmed & (1u << k))) {
+          laggard = i;
+          missing = static_cast<std::uint32_t>(k + 1);
+        }
+      }
+    }
     for (int i = 0; i < 3 && laggard < 0; ++i) {
       if ((*in.motors)[i].mode != robstride::MotorMode::run) laggard = i;
     }
-    latch(FaultReason{FaultKind::enable_failed, laggard, 0, in.now}, in.now, &out);
+    latch(FaultReason{FaultKind::enable_failed, laggard, missing, in.now}, in.now, &out);
   }
+}
+
+void Supervisor::check_restarts(const CycleInputs& in, Decision& out) noexcept {
+  if (state_ == DaemonState::starting || state_ == DaemonState::stopping) return;
+  while (auto restart = check_restarted(*in.motors, restarted_, in.now)) {
+    restarted_[restart->motor] = true;
+    if (!latch_.latched()) {
+      latch(*restart, in.now, &out);
+    } else {
+      latch_.restarted(*restart);
+    }
+  }
+}
+
+void Supervisor::note_known_positions(const CycleInputs& in) noexcept {
+  const MotorObservations& motors = *in.motors;
+  const bool probing = state_ == DaemonState::ready || state_ == DaemonState::fault;
+  if (!positions_known_ && state_ == DaemonState::ready) {
+    // Start-up has just set up every drive and measured it.
+    for (int i = 0; i < 3; ++i) known_position_[i] = probed_position_[i] = motors[i].position;
+    positions_known_ = true;
+  }
+  const bool running = (state_ == DaemonState::enabled || state_ == DaemonState::disabling) &&
+                       !check_run_mode(motors, in.now);
+  for (int i = 0; i < 3; ++i) {
+    // In run mode under this daemon it has not restarted since its enable; a probe's read-back
+    // that shows the watchdog says the same of the moment the probe went out.
+    if (running) {
+      known_position_[i] = motors[i].position;
+      positions_known_ = true;
+    }
+    if (motors[i].watchdog_confirmations != confirmations_seen_[i]) {
+      confirmations_seen_[i] = motors[i].watchdog_confirmations;
+      if (probing && !restarted_[i]) known_position_[i] = probed_position_[i];
+    }
+  }
+}
+
+std::optional<FaultReason> Supervisor::zero_doubt(const CycleInputs& in) const noexcept {
+  for (int i = 0; i < 3; ++i) {
+    if (!restarted_[i]) continue;
+    if (!timing_.zero_stored[i]) {
+      return FaultReason{FaultKind::motor_restarted, i, restart_bits(RestartSign::zero_not_stored),
+                         in.now};
+    }
+    const double moved = std::abs((*in.motors)[i].position - known_position_[i]);
+    if (!positions_known_ || !(moved <= kZeroTrustWindow)) {
+      const auto mrad = static_cast<std::uint32_t>(std::min(moved, 1e6) * 1000.0);
+      return FaultReason{FaultKind::motor_restarted, i, restart_bits(RestartSign::zero_moved, mrad),
+                         in.now};
+    }
+  }
+  return std::nullopt;
+}
+
+bool Supervisor::setup_confirmed(const CycleInputs& in) const noexcept {
+  if (setup_step_ < kSetupWrites) return false;
+  constexpr std::uint8_t all = (1u << kSetupWrites) - 1;
+  for (const auto& m : *in.motors) {
+    if ((m.setup_confirmed & all) != all) return false;
+  }
+  return true;
+}
+
+Drive Supervisor::stop_or_probe(const CycleInputs& in) noexcept {
+  if (--probe_countdown_ > 0) return Drive::stop;
+  probe_countdown_ = kProbeEvery;
+  for (int i = 0; i < 3; ++i) probed_position_[i] = (*in.motors)[i].position;
+  return Drive::probe;
 }
 
 Drive Supervisor::choose_drive(const CycleInputs& in) noexcept {
   switch (state_) {
     case DaemonState::starting:
-    case DaemonState::ready:
       return Drive::stop;
+    case DaemonState::ready:
+      return stop_or_probe(in);
     case DaemonState::enabling:
-      if (!mode_sent_) return Drive::operation_mode;
+      if (!enable_sent_ && !setup_confirmed(in)) return Drive::configure;
       return enable_sent_ ? Drive::hold : Drive::enable;
     case DaemonState::enabled:
       return Drive::follow;
@@ -240,7 +336,8 @@ Drive Supervisor::choose_drive(const CycleInputs& in) noexcept {
       return Drive::stop;
     case DaemonState::fault:
       if (in.now < damping_until_) return Drive::damp;
-      return clearing_cycles_ == timing_.clear_cycles ? Drive::stop_clearing : Drive::stop;
+      if (clearing_cycles_ == timing_.clear_cycles) return Drive::stop_clearing;
+      return stop_or_probe(in);
     case DaemonState::stopping:
       if (ramping_ && in.now <= stop_deadline_) return Drive::ramp;
       ramping_ = false;
@@ -258,7 +355,7 @@ Drive Supervisor::choose_drive(const CycleInputs& in) noexcept {
 }
 
 bool Supervisor::report(const SendReport& r) noexcept {
-  if (r.drive == Drive::operation_mode && r.frames == 3) mode_sent_ = true;
+  if (r.drive == Drive::configure && r.frames == 3) ++setup_step_;
   if (r.drive == Drive::enable && r.frames == 3) enable_sent_ = true;
   // One motor that got a command may be moving: damping and the ramp apply from then on.
   if ((r.drive == Drive::hold || r.drive == Drive::follow || r.drive == Drive::ramp) &&

@@ -133,8 +133,12 @@ Outgoing ControlLoop::command(const control::Decision& decision, const CycleTime
     case Drive::stop_clearing:
       out.kind = Kind::stop_clearing;
       return out;
-    case Drive::operation_mode:
-      out.kind = Kind::operation_mode;
+    case Drive::configure:
+      out.kind = Kind::configure;
+      out.step = decision.setup_step;
+      return out;
+    case Drive::probe:
+      out.kind = Kind::probe;
       return out;
     case Drive::enable:
       out.kind = Kind::enable;

@@ -16,6 +16,21 @@ struct Overloaded : Ts... {
 template <class... Ts>
 Overloaded(Ts...) -> Overloaded<Ts...>;
 
+// A configure step's write or read-back, or a probe's read of canTimeout.
+CanFrame setup_frame(robstride::HostId host, robstride::MotorId id,
+                     const robstride::DriveSetup& setup, const Outgoing& out) {
+  const bool write = out.kind == Outgoing::Kind::configure && out.step < robstride::kSetupWrites;
+  if (!write) {
+    const std::size_t k = out.kind == Outgoing::Kind::probe
+                              ? robstride::kCanTimeoutSetting
+                              : static_cast<std::size_t>(out.step - robstride::kSetupWrites) % 3;
+    return robstride::encode_read_param(host, id, setup[k].index);
+  }
+  const robstride::DriveSetting& setting = setup[static_cast<std::size_t>(out.step)];
+  const auto frame = robstride::encode_write_param(host, id, setting.index, setting.value);
+  return frame ? *frame : robstride::encode_stop(host, id);
+}
+
 }  // namespace
 
 MotorLink::MotorLink(const config::LinkSettings& settings, can::CanBus& bus)
@@ -117,9 +132,29 @@ void MotorLink::apply(const robstride::Message& message, MonotonicTime now) {
                    answered_[index] = true;
                  },
                  [&](const robstride::FaultReport& report) { m.fault_word = report.faults; },
+                 [&](const robstride::ReadParamReply& reply) {
+                   note_read_back(m, settings_.setup[index], reply);
+                   answered_[index] = true;
+                 },
                  [&](const auto&) { ++unexpected_frames_; },
              },
              message);
+}
+
+void MotorLink::note_read_back(control::MotorObservation& m, const robstride::DriveSetup& setup,
+                               const robstride::ReadParamReply& reply) noexcept {
+  for (std::size_t k = 0; k < setup.size(); ++k) {
+    if (setup[k].index != reply.index) continue;
+    const auto bit = static_cast<std::uint8_t>(1u << k);
+    if (robstride::confirms(setup[k], reply)) {
+      m.setup_confirmed |= bit;
+      m.setup_contradicted &= static_cast<std::uint8_t>(~bit);
+      if (k == robstride::kCanTimeoutSetting) ++m.watchdog_confirmations;
+    } else if (reply.ok) {  // an index it does not serve is no other value
+      m.setup_contradicted |= bit;
+      m.setup_confirmed &= static_cast<std::uint8_t>(~bit);
+    }
+  }
 }
 
 std::size_t MotorLink::send(const Outgoing& out) {
@@ -129,6 +164,11 @@ std::size_t MotorLink::send(const Outgoing& out) {
   for (std::size_t i = 0; i < 3; ++i) {
     sent_[i] = i < count;
     if (!sent_[i]) continue;  // the motor goes on with what it was sent last
+    if (out.kind == Outgoing::Kind::configure && out.step < robstride::kSetupWrites) {
+      const auto bit = static_cast<std::uint8_t>(1u << out.step);  // written now: not yet read back
+      motors_[i].setup_confirmed &= static_cast<std::uint8_t>(~bit);
+      motors_[i].setup_contradicted &= static_cast<std::uint8_t>(~bit);
+    }
     const robstride::OperationCommand& c = out.commands[i];
     motors_[i].commanded = out.kind == Outgoing::Kind::operation && c.kp > 0.0;
     motors_[i].command = c.position;
@@ -146,10 +186,9 @@ void MotorLink::encode(const Outgoing& out) {
         frames_[i] =
             robstride::encode_stop(host, motor.id, out.kind == Outgoing::Kind::stop_clearing);
         break;
-      case Outgoing::Kind::operation_mode: {
-        const auto write = robstride::encode_write_param(host, motor.id, robstride::param::run_mode,
-                                                         robstride::ParamValue{std::uint8_t{0}});
-        frames_[i] = write ? *write : robstride::encode_stop(host, motor.id);
+      case Outgoing::Kind::configure:
+      case Outgoing::Kind::probe: {
+        frames_[i] = setup_frame(host, motor.id, settings_.setup[i], out);
         break;
       }
       case Outgoing::Kind::enable:

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "bytewrist/robstride/drive_setup.hpp"
 #include "bytewrist/robstride/faults.hpp"
 
 namespace bytewrist::control {
@@ -205,4 +206,39 @@ TEST(FaultReason, DescribesTheMotorAndNamesItsFaultBits) {
 }
 
 }  // namespace
+TEST(FaultPolicy, AChangedWatchdogReadBackSaysAMotorRestartedUnlessItIsKnown) {
+  MotorObservations motors{};
+  const MonotonicTime now{};
+  EXPECT_FALSE(check_restarted(motors, {}, now));
+  motors[1].setup_contradicted = std::uint8_t{1} << robstride::kCanTimeoutSetting;
+  motors[2].setup_contradicted = std::uint8_t{1} << 2;  // the torque limit: no restart sign
+  const auto found = check_restarted(motors, {}, now);
+  ASSERT_TRUE(found);
+  EXPECT_EQ(found->kind, FaultKind::motor_restarted);
+  EXPECT_EQ(found->motor, 1);
+  EXPECT_FALSE(check_restarted(motors, {false, true, false}, now));
+}
+
+TEST(FaultPolicy, DescribesARestartAndEachRefusalOverItsZeroWithWhatToDo) {
+  const std::array<int, 3> ids{1, 2, 3};
+  FaultReason r{FaultKind::motor_restarted, 1, restart_bits(RestartSign::watchdog_lost)};
+  EXPECT_EQ(r.describe(ids).rfind("motor_restarted: motor 2 (id 2): it came back from a power "
+                                  "cycle or reset (its canTimeout read back changed",
+                                  0),
+            0u);
+  r.bits = restart_bits(RestartSign::zero_not_stored);
+  EXPECT_NE(r.describe(ids).find("its zero is not stored (zero_stored is false"),
+            std::string::npos);
+  EXPECT_NE(r.describe(ids).find("re-home it with the commissioning verbs"), std::string::npos);
+  r.bits = restart_bits(RestartSign::zero_moved, 250);
+  EXPECT_NE(r.describe(ids).find("0.250 rad away from its last known position"), std::string::npos);
+}
+
+TEST(FaultPolicy, DescribesAnEnableFailedOverASettingByItsName) {
+  const FaultReason r{FaultKind::enable_failed, 0, 2};
+  EXPECT_EQ(r.describe({1, 2, 3}),
+            "enable_failed: motor 1 (id 1): it did not confirm the canTimeout written at the "
+            "enable (its read-back did not show the value within timeouts.startup)");
+}
+
 }  // namespace bytewrist::control

@@ -56,6 +56,27 @@ class SupervisorTest : public ::testing::Test {
     if (request) in.request = PendingRequest{*request, ++sequence};
     Decision d = supervisor.cycle(in);
     supervisor.report({now, d.drive, 3, std::nullopt, false});
+    read_back(d);
+    return d;
+  }
+
+  // What the drives' replies to a configure step show the next cycle, as the link keeps it: a
+  // write clears the setting's read-back; a read-back confirms it unless `confirming` is false.
+  void read_back(const Decision& d) {
+    if (d.drive != Drive::configure) return;
+    for (auto& m : motors) {
+      const auto bit = static_cast<std::uint8_t>(1u << (d.setup_step % kSetupWrites));
+      if (d.setup_step < kSetupWrites) {
+        m.setup_confirmed &= static_cast<std::uint8_t>(~bit);
+      } else if (confirming) {
+        m.setup_confirmed |= bit;
+      }
+    }
+  }
+
+  // Steps while the enable writes and reads back the drives' setup.
+  Decision past_configure(Decision d) {
+    for (int i = 0; i < 20 && d.drive == Drive::configure; ++i) d = step();
     return d;
   }
 
@@ -75,9 +96,10 @@ class SupervisorTest : public ::testing::Test {
   // ready → enabled, the motors following the enable.
   void enable() {
     supervisor.begin();
-    ASSERT_EQ(step(Request::enable).state, DaemonState::enabling);
+    const Decision d = step(Request::enable);
+    ASSERT_EQ(d.state, DaemonState::enabling);
+    ASSERT_EQ(past_configure(d).drive, Drive::enable);
     set_modes(Mode::run);
-    step();
     ASSERT_EQ(step().state, DaemonState::enabled);
   }
 
@@ -86,6 +108,7 @@ class SupervisorTest : public ::testing::Test {
   BusHealth bus = BusHealth::ok;
   bool measured_ok = true;
   bool answering = true;
+  bool confirming = true;
   std::uint64_t sequence = 0;
   Supervisor supervisor;
 };
@@ -106,16 +129,19 @@ TEST_F(SupervisorTest, BeginEntersReadyWithTheMotorsStopped) {
 }
 
 TEST_F(SupervisorTest,
-       EnableSetsOperationModeSendsEnableFramesThenHoldsUntilEveryMotorRunsThenTracks) {
+       EnableWritesAndReadsBackTheSetupSendsEnableFramesThenHoldsUntilEveryMotorRunsThenTracks) {
   supervisor.begin();
   Decision d = step(Request::enable);
   EXPECT_EQ(d.state, DaemonState::enabling);
   EXPECT_TRUE(d.entered_enabling);
-  EXPECT_EQ(d.drive, Drive::operation_mode);
   ASSERT_TRUE(d.answer.has_value());
   EXPECT_EQ(d.answer->verdict, Verdict::accepted);
   EXPECT_EQ(d.answer->sequence, sequence);
-  d = step();
+  for (int k = 0; k < 2 * kSetupWrites; ++k) {  // the writes, then the read-backs
+    EXPECT_EQ(d.drive, Drive::configure);
+    EXPECT_EQ(d.setup_step, k);
+    d = step();
+  }
   EXPECT_EQ(d.drive, Drive::enable);
   d = step();
   EXPECT_EQ(d.drive, Drive::hold);
@@ -137,7 +163,7 @@ TEST_F(SupervisorTest, OnlyEnabledFollowsRequestsAndOnlyAMovingWristShowsItsComm
   EXPECT_TRUE(d.shows_command);
   EXPECT_FALSE(d.idle);
   set_modes(Mode::run);
-  step();
+  past_configure(d);
   d = step();
   ASSERT_EQ(d.state, DaemonState::enabled);
   EXPECT_TRUE(d.follows_requests);
@@ -161,9 +187,13 @@ TEST_F(SupervisorTest, RepeatsTheEnableFramesWhileTheyCouldNotBeSent) {
   supervisor.report({now, d.drive, 0, std::nullopt, false});
   in.request.reset();
   d = supervisor.cycle(in);
-  EXPECT_EQ(d.drive, Drive::operation_mode);  // the mode writes again: they did not go out
-  supervisor.report({now, d.drive, 3, std::nullopt, false});
-  d = supervisor.cycle(in);
+  EXPECT_EQ(d.drive, Drive::configure);  // the first write again: it did not go out
+  EXPECT_EQ(d.setup_step, 0);
+  for (int k = 0; k < 2 * kSetupWrites; ++k) {
+    supervisor.report({now, d.drive, 3, std::nullopt, false});
+    read_back(d);
+    d = supervisor.cycle(in);
+  }
   EXPECT_EQ(d.drive, Drive::enable);
   supervisor.report({now, d.drive, 0, std::nullopt, false});
   d = supervisor.cycle(in);
@@ -332,9 +362,10 @@ TEST_F(SupervisorTest, AFollowingErrorBuiltUpBeforeTheEnableIsNotCounted) {
   motors[0].commanded = true;
   motors[0].command = 1.0;
   for (int i = 0; i < 200; ++i) step();  // ready: nothing is followed
-  ASSERT_EQ(step(Request::enable).state, DaemonState::enabling);
+  const Decision d = step(Request::enable);
+  ASSERT_EQ(d.state, DaemonState::enabling);
   set_modes(Mode::run);
-  step();
+  past_configure(d);
   ASSERT_EQ(step().state, DaemonState::enabled);
   EXPECT_EQ(step().state, DaemonState::enabled);  // the window's clock starts now
 }
@@ -569,4 +600,145 @@ TEST_F(SupervisorTest, AShutdownDuringAClearFaultAnswersTheClear) {
 }
 
 }  // namespace
+// Restarts: a drive's canTimeout read back changed (it lost its RAM with its power).
+class RestartTest : public SupervisorTest {
+ protected:
+  static constexpr auto kWatchdog = std::uint8_t{1} << robstride::kCanTimeoutSetting;
+
+  void restart(int motor, double position) {
+    motors[motor].mode = Mode::reset;
+    motors[motor].position = position;
+    motors[motor].setup_contradicted |= kWatchdog;
+    motors[motor].setup_confirmed &= static_cast<std::uint8_t>(~kWatchdog);
+  }
+
+  // clear_fault, answered.
+  Answer clear() {
+    Decision d = step(Request::clear_fault);
+    for (int i = 0; i < 10 && !d.answer; ++i) d = step();
+    return *d.answer;
+  }
+
+  // A fresh supervisor with motor 2's zero stored.
+  void store_zero_of_motor_2() {
+    SupervisorTiming t = timing();
+    t.zero_stored[1] = true;
+    supervisor = Supervisor(limits(), t);
+  }
+};
+
+TEST_F(RestartTest, ReadyProbesTheDrivesWatchdogEveryTenthCycleOfStopFrames) {
+  supervisor.begin();
+  int probes = 0, stops = 0;
+  for (int i = 0; i < 10 * kProbeEvery; ++i) {
+    const Drive drive = step().drive;
+    probes += drive == Drive::probe;
+    stops += drive == Drive::stop;
+  }
+  EXPECT_EQ(probes, 10);
+  EXPECT_EQ(stops, 90);
+}
+
+TEST_F(RestartTest, AChangedWatchdogReadBackWhileReadyLatchesMotorRestartedNamingTheMotor) {
+  supervisor.begin();
+  step();
+  restart(2, 0.0);
+  const Decision d = step();
+  EXPECT_TRUE(d.fault_latched);
+  ASSERT_TRUE(supervisor.latch().reason());
+  EXPECT_EQ(supervisor.latch().reason()->kind, FaultKind::motor_restarted);
+  EXPECT_EQ(supervisor.latch().reason()->motor, 2);
+}
+
+TEST_F(RestartTest, ARestartReplacesTheLeftRunModeItCausedWhileEnabled) {
+  enable();
+  motors[1].mode = Mode::reset;  // the first sign: its reply in reset
+  step();
+  ASSERT_EQ(supervisor.latch().reason()->kind, FaultKind::left_run_mode);
+  for (int i = 0; i < 3 * kProbeEvery; ++i) step();  // past the damping: probes
+  restart(1, 0.5);
+  step();
+  EXPECT_EQ(supervisor.latch().reason()->kind, FaultKind::motor_restarted);
+  EXPECT_EQ(supervisor.latch().reason()->motor, 1);
+  EXPECT_EQ(supervisor.state(), DaemonState::fault);
+}
+
+TEST_F(RestartTest, AfterARestartAnEnableIsRefusedWhenTheZeroIsNotStored) {
+  enable();
+  restart(1, 0.0);
+  step();
+  ASSERT_EQ(clear().verdict, Verdict::accepted);  // the drive answers: nothing wrong now
+  const Decision d = step(Request::enable);
+  ASSERT_TRUE(d.answer && d.answer->cause);
+  EXPECT_EQ(d.answer->verdict, Verdict::refused);
+  EXPECT_EQ(d.answer->cause->kind, FaultKind::motor_restarted);
+  EXPECT_EQ(d.answer->cause->motor, 1);
+  EXPECT_EQ(d.answer->cause->bits, restart_bits(RestartSign::zero_not_stored));
+  EXPECT_EQ(d.state, DaemonState::ready);
+  EXPECT_EQ(step(Request::enable).answer->verdict, Verdict::refused);  // until a restart
+}
+
+TEST_F(RestartTest, AStoredZeroIsTrustedAfterARestartOnlyNearTheLastKnownPosition) {
+  store_zero_of_motor_2();
+  motors[1].position = 0.4;
+  enable();
+  step();
+  restart(1, 0.4 + 2 * kZeroTrustWindow);  // its position jumped
+  step();
+  ASSERT_EQ(clear().verdict, Verdict::accepted);
+  Decision d = step(Request::enable);
+  ASSERT_TRUE(d.answer && d.answer->cause);
+  EXPECT_EQ(d.answer->verdict, Verdict::refused);
+  EXPECT_EQ(d.answer->cause->bits & 0xFF, restart_bits(RestartSign::zero_moved));
+  EXPECT_EQ(d.answer->cause->bits >> 8, 200u);  // mrad
+
+  motors[1].position = 0.4 + kZeroTrustWindow / 2;  // back near where it was
+  d = step(Request::enable);
+  EXPECT_EQ(d.answer->verdict, Verdict::accepted);
+  EXPECT_EQ(d.drive, Drive::configure);  // its watchdog written again first
+}
+
+TEST_F(RestartTest, ThePositionAtAProbeTheDriveConfirmedIsTheLastKnownOne) {
+  store_zero_of_motor_2();
+  supervisor.begin();
+  motors[1].position = 1.0;
+  Decision d = step();
+  while (d.drive != Drive::probe) d = step();
+  ++motors[1].watchdog_confirmations;  // the probe's read-back: not restarted at 1.0
+  motors[1].position = 2.0;  // a jump below the tracker's notice, read before the next probe
+  step();
+  restart(1, 2.0);
+  step();
+  ASSERT_EQ(clear().verdict, Verdict::accepted);
+  d = step(Request::enable);
+  ASSERT_TRUE(d.answer && d.answer->cause);
+  EXPECT_EQ(d.answer->cause->bits >> 8, 1000u);  // 1 rad from the probe's 1.0
+}
+
+TEST_F(RestartTest, ASetupThatDoesNotReadBackFailsTheEnableNamingTheMotorAndTheSetting) {
+  supervisor.begin();
+  confirming = false;
+  Decision d = step(Request::enable);
+  for (int i = 0; i < 400 && d.state == DaemonState::enabling; ++i) {
+    EXPECT_EQ(d.drive, Drive::configure);  // never an enable frame
+    d = step();
+  }
+  ASSERT_TRUE(supervisor.latch().reason());
+  EXPECT_EQ(supervisor.latch().reason()->kind, FaultKind::enable_failed);
+  EXPECT_EQ(supervisor.latch().reason()->motor, 0);
+  EXPECT_EQ(supervisor.latch().reason()->bits, 1u);  // DriveSetup[0]: run_mode
+}
+
+TEST_F(RestartTest, ARestartLatchedAfterAnotherFaultDoesNotHideItsOwnNextRestart) {
+  enable();
+  restart(0, 0.0);
+  step();
+  restart(2, 0.0);  // a second drive, while the first restart is latched
+  step();
+  ASSERT_EQ(clear().verdict, Verdict::accepted);
+  const Decision d = step(Request::enable);
+  ASSERT_TRUE(d.answer && d.answer->cause);
+  EXPECT_EQ(d.answer->cause->motor, 0);  // both refuse; the first in stage order says so
+}
+
 }  // namespace bytewrist::control

@@ -36,7 +36,7 @@ int stiff_frames(const std::vector<CanFrame>& frames) {
 TEST(CommandGuardLoop, AMotorDrivenToItsRangeEndLatchesCommandGuardAndStopsEveryMotor) {
   LoopRig rig(near_the_range_end(), {12.45, 0.0, 0.0});
   ASSERT_EQ(rig.request(control::Request::enable).verdict, control::Verdict::accepted);
-  rig.run(5);
+  rig.run(LoopRig::kEnableCycles);
   ASSERT_EQ(rig.snapshot().state, control::DaemonState::enabled);
   rig.channels.setpoints.write({0.0, 0.0, 0.3}, rig.now);  // yaw turns motor 1 alone
 

@@ -31,7 +31,7 @@ TEST(ControlLoop, EnablesAndThenCommandsTheMeasuredPose) {
   LoopRig rig({0.3, -0.2, 0.25});
   const RequestResult result = rig.request(control::Request::enable);
   EXPECT_EQ(result.verdict, control::Verdict::accepted);
-  rig.run(5);
+  rig.run(LoopRig::kEnableCycles);
   EXPECT_EQ(rig.snapshot().state, control::DaemonState::enabled);
   const auto sent = rig.step();
   ASSERT_EQ(count_type(sent, robstride::CommType::operation_control), 3);
@@ -58,7 +58,7 @@ TEST(ControlLoop, IgnoresASetpointSentBeforeTheEnable) {
 TEST(ControlLoop, TracksASetpointSentAfterTheEnable) {
   LoopRig rig;
   rig.request(control::Request::enable);
-  rig.run(5);
+  rig.run(LoopRig::kEnableCycles);
   rig.channels.setpoints.write({0.3, -0.1, 0.5}, rig.now);
   rig.run(500);
   const StatusRecord s = rig.snapshot();
@@ -81,7 +81,7 @@ TEST(ControlLoop, ReportsAStaleSetpointAndHoldsItsPoseWithoutAFault) {
 TEST(ControlLoop, LatchesMotorSilentAndStopsEveryMotor) {
   LoopRig rig;
   rig.request(control::Request::enable);
-  rig.run(5);
+  rig.run(LoopRig::kEnableCycles);
   rig.inject("silent 2");
   rig.run(30);  // 60 ms > feedback timeout 20 ms
   const StatusRecord s = rig.snapshot();
@@ -89,7 +89,9 @@ TEST(ControlLoop, LatchesMotorSilentAndStopsEveryMotor) {
   EXPECT_EQ(s.fault.kind, control::FaultKind::motor_silent);
   EXPECT_EQ(s.fault.motor, 1);
   rig.run(60);  // past the damping time
-  const auto sent = rig.step();
+  auto sent = rig.step();
+  // A probe's cycle reads canTimeout back instead (every tenth): the next is stop frames.
+  if (count_type(sent, robstride::CommType::read_param) > 0) sent = rig.step();
   EXPECT_EQ(count_type(sent, robstride::CommType::operation_control), 0);
   EXPECT_GE(count_type(sent, robstride::CommType::stop), 2);  // the silent one waits for its reply
   EXPECT_EQ(rig.motors.motor(0).mode(), robstride::MotorMode::reset);
@@ -99,7 +101,7 @@ TEST(ControlLoop, LatchesMotorSilentAndStopsEveryMotor) {
 TEST(ControlLoop, DampsBeforeStoppingAfterAFault) {
   LoopRig rig;
   rig.request(control::Request::enable);
-  rig.run(5);
+  rig.run(LoopRig::kEnableCycles);
   rig.inject("fault 3 over_temperature");
   rig.step();
   const auto sent = rig.step();
@@ -117,7 +119,7 @@ TEST(ControlLoop, DampsBeforeStoppingAfterAFault) {
 TEST(ControlLoop, LatchesLeftRunModeWhenAMotorDropsToReset) {
   LoopRig rig;
   rig.request(control::Request::enable);
-  rig.run(5);
+  rig.run(LoopRig::kEnableCycles);
   rig.inject("reset 1");
   rig.run(3);
   EXPECT_EQ(rig.snapshot().fault.kind, control::FaultKind::left_run_mode);
@@ -152,14 +154,14 @@ TEST(ControlLoop, ClearsAFaultOnceTheCauseIsGoneAndEnablesAgain) {
   EXPECT_EQ(rig.request(control::Request::clear_fault).verdict, control::Verdict::accepted);
   EXPECT_EQ(rig.snapshot().state, control::DaemonState::ready);
   EXPECT_EQ(rig.request(control::Request::enable).verdict, control::Verdict::accepted);
-  rig.run(5);
+  rig.run(LoopRig::kEnableCycles);
   EXPECT_EQ(rig.snapshot().state, control::DaemonState::enabled);
 }
 
 TEST(ControlLoop, SendsEveryMotorAFrameEveryCycleWhileItsRepliesComeLate) {
   LoopRig rig;
   rig.request(control::Request::enable);
-  rig.run(5);
+  rig.run(LoopRig::kEnableCycles);
   // Motor 1's replies come three cycles (6 ms) late: each still answers a frame, so the motor
   // keeps getting one every cycle and nothing is missing once they flow.
   rig.inject("late 1 6ms");
@@ -176,7 +178,7 @@ TEST(ControlLoop, SendsEveryMotorAFrameEveryCycleWhileItsRepliesComeLate) {
 TEST(ControlLoop, LatchesRepliesMissingWhenAMotorDropsMostOfItsReplies) {
   LoopRig rig;
   rig.request(control::Request::enable);
-  rig.run(5);
+  rig.run(LoopRig::kEnableCycles);
   rig.inject("drop 1 0.7");
   for (int i = 0; i < 500 && rig.snapshot().state != control::DaemonState::fault; ++i) rig.step();
   EXPECT_EQ(rig.snapshot().fault.kind, control::FaultKind::replies_missing);
@@ -186,7 +188,7 @@ TEST(ControlLoop, LatchesRepliesMissingWhenAMotorDropsMostOfItsReplies) {
 TEST(ControlLoop, LatchesInterfaceLostWhenTheBusGoesAway) {
   LoopRig rig;
   rig.request(control::Request::enable);
-  rig.run(5);
+  rig.run(LoopRig::kEnableCycles);
   rig.pair.peer.disconnect();
   for (int i = 0; i < 3; ++i) rig.loop->cycle(rig.now += LoopRig::kPeriod);
   EXPECT_EQ(rig.snapshot().fault.kind, control::FaultKind::interface_lost);
@@ -257,7 +259,7 @@ TEST(ControlLoop, DisableWhileMovingDeceleratesThenDampsThenStops) {
 TEST(ControlLoop, TellsItsOwnStallFromASilentMotor) {
   LoopRig rig;
   rig.request(control::Request::enable);
-  rig.run(5);
+  rig.run(LoopRig::kEnableCycles);
   // The loop is not run for 60 ms (a stall of the process or the host) and wakes before the
   // drives' replies to its last frames are on the wire: that gap is the loop's, not the motors'.
   rig.now += std::chrono::milliseconds(60);
@@ -273,7 +275,7 @@ TEST(ControlLoop, TellsItsOwnStallFromASilentMotor) {
 TEST(ControlLoop, StillFindsASilentMotorThatStaysSilentAfterAStall) {
   LoopRig rig;
   rig.request(control::Request::enable);
-  rig.run(5);
+  rig.run(LoopRig::kEnableCycles);
   rig.inject("silent 2");
   rig.now += std::chrono::milliseconds(60);
   rig.loop->cycle(rig.now);
@@ -293,7 +295,7 @@ TEST(ControlLoop, StillFindsASilentMotorThatStaysSilentAfterAStall) {
 TEST(ControlLoop, NamesAStallLongerThanTheMotorsCanTimeoutLoopStalled) {
   LoopRig rig;
   rig.request(control::Request::enable);
-  rig.run(5);
+  rig.run(LoopRig::kEnableCycles);
   rig.now += std::chrono::milliseconds(150);  // canTimeout 0.1 s: the drives have stopped
   rig.loop->cycle(rig.now);
   const auto s = rig.snapshot();

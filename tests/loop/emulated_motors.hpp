@@ -10,6 +10,7 @@
 
 #include "bytewrist/can/socketpair_bus.hpp"
 #include "bytewrist/config/config.hpp"
+#include "bytewrist/config/loop_settings.hpp"
 #include "bytewrist/emu/emulator.hpp"
 #include "bytewrist/emu/fault_injection.hpp"
 
@@ -27,8 +28,18 @@ inline std::vector<emu::MotorSetup> emulated_setups(const config::Config& config
 
 class EmulatedMotors {
  public:
+  // The drives as start-up leaves them: their DriveSetup written (start-up's replies dropped).
   EmulatedMotors(can::SocketPairPeer& peer, const config::Config& config, MonotonicTime now)
-      : peer_(peer), emulator_(emulated_setups(config), now) {}
+      : peer_(peer), emulator_(emulated_setups(config), now) {
+    const auto host = static_cast<robstride::HostId>(config.can.host_id);
+    for (std::size_t i = 0; i < 3; ++i) {
+      const auto id = static_cast<robstride::MotorId>(config.motors[i].id);
+      for (const robstride::DriveSetting& s : config::drive_setup_of(config, i)) {
+        emulator_.on_frame(*robstride::encode_write_param(host, id, s.index, s.value), now);
+      }
+    }
+    (void)emulator_.take_due(now + std::chrono::seconds(1));
+  }
 
   // Every frame the bus has sent so far, each handed to the drives as seen at `now`.
   std::vector<CanFrame> receive_sent(MonotonicTime now) {

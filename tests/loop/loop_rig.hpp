@@ -33,6 +33,10 @@ struct LoopRig {
   static constexpr std::chrono::nanoseconds kPeriod{2'000'000};  // 500 Hz
   // A request the loop has not answered after this many cycles (5 s) has failed.
   static constexpr int kRequestCycles = 2500;
+  // An accepted enable is done within this many cycles: the drives' setup written and read back
+  // (a cycle each of three writes and three reads, the replies a cycle later), the enable frames,
+  // their run-mode replies.
+  static constexpr int kEnableCycles = 12;
 
   explicit LoopRig(const std::array<double, 3>& start_positions = {0, 0, 0})
       : LoopRig(rig_config(), start_positions) {}

@@ -89,7 +89,7 @@ TEST(NoAllocation, LoopCyclesAllocateNothingWhileEnabledAndTracking) {
   if (!kCountingBuild) GTEST_SKIP() << "operator new is AddressSanitizer\'s in this build";
   LoopRig rig({0.2, -0.1, 0.1});
   rig.request(control::Request::enable);
-  rig.run(10);
+  rig.run(LoopRig::kEnableCycles);
   ASSERT_EQ(rig.snapshot().state, control::DaemonState::enabled);
   rig.channels.setpoints.write({0.4, 0.3, -1.0}, rig.now);
   EXPECT_EQ(allocations_over(rig, 500), 0);
@@ -101,7 +101,7 @@ TEST(NoAllocation, LoopCyclesAllocateNothingWhileTakingOverAndFollowingTrajector
   if (!kCountingBuild) GTEST_SKIP() << "operator new is AddressSanitizer\'s in this build";
   LoopRig rig({0.2, -0.1, 0.1});
   rig.request(control::Request::enable);
-  rig.run(10);
+  rig.run(LoopRig::kEnableCycles);
   const double now = to_seconds(rig.now);
   // Built and submitted on the test's side, as the socket thread does; taken, joined, sampled and
   // given back inside the counted cycles.
@@ -122,7 +122,7 @@ TEST(NoAllocation, LoopCyclesAllocateNothingThroughAFaultAndItsSafeState) {
   if (!kCountingBuild) GTEST_SKIP() << "operator new is AddressSanitizer\'s in this build";
   LoopRig rig;
   rig.request(control::Request::enable);
-  rig.run(10);
+  rig.run(LoopRig::kEnableCycles);
   rig.inject("silent 3");
   EXPECT_EQ(allocations_over(rig, 200), 0);
   EXPECT_EQ(rig.snapshot().state, control::DaemonState::fault);

@@ -57,7 +57,7 @@ Crossing follow(LoopRig& rig, int index, int cycles) {
 void expect_continuous_across_the_wrap(int index, double push) {
   LoopRig rig(offset_config(), {kNearFourPi, -kNearFourPi, 0.0});
   ASSERT_EQ(rig.request(control::Request::enable).verdict, control::Verdict::accepted);
-  rig.run(5);
+  rig.run(LoopRig::kEnableCycles);
   ASSERT_EQ(rig.snapshot().state, control::DaemonState::enabled);
   const double start = rig.snapshot().motors[index].position;
   rig.motors.place(index, start + push, rig.now);
@@ -91,7 +91,7 @@ TEST(PositionWrapLoop, LatchesPositionAmbiguousOnAJumpNoMotorCanMake) {
   config.workspace.yaw_limit = 12.0;  // motor 1's travel wider than the field's period
   LoopRig rig(config, {0.1, 0.0, 0.0});
   rig.request(control::Request::enable);
-  rig.run(5);
+  rig.run(LoopRig::kEnableCycles);
   ASSERT_EQ(rig.snapshot().state, control::DaemonState::enabled);
   rig.motors.place(0, 2.1, rig.now);  // 2 rad in a cycle; RS05 reaches 1.1 rad
   rig.run(2);

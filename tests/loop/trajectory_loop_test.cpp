@@ -34,7 +34,7 @@ std::vector<TimedPose> line(double from, double to, double seconds) {
 
 void enable(LoopRig& rig) {
   ASSERT_EQ(rig.request(control::Request::enable).verdict, control::Verdict::accepted);
-  rig.run(5);
+  rig.run(LoopRig::kEnableCycles);
   ASSERT_EQ(rig.snapshot().state, control::DaemonState::enabled);
 }
 

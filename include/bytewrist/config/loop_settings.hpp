@@ -13,7 +13,9 @@
 #include "bytewrist/config/controller_settings.hpp"
 #include "bytewrist/control/fault_policy.hpp"
 #include "bytewrist/control/supervisor.hpp"
+#include "bytewrist/robstride/drive_setup.hpp"
 #include "bytewrist/robstride/models.hpp"
+#include "bytewrist/robstride/params.hpp"
 #include "bytewrist/robstride/protocol.hpp"
 
 namespace bytewrist::config {
@@ -23,12 +25,22 @@ inline std::chrono::nanoseconds duration_of(double seconds) {
   return std::chrono::nanoseconds(static_cast<std::int64_t>(seconds * 1e9));
 }
 
+// What start-up and every enable write to motor `i` and read back (a validated config).
+inline robstride::DriveSetup drive_setup_of(const Config& config, std::size_t i) {
+  const MotorConfig& motor = config.motors[i];
+  const double peak = robstride::find_model(motor.model)->torque;
+  return robstride::drive_setup(
+      robstride::can_timeout_ticks(config.timeouts.motor_can_timeout),
+      static_cast<float>(motor.limit_torque > 0 ? motor.limit_torque : peak));
+}
+
 // The motors as the loop's link to them sees them.
 struct LinkSettings {
   robstride::HostId host = 0;
   std::array<robstride::BusMotor, 3> motors{};
   // Each motor's multi-turn travel on this wrist (motor_travel()).
   std::array<std::pair<double, double>, 3> travel{};
+  std::array<robstride::DriveSetup, 3> setup{};  // drive_setup_of()
   // How old a report can be when it is read (older, the motor is silent).
   std::chrono::nanoseconds report_age{0};
 };
@@ -52,6 +64,8 @@ inline LoopSettings loop_settings(const Config& config) {
     s.link.motors[i].id = static_cast<robstride::MotorId>(config.motors[i].id);
     s.link.motors[i].ranges = *robstride::find_model(config.motors[i].model);
     s.link.travel[i] = motor_travel(config, i);
+    s.link.setup[i] = drive_setup_of(config, i);
+    s.timing.zero_stored[i] = config.motors[i].zero_stored;
   }
   s.link.report_age = duration_of(config.timeouts.feedback);
   s.faults.feedback_timeout = duration_of(config.timeouts.feedback);

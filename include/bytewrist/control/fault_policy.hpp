@@ -32,8 +32,21 @@ enum class FaultKind : std::uint8_t {
   following_error,     // a motor stayed out of its command's window too long (bits: error, mrad)
   foreign_commander,   // a command frame to one of the motors that this daemon did not send (bits:
                        // its CAN ID)
+  motor_restarted,     // a motor came back from a reset or power cycle (bits: RestartSign)
 };
 std::string_view to_string(FaultKind kind);
+
+// motor_restarted's bits: the sign in the low byte; a zero that moved also gives by how much
+// (mrad, from bit 8). Seen: its canTimeout read back as another value than the one written (a
+// drive's RAM is lost with its power). The other two refuse an enable after it.
+enum class RestartSign : std::uint8_t {
+  watchdog_lost = 0,    // its canTimeout read back changed: its settings were lost
+  zero_not_stored = 1,  // an enable after it: the config says its zero is not stored
+  zero_moved = 2,       // an enable after it: its position left the last known one
+};
+inline constexpr std::uint32_t restart_bits(RestartSign sign, std::uint32_t mrad = 0) noexcept {
+  return static_cast<std::uint32_t>(sign) | (mrad << 8);
+}
 
 struct FaultReason {
   FaultKind kind = FaultKind::motor_fault_bits;
@@ -65,6 +78,12 @@ struct MotorObservation {
   // while it gets none (stop, damping): nothing to follow.
   bool commanded = false;
   double command = 0;
+  // Read-backs (type 17) of its robstride::DriveSetup: bit k is set in `confirmed` when setting k
+  // was read back with its value since it was last written, in `contradicted` when it was read
+  // back with another; `watchdog_confirmations` counts the read-backs that showed its canTimeout.
+  std::uint8_t setup_confirmed = 0;
+  std::uint8_t setup_contradicted = 0;
+  std::uint32_t watchdog_confirmations = 0;
 };
 using MotorObservations = std::array<MotorObservation, 3>;
 
@@ -99,6 +118,13 @@ void record_reply(MotorObservation& motor, bool answered) noexcept;
 std::optional<FaultReason> check_motors(const MotorObservations& motors, BusHealth bus,
                                         const FaultLimits& limits, MonotonicTime now) noexcept;
 
+// A motor whose canTimeout was read back with another value than the one written came back from
+// a reset or power cycle (a drive keeps it in RAM only); the first such motor, in stage order,
+// that is not `known` to have restarted already.
+std::optional<FaultReason> check_restarted(const MotorObservations& motors,
+                                           const std::array<bool, 3>& known,
+                                           MonotonicTime now) noexcept;
+
 // Enabled only: every motor must be in run mode.
 std::optional<FaultReason> check_run_mode(const MotorObservations& motors,
                                           MonotonicTime now) noexcept;
@@ -110,6 +136,9 @@ class FaultLatch {
   bool latch(const FaultReason& reason) noexcept;
   // Clears the latch when the current checks (`still`) find nothing; returns whether it cleared.
   bool clear(const std::optional<FaultReason>& still) noexcept;
+  // A restart explains whatever latched before it (the silence or reset it caused): it replaces
+  // any other reason. Returns true when the reason changed.
+  bool restarted(const FaultReason& reason) noexcept;
   const std::optional<FaultReason>& reason() const noexcept { return reason_; }
   bool latched() const noexcept { return reason_.has_value(); }
 

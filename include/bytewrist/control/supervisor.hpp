@@ -8,6 +8,7 @@
 // depends on the state is decided here; the loop asks nothing of the state itself.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -17,6 +18,7 @@
 #include "bytewrist/control/daemon_state.hpp"
 #include "bytewrist/control/fault_policy.hpp"
 #include "bytewrist/control/following_error.hpp"
+#include "bytewrist/robstride/drive_setup.hpp"
 
 namespace bytewrist::control {
 
@@ -24,9 +26,12 @@ namespace bytewrist::control {
 enum class Drive : std::uint8_t {
   stop,           // reset frames (starting, ready, fault after damping, stopping after the ramp)
   stop_clearing,  // reset frames that also clear the drives' fault latches (clear_fault)
-  // run_mode = 0 written to each drive (enabling, first): another tool may have left one in
-  // another mode since start-up, where it would ignore the operation frames
-  operation_mode,
+  // the robstride::DriveSetup written to each drive and read back (enabling, first): a drive
+  // that restarted lost it, another tool may have changed it (Decision::setup_step says which)
+  configure,
+  // canTimeout read back from each drive (every kProbeEvery-th cycle of stop frames while ready
+  // or at fault): a changed value says the drive restarted
+  probe,
   enable,  // enable frames (enabling, until they have gone out)
   hold,    // operation control to the pose held at the enable (enabling)
   follow,  // operation control to the newest setpoint or the trajectory followed (enabled)
@@ -34,6 +39,17 @@ enum class Drive : std::uint8_t {
   ramp,    // operation control braking to rest (a shutdown or a disable while moving)
 };
 std::string_view to_string(Drive drive);
+
+// While ready or at fault, every this many cycles of stop frames is a probe instead.
+inline constexpr int kProbeEvery = 10;
+// A restarted drive whose zero is stored may be enabled again only where it stands within this
+// (rad) of its last known position: a drive in reset is limp and the wrist settles a little in
+// it, while a lost zero is off by an arbitrary angle (the drive's power-on reading). Further, its
+// zero is checked by re-homing.
+inline constexpr double kZeroTrustWindow = 0.1;
+// configure's steps: robstride::kSetupWrites writes, then the read-backs, round and round until
+// all confirm.
+using robstride::kSetupWrites;
 
 struct SupervisorTiming {
   std::chrono::nanoseconds enable_timeout{std::chrono::milliseconds(500)};
@@ -47,6 +63,8 @@ struct SupervisorTiming {
   int clear_cycles = 3;
   // The motors' own canTimeout (0: off): a loop stall this long has stopped them.
   std::chrono::nanoseconds motor_can_timeout{0};
+  // Each motor's zero survives a power cycle (motors[i].zero_stored).
+  std::array<bool, 3> zero_stored{};
 };
 
 struct PendingRequest {
@@ -104,7 +122,9 @@ struct Decision {
   bool start_ramp = false;  // head for the stopping pose (a shutdown's or a disable's ramp begins)
   bool fault_latched = false;       // a fault latched this cycle (dump the flight recorder)
   bool forget_fault_words = false;  // clear_fault began: the motors' type-21 words are stale
-  std::optional<Answer> answer;     // for the request of this or an earlier cycle
+  // configure: write DriveSetup[step] (< kSetupWrites), else read back DriveSetup[step - 3]
+  int setup_step = 0;
+  std::optional<Answer> answer;  // for the request of this or an earlier cycle
 };
 
 class Supervisor {
@@ -136,6 +156,11 @@ class Supervisor {
   void latch(const FaultReason& reason, MonotonicTime now, Decision* out) noexcept;
   void enter_stopping(MonotonicTime now, Decision& out) noexcept;
   Drive choose_drive(const CycleInputs& in) noexcept;
+  Drive stop_or_probe(const CycleInputs& in) noexcept;
+  void check_restarts(const CycleInputs& in, Decision& out) noexcept;
+  void note_known_positions(const CycleInputs& in) noexcept;
+  std::optional<FaultReason> zero_doubt(const CycleInputs& in) const noexcept;
+  bool setup_confirmed(const CycleInputs& in) const noexcept;
   Answer answer(std::uint64_t sequence, Verdict verdict,
                 std::optional<FaultReason> cause = std::nullopt) const noexcept;
 
@@ -147,7 +172,16 @@ class Supervisor {
   FaultLatch latch_;
 
   MonotonicTime enable_started_{};
-  bool mode_sent_ = false;
+  int setup_step_ = 0;  // configure's next step (past the writes: the read-backs, round and round)
+  // Restarts: which motors came back since start-up or their last enable; each motor's last
+  // known position (while in run mode under this daemon, or at a probe its read-back confirmed),
+  // and the position at the newest probe sent.
+  std::array<bool, 3> restarted_{};
+  bool positions_known_ = false;
+  std::array<double, 3> known_position_{};
+  std::array<double, 3> probed_position_{};
+  std::array<std::uint32_t, 3> confirmations_seen_{};
+  int probe_countdown_ = kProbeEvery;
   bool enable_sent_ = false;
   bool commanded_ = false;  // an operation-control command went out since the enable
   MonotonicTime damping_until_{};

@@ -6,6 +6,8 @@
 //           scale estimates, and whether each answered the frame it was sent last cycle;
 //   send()  a cycle's three frames, encoded from what the supervisor decided, in one batched send;
 //           returns how many went out (in motor order).
+// The read-backs of each drive's DriveSetup (the enable's, the probes') are compared here with
+// what was written, into the observations.
 // It counts frames that are not replies from its motors. Allocation-free after construction.
 #pragma once
 
@@ -21,6 +23,7 @@
 #include "bytewrist/config/loop_settings.hpp"
 #include "bytewrist/control/fault_policy.hpp"
 #include "bytewrist/control/velocity_scale.hpp"
+#include "bytewrist/robstride/drive_setup.hpp"
 #include "bytewrist/robstride/messages.hpp"
 #include "bytewrist/robstride/turn_tracker.hpp"
 
@@ -29,14 +32,16 @@ namespace bytewrist::loop {
 // A cycle's frames, one per motor.
 struct Outgoing {
   enum class Kind : std::uint8_t {
-    stop,            // reset frames
-    stop_clearing,   // reset frames that also clear the drives' fault latches
-    operation_mode,  // run_mode = 0 written to each drive
-    enable,          // enable frames
-    operation,       // operation control: `commands`
+    stop,           // reset frames
+    stop_clearing,  // reset frames that also clear the drives' fault latches
+    configure,      // DriveSetup[step] written to each drive, or (step >= 3) read back
+    probe,          // canTimeout read back from each drive
+    enable,         // enable frames
+    operation,      // operation control: `commands`
   };
   Kind kind = Kind::stop;
   std::array<robstride::OperationCommand, 3> commands{};
+  int step = 0;  // configure: control::Decision::setup_step
 };
 
 class MotorLink {
@@ -71,6 +76,8 @@ class MotorLink {
  private:
   void apply(const robstride::Message& message, MonotonicTime now);
   void note_if_foreign(const CanFrame& frame) noexcept;
+  void note_read_back(control::MotorObservation& m, const robstride::DriveSetup& setup,
+                      const robstride::ReadParamReply& reply) noexcept;
   void encode(const Outgoing& out);
 
   config::LinkSettings settings_;

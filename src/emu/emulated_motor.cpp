@@ -75,6 +75,7 @@ T param_as(const rs::ParamValue& value, T fallback) {
 
 EmulatedMotor::EmulatedMotor(const MotorSetup& setup, MonotonicTime now)
     : id_(setup.id),
+      keeps_zero_(setup.keeps_zero),
       ranges_(setup.ranges),
       host_(setup.host),
       timing_(setup.timing),
@@ -125,7 +126,7 @@ EmulatedMotor::EmulatedMotor(const MotorSetup& setup, MonotonicTime now)
 void EmulatedMotor::power_cycle(MonotonicTime now) {
   advance_to(now);
   const double shaft = shaft_angle();
-  zero_offset_ = flash_.zero_offset;  // an unsaved zero is lost
+  zero_offset_ = keeps_zero_ ? flash_.zero_offset : shaft;  // an unsaved zero is lost
   physics_.set_position(shaft - zero_offset_);
   id_ = flash_.id;
   params_ = flash_.params;

@@ -480,6 +480,22 @@ TEST(EmulatedMotor, APowerCycleKeepsOnlyWhatTheLastSaveStored) {
   EXPECT_EQ(reply.raw, rs::encode_param_value(0.4f));  // the saved zero's shaft angle
 }
 
+TEST(EmulatedMotor, APowerCycleOfADriveThatKeepsNoZeroMovesItsZeroToWhereItStands) {
+  using std::chrono::milliseconds;
+  MotorSetup setup = Drive::setup(1);
+  setup.keeps_zero = false;  // the config's zero_stored: false
+  Drive drive(setup);
+  drive.inject("position 1 0.4", t0);
+  drive.send(rs::encode_set_zero(0xFD, 1), t0);  // even a saved zero is not kept
+  drive.send(rs::encode_save(0xFD, 1), t0 + milliseconds(1));
+  drive.inject("position 1 0.25", t0 + milliseconds(2));
+  drive.send(rs::encode_enable(0xFD, 1), t0 + milliseconds(3));
+  drive.inject("power_cycle 1", t0 + milliseconds(4));
+  EXPECT_EQ(drive.motor.mode(), rs::MotorMode::reset);
+  EXPECT_NEAR(drive.motor.state().position, 0.0, 1e-9);  // it reads 0 where it stands
+  EXPECT_NEAR(drive.motor.shaft_angle(), 0.65, 1e-9);
+}
+
 TEST(EmulatedMotor, StartsFromAKeptFlashWithItsIdZeroAndParameters) {
   MotorSetup setup = Drive::setup(0x7F);
   DriveFlash flash;

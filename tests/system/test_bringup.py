@@ -45,7 +45,9 @@ def positions(iface, c, *ids):
 
 def test_three_drives_at_127_get_ids_zeros_and_keep_only_what_was_saved(on_bus, workdir,
                                                                        emulator):
+    # Drives whose saved zero survives a power cycle (without, the emulator's moves).
     c, iface, bus = on_bus()
+    c, iface, bus = on_bus(motors=[dict(m, zero_stored=True) for m in c.data["motors"]])
     state = workdir.file("flash.json")
     emu_args = ["--start-id", "127", "--state", state]
     emu = emulator(c, args=emu_args, inject=["blackout-after-zero on"], **bus)

@@ -252,6 +252,7 @@ int main(int argc, char** argv) {
       spdlog::info("drive {}: from {}: ID {}, zero at {:.4f} rad", setup.slot + 1, state_path,
                    setup.flash->id, setup.flash->zero_offset);
     }
+    setup.keeps_zero = motor.zero_stored;
     setup.ranges = *model;
     setup.velocity_scale = velocity_scale;
     setup.host = static_cast<std::uint8_t>(config->can.host_id);

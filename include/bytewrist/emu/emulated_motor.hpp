@@ -55,6 +55,10 @@ struct MotorSetup {
   // replace the factory's; the shaft stands at `shaft_angle` from the encoder's origin.
   std::optional<DriveFlash> flash;
   double shaft_angle = 0;
+  // Its zero survives a power cycle (the config's motors[i].zero_stored): it keeps what its flash
+  // holds (a saved zero, else the factory's). Without, it comes back with its zero where its shaft
+  // stands (it reads 0 there): the zero moved by the position it had.
+  bool keeps_zero = true;
   robstride::ModelRanges ranges;
   // The drive's own velocity range as a multiple of the model's, for both directions of its
   // frames: a drive built with other ranges (e.g. 0.66 for an RS05 using the Python SDK's ±33 rad/s
@@ -94,7 +98,8 @@ class EmulatedMotor {
   unsigned saves() const { return saves_; }
   // The shaft's angle from the encoder's origin (the reported position is from the zero).
   double shaft_angle() const { return state().position + zero_offset_; }
-  // Off and on again: the flash's ID, zero and parameters, reset mode, no faults, no reports.
+  // Off and on again: the flash's ID, zero (or none, MotorSetup::keeps_zero) and parameters, reset
+  // mode, no faults, no reports.
   void power_cycle(MonotonicTime now);
 
   // The stepping of a loaded emulator, which moves its three motors together (emulator.hpp): the
@@ -126,6 +131,7 @@ class EmulatedMotor {
 
   robstride::MotorId id_;
   double zero_offset_ = 0;  // rad, as DriveFlash::zero_offset, unsaved changes included
+  bool keeps_zero_ = true;
   DriveFlash flash_;
   unsigned saves_ = 0;
   robstride::ModelRanges ranges_;

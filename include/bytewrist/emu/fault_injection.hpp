@@ -16,7 +16,9 @@
 //   protocol ID private|mit     the protocol the motor speaks (mit: ignores private frames)
 //   blackout-after-zero on|off  the ~50 ms silence ~0.55 s after a set-zero
 //                               (docs/robstride-protocol.md §10)
-//   power_cycle ID              off and on: unsaved parameters, ID and zero are lost
+//   power_cycle ID              off and on: back in reset; unsaved parameters (canTimeout) and ID
+//                               are lost; the zero is the saved one where the config says
+//                               zero_stored, else it moves to where the shaft stands
 //   clear ID                    removes every injection of the motor (not latched faults)
 // ID is a motor CAN ID (every drive at that ID), `all`, or `#N`: the Nth drive of the config
 // (from 1), whatever its ID now. Pure parsing, no I/O.

@@ -1,8 +1,8 @@
 """Drives that restart, and the setup every enable writes: a drive power-cycled mid-circle (the
 emulator's `power_cycle`: back in reset, canTimeout 0, its zero moved unless the config says it is
 stored) latches motor_restarted naming it; after clear_fault an enable refuses over a zero that is
-not stored, and where the zero is stored it writes the drive's canTimeout again and reads it back
-before the first operation frame; the torque limit is written and read back at every enable."""
+not stored, and where the zero is stored (a drive restarted while holding a pose) it writes the
+drive's canTimeout again and reads it back before the first operation frame; the torque limit is written and read back at every enable."""
 
 import math
 import time
@@ -34,10 +34,16 @@ def motors_with(c, **keys):
     return [dict(m, **keys) for m in c.data["motors"]]
 
 
-def power_cycle_mid_circle(w, motor):
-    """Power-cycles `motor` mid-circle; the status once motor_restarted names it."""
+def power_cycle(w, motor, moving=True):
+    """Power-cycles `motor` mid-circle (or holding a tilt: then it stands where it was known);
+    the status once motor_restarted names it."""
+    if moving:
+        circle(w)
+    else:
+        w.move_to(0.3, 0.2, 0.0)
+    # The restart's first signs latch before the read-back names it (only from here on: a host
+    # stall's fault before it is the kit's to clear).
     w.expect_faults = ("motor_restarted", "left_run_mode", "position_ambiguous")
-    circle(w)
     started = time.monotonic()
     w.emulator.inject("power_cycle %d" % motor)
     s = w.wait_status(lambda s: (s["fault"] or "").startswith("motor_restarted"),
@@ -85,7 +91,7 @@ def test_a_drive_power_cycled_mid_circle_latches_motor_restarted_and_its_unstore
         config, wrist):
     c = config()  # zero_stored: false, the shipped default
     w = wrist(c)
-    power_cycle_mid_circle(w, 2)
+    power_cycle(w, 2)
     clear(w)
     with pytest.raises(kit.bytewrist_client.RequestRefused) as refused:
         w.client.enable()
@@ -100,8 +106,7 @@ def test_after_a_restart_with_a_stored_zero_clear_and_enable_write_the_watchdog_
     c = config(motors=motors_with(config(), zero_stored=True))
     ticks = round(c.data["timeouts"]["motor_can_timeout"] / 50e-6)
     w = wrist(c)
-    power_cycle_mid_circle(w, 2)
-    # The wrist came to rest in the drives' damping; the restarted drive's zero survived.
+    power_cycle(w, 2, moving=False)  # its zero survived, and it stands where it was known
     clear(w)
     mark = bus.mark()
     w.enable()

@@ -29,10 +29,11 @@ TEST(WriteGains, ChangesOnlyTheGainsOfTheShippedFlowStyleFile) {
     ASSERT_NE(at, std::string::npos) << from;
     expected.replace(at, from.size(), to);
   };
-  swap("{id: 1, model: RS05, direction: 1, zero_offset: 0.0, kp: 20.0, kd: 0.4}",
-       "{id: 1, model: RS05, direction: 1, zero_offset: 0.0, kp: 31.5, kd: 0.55}");
-  swap("{id: 3, model: RS05, direction: 1, zero_offset: 0.0, kp: 20.0, kd: 0.4}",
-       "{id: 3, model: RS05, direction: 1, zero_offset: 0.0, kp: 12.25, kd: 0.3}");
+  const std::string motor =
+      "model: RS05, direction: 1, zero_offset: 0.0, limit_torque: 5.5, "
+      "zero_stored: false,\n     ";
+  swap("{id: 1, " + motor + "kp: 20.0, kd: 0.4}", "{id: 1, " + motor + "kp: 31.5, kd: 0.55}");
+  swap("{id: 3, " + motor + "kp: 20.0, kd: 0.4}", "{id: 3, " + motor + "kp: 12.25, kd: 0.3}");
   EXPECT_EQ(*after, expected);
 }
 

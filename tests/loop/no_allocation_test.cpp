@@ -70,7 +70,7 @@ long allocations_over(LoopRig& rig, int cycles) {
 // Enabled, and a setpoint to track.
 void enable_and_track(LoopRig& rig) {
   rig.request(control::Request::enable);
-  rig.run(10);
+  rig.run(LoopRig::kEnableCycles);
   ASSERT_EQ(rig.snapshot().state, control::DaemonState::enabled);
   rig.channels.setpoints.write({0.4, 0.3, -1.0}, rig.now);
 }
@@ -116,7 +116,7 @@ TEST(NoAllocation, LoopCyclesAllocateNothingWhileTakingOverAndFollowingTrajector
   if (!kCountingBuild) GTEST_SKIP() << "operator new is AddressSanitizer\'s in this build";
   LoopRig rig({0.2, -0.1, 0.1});
   rig.request(control::Request::enable);
-  rig.run(10);
+  rig.run(LoopRig::kEnableCycles);
   const double now = to_seconds(rig.now);
   // Built and submitted on the test's side, as the socket thread does; taken, joined, sampled and
   // given back inside the counted cycles.
@@ -137,7 +137,7 @@ TEST(NoAllocation, LoopCyclesAllocateNothingThroughAFaultAndItsSafeState) {
   if (!kCountingBuild) GTEST_SKIP() << "operator new is AddressSanitizer\'s in this build";
   LoopRig rig;
   rig.request(control::Request::enable);
-  rig.run(10);
+  rig.run(LoopRig::kEnableCycles);
   rig.inject("silent 3");
   EXPECT_EQ(allocations_over(rig, 200), 0);
   EXPECT_EQ(rig.snapshot().state, control::DaemonState::fault);

@@ -83,7 +83,8 @@ def test_gains_write_puts_the_daemons_gains_into_a_config_file_and_nothing_else(
     assert "written into " + target in written.stdout, written.stdout
     with open(target) as f:
         after = f.read()
-    line = "  - {id: 3, model: RS05, direction: 1, zero_offset: 0.0, kp: %s, kd: %s}"
+    line = ("  - {id: 3, model: RS05, direction: 1, zero_offset: 0.0, limit_torque: 5.5, "
+            "zero_stored: false,\n     kp: %s, kd: %s}")
     assert after == before.replace(line % ("20.0", "0.4"), line % ("12.5", "0.25")), after
     assert after != before
     kit.ctl("check-config", target, check=True)

@@ -76,7 +76,7 @@ timeouts:
 
 ipc:
   socket: /run/bytewrist/bytewrist.sock
-  mode: 0660            # socket file mode (octal, as for chmod)
+  mode: 0660            # socket file mode (octal, as for chmod); nothing for others (0..0770)
   group: ""             # socket file group ("" = the daemon's own)
   max_clients: 64
 

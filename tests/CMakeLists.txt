@@ -29,7 +29,8 @@ bytewrist_test(loop SOURCES command_guard_loop_test.cpp control_loop_test.cpp
   flight_recorder_test.cpp no_allocation_test.cpp position_wrap_loop_test.cpp seqlock_test.cpp
   trajectory_exchange_test.cpp trajectory_loop_test.cpp HELPERS bytewrist_emu)
 bytewrist_test(daemon SOURCES daemon_status_test.cpp request_handler_test.cpp startup_test.cpp
-  status_fields_test.cpp thread_stack_test.cpp watchdog_rule_test.cpp HELPERS bytewrist_emu)
+  request_heap_test.cpp status_fields_test.cpp thread_stack_test.cpp watchdog_rule_test.cpp
+  HELPERS bytewrist_emu)
 
 # The link check's manifest (tests/cli/test_links.sh): one line per test binary.
 get_property(test_links GLOBAL PROPERTY BYTEWRIST_TEST_LINKS)

@@ -201,9 +201,15 @@ Schema make_schema() {
           "ipc.socket", "path of the Unix socket",
           {{[](const std::string& v) { return !v.empty() && v.size() <= 107; },
             "must be a socket path of 1 to 107 characters", Shown::nothing}}),
-      key<&C::ipc, &IpcConfig::mode>("ipc.mode", "socket file mode (octal, as for chmod)",
-                                     {{[](const unsigned& v) { return v <= 0777; },
-                                       "must be a file mode in 0..0777", Shown::nothing}}),
+      // Bits for others would let every local account command the wrist.
+      key<&C::ipc, &IpcConfig::mode>(
+          "ipc.mode", "socket file mode (octal, as for chmod)",
+          {{[](const unsigned& v) { return v <= 0777; }, "must be a file mode in 0..0777",
+            Shown::nothing},
+           {[](const unsigned& v) { return (v & 0007u) == 0; },
+            "must give others no access (0..0770): anyone who can open the socket commands the "
+            "wrist",
+            Shown::nothing}}),
       key<&C::ipc, &IpcConfig::group>("ipc.group", "socket file group; \"\" = the daemon's own"),
       key<&C::ipc, &IpcConfig::max_clients>(
           "ipc.max_clients", "clients served at once",

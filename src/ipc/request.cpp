@@ -86,6 +86,67 @@ std::string without_prefix(const char* what) {
   return end == std::string::npos ? text : text.substr(end + 2);
 }
 
+// A first pass over a line that builds no tree: its top-level "cmd" (the last one, as the tree
+// keeps it) and whether it holds more than `max_values` values. It stops at the first syntax error
+// (the tree's parse reports that) and at the first value beyond the bound.
+class RequestScan : public nlohmann::json_sax<json> {
+ public:
+  explicit RequestScan(std::size_t max_values) : max_values_(max_values) {}
+
+  std::string cmd;
+  bool too_many = false;
+
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool string(string_t& text) override {
+    if (depth_ == 1 && after_cmd_key_) cmd = text;
+    return value();
+  }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override { return open(); }
+  bool start_array(std::size_t) override { return open(); }
+  bool end_object() override { return close(); }
+  bool end_array() override { return close(); }
+  bool key(string_t& name) override {
+    const bool counted = value();
+    after_cmd_key_ = depth_ == 1 && name == "cmd";
+    return counted;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    return false;
+  }
+
+ private:
+  bool value() {
+    after_cmd_key_ = false;
+    too_many = ++values_ > max_values_;
+    return !too_many;
+  }
+  bool open() {
+    const bool counted = value();
+    ++depth_;
+    return counted;
+  }
+  bool close() {
+    --depth_;
+    return true;
+  }
+
+  std::size_t max_values_;
+  std::size_t values_ = 0;
+  std::size_t depth_ = 0;
+  bool after_cmd_key_ = false;
+};
+
+RequestScan scan(std::string_view line, std::size_t max_values) {
+  RequestScan result(max_values);
+  json::sax_parse(line.begin(), line.end(), &result);
+  return result;
+}
+
 bool finite_number(const json& value) {
   return value.is_number() && std::isfinite(value.get<double>());
 }
@@ -150,6 +211,22 @@ Expected<Request, RequestError> parse_request(std::string_view line) {
   if (line.size() > kMaxTrajectoryLine) {
     return error(RequestErrorKind::too_long,
                  "request longer than " + std::to_string(kMaxTrajectoryLine) + " bytes");
+  }
+  // Only a trajectory may be longer than kMaxRequestLine, and only that many values: checked
+  // before the tree of the whole line is built.
+  if (line.size() > kMaxRequestLine) {
+    const RequestScan first = scan(line, kMaxTrajectoryValues);
+    if (first.cmd != "trajectory") {
+      return error(RequestErrorKind::too_long, "request longer than " +
+                                                   std::to_string(kMaxRequestLine) +
+                                                   " bytes (only a trajectory may be longer)");
+    }
+    if (first.too_many) {
+      return error(RequestErrorKind::bad_field,
+                   "trajectory: more than " + std::to_string(kMaxTrajectoryValues) +
+                       " JSON values (" + std::to_string(kMaxTrajectoryPoints) +
+                       " points hold 8 each)");
+    }
   }
   json object;
   try {
@@ -223,6 +300,10 @@ Expected<Request, RequestError> parse_request(std::string_view line) {
     request.points = std::move(*points);
   }
   return request;
+}
+
+bool names_trajectory_command(std::string_view head) {
+  return scan(head, kMaxRequestLine).cmd == "trajectory";
 }
 
 }  // namespace bytewrist::ipc

@@ -37,12 +37,13 @@ struct Connection {
 
 namespace {
 
-// A trajectory may be longer than any other request: a line that names it within its first
-// max_line bytes (clients put "cmd" first) may grow to max_trajectory_line.
+// A trajectory may be longer than any other request: a line whose top-level "cmd" is
+// "trajectory" within its first max_line bytes (clients put "cmd" first) may grow to
+// max_trajectory_line; any other line, whatever it mentions, is held to max_line.
 std::size_t line_limit(const ServerOptions& options, std::string_view line) {
-  const std::string_view head = line.substr(0, options.max_line);
-  return head.find("\"trajectory\"") != std::string_view::npos ? options.max_trajectory_line
-                                                               : options.max_line;
+  if (line.size() <= options.max_line) return options.max_line;
+  return names_trajectory_command(line.substr(0, options.max_line)) ? options.max_trajectory_line
+                                                                    : options.max_line;
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 #include "unix_listener.hpp"
 
+#include <fcntl.h>
 #include <grp.h>
+#include <stdio.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
@@ -86,6 +88,53 @@ std::string ServerError::message() const {
   return "server error";
 }
 
+namespace {
+
+// The socket is bound in a private directory beside its path (0700, this process's), given its mode
+// and group there and renamed into place: at its path it appears whole, and no step acts by a path
+// that someone else could turn into a symlink.
+class PrivateBinding {
+ public:
+  explicit PrivateBinding(const std::string& path) {
+    const auto slash = path.rfind('/');
+    directory_ = (slash == std::string::npos ? std::string(".") : path.substr(0, slash)) +
+                 "/.bytewrist-XXXXXX";
+  }
+  ~PrivateBinding() {
+    if (!file_.empty()) ::unlink(file_.c_str());
+    if (made_) ::rmdir(directory_.c_str());
+  }
+  PrivateBinding(const PrivateBinding&) = delete;
+  PrivateBinding& operator=(const PrivateBinding&) = delete;
+
+  // The socket's name inside the private directory, made now; "" with errno set if it cannot be.
+  std::string make() {
+    if (directory_.size() + 2 >= sizeof(sockaddr_un{}.sun_path)) {
+      errno = ENAMETOOLONG;
+      return {};
+    }
+    made_ = ::mkdtemp(directory_.data()) != nullptr;
+    return made_ ? directory_ + "/s" : std::string();
+  }
+  void bound(const std::string& file) { file_ = file; }
+  // Into place; fails (EEXIST) rather than replace what appeared at `path` since it was checked.
+  bool move_to(const std::string& path) {
+    int moved = ::renameat2(AT_FDCWD, file_.c_str(), AT_FDCWD, path.c_str(), RENAME_NOREPLACE);
+    if (moved != 0 && errno == EINVAL) {  // a file system without the flag: bind's own check
+      moved = ::rename(file_.c_str(), path.c_str());
+    }
+    if (moved == 0) file_.clear();
+    return moved == 0;
+  }
+
+ private:
+  std::string directory_;
+  std::string file_;
+  bool made_ = false;
+};
+
+}  // namespace
+
 Expected<Listener, ServerError> open_listener(const ServerOptions& options) {
   const std::string& path = options.path;
   if (path.empty() || path.size() >= sizeof(sockaddr_un{}.sun_path)) {
@@ -93,36 +142,37 @@ Expected<Listener, ServerError> open_listener(const ServerOptions& options) {
   }
   if (auto cleared = clear_stale_socket(path); !cleared) return unexpected(cleared.error());
 
+  PrivateBinding binding(path);
+  const std::string file = binding.make();
+  if (file.empty()) return failure("cannot make a private directory beside " + path, errno);
   const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd < 0) return failure("cannot create a Unix socket", errno);
-  const sockaddr_un address = address_of(path);
   auto fail_closed = [&](Unexpected<ServerError> error) {
     ::close(fd);
     return error;
   };
+  const sockaddr_un address = address_of(file);
   if (::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof(address)) != 0) {
     return fail_closed(failure("cannot bind " + path, errno));
   }
-  // The directory's permissions guard the moment between bind() and chmod().
-  if (::chmod(path.c_str(), options.mode) != 0) {
-    const int error = errno;
-    ::unlink(path.c_str());
-    return fail_closed(failure("cannot set the mode of " + path, error));
+  binding.bound(file);
+  if (::chmod(file.c_str(), options.mode) != 0) {
+    return fail_closed(failure("cannot set the mode of " + path, errno));
   }
-  if (auto grouped = apply_group(path, options.group); !grouped) {
-    ::unlink(path.c_str());
+  if (auto grouped = apply_group(file, options.group); !grouped) {
     return fail_closed(unexpected(grouped.error()));
   }
-  if (::listen(fd, SOMAXCONN) != 0) {
-    const int error = errno;
-    ::unlink(path.c_str());
-    return fail_closed(failure("cannot listen on " + path, error));
-  }
+  if (::listen(fd, SOMAXCONN) != 0) return fail_closed(failure("cannot listen on " + path, errno));
   struct stat info {};
-  if (::stat(path.c_str(), &info) != 0) {
-    const int error = errno;
-    ::unlink(path.c_str());
-    return fail_closed(failure("cannot inspect " + path, error));
+  if (::lstat(file.c_str(), &info) != 0) {
+    return fail_closed(failure("cannot inspect " + path, errno));
+  }
+  if (!binding.move_to(path)) {
+    if (errno == EEXIST) {
+      return fail_closed(
+          unexpected(ServerError{.code = ServerErrc::kAlreadyServed, .subject = path}));
+    }
+    return fail_closed(failure("cannot move the socket into place at " + path, errno));
   }
   return Listener{fd, info.st_ino};
 }

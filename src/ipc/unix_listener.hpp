@@ -1,5 +1,6 @@
 // Creating the listening Unix socket file: stale-file removal, a refusal when a live server already
-// answers there, file mode and group.
+// answers there, file mode and group (set in a private directory before the file is moved to its
+// path).
 #pragma once
 
 #include <sys/types.h>

@@ -565,6 +565,14 @@ TEST(ConfigLoader, RejectsASocketModeBeyond0777) {
                       "must be a file mode in 0..0777");
 }
 
+TEST(ConfigLoader, RejectsASocketModeThatLetsOthersIn) {
+  for (const char* mode : {"0666", "0661", "0664", "0772"}) {
+    EXPECT_CONFIG_ERROR(with("  mode: 0660", std::string("  mode: ") + mode), "ipc.mode",
+                        "must give others no access (0..0770): anyone who can open the socket "
+                        "commands the wrist");
+  }
+}
+
 TEST(ConfigLoader, RejectsASocketModeWithNonOctalDigits) {
   EXPECT_CONFIG_ERROR(with("  mode: 0660", "  mode: 0690"), "ipc.mode",
                       "must be an octal file mode such as 0660, got \"0690\"");

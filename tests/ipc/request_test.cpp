@@ -147,6 +147,23 @@ TEST(ParseRequest, RejectsAnOversizedLine) {
   EXPECT_EQ(kind_of(line), RequestErrorKind::too_long);
 }
 
+TEST(ParseRequest, HoldsALongLineThatMerelyNamesTrajectoryToTheShortLimit) {
+  const std::string line = R"({"cmd":"status","note":"trajectory","pad":")" +
+                           std::string(kMaxRequestLine, 'x') + R"(","cmd2":"trajectory"})";
+  EXPECT_EQ(kind_of(line), RequestErrorKind::too_long);
+}
+
+TEST(ParseRequest, RefusesATrajectoryOfMoreValuesThanItsPointsCanHold) {
+  std::string line = R"({"cmd":"trajectory","points":[{"t":0,"rpy":[0,0,0]}],"pad":[)";
+  for (std::size_t i = 0; i <= kMaxTrajectoryValues; ++i) line += i ? ",0" : "0";
+  line += "]}";
+  const auto request = parse_request(line);
+  ASSERT_FALSE(request);
+  EXPECT_EQ(request.error().kind, RequestErrorKind::bad_field);
+  EXPECT_NE(request.error().message.find("JSON values"), std::string::npos)
+      << request.error().message;
+}
+
 TEST(ParseRequest, RejectsAnEmptyLine) {
   EXPECT_EQ(kind_of(""), RequestErrorKind::malformed_json);
 }

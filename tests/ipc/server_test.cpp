@@ -1,5 +1,6 @@
 // The socket server over a real Unix socket in a temp directory.
 #include <gtest/gtest.h>
+#include <sys/inotify.h>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -172,6 +173,16 @@ TEST_F(ServerTest, TakesATrajectoryLongerThanAnyOtherRequestButNotWithoutBound) 
   EXPECT_TRUE(greedy.closed_by_server());
 }
 
+TEST_F(ServerTest, HoldsALineThatMerelyNamesTrajectoryToTheShortLimit) {
+  start();
+  RawClient client(options_.path);
+  client.send(R"({"cmd":"status","note":"trajectory","pad":")" +
+              std::string(2 * kMaxRequestLine, 'x'));
+  const json error = client.object();  // no newline yet: the limit alone answers
+  EXPECT_EQ(error["code"], "too_long") << error.dump();
+  EXPECT_TRUE(client.closed_by_server());
+}
+
 TEST_F(ServerTest, KeepsServingOthersAfterDroppingAnOversizedClient) {
   start();
   RawClient bad(options_.path);
@@ -266,6 +277,39 @@ TEST_F(ServerTest, SetsTheSocketFileMode) {
   ASSERT_EQ(::stat(options_.path.c_str(), &info), 0);
   EXPECT_EQ(info.st_mode & 0777, 0600u);
   EXPECT_TRUE(S_ISSOCK(info.st_mode));
+}
+
+// The socket file appears at its path whole: made in a private directory, its mode and group set
+// there, then renamed into place. Never created at the path and changed there afterwards, where a
+// writer of the directory could swap it for a symlink between the two.
+TEST_F(ServerTest, PutsTheSocketFileInPlaceWithItsModeAlreadySet) {
+  options_.mode = 0600;
+  const int watch = ::inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
+  ASSERT_GE(watch, 0);
+  ASSERT_GE(::inotify_add_watch(watch, dir_.c_str(), IN_CREATE | IN_ATTRIB | IN_MOVED_TO), 0);
+  start();
+  std::vector<std::uint32_t> at_path;
+  alignas(inotify_event) char buffer[8192];
+  for (ssize_t got; (got = ::read(watch, buffer, sizeof buffer)) > 0;) {
+    for (char* p = buffer; p < buffer + got;) {
+      const auto* event = reinterpret_cast<const inotify_event*>(p);
+      if (event->len > 0 && std::string(event->name) == "bytewrist.sock") {
+        at_path.push_back(event->mask & (IN_CREATE | IN_ATTRIB | IN_MOVED_TO));
+      }
+      p += sizeof(inotify_event) + event->len;
+    }
+  }
+  ::close(watch);
+  EXPECT_EQ(at_path, std::vector<std::uint32_t>{IN_MOVED_TO});
+  struct stat info {};
+  ASSERT_EQ(::lstat(options_.path.c_str(), &info), 0);
+  EXPECT_TRUE(S_ISSOCK(info.st_mode));
+  EXPECT_EQ(info.st_mode & 0777, 0600u);
+  std::vector<std::string> left;
+  for (const auto& entry : std::filesystem::directory_iterator(dir_)) {
+    left.push_back(entry.path().filename());
+  }
+  EXPECT_EQ(left, std::vector<std::string>{"bytewrist.sock"});  // no private directory left
 }
 
 TEST_F(ServerTest, RefusesAnUnknownGroup) {

@@ -19,6 +19,11 @@ namespace bytewrist::ipc {
 inline constexpr std::size_t kMaxRequestLine = 4096;  // bytes, without the newline
 // A trajectory's line may be longer: kMaxTrajectoryPoints points at full precision fit.
 inline constexpr std::size_t kMaxTrajectoryLine = 512 * 1024;
+// A trajectory's line holds at most this many JSON values (objects, arrays, keys, numbers, ...): a
+// point {"t":..,"rpy":[r,p,y]} is 8, the request's own fields a few more. They are counted before
+// the tree is built, so that a line of many tiny values cannot grow the heap beyond what the
+// largest real trajectory needs (the daemon keeps that much heap resident).
+inline constexpr std::size_t kMaxTrajectoryValues = 8 * kMaxTrajectoryPoints + 16;
 inline constexpr double kMinSubscribeHz = 1.0;
 inline constexpr double kMaxSubscribeHz = 1000.0;
 // Setpoint components beyond this are refused as nonsense rather than clamped (rad). Finite values
@@ -59,5 +64,9 @@ struct RequestError {
 };
 
 Expected<Request, RequestError> parse_request(std::string_view line);
+
+// Whether the start of a line is a trajectory request: a top-level "cmd" of "trajectory" within
+// `head` (which may be cut anywhere), read without building the JSON tree.
+bool names_trajectory_command(std::string_view head);
 
 }  // namespace bytewrist::ipc

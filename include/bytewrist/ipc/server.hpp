@@ -33,8 +33,8 @@ struct ServerOptions {
   unsigned mode = 0660;  // socket file mode
   std::string group;     // socket file group; "" = leave as created
   int max_clients = 64;  // one more is told so and closed
-  // Longer: an error reply, then the connection is closed. A line that names "trajectory" within
-  // its first max_line bytes may be up to max_trajectory_line.
+  // Longer: an error reply, then the connection is closed. A line whose top-level "cmd" is
+  // "trajectory" within its first max_line bytes may be up to max_trajectory_line.
   std::size_t max_line = kMaxRequestLine;
   std::size_t max_trajectory_line = kMaxTrajectoryLine;
   std::size_t max_output = 1u << 20;  // per-client unsent bytes; beyond: the client is dropped

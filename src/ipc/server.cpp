@@ -31,6 +31,9 @@ struct Connection {
   bool writable_armed = false;  // EPOLLOUT is registered
   std::int64_t period_ns = 0;   // subscription period; 0 = not subscribed
   std::int64_t next_due_ns = 0;
+  // A status fell due while `out` was still waiting for the client to read: the newest one goes
+  // out once `out` has drained, instead of a backlog of old ones.
+  bool status_owed = false;
 };
 
 }  // namespace
@@ -55,6 +58,7 @@ struct Server::Impl {
   int epoll_fd = -1;
   int wake_fd = -1;   // eventfd: stop()
   int timer_fd = -1;  // timerfd: the next subscription deadline, absolute, monotonic
+  std::int64_t timer_armed_ns = 0;
   std::unordered_map<int, Connection> connections;
   std::atomic<std::size_t> count{0};
   std::thread thread;
@@ -66,8 +70,9 @@ struct Server::Impl {
   void accept_all();
   void on_readable(Connection& c);
   void on_line(Connection& c, std::string_view line);
+  void answer_lines(Connection& c);
   void begin_closing(Connection& c);
-  void enqueue(Connection& c, const std::string& line);
+  void enqueue(Connection& c, const std::string& line);  // appended to `out`; sent by flush()
   void flush(Connection& c);
   void close_connection(int fd);
   void publish_due();
@@ -100,6 +105,7 @@ void Server::Impl::run() {
       } else if (fd == timer_fd) {
         std::uint64_t expirations = 0;
         [[maybe_unused]] const auto ignored = ::read(timer_fd, &expirations, sizeof expirations);
+        timer_armed_ns = 0;  // it fired: disarmed
       } else {
         const auto found = connections.find(fd);
         if (found == connections.end()) continue;
@@ -138,6 +144,9 @@ void Server::Impl::accept_all() {
   }
 }
 
+// One read of at most 4 KiB per connection and round of the event loop (epoll is level-triggered:
+// what is left is read on the next round), its lines answered and the replies sent in one write:
+// a client that floods requests gets its turn like every other, not the whole thread.
 void Server::Impl::on_readable(Connection& c) {
   const int fd = c.fd;
   // A closing connection no longer listens for input: this is a hang-up or an error, it is gone.
@@ -146,45 +155,51 @@ void Server::Impl::on_readable(Connection& c) {
     return;
   }
   char buffer[4096];
-  for (;;) {
-    const ssize_t got = ::recv(fd, buffer, sizeof buffer, 0);
-    if (got < 0) {
-      if (errno == EINTR) continue;
-      if (errno != EAGAIN && errno != EWOULDBLOCK) close_connection(fd);
-      return;
-    }
-    if (got == 0) {
-      begin_closing(c);  // the client finished sending (or left): answer what it sent, then close
-      return;
-    }
-    c.in.append(buffer, static_cast<std::size_t>(got));
-    std::size_t start = 0;
-    bool too_long = false;
-    std::size_t limit = options.max_line;
-    for (std::size_t newline; (newline = c.in.find('\n', start)) != std::string::npos;
-         start = newline + 1) {
-      const std::string_view line(c.in.data() + start, newline - start);
-      limit = line_limit(options, line);
-      if (line.size() > limit) {
-        too_long = true;
-        break;
-      }
-      on_line(c, line);
-      if (connections.count(fd) == 0) return;  // dropped while answering
-    }
-    if (!too_long) {
-      c.in.erase(0, start);
-      limit = line_limit(options, c.in);
-      too_long = c.in.size() > limit;  // no newline within the limit
-    }
-    if (too_long) {
-      c.in.clear();
-      enqueue(c, server_error_line("too_long", "request line longer than " + std::to_string(limit) +
-                                                   " bytes; closing the connection"));
-      if (connections.count(fd) != 0) begin_closing(c);
-      return;
-    }
+  ssize_t got;
+  do {
+    got = ::recv(fd, buffer, sizeof buffer, 0);
+  } while (got < 0 && errno == EINTR);
+  if (got < 0) {
+    if (errno != EAGAIN && errno != EWOULDBLOCK) close_connection(fd);
+    return;
   }
+  if (got == 0) {
+    begin_closing(c);  // the client finished sending (or left): answer what it sent, then close
+    return;
+  }
+  c.in.append(buffer, static_cast<std::size_t>(got));
+  answer_lines(c);
+}
+
+void Server::Impl::answer_lines(Connection& c) {
+  const int fd = c.fd;
+  std::size_t start = 0;
+  bool too_long = false;
+  std::size_t limit = options.max_line;
+  for (std::size_t newline; (newline = c.in.find('\n', start)) != std::string::npos;
+       start = newline + 1) {
+    const std::string_view line(c.in.data() + start, newline - start);
+    limit = line_limit(options, line);
+    if (line.size() > limit) {
+      too_long = true;
+      break;
+    }
+    on_line(c, line);
+    if (connections.count(fd) == 0) return;  // dropped while answering
+  }
+  if (!too_long) {
+    c.in.erase(0, start);
+    limit = line_limit(options, c.in);
+    too_long = c.in.size() > limit;  // no newline within the limit
+  }
+  if (too_long) {
+    c.in.clear();
+    enqueue(c, server_error_line("too_long", "request line longer than " + std::to_string(limit) +
+                                                 " bytes; closing the connection"));
+    if (connections.count(fd) != 0) begin_closing(c);
+    return;
+  }
+  flush(c);
 }
 
 void Server::Impl::begin_closing(Connection& c) {
@@ -231,7 +246,6 @@ void Server::Impl::enqueue(Connection& c, const std::string& line) {
     return;
   }
   c.out += line;
-  flush(c);
 }
 
 void Server::Impl::flush(Connection& c) {
@@ -251,6 +265,12 @@ void Server::Impl::flush(Connection& c) {
   c.out.erase(0, sent_total);
   if (c.out.empty() && c.closing) {
     close_connection(fd);
+    return;
+  }
+  if (c.out.empty() && c.status_owed) {
+    c.status_owed = false;
+    c.out = status_line(handler.snapshot(), "");
+    flush(c);
     return;
   }
   const bool want_writable = !c.out.empty();
@@ -279,11 +299,18 @@ void Server::Impl::publish_due() {
     const auto found = connections.find(fd);
     if (found == connections.end()) continue;
     Connection& c = found->second;
-    if (line.empty()) line = status_line(handler.snapshot(), "");
     // Absolute deadlines; after a stall skip the missed ones instead of sending a burst.
     c.next_due_ns += c.period_ns;
     if (c.next_due_ns <= now) c.next_due_ns = now + c.period_ns;
-    enqueue(c, line);
+    // A client that has not read what it was sent gets no write into its full socket, and no
+    // backlog: it is owed the newest status, sent when it has read the rest.
+    if (!c.out.empty()) {
+      c.status_owed = true;
+      continue;
+    }
+    if (line.empty()) line = status_line(handler.snapshot(), "");
+    c.out = line;
+    flush(c);
   }
 }
 
@@ -294,6 +321,8 @@ void Server::Impl::arm_timer() {
       earliest = c.next_due_ns;
     }
   }
+  if (earliest == timer_armed_ns) return;  // armed for that already
+  timer_armed_ns = earliest;
   itimerspec spec{};
   if (earliest != 0) {
     spec.it_value.tv_sec = earliest / 1'000'000'000;

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bytewrist/ipc/server.hpp"
@@ -217,17 +218,30 @@ TEST_F(ServerTest, TellsTheClientBeyondMaxClientsAndClosesIt) {
   EXPECT_EQ(first.object()["ok"], true);
 }
 
-TEST_F(ServerTest, DropsASubscriberThatNeverReadsWithoutHoldingUpOthers) {
+// A subscriber that stops reading stays subscribed; what waits for it is what its socket already
+// holds, then the newest status: no backlog of old ones kept for it, none written into its full
+// socket. It sleeps for 2000 periods (its socket fills in a few hundred); longer only adds to them.
+TEST_F(ServerTest, OwesASubscriberThatStopsReadingTheNewestStatusNotABacklog) {
   options_.max_output = 64 * 1024;
   start();
   RawClient sleeper(options_.path);
   sleeper.send("{\"cmd\":\"subscribe\",\"hz\":1000}\n");
+  ASSERT_EQ(sleeper.object()["subscribed"], true);
+  std::this_thread::sleep_for(std::chrono::seconds(2));
   RawClient other(options_.path);
-  ASSERT_TRUE(eventually([&] { return server_->client_count() == 2; }));
-  // The sleeper's kernel buffer and then its bounded server buffer fill; it is dropped.
-  EXPECT_TRUE(eventually([&] { return server_->client_count() == 1; }));
   other.send("{\"cmd\":\"status\"}\n");
   EXPECT_EQ(other.object()["ok"], true);
+  EXPECT_EQ(server_->client_count(), 2u);  // the sleeper is still served
+  const double resumed = to_seconds(MonotonicClock::now());
+  const std::size_t held = sleeper.lines_waiting();
+  std::size_t older = 0;
+  for (;;) {
+    const json status = sleeper.object();
+    ASSERT_TRUE(status.contains("t")) << "after " << older << " of " << held << " waiting lines";
+    if (status["t"].get<double>() >= resumed) break;
+    // What its socket held, and the rest of the line the full socket cut.
+    ASSERT_LE(++older, held + 1) << "a backlog beyond what its socket held";
+  }
 }
 
 TEST_F(ServerTest, AcknowledgesASubscriptionThenStreamsStatusObjects) {

@@ -2,11 +2,13 @@
 // line-oriented client that can misbehave on purpose.
 #pragma once
 
+#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <unistd.h>
 
 #include <poll.h>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
@@ -121,6 +123,16 @@ class RawClient {
   nlohmann::json object() {
     const std::string text = line();
     return text.empty() ? nlohmann::json() : nlohmann::json::parse(text, nullptr, false);
+  }
+  // Whole lines received and not yet read: in this client's buffer and in the kernel's.
+  std::size_t lines_waiting() {
+    int queued = 0;
+    ::ioctl(fd_, FIONREAD, &queued);
+    std::string peeked(static_cast<std::size_t>(queued), '\0');
+    const ssize_t n = queued > 0 ? ::recv(fd_, peeked.data(), peeked.size(), MSG_PEEK) : 0;
+    peeked.resize(n > 0 ? static_cast<std::size_t>(n) : 0);
+    return static_cast<std::size_t>(std::count(buffer_.begin(), buffer_.end(), '\n') +
+                                    std::count(peeked.begin(), peeked.end(), '\n'));
   }
   // True once the server has closed the connection (EOF), waiting up to 10 s.
   bool closed_by_server() {

@@ -1,8 +1,10 @@
 // The daemon's socket server: a Unix stream socket served on its own, non-real-time thread (epoll),
-// newline-delimited JSON, one reply per request, many clients at once. It never blocks on a client:
-// writes are non-blocking into a bounded per-client buffer, and a client whose buffer fills (one
-// that never reads) is dropped. It calls into the daemon only through RequestHandler, always from
-// its own thread.
+// newline-delimited JSON, one reply per request, many clients at once. It never blocks on a client,
+// and no client has the thread to itself: each gets one read of at most 4 KiB a round, its replies
+// sent in one write. A subscriber that does not keep up gets no backlog and no write into its full
+// socket: once it has read what it was sent, the newest status. A client whose replies pile up
+// unread beyond max_output is dropped. It calls into the daemon only through RequestHandler,
+// always from its own thread.
 #pragma once
 
 #include <cstddef>
@@ -37,7 +39,7 @@ struct ServerOptions {
   // "trajectory" within its first max_line bytes may be up to max_trajectory_line.
   std::size_t max_line = kMaxRequestLine;
   std::size_t max_trajectory_line = kMaxTrajectoryLine;
-  std::size_t max_output = 1u << 20;  // per-client unsent bytes; beyond: the client is dropped
+  std::size_t max_output = 1u << 20;  // per-client unsent replies; beyond: the client is dropped
 };
 
 enum class ServerErrc : std::uint8_t {

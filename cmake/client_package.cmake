@@ -7,7 +7,8 @@
 include(CMakePackageConfigHelpers)
 
 add_library(bytewrist_client STATIC ${PROJECT_SOURCE_DIR}/src/ipc/client.cpp
-  ${PROJECT_SOURCE_DIR}/src/ipc/trajectory_chunks.cpp ${PROJECT_SOURCE_DIR}/src/rt/clock.cpp)
+  ${PROJECT_SOURCE_DIR}/src/ipc/socket_paths.cpp ${PROJECT_SOURCE_DIR}/src/ipc/trajectory_chunks.cpp
+  ${PROJECT_SOURCE_DIR}/src/rt/clock.cpp)
 set_target_properties(bytewrist_client PROPERTIES EXPORT_NAME client POSITION_INDEPENDENT_CODE ON)
 target_include_directories(bytewrist_client
   PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/module-include/ipc>
@@ -20,7 +21,8 @@ target_compile_features(bytewrist_client PUBLIC cxx_std_20)
 set(_package_dir ${CMAKE_INSTALL_LIBDIR}/cmake/bytewrist)
 install(TARGETS bytewrist_client EXPORT bytewrist-targets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 # The public headers of the client and what they include, no other.
-install(FILES include/bytewrist/ipc/client.hpp include/bytewrist/ipc/trajectory_chunks.hpp
+install(FILES include/bytewrist/ipc/client.hpp include/bytewrist/ipc/socket_paths.hpp
+              include/bytewrist/ipc/trajectory_chunks.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/bytewrist/ipc)
 install(FILES include/bytewrist/base/expected.hpp include/bytewrist/base/timed_pose.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/bytewrist/base)

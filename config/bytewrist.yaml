@@ -75,6 +75,8 @@ timeouts:
                         # damping this long, then stop (s)
 
 ipc:
+  # The service bytewrist@WRIST serves /run/bytewrist/WRIST.sock instead, which clients find with
+  # --wrist WRIST, or by themselves when it is the only wrist's socket there (docs/clients.md).
   socket: /run/bytewrist/bytewrist.sock
   mode: 0660            # socket file mode (octal, as for chmod); nothing for others (0..0770)
   group: ""             # socket file group ("" = the daemon's own)

@@ -26,8 +26,8 @@ bytewrist_module(config DEPS base kinematics robstride control LIBS yaml-cpp
   SOURCES loader.cpp schema.cpp validation.cpp value_text.cpp
           yaml_reader.cpp)
 bytewrist_module(ipc DEPS base rt LIBS nlohmann_json::nlohmann_json Threads::Threads
-  SOURCES client.cpp reply.cpp request.cpp server.cpp status_csv.cpp trajectory_chunks.cpp
-          unix_listener.cpp)
+  SOURCES client.cpp reply.cpp request.cpp server.cpp socket_paths.cpp status_csv.cpp
+          trajectory_chunks.cpp unix_listener.cpp)
 bytewrist_module(loop DEPS base rt can robstride control config
   SOURCES assembly.cpp control_loop.cpp cycle_timer.cpp flight_recorder.cpp motor_link.cpp
           request_mailbox.cpp target_source.cpp trajectory_exchange.cpp)

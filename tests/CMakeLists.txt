@@ -23,8 +23,8 @@ bytewrist_test(can SOURCES error_frame_test.cpp socketcan_bus_test.cpp socketpai
   usb_module_bus_test.cpp)
 bytewrist_test(config SOURCES config_loader_test.cpp config_schema_test.cpp
   controller_settings_test.cpp)
-bytewrist_test(ipc SOURCES client_test.cpp request_test.cpp server_test.cpp status_csv_test.cpp
-  status_test.cpp trajectory_chunks_test.cpp)
+bytewrist_test(ipc SOURCES client_test.cpp request_test.cpp server_test.cpp socket_paths_test.cpp
+  status_csv_test.cpp status_test.cpp trajectory_chunks_test.cpp)
 bytewrist_test(loop SOURCES command_guard_loop_test.cpp control_loop_test.cpp
   flight_recorder_test.cpp no_allocation_test.cpp position_wrap_loop_test.cpp seqlock_test.cpp
   trajectory_exchange_test.cpp trajectory_loop_test.cpp HELPERS bytewrist_emu)

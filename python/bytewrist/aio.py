@@ -23,7 +23,7 @@ from typing import Any, AsyncIterator, Awaitable, Callable, List, Mapping, Optio
 
 from . import protocol
 from .client import Plan, SentChunk
-from .protocol import DEFAULT_SOCKET, Address, DaemonUnreachable, Point, ProtocolError, Reply
+from .protocol import Address, DaemonUnreachable, Point, ProtocolError, Reply
 
 __all__ = ["AsyncClient", "AsyncSubscription", "connect", "send_chunks"]
 
@@ -156,9 +156,19 @@ class AsyncClient:
         await self.close()
 
 
-async def connect(path: Address = DEFAULT_SOCKET, timeout: float = 2.0) -> AsyncClient:
-    """Connect to the daemon at path (Unix socket, or (host, port) of a TCP forward)."""
-    return AsyncClient(await _AsyncChannel.open(path, timeout), path, timeout)
+async def connect(path: Optional[Address] = None, timeout: float = 2.0,
+                  wrist: Optional[str] = None) -> AsyncClient:
+    """Connect to the daemon at path (Unix socket, or (host, port) of a TCP forward), or to the
+    wrist instance `wrist`; with neither, to the default (as bytewrist.connect)."""
+    tried = protocol.candidates(path, wrist)
+    for address in tried:
+        try:
+            return AsyncClient(await _AsyncChannel.open(address, timeout), address, timeout)
+        except DaemonUnreachable as e:
+            if len(tried) == 1:
+                raise
+            last = e
+    raise DaemonUnreachable("no daemon at %s (%s)" % (protocol.tried(tried), last))
 
 
 AsyncPolicy = Callable[[float], Union[Plan, Awaitable[Plan]]]

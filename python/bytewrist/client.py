@@ -120,10 +120,24 @@ class Subscription:
 class Client:
     """A connection to one daemon. Requests are answered in order, one reply each."""
 
-    def __init__(self, path: Address = DEFAULT_SOCKET, timeout: float = 2.0):
-        self.path = path
+    def __init__(self, path: Optional[Address] = None, timeout: float = 2.0,
+                 wrist: Optional[str] = None):
+        """path: the daemon's socket (or (host, port)); wrist: the instance bytewrist@WRIST
+        instead; neither: $BYTEWRIST_SOCKET, else /run/bytewrist/bytewrist.sock, else the one
+        wrist's socket in /run/bytewrist if there is exactly one."""
+        tried = protocol.candidates(path, wrist)
+        for address in tried:
+            try:
+                self._channel = _LineChannel(address, timeout)
+                break
+            except DaemonUnreachable as e:
+                if len(tried) == 1:
+                    raise
+                last = e
+        else:
+            raise DaemonUnreachable("no daemon at %s (%s)" % (protocol.tried(tried), last))
+        self.path = address
         self.timeout = timeout
-        self._channel = _LineChannel(path, timeout)
 
     def request(self, obj: Mapping[str, Any]) -> Reply:
         """Send one request object; return its reply, or raise RequestRefused if "ok" is false."""
@@ -219,7 +233,9 @@ def send_chunks(client: Client, policy: Callable[[float], Plan], every: float = 
     return sent
 
 
-def connect(path: Address = DEFAULT_SOCKET, timeout: float = 2.0) -> Client:
-    """Connect to the daemon at path (its Unix socket, or (host, port) of a TCP forward of it);
-    raises DaemonUnreachable when nothing answers there."""
-    return Client(path, timeout)
+def connect(path: Optional[Address] = None, timeout: float = 2.0,
+            wrist: Optional[str] = None) -> Client:
+    """Connect to the daemon at path (its Unix socket, or (host, port) of a TCP forward of it), or
+    to the wrist instance `wrist` (bytewrist@WRIST: /run/bytewrist/WRIST.sock); with neither, to
+    the default (Client); raises DaemonUnreachable, naming every path tried, when nothing answers."""
+    return Client(path, timeout, wrist)

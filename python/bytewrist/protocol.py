@@ -7,6 +7,7 @@ import json
 import math
 import os
 import socket
+import stat
 import time
 from typing import (Any, Dict, Iterable, Iterator, List, Mapping, Optional, Sequence, Tuple,
                     Union)
@@ -20,9 +21,12 @@ __all__ = [
     "Point",
     "DEFAULT_SOCKET",
     "MAX_TRAJECTORY_POINTS",
+    "wrist_socket",
 ]
 
 DEFAULT_SOCKET = os.environ.get("BYTEWRIST_SOCKET", "/run/bytewrist/bytewrist.sock")
+# Where the service's daemons serve their sockets: bytewrist@WRIST at RUN_DIRECTORY/WRIST.sock.
+RUN_DIRECTORY = "/run/bytewrist"
 
 # The most points a client puts in one trajectory request (the daemon takes at least this many).
 MAX_TRAJECTORY_POINTS = 2000
@@ -69,6 +73,52 @@ def socket_family(address: Address) -> Tuple[int, Union[str, Tuple[str, int]]]:
             raise ValueError("a TCP address is (host, port), got %r" % (address,))
         return (socket.AF_INET6 if ":" in host else socket.AF_INET), (host, port)
     return socket.AF_UNIX, os.fspath(address)
+
+
+def wrist_socket(wrist: str) -> str:
+    """The socket of the wrist instance WRIST (the service bytewrist@WRIST)."""
+    if not wrist or "/" in wrist:
+        raise ValueError("a wrist is an instance name such as 'left', got %r" % (wrist,))
+    return os.path.join(RUN_DIRECTORY, wrist + ".sock")
+
+
+def _is_socket(path: str) -> bool:
+    try:
+        return stat.S_ISSOCK(os.stat(path).st_mode)
+    except OSError:
+        return False
+
+
+def candidates(address: Optional[Address], wrist: Optional[str],
+               directory: str = RUN_DIRECTORY) -> List[Address]:
+    """The addresses to try, in order: `address` or the wrist's socket when given; else
+    $BYTEWRIST_SOCKET when set; else /run/bytewrist/bytewrist.sock, then, when that is no socket
+    and exactly one socket is in /run/bytewrist, that one (a robot with one wrist finds it,
+    whatever its instance is called)."""
+    if address is not None:
+        return [address]
+    if wrist is not None:
+        return [wrist_socket(wrist)]
+    if os.environ.get("BYTEWRIST_SOCKET"):
+        return [os.environ["BYTEWRIST_SOCKET"]]
+    preferred = os.path.join(directory, "bytewrist.sock")
+    out: List[Address] = [preferred]
+    if _is_socket(preferred):
+        return out
+    try:
+        served = sorted(os.path.join(directory, name) for name in os.listdir(directory)
+                        if name.endswith(".sock") and _is_socket(os.path.join(directory, name)))
+    except OSError:
+        served = []
+    if len(served) == 1:
+        out.append(served[0])
+    return out
+
+
+def tried(addresses: Sequence[Address]) -> str:
+    """"A, B or C": the addresses tried, for a message that names them."""
+    names = [describe(a) for a in addresses]
+    return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " or " + names[-1]
 
 
 def describe(address: Address) -> str:

@@ -15,11 +15,13 @@ mkdir -p "$top"
 cmake --install "$BUILD" --prefix "$prefix" >"$top/install.log" 2>&1 ||
   fail "cmake --install failed: $(tail "$top/install.log")"
 for path in include/bytewrist/ipc/client.hpp include/bytewrist/ipc/trajectory_chunks.hpp \
+  include/bytewrist/ipc/socket_paths.hpp \
   include/bytewrist/base/expected.hpp lib/libbytewrist_client.a lib/cmake/bytewrist/bytewrist-config.cmake; do
   [ -e "$prefix/$path" ] || fail "$path is not installed"
 done
 extra=$(cd "$prefix/include/bytewrist" && find . -name '*.hpp' | sort | grep -v -e '^./ipc/client.hpp$' \
-  -e '^./ipc/trajectory_chunks.hpp$' -e '^./base/expected.hpp$' -e '^./base/timed_pose.hpp$' || true)
+  -e '^./ipc/trajectory_chunks.hpp$' -e '^./ipc/socket_paths.hpp$' -e '^./base/expected.hpp$' \
+  -e '^./base/timed_pose.hpp$' || true)
 [ -z "$extra" ] || fail "headers beyond the client's are installed: $extra"
 echo "installed: the client's 4 headers, lib/libbytewrist_client.a, lib/cmake/bytewrist/"
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Where bytewristctl looks without --config or --socket, run as ROOT/usr/bin/bytewristctl (the
 # package's layout) from a directory outside the checkout: offline verbs read
-# ROOT/etc/bytewrist/example.yaml; the socket is --socket, else --config's ipc.socket, else
+# ROOT/etc/bytewrist/example.yaml; the socket is --socket, else --wrist's, else --config's ipc.socket, else
 # $BYTEWRIST_SOCKET, else the example's ipc.socket, else /run/bytewrist/bytewrist.sock. The build
 # tree's bytewristctl reads no config of the checkout: its default is /etc/bytewrist/example.yaml,
 # else the example its build made (BUILD/example.yaml), so that it works with nothing installed.
@@ -40,6 +40,10 @@ BYTEWRIST_SOCKET=$tmp/env.sock expect_unreachable "$tmp/env.sock" "$ctl" status
 BYTEWRIST_SOCKET=$tmp/env.sock expect_unreachable "$tmp/option.sock" "$ctl" status --socket "$tmp/option.sock"
 BYTEWRIST_SOCKET=$tmp/env.sock expect_unreachable "$tmp/given.sock" "$ctl" status --config "$tmp/given.yaml"
 echo "status: --socket, else --config's ipc.socket, else \$BYTEWRIST_SOCKET, else the example's ipc.socket"
+BYTEWRIST_SOCKET=$tmp/env.sock expect_unreachable /run/bytewrist/left.sock "$ctl" status --wrist left
+expect_unreachable /run/bytewrist/left.sock "$ctl" --wrist left status
+expect_exit 1 "$ctl" status --wrist ../left
+echo "status --wrist left: the service instance's /run/bytewrist/left.sock, before or after the verb"
 
 rm "$root/etc/bytewrist/example.yaml"
 expect_unreachable /run/bytewrist/bytewrist.sock "$ctl" status

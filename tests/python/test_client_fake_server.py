@@ -13,6 +13,7 @@ import unittest
 
 sys.path.insert(0, os.path.join(os.environ.get("SRC", "."), "python"))
 import bytewrist_client as bw  # noqa: E402
+import bytewrist.protocol as protocol  # noqa: E402
 
 
 class FakeDaemon:
@@ -361,6 +362,50 @@ class AsyncClientAgainstFakeDaemon(unittest.TestCase):
         sent = self.run_async(fake, body)
         self.assertEqual(len(sent), 2)
         self.assertEqual([r["cmd"] for r in fake.requests], ["trajectory"] * 2)
+
+
+class WhichDaemon(unittest.TestCase):
+    """A wrist's socket, and the default's fallback to the one wrist served (the run directory
+    is a temp directory here)."""
+
+    def setUp(self):
+        self.saved = os.environ.pop("BYTEWRIST_SOCKET", None)
+        self.addCleanup(self.restore)
+
+    def restore(self):
+        if self.saved is not None:
+            os.environ["BYTEWRIST_SOCKET"] = self.saved
+
+    def test_a_wrist_is_the_service_instances_socket(self):
+        self.assertEqual(protocol.wrist_socket("left"), "/run/bytewrist/left.sock")
+        self.assertEqual(protocol.candidates(None, "left"), ["/run/bytewrist/left.sock"])
+        with self.assertRaises(ValueError):
+            protocol.wrist_socket("../left")
+
+    def test_the_default_falls_back_to_the_one_wrist_served(self):
+        fake = FakeDaemon([line(STATUS)])
+        self.addCleanup(fake.close)
+        directory = os.path.dirname(fake.path)
+        self.assertEqual(protocol.candidates(None, None, directory),
+                         [os.path.join(directory, "bytewrist.sock"), fake.path])
+        os.environ["BYTEWRIST_SOCKET"] = "/nowhere.sock"
+        self.assertEqual(protocol.candidates(None, None, directory), ["/nowhere.sock"])
+
+    def test_a_client_that_finds_no_daemon_names_every_path_it_tried(self):
+        folder = tempfile.TemporaryDirectory()
+        self.addCleanup(folder.cleanup)
+        directory = folder.name
+        stale = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)  # bound, never listening
+        self.addCleanup(stale.close)
+        stale.bind(os.path.join(directory, "left.sock"))
+        tried = protocol.candidates(None, None, directory)
+        self.assertEqual(len(tried), 2)
+        original = protocol.candidates
+        protocol.candidates = lambda path, wrist: original(path, wrist, directory)
+        self.addCleanup(setattr, protocol, "candidates", original)
+        with self.assertRaises(bw.DaemonUnreachable) as caught:
+            bw.connect()
+        self.assertIn("no daemon at %s or %s" % tuple(tried), str(caught.exception))
 
 
 if __name__ == "__main__":

@@ -1,12 +1,15 @@
 // bytewristctl's default configuration and socket, found from the running program's own location.
 #include "default_paths.hpp"
 
+#include <sys/stat.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <system_error>
 
 #include "bytewrist/config/config.hpp"
 #include "bytewrist/config/loader.hpp"
+#include "bytewrist/ipc/socket_paths.hpp"
 
 namespace bytewrist::ctl {
 namespace {
@@ -68,15 +71,31 @@ std::string config_path(const CommonOptions& common) {
                                    tried + "): give --config FILE");
 }
 
-std::string socket_path(const CommonOptions& common) {
-  if (!common.socket.empty()) return common.socket;
-  if (!common.config_path.empty()) return ipc_socket_of(common.config_path);
+std::vector<std::string> socket_candidates(const CommonOptions& common) {
+  if (!common.socket.empty()) return {common.socket};
+  if (!common.wrist.empty()) {
+    if (common.wrist.find('/') != std::string::npos) {
+      throw VerbError(kExitError, "--wrist takes an instance name such as left, not a path");
+    }
+    return {ipc::wrist_socket(common.wrist)};
+  }
+  if (!common.config_path.empty()) return {ipc_socket_of(common.config_path)};
   if (const char* from_environment = std::getenv("BYTEWRIST_SOCKET");
       from_environment != nullptr && *from_environment != '\0') {
-    return from_environment;
+    return {from_environment};
   }
-  if (auto example = example_config_path()) return ipc_socket_of(*example);
-  return config::IpcConfig{}.socket;
+  const auto example = example_config_path();
+  return ipc::default_socket_candidates(example ? ipc_socket_of(*example)
+                                                : config::IpcConfig{}.socket);
+}
+
+std::string socket_path(const CommonOptions& common) {
+  const std::vector<std::string> candidates = socket_candidates(common);
+  for (const std::string& candidate : candidates) {
+    struct stat info {};
+    if (::stat(candidate.c_str(), &info) == 0 && S_ISSOCK(info.st_mode)) return candidate;
+  }
+  return candidates.front();
 }
 
 }  // namespace bytewrist::ctl

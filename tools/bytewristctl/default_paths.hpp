@@ -27,8 +27,13 @@ std::string config_path(const CommonOptions& common);
 // --config, else example_config_path(): for a verb that has a fallback of its own.
 std::optional<std::string> optional_config_path(const CommonOptions& common);
 
-// The daemon's socket: --socket; else the ipc.socket of --config; else $BYTEWRIST_SOCKET; else the
-// ipc.socket of example_config_path() if there is one; else /run/bytewrist/bytewrist.sock.
+// The daemon's socket: --socket; else --wrist's (/run/bytewrist/NAME.sock); else the ipc.socket of
+// --config; else $BYTEWRIST_SOCKET; else the ipc.socket of example_config_path() if there is one,
+// else /run/bytewrist/bytewrist.sock, and after that, where it is no socket, the one socket in
+// /run/bytewrist if there is exactly one (ipc::default_socket_candidates). In the order to try.
+std::vector<std::string> socket_candidates(const CommonOptions& common);
+
+// The first of socket_candidates() that is a socket, else the first.
 std::string socket_path(const CommonOptions& common);
 
 }  // namespace bytewrist::ctl

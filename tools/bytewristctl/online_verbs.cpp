@@ -11,8 +11,10 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <vector>
 
 #include "bytewrist/ipc/client.hpp"
+#include "bytewrist/ipc/socket_paths.hpp"
 #include "bytewrist/ipc/status_csv.hpp"
 #include "bytewrist/ipc/trajectory_chunks.hpp"
 #include "bytewrist/rt/clock.hpp"
@@ -46,7 +48,7 @@ T or_throw(Expected<T, ipc::ClientError> result) {
 }
 
 ipc::Client connect(const CommonOptions& common) {
-  return or_throw(ipc::Client::connect(socket_path(common)));
+  return or_throw(ipc::connect_first(socket_candidates(common)));
 }
 
 std::string triple(const json& values) {
@@ -393,7 +395,10 @@ void add_common(CLI::App* verb, CommonOptions& common) {
   verb->add_option("--config", common.config_path, "config whose ipc.socket to use");
   verb->add_option("--socket", common.socket,
                    "the daemon's socket (default: $BYTEWRIST_SOCKET, else the installed config's "
-                   "ipc.socket, else /run/bytewrist/bytewrist.sock)");
+                   "ipc.socket, else /run/bytewrist/bytewrist.sock; where that is no socket, the "
+                   "one wrist's socket in /run/bytewrist)");
+  verb->add_option("--wrist", common.wrist,
+                   "the wrist instance NAME (bytewrist@NAME): its socket /run/bytewrist/NAME.sock");
 }
 
 }  // namespace

@@ -10,6 +10,8 @@ OptionsBeforeVerb::OptionsBeforeVerb(CLI::App& app, CommonOptions& common) {
                                     "configuration file (default: /etc/bytewrist/example.yaml)"));
   options_.push_back(
       app.add_option("--socket", common.socket, "the daemon's socket (online verbs)"));
+  options_.push_back(app.add_option("--wrist", common.wrist,
+                                    "the wrist whose daemon to talk to: bytewrist@NAME's socket"));
 }
 
 void OptionsBeforeVerb::check(const CLI::App& app) const {

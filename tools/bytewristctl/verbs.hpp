@@ -27,6 +27,7 @@ struct CommonOptions {
   bool json = false;
   std::string config_path;
   std::string socket;
+  std::string wrist;  // --wrist NAME: the socket of the service instance bytewrist@NAME
 };
 
 // A verb's body runs after parsing; it returns the exit code.

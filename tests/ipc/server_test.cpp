@@ -1,5 +1,6 @@
 // The socket server over a real Unix socket in a temp directory.
 #include <gtest/gtest.h>
+#include <sys/inotify.h>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <fstream>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bytewrist/ipc/server.hpp"
@@ -172,6 +174,16 @@ TEST_F(ServerTest, TakesATrajectoryLongerThanAnyOtherRequestButNotWithoutBound) 
   EXPECT_TRUE(greedy.closed_by_server());
 }
 
+TEST_F(ServerTest, HoldsALineThatMerelyNamesTrajectoryToTheShortLimit) {
+  start();
+  RawClient client(options_.path);
+  client.send(R"({"cmd":"status","note":"trajectory","pad":")" +
+              std::string(2 * kMaxRequestLine, 'x'));
+  const json error = client.object();  // no newline yet: the limit alone answers
+  EXPECT_EQ(error["code"], "too_long") << error.dump();
+  EXPECT_TRUE(client.closed_by_server());
+}
+
 TEST_F(ServerTest, KeepsServingOthersAfterDroppingAnOversizedClient) {
   start();
   RawClient bad(options_.path);
@@ -206,17 +218,30 @@ TEST_F(ServerTest, TellsTheClientBeyondMaxClientsAndClosesIt) {
   EXPECT_EQ(first.object()["ok"], true);
 }
 
-TEST_F(ServerTest, DropsASubscriberThatNeverReadsWithoutHoldingUpOthers) {
+// A subscriber that stops reading stays subscribed; what waits for it is what its socket already
+// holds, then the newest status: no backlog of old ones kept for it, none written into its full
+// socket. It sleeps for 2000 periods (its socket fills in a few hundred); longer only adds to them.
+TEST_F(ServerTest, OwesASubscriberThatStopsReadingTheNewestStatusNotABacklog) {
   options_.max_output = 64 * 1024;
   start();
   RawClient sleeper(options_.path);
   sleeper.send("{\"cmd\":\"subscribe\",\"hz\":1000}\n");
+  ASSERT_EQ(sleeper.object()["subscribed"], true);
+  std::this_thread::sleep_for(std::chrono::seconds(2));
   RawClient other(options_.path);
-  ASSERT_TRUE(eventually([&] { return server_->client_count() == 2; }));
-  // The sleeper's kernel buffer and then its bounded server buffer fill; it is dropped.
-  EXPECT_TRUE(eventually([&] { return server_->client_count() == 1; }));
   other.send("{\"cmd\":\"status\"}\n");
   EXPECT_EQ(other.object()["ok"], true);
+  EXPECT_EQ(server_->client_count(), 2u);  // the sleeper is still served
+  const double resumed = to_seconds(MonotonicClock::now());
+  const std::size_t held = sleeper.lines_waiting();
+  std::size_t older = 0;
+  for (;;) {
+    const json status = sleeper.object();
+    ASSERT_TRUE(status.contains("t")) << "after " << older << " of " << held << " waiting lines";
+    if (status["t"].get<double>() >= resumed) break;
+    // What its socket held, and the rest of the line the full socket cut.
+    ASSERT_LE(++older, held + 1) << "a backlog beyond what its socket held";
+  }
 }
 
 TEST_F(ServerTest, AcknowledgesASubscriptionThenStreamsStatusObjects) {
@@ -266,6 +291,39 @@ TEST_F(ServerTest, SetsTheSocketFileMode) {
   ASSERT_EQ(::stat(options_.path.c_str(), &info), 0);
   EXPECT_EQ(info.st_mode & 0777, 0600u);
   EXPECT_TRUE(S_ISSOCK(info.st_mode));
+}
+
+// The socket file appears at its path whole: made in a private directory, its mode and group set
+// there, then renamed into place. Never created at the path and changed there afterwards, where a
+// writer of the directory could swap it for a symlink between the two.
+TEST_F(ServerTest, PutsTheSocketFileInPlaceWithItsModeAlreadySet) {
+  options_.mode = 0600;
+  const int watch = ::inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
+  ASSERT_GE(watch, 0);
+  ASSERT_GE(::inotify_add_watch(watch, dir_.c_str(), IN_CREATE | IN_ATTRIB | IN_MOVED_TO), 0);
+  start();
+  std::vector<std::uint32_t> at_path;
+  alignas(inotify_event) char buffer[8192];
+  for (ssize_t got; (got = ::read(watch, buffer, sizeof buffer)) > 0;) {
+    for (char* p = buffer; p < buffer + got;) {
+      const auto* event = reinterpret_cast<const inotify_event*>(p);
+      if (event->len > 0 && std::string(event->name) == "bytewrist.sock") {
+        at_path.push_back(event->mask & (IN_CREATE | IN_ATTRIB | IN_MOVED_TO));
+      }
+      p += sizeof(inotify_event) + event->len;
+    }
+  }
+  ::close(watch);
+  EXPECT_EQ(at_path, std::vector<std::uint32_t>{IN_MOVED_TO});
+  struct stat info {};
+  ASSERT_EQ(::lstat(options_.path.c_str(), &info), 0);
+  EXPECT_TRUE(S_ISSOCK(info.st_mode));
+  EXPECT_EQ(info.st_mode & 0777, 0600u);
+  std::vector<std::string> left;
+  for (const auto& entry : std::filesystem::directory_iterator(dir_)) {
+    left.push_back(entry.path().filename());
+  }
+  EXPECT_EQ(left, std::vector<std::string>{"bytewrist.sock"});  // no private directory left
 }
 
 TEST_F(ServerTest, RefusesAnUnknownGroup) {

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdint>
@@ -123,6 +124,19 @@ void print_reply(const json& reply, bool as_json, const char* what) {
   } else {
     std::printf("%s: ok\n", what);
   }
+}
+
+// An accepted enable is done once the drives confirmed their setup (a few cycles, longer over the
+// USB-CAN module): the reply's state is then the enable's outcome, enabled or fault, and a script's
+// next request finds the wrist enabled.
+json until_enabling_ends(ipc::Client& client, json reply) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (reply.value("state", json()) == "enabling" && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const json status = or_throw(client.status());
+    reply["state"] = status.value("state", json());
+  }
+  return reply;
 }
 
 // The subscription rate that samples every cycle of the loop (the protocol allows up to 1000 Hz).
@@ -546,7 +560,9 @@ void add_online_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run)
     sub->callback([&common, run, call, name] {
       run([&common, call, name] {
         ipc::Client client = connect(common);
-        print_reply(or_throw((client.*call)()), common.json, name.c_str());
+        json reply = or_throw((client.*call)());
+        if (name == "enable") reply = until_enabling_ends(client, std::move(reply));
+        print_reply(reply, common.json, name.c_str());
         return 0;
       });
     });

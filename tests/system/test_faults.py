@@ -330,9 +330,10 @@ def test_the_bus_going_down_latches_interface_lost_and_recovers_once_it_is_back(
         assert before and down_done - before[-1] < 1.0, (
             "no recorder row in the second before the link went down (the last at %s, down at "
             "%.3f): the clocks do not compare" % (before[-1:] or None, down_done))
-        # The dump ends in the cycle that latched: its rows after the link went down are the
-        # daemon's cycles up to the latch, and its last row names the fault.
-        assert after and after[-1]["fault"] == "interface_lost", rows[-1]
+        # The dump ends in the cycle that latched, its last row naming the fault; its rows after
+        # the link went down are the daemon's cycles up to the latch (none when the latch came
+        # before `ip` returned).
+        assert rows[-1]["fault"] == "interface_lost", rows[-1]
         assert len(after) <= 10, "interface_lost latched %d cycles after the link was down" % (
             len(after))
         with pytest.raises(bw.RequestRefused):

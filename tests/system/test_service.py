@@ -292,18 +292,28 @@ def test_a_stop_whose_motors_do_not_confirm_it_exits_2_and_is_not_restarted(wris
 
 
 def test_a_stop_that_outlasts_its_timeout_is_not_undone_by_the_restart(wrist):
-    # A daemon that does not exit within TimeoutStopSec (here: stopped by SIGSTOP) is killed and
-    # its unit fails with result "timeout"; the owner asked for the stop, so nothing restarts it.
+    # A stop that outlasts TimeoutStopSec (here 300 ms, and motors that never confirm the stop) is
+    # ended by SIGKILL and the unit fails with result "timeout"; the owner asked for the stop, so
+    # nothing restarts it. (A SIGSTOPped daemon would not do: systemd sends SIGCONT after SIGTERM.)
     g = wrist
     journal = Window(g)
-    g.run("systemctl start %s" % UNIT, timeout=60)
-    # In one command: the stop must begin within the 2 s watchdog of the stopped daemon.
-    g.run("systemctl kill --signal=STOP %s && systemctl stop %s" % (UNIT, UNIT), timeout=60,
-          check=False)  # 10 s, then SIGKILL
-    s = show(g)
-    assert s["Result"] == "timeout", s
-    kit.wait_until(lambda: "bytewrist-restart@left.service" in journal.text(), "OnFailure=")
-    time.sleep(5)  # longer than the restart unit's 2 s
+    dropin = "/run/systemd/system/%s.d" % UNIT
+    g.run("mkdir -p %s && printf '[Service]\\nTimeoutStopSec=300ms\\n' >%s/stop.conf && "
+          "systemctl daemon-reload" % (dropin, dropin))
+    try:
+        g.run("systemctl start %s" % UNIT, timeout=60)
+        enable_and_move(g)
+        g.run("systemctl kill --signal=STOP bytewrist-emu")  # every motor silent
+        try:
+            g.run("systemctl stop %s" % UNIT, timeout=60, check=False)
+            s = show(g)
+            assert s["Result"] == "timeout", s
+            kit.wait_until(lambda: RESTART in journal.text(), "OnFailure=")
+            time.sleep(5)  # longer than the restart unit's 2 s
+        finally:
+            g.run("systemctl kill --signal=CONT bytewrist-emu")
+    finally:
+        g.run("rm -rf %s && systemctl daemon-reload" % dropin)
     text = journal.text([UNIT, RESTART])
     assert ("not restarting bytewrist@left.service: it was being stopped and outlasted its stop "
             "timeout" in text), text

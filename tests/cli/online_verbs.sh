@@ -121,14 +121,7 @@ fake_pid=$!
 for _ in $(seq 100); do [[ -S "$sock" ]] && break; sleep 0.1; done
 [[ -S "$sock" ]] || fail "the fake daemon did not start"
 
-expect_exit() {  # expect_exit CODE CMD...: runs CMD, checks its exit status, keeps stderr in $tmp/err
-  local want=$1; shift
-  set +e
-  "$@" > "$tmp/out" 2> "$tmp/err"
-  local rc=$?
-  set -e
-  [[ $rc -eq $want ]] || fail "$* exited $rc, expected $want; stderr: $(cat "$tmp/err")"
-}
+source "$(dirname "$0")/expect_exit.bash"
 
 expect_exit 0 "$ctl" status --socket "$sock"
 grep -q '^state enabled' "$tmp/out" || fail "status text lacks the state: $(cat "$tmp/out")"

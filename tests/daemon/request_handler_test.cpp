@@ -96,6 +96,15 @@ class RequestHandlerTest : public ::testing::Test {
     return request(command, patient);
   }
 
+  // Every plan of the exchange submitted and none taken: the loop holds them all.
+  void fill_every_plan() {
+    for (std::size_t i = 0; i < loop::TrajectoryExchange::kPlans; ++i) {
+      control::Trajectory* plan = channels_.trajectories.acquire();
+      ASSERT_NE(plan, nullptr);
+      channels_.trajectories.submit(plan);
+    }
+  }
+
   loop::StatusRecord now_;
   loop::LoopChannels channels_;
   kinematics::Workspace workspace_ = shipped_workspace();
@@ -186,11 +195,7 @@ TEST_F(RequestHandlerTest, HandsAnAcceptedTrajectoryToTheLoop) {
 }
 
 TEST_F(RequestHandlerTest, RefusesATrajectoryWhenEveryPlanStaysInUse) {
-  for (std::size_t i = 0; i < loop::TrajectoryExchange::kPlans; ++i) {
-    control::Trajectory* plan = channels_.trajectories.acquire();
-    ASSERT_NE(plan, nullptr);
-    channels_.trajectories.submit(plan);
-  }
+  ASSERT_NO_FATAL_FAILURE(fill_every_plan());
   write_snapshot(DaemonState::enabled);
   const ipc::Reply reply = trajectory({{0.0, {0.1, 0.0, 0.0}}});
   EXPECT_FALSE(reply.ok);
@@ -201,11 +206,7 @@ TEST_F(RequestHandlerTest, RefusesATrajectoryWhenEveryPlanStaysInUse) {
 }
 
 TEST_F(RequestHandlerTest, WaitsForThePlanTheLoopFreesInsteadOfRefusing) {
-  for (std::size_t i = 0; i < loop::TrajectoryExchange::kPlans; ++i) {
-    control::Trajectory* plan = channels_.trajectories.acquire();
-    ASSERT_NE(plan, nullptr);
-    channels_.trajectories.submit(plan);
-  }
+  ASSERT_NO_FATAL_FAILURE(fill_every_plan());
   write_snapshot(DaemonState::enabled);
   std::thread loop([this] {  // a loop late by a few cycles, then taking and freeing one
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

@@ -270,25 +270,37 @@ def test_a_bad_config_exits_78_and_is_not_restarted(wrist):
               check=False)
 
 
-def test_a_stop_whose_motors_do_not_confirm_it_exits_2_and_is_not_restarted(wrist):
-    g = wrist
-    journal = Window(g)
+def stopped_with_silent_motors(g, journal):
+    """Starts the wrist, moves it, silences every motor and stops the unit: the unit's properties
+    right after the stop, returned once its OnFailure= restart unit has had time to act."""
     g.run("systemctl start %s" % UNIT, timeout=60)
     enable_and_move(g)
     g.run("systemctl kill --signal=STOP bytewrist-emu")  # every motor silent
     try:
         g.run("systemctl stop %s" % UNIT, timeout=60, check=False)
         s = show(g)
-        assert s["ExecMainStatus"] == "2", s
-        kit.wait_until(lambda: "bytewrist-restart@left.service" in journal.text(), "OnFailure=")
+        kit.wait_until(lambda: RESTART in journal.text(), "OnFailure=: %s" % s)
         time.sleep(5)  # longer than the restart unit's 2 s
     finally:
         g.run("systemctl kill --signal=CONT bytewrist-emu")
+    return s
+
+
+def assert_not_restarted(g, journal, because):
+    """The restart unit said why it did not restart the wrist, and the wrist started only once."""
     text = journal.text([UNIT, RESTART])
-    assert "no reset status confirmed the stop of" in text, text
-    assert ("not restarting bytewrist@left.service: it exited 2, a stop whose motors did not "
-            "confirm it" in text), text
+    assert "not restarting bytewrist@left.service: " + because in text, text
     assert text.count(STARTING) == 1 and show(g)["ActiveState"] != "active", text
+    return text
+
+
+def test_a_stop_whose_motors_do_not_confirm_it_exits_2_and_is_not_restarted(wrist):
+    g = wrist
+    journal = Window(g)
+    s = stopped_with_silent_motors(g, journal)
+    assert s["ExecMainStatus"] == "2", s
+    text = assert_not_restarted(g, journal, "it exited 2, a stop whose motors did not confirm it")
+    assert "no reset status confirmed the stop of" in text, text
 
 
 def test_a_stop_that_outlasts_its_timeout_is_not_undone_by_the_restart(wrist):
@@ -301,23 +313,11 @@ def test_a_stop_that_outlasts_its_timeout_is_not_undone_by_the_restart(wrist):
     g.run("mkdir -p %s && printf '[Service]\\nTimeoutStopSec=300ms\\n' >%s/stop.conf && "
           "systemctl daemon-reload" % (dropin, dropin))
     try:
-        g.run("systemctl start %s" % UNIT, timeout=60)
-        enable_and_move(g)
-        g.run("systemctl kill --signal=STOP bytewrist-emu")  # every motor silent
-        try:
-            g.run("systemctl stop %s" % UNIT, timeout=60, check=False)
-            s = show(g)
-            assert s["Result"] == "timeout", s
-            kit.wait_until(lambda: RESTART in journal.text(), "OnFailure=")
-            time.sleep(5)  # longer than the restart unit's 2 s
-        finally:
-            g.run("systemctl kill --signal=CONT bytewrist-emu")
+        s = stopped_with_silent_motors(g, journal)
     finally:
         g.run("rm -rf %s && systemctl daemon-reload" % dropin)
-    text = journal.text([UNIT, RESTART])
-    assert ("not restarting bytewrist@left.service: it was being stopped and outlasted its stop "
-            "timeout" in text), text
-    assert text.count(STARTING) == 1 and show(g)["ActiveState"] != "active", text
+    assert s["Result"] == "timeout", s
+    assert_not_restarted(g, journal, "it was being stopped and outlasted its stop timeout")
 
 
 def test_a_stop_in_the_two_seconds_before_a_restart_is_not_undone(wrist):

@@ -64,6 +64,12 @@ limits:
   # 0.3 rad is many times the lag at the rate limit; at kp 20 it asks more than an RS05's peak.
   following_window: 0.3  # rad, motor side
   following_time: 0.2    # s
+  # Well below the drives' own over-temperature threshold (RS05: 135 °C), at which a drive stops
+  # by itself: a wrist in a cabinet or a glove box is stopped while its drives are still inside
+  # their range. A motor at or above temperature_warning is flagged in status and logged; at or
+  # above temperature_fault it latches motor_overheated, and the wrist stops as for any motor fault.
+  temperature_warning: 80  # °C
+  temperature_fault: 100   # °C
 
 control:
   velocity_feedforward: true  # motors get the shaped pose's rate as velocity target (off: 0)

@@ -160,6 +160,17 @@ Schema make_schema() {
           "limits.following_time",
           "how long a motor may stay beyond following_window before following_error latches (s)",
           {{[](const double& v) { return v > 0.0 && v <= 2.0; }, "must be in (0, 2] s"}}),
+      // Below the drives' own thresholds (checked with the models: validation.cpp): a wrist in a
+      // cabinet or a glove box is stopped while its drives are still well inside their range.
+      key<&C::limits, &LimitsConfig::temperature_warning>(
+          "limits.temperature_warning",
+          "a motor at or above this (°C) is flagged in status and logged; below temperature_fault",
+          {positive("must be a positive temperature (°C)")}),
+      key<&C::limits, &LimitsConfig::temperature_fault>(
+          "limits.temperature_fault",
+          "a motor at or above this (°C) latches motor_overheated; below the drive's own "
+          "over-temperature threshold",
+          {positive("must be a positive temperature (°C)")}),
       key<&C::control, &ControlConfig::velocity_feedforward>(
           "control.velocity_feedforward", "send the shaped pose's rate as the velocity target"),
       // Tuning by hand may soften or stiffen a commissioned wrist, never make it limp (a factor

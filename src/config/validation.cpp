@@ -207,6 +207,26 @@ Status<ConfigError> check_rate_limit_within_the_motors_range(const Config& confi
   return Ok{};
 }
 
+// The daemon's thresholds come before the drives' own: the warning before the fault, and the fault
+// before any of the drives stops by itself (the drives' threshold is where they are at risk).
+Status<ConfigError> check_temperature_limits(const Config& config) {
+  const LimitsConfig& l = config.limits;
+  BYTEWRIST_CHECK(l.temperature_warning < l.temperature_fault, "limits.temperature_warning",
+                  "must be below limits.temperature_fault (" + num(l.temperature_fault) +
+                      " °C), got " + num(l.temperature_warning));
+  for (std::size_t i = 0; i < config.motors.size(); ++i) {
+    const auto model = robstride::find_model(config.motors[i].model);
+    if (!model) continue;
+    BYTEWRIST_CHECK(l.temperature_fault < model->over_temperature, "limits.temperature_fault",
+                    "must be below the drive's own over-temperature threshold of " +
+                        motor_key(i).substr(0, motor_key(i).size() - 1) + " (" +
+                        config.motors[i].model + ", " + num(model->over_temperature) +
+                        " °C), so that the daemon stops the wrist first, got " +
+                        num(l.temperature_fault));
+  }
+  return Ok{};
+}
+
 // The three frames of a cycle are not sent at once: for a moment the bus holds some motors at
 // this cycle's positions and some at the last one's. The margin between the clamp circle and the
 // limit covers that mix only if one cycle moves the command less than the margin.
@@ -306,9 +326,9 @@ Status<ConfigError> validate_config(const Config& config) {
        {check_every_key, check_motor_ids_distinct, check_motors_within_their_models,
         check_geometry_design_relations, check_actuation_invertible, check_margin_inside_radius,
         check_margin_covers_a_cycle, check_rate_limit_within_the_motors_range,
-        check_yaw_limit_inside_the_motors_range, check_timeouts_cover_loop_periods,
-        check_bus_budget, check_module_carries_the_rate, check_recorder_fits_in_memory,
-        check_local_frames_on_vcan}) {
+        check_yaw_limit_inside_the_motors_range, check_temperature_limits,
+        check_timeouts_cover_loop_periods, check_bus_budget, check_module_carries_the_rate,
+        check_recorder_fits_in_memory, check_local_frames_on_vcan}) {
     Status<ConfigError> result = check(config);
     if (!result) return result;
   }

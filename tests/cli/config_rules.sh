@@ -49,6 +49,8 @@ rules=(
   "negative margin#s|^  margin: 0.02|  margin: -0.1|#workspace.margin: must be in [0, workspace.radius)"
   "zero velocity limit#s|^  max_velocity: 6.0|  max_velocity: 0.0|#limits.max_velocity: must be a positive rate (rad/s), got 0"
   "negative acceleration limit#s|^  max_acceleration: 60.0|  max_acceleration: -1.0|#limits.max_acceleration: must be a positive rate (rad/s^2), got -1"
+  "temperature warning at the fault#s|^  temperature_warning: 80 |  temperature_warning: 100 |#limits.temperature_warning: must be below limits.temperature_fault (100 °C), got 100"
+  "temperature fault at the drive's own#s|^  temperature_fault: 100 |  temperature_fault: 140 |#limits.temperature_fault: must be below the drive's own over-temperature threshold of motors[0] (RS05, 135 °C), so that the daemon stops the wrist first, got 140"
   "loop rate below 50 Hz#s|^  rate_hz: 500|  rate_hz: 10|#loop.rate_hz: must be in [50, 2000] Hz, got 10"
   "loop rate above 2000 Hz#s|^  rate_hz: 500|  rate_hz: 5000|#loop.rate_hz: must be in [50, 2000] Hz, got 5000"
   "RT priority above 99#s|^  rt_priority: 80|  rt_priority: 120|#loop.rt_priority: must be a SCHED_FIFO priority 0..99"

@@ -392,6 +392,43 @@ TEST(ConfigLoader, RejectsKdBeyondTheModelMaximum) {
                       "must be in [0, 5] (the RS05 Kd range), got 5.5");
 }
 
+TEST(ConfigLoader, TakesTheTemperatureLimitsBelowTheDrivesOwn) {
+  EXPECT_DOUBLE_EQ(Config{}.limits.temperature_warning, 80.0);
+  EXPECT_DOUBLE_EQ(Config{}.limits.temperature_fault, 100.0);
+  const auto config = parse_config(with("  max_acceleration: 40.0",
+                                        "  max_acceleration: 40.0\n  temperature_warning: 110\n"
+                                        "  temperature_fault: 134.9"));
+  ASSERT_TRUE(config) << config.error().what();
+  EXPECT_DOUBLE_EQ(config->limits.temperature_warning, 110.0);
+  EXPECT_DOUBLE_EQ(config->limits.temperature_fault, 134.9);
+}
+
+TEST(ConfigLoader, RefusesATemperatureWarningAtOrAboveTheFault) {
+  const std::string limits = "  max_acceleration: 40.0\n  temperature_warning: ";
+  EXPECT_CONFIG_ERROR(with("  max_acceleration: 40.0", limits + "100"),
+                      "limits.temperature_warning",
+                      "must be below limits.temperature_fault (100 °C), got 100");
+  EXPECT_CONFIG_ERROR(with("  max_acceleration: 40.0", limits + "0"), "limits.temperature_warning",
+                      "must be a positive temperature (°C), got 0");
+  EXPECT_CONFIG_ERROR(with("  max_acceleration: 40.0", limits + ".nan"),
+                      "limits.temperature_warning", "must be a finite number, got .nan");
+}
+
+TEST(ConfigLoader, RefusesATemperatureFaultAtOrAboveAnyDrivesOwnThreshold) {
+  const std::string fault = "  max_acceleration: 40.0\n  temperature_fault: ";
+  EXPECT_CONFIG_ERROR(with("  max_acceleration: 40.0", fault + "135"), "limits.temperature_fault",
+                      "must be below the drive's own over-temperature threshold of motors[0] "
+                      "(RS05, 135 °C), so that the daemon stops the wrist first, got 135");
+  EXPECT_CONFIG_ERROR(with("  max_acceleration: 40.0", fault + ".inf"), "limits.temperature_fault",
+                      "must be a finite number, got .inf");
+  // Each motor's own model: an RS01 stops itself at 103 °C.
+  std::string rs01 = with("  max_acceleration: 40.0", fault + "120");
+  rs01.replace(rs01.find("{id: 3, model: RS05"), 19, "{id: 3, model: RS01");
+  EXPECT_CONFIG_ERROR(rs01, "limits.temperature_fault",
+                      "must be below the drive's own over-temperature threshold of motors[2] "
+                      "(RS01, 103 °C), so that the daemon stops the wrist first, got 120");
+}
+
 TEST(ConfigLoader, RejectsADirectionOtherThanPlusOrMinusOne) {
   EXPECT_CONFIG_ERROR(
       with("{id: 3, model: RS05, direction: 1", "{id: 3, model: RS05, direction: 0"),

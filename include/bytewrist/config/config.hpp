@@ -48,6 +48,10 @@ struct LimitsConfig {
   // (s) latches following_error.
   double following_window = 0.3;
   double following_time = 0.2;
+  // A motor at or above temperature_warning (°C) is flagged in status; one at or above
+  // temperature_fault latches motor_overheated, before the drive's own threshold stops it.
+  double temperature_warning = 80.0;
+  double temperature_fault = 100.0;
 };
 
 struct ControlConfig {

@@ -3,6 +3,7 @@
 #include <bit>
 #include <cstdio>
 
+#include "bytewrist/control/temperature_watch.hpp"
 #include "bytewrist/robstride/drive_setup.hpp"
 #include "bytewrist/robstride/faults.hpp"
 
@@ -65,6 +66,8 @@ std::string_view to_string(FaultKind kind) {
       return "foreign_commander";
     case FaultKind::motor_restarted:
       return "motor_restarted";
+    case FaultKind::motor_overheated:
+      return "motor_overheated";
   }
   return "unknown";
 }
@@ -102,6 +105,13 @@ std::string FaultReason::describe(const std::array<int, 3>& motor_ids) const {
            "wrist's motors (another daemon, a bus verb with --force, the maker's tool)";
   }
   if (kind == FaultKind::motor_restarted) out += restart_text(bits);
+  if (kind == FaultKind::motor_overheated) {
+    char heat[96];
+    std::snprintf(heat, sizeof heat, " at %.1f °C, at or above limits.temperature_fault %g °C",
+                  overheat_temperature(bits), overheat_threshold(bits));
+    out += std::string(heat) +
+           ": let it cool below it (less load or duty, more airflow), then clear_fault";
+  }
   if (kind == FaultKind::enable_failed && bits > 0 && bits <= 3) {
     const auto setting = robstride::drive_setup(0, 0.0f)[bits - 1];
     const auto info = robstride::find_param(setting.index);

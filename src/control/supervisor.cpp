@@ -63,6 +63,7 @@ Decision Supervisor::cycle(const CycleInputs& in) noexcept {
   }
   check_restarts(in, out);
   check_faults(in, out);
+  check_temperatures(in, out);
   note_known_positions(in);
   out.drive = choose_drive(in);
   if (out.drive == Drive::configure) {
@@ -98,6 +99,9 @@ std::optional<Answer> Supervisor::take(const PendingRequest& pending, const Cycl
         return answer(pending.sequence, Verdict::refused, last_foreign_);
       }
       if (auto doubt = zero_doubt(in)) return answer(pending.sequence, Verdict::refused, doubt);
+      if (auto hot = check_hot(*in.motors, limits_.temperature_fault, in.now)) {
+        return answer(pending.sequence, Verdict::refused, hot);
+      }
       state_ = DaemonState::enabling;
       enable_started_ = in.now;
       setup_step_ = 0;
@@ -168,6 +172,7 @@ void Supervisor::enter_stopping(MonotonicTime now, Decision& out) noexcept {
 std::optional<Answer> Supervisor::finish_clearing(const CycleInputs& in) noexcept {
   std::optional<FaultReason> still = check_motors(*in.motors, in.bus, limits_, in.now);
   if (!still && !in.measured_ok) still = inconsistent(in.now);
+  if (!still) still = check_hot(*in.motors, limits_.temperature_fault, in.now);
   if (state_ == DaemonState::fault && latch_.clear(still)) {
     state_ = DaemonState::ready;
     commanded_ = false;
@@ -242,6 +247,15 @@ void Supervisor::check_faults(const CycleInputs& in, Decision& out) noexcept {
     }
     latch(FaultReason{FaultKind::enable_failed, laggard, missing, in.now}, in.now, &out);
   }
+}
+
+void Supervisor::check_temperatures(const CycleInputs& in, Decision& out) noexcept {
+  // Counted in every state (an enable finds the count where it is); it latches only while the
+  // wrist may move: at rest, the enable refused while a motor is hot is what keeps it so.
+  const TemperatureLimits limits{limits_.temperature_warning, limits_.temperature_fault};
+  temperature_.observe(*in.motors, limits);
+  if (!may_move(state_)) return;
+  if (auto fault = temperature_.overheated(*in.motors, limits, in.now)) latch(*fault, in.now, &out);
 }
 
 void Supervisor::check_restarts(const CycleInputs& in, Decision& out) noexcept {

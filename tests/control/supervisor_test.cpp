@@ -34,6 +34,8 @@ class SupervisorTest : public ::testing::Test {
     l.max_recent_misses = 32;
     l.following_window = 0.3;
     l.following_time = milliseconds(200);
+    l.temperature_warning = 80.0;
+    l.temperature_fault = 100.0;
     return l;
   }
 
@@ -368,6 +370,72 @@ TEST_F(SupervisorTest, AFollowingErrorBuiltUpBeforeTheEnableIsNotCounted) {
   past_configure(d);
   ASSERT_EQ(step().state, DaemonState::enabled);
   EXPECT_EQ(step().state, DaemonState::enabled);  // the window's clock starts now
+}
+
+TEST_F(SupervisorTest, AMotorAtTheFaultTemperatureOnThreeRepliesWhileEnabledLatchesAndDamps) {
+  enable();
+  motors[1].temperature = 100.0;  // exactly the threshold
+  for (int k = 1; k < kHotReplies; ++k) ASSERT_EQ(step().state, DaemonState::enabled) << k;
+  const Decision d = step();
+  EXPECT_EQ(d.state, DaemonState::fault);
+  EXPECT_TRUE(d.fault_latched);
+  EXPECT_EQ(d.drive, Drive::damp);  // moving: as for every motor fault, damping, then stop
+  const FaultReason reason = *supervisor.latch().reason();
+  EXPECT_EQ(reason.kind, FaultKind::motor_overheated);
+  EXPECT_EQ(reason.motor, 1);
+  EXPECT_EQ(reason.describe({1, 2, 3}),
+            "motor_overheated: motor 2 (id 2) at 100.0 °C, at or above limits.temperature_fault "
+            "100 °C: let it cool below it (less load or duty, more airflow), then clear_fault");
+}
+
+TEST_F(SupervisorTest, HotRepliesOneShortOfThreeOrBelowTheFaultTemperatureNeverLatch) {
+  enable();
+  for (int round = 0; round < 20; ++round) {
+    motors[0].temperature = 130.0;
+    for (int k = 1; k < kHotReplies; ++k) ASSERT_EQ(step().state, DaemonState::enabled) << round;
+    motors[0].temperature = 99.9;
+    for (int k = 0; k < 10; ++k) ASSERT_EQ(step().state, DaemonState::enabled) << round;
+  }
+  EXPECT_TRUE(supervisor.temperature_warning(0));
+  EXPECT_FALSE(supervisor.temperature_warning(1));
+}
+
+TEST_F(SupervisorTest, AHotMotorAtRestLatchesNothingButItsEnableIsRefusedWithTheReason) {
+  supervisor.begin();
+  motors[2].temperature = 101.5;
+  for (int i = 0; i < 10; ++i) ASSERT_EQ(step().state, DaemonState::ready) << i;
+  Decision d = step(Request::enable);
+  EXPECT_EQ(d.state, DaemonState::ready);
+  ASSERT_TRUE(d.answer && d.answer->cause);
+  EXPECT_EQ(d.answer->verdict, Verdict::refused);
+  EXPECT_EQ(d.answer->cause->describe({1, 2, 3}),
+            "motor_overheated: motor 3 (id 3) at 101.5 °C, at or above limits.temperature_fault "
+            "100 °C: let it cool below it (less load or duty, more airflow), then clear_fault");
+  EXPECT_FALSE(supervisor.latch().latched());
+  motors[2].temperature = 99.5;
+  d = step(Request::enable);
+  ASSERT_TRUE(d.answer);
+  EXPECT_EQ(d.answer->verdict, Verdict::accepted);
+}
+
+TEST_F(SupervisorTest, ClearFaultIsRefusedWhileTheOverheatedMotorIsStillAtTheFaultTemperature) {
+  enable();
+  motors[0].temperature = 105.0;
+  for (int k = 0; k < kHotReplies; ++k) step();
+  ASSERT_EQ(supervisor.latch().reason()->kind, FaultKind::motor_overheated);
+  for (int i = 0; i < 60; ++i) step();  // past the damping
+  step(Request::clear_fault);
+  Decision d;
+  for (int i = 0; i < 3; ++i) d = step();
+  ASSERT_TRUE(d.answer && d.answer->cause);
+  EXPECT_EQ(d.answer->verdict, Verdict::refused);
+  EXPECT_EQ(d.answer->cause->kind, FaultKind::motor_overheated);
+  motors[0].temperature = 95.0;
+  step(Request::clear_fault);
+  for (int i = 0; i < 3; ++i) d = step();
+  ASSERT_TRUE(d.answer);
+  EXPECT_EQ(d.answer->verdict, Verdict::accepted);
+  EXPECT_EQ(d.state, DaemonState::ready);
 }
 
 TEST_F(SupervisorTest, AnotherControllersCommandWhileEnabledLatchesForeignCommander) {

@@ -369,10 +369,13 @@ def test_the_bus_going_down_latches_interface_lost_and_recovers_once_it_is_back(
 
 
 def test_over_temperature_building_up_under_load_latches_and_stops(config, bus, wrist):
-    c = config()
     # Hot drives (ambient 118 degC, strong friction, copper losses scaled up): heat builds within
-    # the test until a drive crosses its 135 degC threshold on its own; nothing is injected.
-    w = wrist(c, emu_args=["--ambient", "118", "--coulomb", "0.1", "--heating", "150"])
+    # the test until a drive crosses its own threshold; nothing is injected. The drives' threshold
+    # is set below the daemon's limits here (the daemon's own rule: test_temperature.py), so that
+    # the drive's own fault is what latches.
+    c = config(limits={"temperature_warning": 128, "temperature_fault": 130})
+    w = wrist(c, emu_args=["--ambient", "118", "--coulomb", "0.1", "--heating", "150",
+                           "--over-temperature", "125"])
     w.expect_faults = ("motor_fault_bits",)  # the fault this test is about: at any moment
     start = max(m["temperature"] for m in w.status()["motors"])
     peak = start

@@ -76,6 +76,8 @@ inline LoopSettings loop_settings(const Config& config) {
   s.faults.max_recent_misses = 32;
   s.faults.following_window = config.limits.following_window;
   s.faults.following_time = duration_of(config.limits.following_time);
+  s.faults.temperature_warning = config.limits.temperature_warning;
+  s.faults.temperature_fault = config.limits.temperature_fault;
   s.timing.enable_timeout = duration_of(config.timeouts.startup);
   s.timing.motor_can_timeout = duration_of(config.timeouts.motor_can_timeout);
   s.timing.disable_damping = duration_of(config.timeouts.disable_damping);

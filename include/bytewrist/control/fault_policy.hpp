@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -33,6 +34,8 @@ enum class FaultKind : std::uint8_t {
   foreign_commander,   // a command frame to one of the motors that this daemon did not send (bits:
                        // its CAN ID)
   motor_restarted,     // a motor came back from a reset or power cycle (bits: RestartSign)
+  motor_overheated,    // a motor at or above limits.temperature_fault while the wrist may move
+                       // (bits: its temperature and the threshold, overheat_bits())
 };
 std::string_view to_string(FaultKind kind);
 
@@ -107,6 +110,9 @@ struct FaultLimits {
   // following: limits.following_window and limits.following_time.
   double following_window = 0.0;
   std::chrono::nanoseconds following_time{0};
+  // limits.temperature_warning and limits.temperature_fault (°C); infinite: none.
+  double temperature_warning = std::numeric_limits<double>::infinity();
+  double temperature_fault = std::numeric_limits<double>::infinity();
 };
 
 // Records whether the command just before this cycle was answered.

@@ -18,6 +18,7 @@
 #include "bytewrist/control/daemon_state.hpp"
 #include "bytewrist/control/fault_policy.hpp"
 #include "bytewrist/control/following_error.hpp"
+#include "bytewrist/control/temperature_watch.hpp"
 #include "bytewrist/robstride/drive_setup.hpp"
 
 namespace bytewrist::control {
@@ -146,12 +147,16 @@ class Supervisor {
   bool finished() const noexcept { return finished_; }
   // Shutdown ended with every motor confirmed out of run mode.
   bool stopped_cleanly() const noexcept { return stopped_cleanly_; }
+  // Motor `motor` (0..2) is at or above limits.temperature_warning (TemperatureWatch).
+  bool temperature_warning(int motor) const noexcept { return temperature_.warning(motor); }
+  const FaultLimits& limits() const noexcept { return limits_; }
 
  private:
   std::optional<Answer> take(const PendingRequest& request, const CycleInputs& in,
                              Decision& out) noexcept;
   void check_own_stall(const CycleInputs& in, Decision& out) noexcept;
   void check_faults(const CycleInputs& in, Decision& out) noexcept;
+  void check_temperatures(const CycleInputs& in, Decision& out) noexcept;
   std::optional<Answer> finish_clearing(const CycleInputs& in) noexcept;
   void latch(const FaultReason& reason, MonotonicTime now, Decision* out) noexcept;
   void enter_stopping(MonotonicTime now, Decision& out) noexcept;
@@ -167,6 +172,7 @@ class Supervisor {
   FaultLimits limits_;
   SupervisorTiming timing_;
   FollowingWatch following_;
+  TemperatureWatch temperature_;
   std::optional<FaultReason> last_foreign_;  // the newest foreign command seen
   DaemonState state_ = DaemonState::starting;
   FaultLatch latch_;

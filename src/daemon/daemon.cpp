@@ -20,6 +20,7 @@
 #include "bytewrist/config/controller_settings.hpp"
 #include "bytewrist/config/loader.hpp"
 #include "bytewrist/control/controller.hpp"
+#include "bytewrist/control/temperature_watch.hpp"
 #include "bytewrist/daemon/dump_writer.hpp"
 #include "bytewrist/daemon/fault_archive.hpp"
 #include "bytewrist/daemon/interface_wait.hpp"
@@ -127,6 +128,7 @@ class ServiceMonitor {
     if (!s.fault_latched) fault_logged_ = false;
     log_stalls(s);
     log_gains(s, ids);
+    log_temperatures(s, ids);
     if (s.state != last_state_) {
       log(spdlog::level::info, "state {} -> {}", to_string(last_state_), to_string(s.state));
       std::string status = "STATUS=" + std::string(to_string(s.state));
@@ -193,7 +195,30 @@ class ServiceMonitor {
     }
   }
 
+  // Each motor's crossing of limits.temperature_warning, one line each way (the flag's hysteresis
+  // keeps a temperature hovering at the threshold from repeating them).
+  void log_temperatures(const loop::StatusRecord& s, const std::array<int, 3>& ids) {
+    for (std::size_t i = 0; i < 3; ++i) {
+      const loop::MotorRecord& m = s.motors[i];
+      if (m.temperature_warning == temperature_warned_[i]) continue;
+      temperature_warned_[i] = m.temperature_warning;
+      if (m.temperature_warning) {
+        log(spdlog::level::warn,
+            "motor {} (id {}) at {:.1f} °C, at or above limits.temperature_warning {} °C; at "
+            "limits.temperature_fault {} °C the wrist stops",
+            i + 1, ids[i], m.temperature, s.temperature_limit_warning, s.temperature_limit_fault);
+      } else {
+        log(spdlog::level::info,
+            "motor {} (id {}) back at {:.1f} °C, more than {} °C below "
+            "limits.temperature_warning {} °C",
+            i + 1, ids[i], m.temperature, control::kTemperatureHysteresis,
+            s.temperature_limit_warning);
+      }
+    }
+  }
+
   loop::LoopChannels& channels_;
+  std::array<bool, 3> temperature_warned_{};      // each motor's warning flag as logged last
   std::array<std::array<double, 2>, 3> gains_{};  // kp, kd as logged last
   std::uint64_t gains_logged_ = 0;
   loop::FlightRecorder& recorder_;

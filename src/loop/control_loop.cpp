@@ -253,7 +253,10 @@ void ControlLoop::publish(MonotonicTime now, const CycleTime& time,
     s.bus.reply_misses += m.total_misses;
     out.kp = controller_.gains(static_cast<int>(i)).kp;
     out.kd = controller_.gains(static_cast<int>(i)).kd;
+    out.temperature_warning = supervisor_.temperature_warning(static_cast<int>(i));
   }
+  s.temperature_limit_warning = supervisor_.limits().temperature_warning;
+  s.temperature_limit_fault = supervisor_.limits().temperature_fault;
   s.loop = timer_.timing(time.since_last);
   s.bus.state = link_.bus_state();
   const can::BusCounters& counters = link_.bus_counters();

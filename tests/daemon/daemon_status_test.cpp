@@ -46,6 +46,18 @@ TEST(DaemonStatus, ListsTheStatusFaultsThenTheFaultWordOfEachMotor) {
   EXPECT_EQ(status["motors"][0]["faults"], json::array());
 }
 
+TEST(DaemonStatus, ShowsEachMotorsTemperatureWarningAndTheLimitsOnce) {
+  loop::StatusRecord record;
+  record.motors[1].temperature_warning = true;
+  record.temperature_limit_warning = 80.0;
+  record.temperature_limit_fault = 100.0;
+  const json status = to_status(record, false);
+  EXPECT_EQ(status["temperature_limits"], json({{"warning", 80.0}, {"fault", 100.0}}));
+  EXPECT_EQ(status["motors"][0]["temperature_warning"], false);
+  EXPECT_EQ(status["motors"][1]["temperature_warning"], true);
+  EXPECT_EQ(status["motors"][2]["temperature_warning"], false);
+}
+
 TEST(DaemonStatus, HasEveryKeyOfTheSpecWithItsType) {
   const json status = to_status(loop::StatusRecord{}, true);
   EXPECT_TRUE(status["t"].is_number());
@@ -161,6 +173,7 @@ TEST(DaemonStatus, KeepsTheKeysItHadBeforeByteForByte) {
        {"skipped_deadlines", "period_us", "wake_late_us", "stalls", "longest_stall_ms"}) {
     status["loop"].erase(key);
   }
+  status.erase("temperature_limits");  // ShowsEachMotorsTemperatureWarningAndTheLimitsOnce
   status["bus"].erase("unexpected_frames");
   status["bus"].erase("foreign_frames");
   for (json& motor : status["motors"]) {
@@ -168,6 +181,7 @@ TEST(DaemonStatus, KeepsTheKeysItHadBeforeByteForByte) {
                             "velocity_scale", "velocity_scale_warning", "kp", "kd"}) {
       motor.erase(key);
     }
+    motor.erase("temperature_warning");
   }
   EXPECT_EQ(status.dump(),
             R"({"bus":{"error_frames":4,"reply_misses":42,"rx_frames":2000,"state":"passive",)"

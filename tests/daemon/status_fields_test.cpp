@@ -68,7 +68,10 @@ loop::StatusRecord distinct_record() {
     m.velocity_scale_off = true;
     m.kp = real();
     m.kd = real();
+    m.temperature_warning = true;
   }
+  r.temperature_limit_warning = real();
+  r.temperature_limit_fault = real();
   r.motors[1].status_faults = robstride::status_fault::over_temperature;
   r.motors[2].fault_word = robstride::fault_word::stall_overload;
   r.loop.rate_hz = real();
@@ -156,7 +159,7 @@ TEST(StatusFields, TheStatusJsonHoldsNoKeyButTheFieldsRealtimeAndTheVersion) {
     listed.insert(std::string(f.group) + "." + std::string(f.key));
   }
   for (const auto& [key, value] : status.items()) {
-    if (key == "loop" || key == "bus") {
+    if (key == "loop" || key == "bus" || key == "temperature_limits") {
       for (const auto& [inner, ignored] : value.items()) {
         EXPECT_TRUE(listed.count(key + "." + inner)) << key << "." << inner;
       }

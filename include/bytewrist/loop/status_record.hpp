@@ -36,6 +36,8 @@ struct MotorRecord {
   double velocity_scale = 0;
   bool velocity_scale_off = false;  // persistently away from 1
   double kp = 0, kd = 0;            // the gains the loop commands it with (config or run time)
+  // At or above limits.temperature_warning (control::TemperatureWatch, with its hysteresis).
+  bool temperature_warning = false;
 };
 
 struct LoopTiming {
@@ -86,6 +88,8 @@ struct StatusRecord {
   LoopTiming loop{};
   BusRecord bus{};
   std::uint64_t gains_applied = 0;  // the newest run-time gains change applied (GainsSlot)
+  // limits.temperature_warning and limits.temperature_fault (°C), for a client's marks.
+  double temperature_limit_warning = 0, temperature_limit_fault = 0;
 };
 
 // The motors' CAN ids as the record has them, for FaultReason::describe().
@@ -184,6 +188,12 @@ void visit_fields(const StatusRecord& r, Visitor&& visit) {
   });
   per_motor("kp", [](M m) { return m.kp; });
   per_motor("kd", [](M m) { return m.kd; });
+  // The temperature limits: each motor's warning flag, and the thresholds once.
+  per_motor("temperature_warning", [](M m) { return m.temperature_warning; });
+  visit(FieldName{"temperature_limits", "warning", "temperature_limit_warning"},
+        r.temperature_limit_warning);
+  visit(FieldName{"temperature_limits", "fault", "temperature_limit_fault"},
+        r.temperature_limit_fault);
 }
 
 }  // namespace bytewrist::loop

@@ -8,8 +8,9 @@ every system call costs tens of microseconds, is too slow to say anything about 
 What it proves: the page loads with no request leaving the view (the browser's own resource
 entries, and the Content-Security-Policy every answer carries); the plots receive data (their
 series grow); a fault injected in the emulator appears by name within a second; the 3-D wrist's
-platform, as three.js posed it, has the measured orientation; control is refused without
---control, and works with it and the printed token only; it runs unprivileged as a member of
+platform, as three.js posed it, has the measured orientation; the temperature bars' marks are
+the daemon's limits (the view's own options only where the status has none); control is refused
+without --control, and works with it and the printed token only; it runs unprivileged as a member of
 the socket's group (and a user outside it is refused by the socket); the replay of a flight-recorder dump
 shows where its fault latched (a dump ends in the cycle before it) and a record file through a
 fault shows it. Screenshots of the live page and the replay go to build/view-artefacts/."""
@@ -223,6 +224,18 @@ def test_the_3d_wrist_has_the_measured_orientation(module_wrist, view, browser):
     assert all(len(leg["arc"]) > 2 for leg in pose["legs"])
 
 
+def test_the_temperature_marks_are_the_daemons_limits_and_else_the_views_own(module_wrist, view,
+                                                                             browser):
+    w = module_wrist(enable=False, limits={"temperature_warning": 85, "temperature_fault": 110})
+    v = view(w.config, ["--temperature-warning", "50", "--temperature-fault", "60"])
+    open_page(browser, v.url)
+    kit.wait_until(lambda: page(browser, "bytewristView.temperatureMarks") ==
+                   {"warning": 85, "fault": 110}, "the daemon's limits as the page's marks")
+    title = page(browser, "document.querySelector('#motor-table tr[data-motor=\"1\"] "
+                          "span.temp')?.title")
+    assert title == "warning at 85 °C, fault at 110 °C", title
+
+
 def test_control_is_refused_without_control(module_wrist, view, browser):
     w = module_wrist(enable=False)
     v = view(w.config)
@@ -372,6 +385,8 @@ def test_the_replays_of_a_dump_and_of_a_record_file_show_the_fault(module_wrist,
     assert said.startswith("the wrist is in fault from"), said
     assert page(browser, "document.getElementById('state').textContent") == "fault"
     assert page(browser, "bytewristView.pose && !bytewristView.pose.error")  # from theta_meas
+    # A record file has no temperature limits: the marks are the view's own (its defaults).
+    assert page(browser, "bytewristView.temperatureMarks") == {"warning": 80, "fault": 100}
 
 
 def test_the_view_runs_unprivileged_as_a_member_of_the_sockets_group(emulator, daemon):

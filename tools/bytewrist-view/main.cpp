@@ -110,11 +110,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1.0, 100.0))
       ->capture_default_str();
   app.add_option("--temperature-warning", options.temperature_warning,
-                 "the page's temperature warning mark (°C)")
+                 "the page's temperature warning mark (°C) where the status gives none (the "
+                 "daemon's limits.temperature_warning otherwise)")
       ->capture_default_str();
   app.add_option("--temperature-fault", options.temperature_fault,
-                 "the page's temperature fault mark (°C; the drive's own over_temperature bit "
-                 "is what latches)")
+                 "the page's temperature fault mark (°C) where the status gives none (the "
+                 "daemon's limits.temperature_fault otherwise)")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 

@@ -142,8 +142,15 @@ function drawTilt(status) {
   dot(status?.rpy_cmd, '#1f77b4'); dot(status?.rpy_meas, '#ff7f0e');
 }
 
-function temperatureBar(t) {
-  const marks = view.info.temperature;
+// The daemon's own thresholds (status `temperature_limits`) when it gives them; else the page's
+// (--temperature-warning, --temperature-fault), as for a replay.
+function temperatureMarks(status) {
+  const limits = status.temperature_limits;
+  const given = limits && typeof limits.warning === 'number' && typeof limits.fault === 'number';
+  return given ? limits : view.info.temperature;
+}
+
+function temperatureBar(t, marks) {
   const top = marks.fault * 1.1;
   const span = document.createElement('span');
   span.className = 'temp' + (t >= marks.fault ? ' hot' : t >= marks.warning ? ' warning' : '');
@@ -177,6 +184,8 @@ function rowsOf(body, count, columns) {
 
 function drawMotors(status) {
   const motors = status.motors || [];
+  const marks = temperatureMarks(status);
+  view.temperatureMarks = marks;  // for the test
   const rows = rowsOf($('motor-table').tBodies[0], motors.length, 11);
   motors.forEach((m, i) => {
     const tr = rows[i];
@@ -189,10 +198,11 @@ function drawMotors(status) {
     tr.cells[8].className = 'faults';
     const temp = tr.cells[7];
     const label = fmt(m.temperature, 1) + ' °C';
-    if (temp.dataset.label !== label) {
-      temp.dataset.label = label;
+    const drawn = label + ' ' + marks.warning + ' ' + marks.fault;
+    if (temp.dataset.label !== drawn) {
+      temp.dataset.label = drawn;
       temp.textContent = label;
-      if (typeof m.temperature === 'number') temp.appendChild(temperatureBar(m.temperature));
+      if (typeof m.temperature === 'number') temp.appendChild(temperatureBar(m.temperature, marks));
     }
   });
 }

@@ -102,12 +102,19 @@ bool SocketCanBus::link_is_up() const {
   return (request.ifr_flags & IFF_UP) != 0;
 }
 
+namespace {
+// A type-2 status frame from a motor, whichever host it is addressed to (bits 28..24 the type).
+constexpr std::uint32_t kStatusType = 0x02u << 24;
+constexpr std::uint32_t kTypeAndMotor = 0x1F00FF00u;
+}  // namespace
+
 std::vector<CanFilter> robstride_host_filters(int host_id, std::span<const int> motor_ids) {
   std::vector<CanFilter> filters;
   for (const int motor : motor_ids) {
     const auto base = static_cast<std::uint32_t>(motor & 0xFF) << 8;
     filters.push_back({base | static_cast<std::uint32_t>(host_id & 0xFF), 0xFFFF, true});
     filters.push_back({base | 0xFEu, 0xFFFF, true});
+    filters.push_back({kStatusType | base, kTypeAndMotor, true});  // status to any host
   }
   return filters;
 }

@@ -41,14 +41,26 @@ TEST(SocketCanBus, NamesTheMissingKernelSupportOrTheMissingInterface) {
 TEST(RobstrideFilters, AcceptRepliesFromEachMotorToTheHostAndTheirTypeZeroAnswers) {
   const int motors[] = {1, 2};
   const auto filters = robstride_host_filters(0xFD, motors);
-  ASSERT_EQ(filters.size(), 4u);
+  ASSERT_EQ(filters.size(), 6u);
   EXPECT_EQ(filters[0].id, 0x01FDu);
   EXPECT_EQ(filters[1].id, 0x01FEu);
-  EXPECT_EQ(filters[2].id, 0x02FDu);
-  EXPECT_EQ(filters[3].id, 0x02FEu);
-  for (const auto& f : filters) {
-    EXPECT_EQ(f.mask, 0xFFFFu);
-    EXPECT_TRUE(f.extended);
+  EXPECT_EQ(filters[3].id, 0x02FDu);
+  EXPECT_EQ(filters[4].id, 0x02FEu);
+  for (const std::size_t i : {0u, 1u, 3u, 4u}) {
+    EXPECT_EQ(filters[i].mask, 0xFFFFu);
+    EXPECT_TRUE(filters[i].extended);
+  }
+}
+
+TEST(RobstrideFilters, AcceptEachMotorsStatusFramesWhateverHostTheyAreAddressedTo) {
+  const int motors[] = {1, 2};
+  const auto filters = robstride_host_filters(0xFD, motors);
+  ASSERT_EQ(filters.size(), 6u);
+  EXPECT_EQ(filters[2].id, 0x02000100u);
+  EXPECT_EQ(filters[5].id, 0x02000200u);
+  for (const std::size_t i : {2u, 5u}) {
+    EXPECT_EQ(filters[i].mask, 0x1F00FF00u);
+    EXPECT_TRUE(filters[i].extended);
   }
 }
 
@@ -56,10 +68,10 @@ TEST(RobstrideFilters, AcceptRepliesFromEachMotorToTheHostAndTheirTypeZeroAnswer
 TEST(RobstrideFilters, TheControllerAlsoSeesEveryFrameThatNamesOneOfItsMotors) {
   const int motors[] = {1, 2};
   const auto filters = robstride_controller_filters(0xFD, motors);
-  ASSERT_EQ(filters.size(), 6u);
-  EXPECT_EQ(filters[4].id, 0x01u);
-  EXPECT_EQ(filters[5].id, 0x02u);
-  for (std::size_t i = 4; i < 6; ++i) {
+  ASSERT_EQ(filters.size(), 8u);
+  EXPECT_EQ(filters[6].id, 0x01u);
+  EXPECT_EQ(filters[7].id, 0x02u);
+  for (std::size_t i = 6; i < 8; ++i) {
     EXPECT_EQ(filters[i].mask, 0xFFu);
     EXPECT_TRUE(filters[i].extended);
   }

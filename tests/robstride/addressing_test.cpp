@@ -69,10 +69,23 @@ TEST(Addressing, ControllerDecodesAReplyWithTheSendingMotorsModel) {
   EXPECT_NEAR(std::get<Feedback>(*from1).torque, -1.125 * 5.5 / 60.0, 0.0005);
 }
 
-TEST(Addressing, ControllerIgnoresAReplyToAnotherHost) {
+// After host 0xAA read one of motor 1's parameters, motor 1 answers this host's type-1 commands
+// to 0xAA: the status is still motor 1's.
+TEST(Addressing, ControllerTakesItsMotorsStatusAddressedToAnotherHost) {
   const auto motors = wrist_motors();
   const auto decoded = decode_reply(frame("028001AA#7FFF7FDA803100F0"), 0xFD, motors);
-  EXPECT_EQ(decoded.error().kind, DecodeErrorKind::not_addressed_to_us);
+  ASSERT_TRUE(decoded.has_value());
+  EXPECT_EQ(motor_of(*decoded), 1);
+  EXPECT_TRUE(std::holds_alternative<Feedback>(*decoded));
+}
+
+TEST(Addressing, ControllerIgnoresAnotherHostsReadRepliesAndFaultReports) {
+  const auto motors = wrist_motors();
+  for (const char* text : {"110001AA#0570000000000000", "150001AA#0100000000000000"}) {
+    const auto decoded = decode_reply(frame(text), 0xFD, motors);
+    ASSERT_FALSE(decoded.has_value()) << text;
+    EXPECT_EQ(decoded.error().kind, DecodeErrorKind::not_addressed_to_us) << text;
+  }
 }
 
 TEST(Addressing, ControllerRejectsAReplyFromAMotorItDoesNotDrive) {

@@ -60,7 +60,9 @@ class SocketCanBus final : public FdCanBus {
 };
 
 // Filters for a host talking to RobStride motors: replies carry the motor ID in bits 15..8 and the
-// host ID in bits 7..0 (type 0 replies carry 0xFE there instead of the host ID).
+// host ID in bits 7..0 (type 0 replies carry 0xFE there instead of the host ID); a motor's type-2
+// status frames whatever their host byte (a drive answers a type-1 command, which names no host,
+// to the last host that named itself: another host's parameter read diverts them).
 std::vector<CanFilter> robstride_host_filters(int host_id, std::span<const int> motor_ids);
 // The controller's filters: the host's, and every frame that names one of its motors in bits 7..0
 // (commands to them, whoever sends them: another controller on the bus).

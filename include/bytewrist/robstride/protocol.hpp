@@ -130,8 +130,9 @@ struct BusMotor {
   ModelRanges ranges;
 };
 
-// The controller's side: a reply that must be addressed to `host` (a type-0 reply: to 0xFE) and
-// come from one of `motors`, decoded with that motor's ranges.
+// The controller's side: a reply that must be addressed to `host` (a type-0 reply: to 0xFE; a
+// type-2 status frame: to any host, see decode.cpp) and come from one of `motors`, decoded with
+// that motor's ranges.
 Expected<Message, DecodeError> decode_reply(const CanFrame& frame, HostId host,
                                             std::span<const BusMotor> motors);
 

@@ -61,20 +61,11 @@ Expected<SocketCanBus, OpenError> SocketCanBus::open(const SocketCanOptions& opt
                           " type vcan`, or run under tools/vcan-run)");
   }
 
-  std::vector<can_filter> filters;
-  filters.reserve(options.filters.size());
-  for (const CanFilter& f : options.filters) {
-    const canid_t format = f.extended ? CAN_EFF_FLAG : 0;
-    const canid_t id_mask = f.extended ? CAN_EFF_MASK : CAN_SFF_MASK;
-    filters.push_back(
-        can_filter{(f.id & id_mask) | format, (f.mask & id_mask) | CAN_EFF_FLAG | CAN_RTR_FLAG});
-  }
-  if (!filters.empty() &&
-      ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters.data(),
-                   static_cast<socklen_t>(filters.size() * sizeof(can_filter))) < 0) {
-    const int error = errno;
-    return open_error(OpenError::Kind::system_error, error,
-                      "cannot set CAN receive filters: " + errno_text(error));
+  if (!options.filters.empty()) {
+    if (auto set = bus.set_filters(options.filters); !set) {
+      return open_error(OpenError::Kind::system_error, set.error(),
+                        "cannot set CAN receive filters: " + errno_text(set.error()));
+    }
   }
   const can_err_mask_t error_mask = options.error_mask & CAN_ERR_MASK;
   if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &error_mask, sizeof error_mask) < 0) {
@@ -93,6 +84,24 @@ Expected<SocketCanBus, OpenError> SocketCanBus::open(const SocketCanOptions& opt
         "cannot bind to CAN interface '" + name + "': " + errno_text(error));
   }
   return bus;
+}
+
+Status<int> SocketCanBus::set_filters(std::span<const CanFilter> wanted) {
+  std::vector<can_filter> filters;
+  filters.reserve(wanted.size());
+  for (const CanFilter& f : wanted) {
+    const canid_t format = f.extended ? CAN_EFF_FLAG : 0;
+    const canid_t id_mask = f.extended ? CAN_EFF_MASK : CAN_SFF_MASK;
+    filters.push_back(
+        can_filter{(f.id & id_mask) | format, (f.mask & id_mask) | CAN_EFF_FLAG | CAN_RTR_FLAG});
+  }
+  // No filter at all is the kernel's "receive every frame" default (the one filter 0/0).
+  if (filters.empty()) filters.push_back(can_filter{0, 0});
+  if (::setsockopt(fd(), SOL_CAN_RAW, CAN_RAW_FILTER, filters.data(),
+                   static_cast<socklen_t>(filters.size() * sizeof(can_filter))) < 0) {
+    return unexpected(errno);
+  }
+  return Ok{};
 }
 
 bool SocketCanBus::link_is_up() const {

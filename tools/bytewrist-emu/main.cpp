@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -375,12 +376,32 @@ int main(int argc, char** argv) {
     return 0;
   }
   bytewrist::can::SocketCanOptions options;
-  options.interface = iface;  // no filters: a motor sees every frame and picks its own
+  options.interface = iface;
   auto bus = bytewrist::can::SocketCanBus::open(options);
   if (!bus) {
     spdlog::error("{}", bus.error().message);
     return 1;
   }
+  // The kernel passes only frames that name one of the motors' current IDs (bits 7..0), so that
+  // other nodes' traffic on a shared bus does not wake the drives; refreshed when an ID changes.
+  std::vector<int> filtered_ids;
+  const auto filter_own_ids = [&] {
+    const auto& motors = emulator.motors();
+    const bool same = motors.size() == filtered_ids.size() &&
+                      std::equal(motors.begin(), motors.end(), filtered_ids.begin(),
+                                 [](const auto& motor, int id) { return motor.id() == id; });
+    if (same) return;
+    std::vector<int> ids;
+    for (const auto& motor : motors) ids.push_back(motor.id());
+    std::vector<bytewrist::can::CanFilter> filters;
+    for (const int id : ids) filters.push_back({static_cast<std::uint32_t>(id), 0xFF, true});
+    if (auto set = bus->set_filters(filters); !set) {
+      spdlog::warn("cannot set the receive filters: {}", std::strerror(set.error()));
+      return;
+    }
+    filtered_ids = ids;
+  };
+  filter_own_ids();
   spdlog::info("emulating {} motor(s) on {}", setups.size(), iface);
   bytewrist::can::BusState last_state = bus->state();
   bytewrist::emu_program::DriveLoop drives(
@@ -390,6 +411,7 @@ int main(int argc, char** argv) {
       },
       [&] {
         log_changes();
+        filter_own_ids();
         if (bus->state() != last_state) {
           last_state = bus->state();
           spdlog::warn("bus state: {}", bytewrist::can::to_string(last_state));

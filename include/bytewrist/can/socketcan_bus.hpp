@@ -51,6 +51,8 @@ class SocketCanBus final : public FdCanBus {
   SocketCanBus(SocketCanBus&&) noexcept = default;
 
   const char* interface() const { return interface_.data(); }
+  // Replaces the receive filters (empty: every data frame); errno on failure.
+  Status<int> set_filters(std::span<const CanFilter> filters);
   // Whether the interface is up (IFF_UP): start-up waits for it, the bus recovers by it.
   bool link_is_up() const override;
 

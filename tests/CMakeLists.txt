@@ -139,6 +139,9 @@ add_executable(stall_witness system/stall_witness.cpp)
 
 add_executable(can_probe system/can_probe.cpp)
 target_link_libraries(can_probe PRIVATE bytewrist_can)
+# Another controller's traffic on a shared bus (senders at a rate, in bursts).
+add_executable(arm_traffic system/arm_traffic.cpp)
+target_link_libraries(arm_traffic PRIVATE bytewrist_can)
 # The system tests' check of the bus traffic against the workspace limit (decodes a candump capture).
 add_executable(bus_limit_check system/bus_limit_check.cpp)
 target_link_libraries(bus_limit_check PRIVATE bytewrist_config bytewrist_control bytewrist_kinematics

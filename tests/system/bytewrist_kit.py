@@ -43,6 +43,7 @@ EMU = os.path.join(BUILD, "tools", "bytewrist-emu")
 DAEMON = os.path.join(BUILD, "src", "bytewristd")
 LIMIT_CHECK = os.path.join(BUILD, "tests", "bus_limit_check")
 CAN_PROBE = os.path.join(BUILD, "tests", "can_probe")
+ARM_TRAFFIC = os.path.join(BUILD, "tests", "arm_traffic")
 BUS_CAPTURE = os.path.join(BUILD, "tests", "bus_capture")
 STALL_WITNESS = os.path.join(BUILD, "tests", "stall_witness")
 # Each excused stall, one line each (test, fault, the loop's gap, the witness's silence in it).

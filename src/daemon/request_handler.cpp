@@ -1,5 +1,7 @@
 #include "bytewrist/daemon/request_handler.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <string>
 
 #include "bytewrist/control/shaping.hpp"
@@ -65,7 +67,14 @@ ipc::Reply LoopRequestHandler::set(const ipc::Request& request, const loop::Stat
   const Eigen::Vector3d rpy(request.rpy[0], request.rpy[1], request.rpy[2]);
   const auto clamped = control::clamp_setpoint_from(workspace_, rpy, now.rpy_cmd[2]);
   if (!clamped) return ipc::Reply::refused(clamped.error().message());
-  channels_.setpoints.write({clamped->rpy[0], clamped->rpy[1], clamped->rpy[2]}, rt::now());
+  // The parser bounds the ttl to (0, 10] s: it fits, and a tiny one stays one (0 is "none").
+  using std::chrono::nanoseconds;
+  const nanoseconds ttl =
+      request.ttl
+          ? std::max(std::chrono::round<nanoseconds>(std::chrono::duration<double>(*request.ttl)),
+                     nanoseconds{1})
+          : nanoseconds{0};
+  channels_.setpoints.write({clamped->rpy[0], clamped->rpy[1], clamped->rpy[2]}, rt::now(), ttl);
   ipc::Reply reply;
   reply.clamped = clamped->clamped;
   reply.rpy = std::array<double, 3>{clamped->rpy[0], clamped->rpy[1], clamped->rpy[2]};

@@ -73,7 +73,7 @@ struct CommandSpec {
 
 constexpr CommandSpec kCommands[] = {
     {Command::status, "status", {}},
-    {Command::set, "set", {"rpy"}},
+    {Command::set, "set", {"rpy", "ttl"}},
     {Command::enable, "enable", {}},
     {Command::disable, "disable", {}},
     {Command::stop, "stop", {}},
@@ -300,6 +300,16 @@ Expected<Request, RequestError> parse_request(std::string_view line) {
     auto rpy = pose_of(field(object, "rpy"), "set: rpy");
     if (!rpy) return error(RequestErrorKind::bad_field, rpy.error(), request.id);
     request.rpy = *rpy;
+    if (const json* ttl = field(object, "ttl")) {
+      if (!finite_number(*ttl) || !(ttl->get<double>() > 0.0) ||
+          ttl->get<double>() > kMaxSetpointTtl) {
+        return error(RequestErrorKind::bad_field,
+                     "set: ttl must be a number of seconds, more than 0 and at most " +
+                         std::to_string(static_cast<int>(kMaxSetpointTtl)),
+                     request.id);
+      }
+      request.ttl = ttl->get<double>();
+    }
   } else if (spec->command == Command::subscribe) {
     const auto hz = object.find("hz");
     if (hz == object.end() || !finite_number(*hz) || hz->get<double>() < kMinSubscribeHz ||

@@ -72,10 +72,11 @@ class RequestHandlerTest : public ::testing::Test {
     now_.fault.bits = robstride::status_fault::over_temperature;
   }
 
-  ipc::Reply set(double roll, double pitch, double yaw) {
+  ipc::Reply set(double roll, double pitch, double yaw, std::optional<double> ttl = {}) {
     ipc::Request request;
     request.command = ipc::Command::set;
     request.rpy = {roll, pitch, yaw};
+    request.ttl = ttl;
     return handler_.handle(request);
   }
   ipc::Reply trajectory(std::vector<TimedPose> points) {
@@ -138,6 +139,20 @@ TEST_F(RequestHandlerTest, HandsAnAcceptedSetToTheLoop) {
   EXPECT_EQ(channels_.setpoints.written(), 1u);
   const loop::Setpoint written = channels_.setpoints.read_or({});
   EXPECT_EQ(written.rpy, (std::array<double, 3>{0.1, -0.2, 0.3}));
+}
+
+TEST_F(RequestHandlerTest, HandsASetWithoutTimeToLiveToTheLoopAsHeldUntilTheNext) {
+  write_snapshot(DaemonState::enabled);
+  ASSERT_TRUE(set(0.1, 0.0, 0.0).ok);
+  EXPECT_EQ(channels_.setpoints.read_or({}).ttl, std::chrono::nanoseconds{0});
+}
+
+TEST_F(RequestHandlerTest, HandsASetsTimeToLiveToTheLoopWithItsSetpoint) {
+  write_snapshot(DaemonState::enabled);
+  ASSERT_TRUE(set(0.0, 0.5, 0.0, 0.05).ok);
+  const loop::Setpoint written = channels_.setpoints.read_or({});
+  EXPECT_EQ(written.ttl, std::chrono::milliseconds{50});
+  EXPECT_EQ(written.rpy, (std::array<double, 3>{0.0, 0.5, 0.0}));
 }
 
 TEST_F(RequestHandlerTest, RepliesWithTheSetpointClampedOntoTheWorkspace) {

@@ -37,6 +37,32 @@ TEST(ParseRequest, KeepsAFiniteSetpointOutsideTheWorkspaceForTheDaemonToClamp) {
   EXPECT_DOUBLE_EQ(request->rpy[2], -20.0);
 }
 
+TEST(ParseRequest, ReadsASetpointWithoutATimeToLiveAsHeldUntilTheNext) {
+  const auto request = parse_request(R"({"cmd":"set","rpy":[0,0,0]})");
+  ASSERT_TRUE(request) << request.error().message;
+  EXPECT_FALSE(request->ttl);
+}
+
+TEST(ParseRequest, ReadsASetpointsTimeToLiveInSeconds) {
+  const auto request = parse_request(R"({"cmd":"set","rpy":[0,0.5,0],"ttl":0.05})");
+  ASSERT_TRUE(request) << request.error().message;
+  ASSERT_TRUE(request->ttl);
+  EXPECT_DOUBLE_EQ(*request->ttl, 0.05);
+  EXPECT_TRUE(parse_request(R"({"cmd":"set","rpy":[0,0,0],"ttl":10})"));
+}
+
+TEST(ParseRequest, RefusesATimeToLiveThatIsNotPositiveFiniteAndAtMostTenSeconds) {
+  for (const char* ttl : {"0", "-0.1", "10.001", "1e300", "\"0.1\"", "null", "[0.1]"}) {
+    const auto result =
+        parse_request(std::string(R"({"cmd":"set","rpy":[0,0,0],"ttl":)") + ttl + "}");
+    ASSERT_FALSE(result) << "accepted ttl " << ttl;
+    EXPECT_EQ(result.error().kind, RequestErrorKind::bad_field) << ttl;
+    EXPECT_EQ(result.error().message,
+              "set: ttl must be a number of seconds, more than 0 and at most 10")
+        << ttl;
+  }
+}
+
 TEST(ParseRequest, ReadsEnableDisableAndClearFault) {
   EXPECT_EQ(parse_request(R"({"cmd":"enable"})")->command, Command::enable);
   EXPECT_EQ(parse_request(R"({"cmd":"disable"})")->command, Command::disable);

@@ -29,6 +29,10 @@ inline constexpr double kMaxSubscribeHz = 1000.0;
 // Setpoint components beyond this are refused as nonsense rather than clamped (rad). Finite values
 // within it reach the daemon, which clamps them onto the workspace and says so in its reply.
 inline constexpr double kMaxSetpointMagnitude = 1000.0;
+// A set's time-to-live (s), the dead-man of a setpoint stream: a few of the stream's periods. One
+// longer than this is no dead-man (a client that froze would have the wrist go on that long): a
+// mistake of the client, refused.
+inline constexpr double kMaxSetpointTtl = 10.0;
 
 enum class Command {
   status,
@@ -46,7 +50,10 @@ std::string_view to_string(Command command);  // the wire name: "status", "clear
 struct Request {
   Command command = Command::status;
   std::array<double, 3>
-      rpy{};        // set: [roll, pitch, yaw] (rad), finite, |v| <= kMaxSetpointMagnitude
+      rpy{};  // set: [roll, pitch, yaw] (rad), finite, |v| <= kMaxSetpointMagnitude
+  // set: the time-to-live (s), in (0, kMaxSetpointTtl]: with no newer setpoint within it the
+  // wrist comes to rest. None: the setpoint holds until the next.
+  std::optional<double> ttl;
   double hz = 0.0;  // subscribe: kMinSubscribeHz..kMaxSubscribeHz
   // trajectory: 1..kMaxTrajectoryPoints points, t finite, the first >= 0, strictly increasing, rpy
   // as for set; t0 (CLOCK_MONOTONIC seconds) finite when given.

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <mutex>
 
@@ -16,14 +17,18 @@ struct Setpoint {
   std::array<double, 3> rpy{};  // roll, pitch, yaw (rad), already validated as finite by the writer
   MonotonicTime stamp{};        // time of arrival
   std::uint64_t sequence = 0;   // 0 = no setpoint yet; grows by one per write
+  // The time-to-live: with no newer setpoint by stamp + ttl the wrist comes to rest. 0 = none
+  // (the setpoint holds until the next).
+  std::chrono::nanoseconds ttl{0};
 };
 
 class SetpointSlot {
  public:
-  void write(const std::array<double, 3>& rpy, MonotonicTime stamp) {
+  void write(const std::array<double, 3>& rpy, MonotonicTime stamp,
+             std::chrono::nanoseconds ttl = std::chrono::nanoseconds{0}) {
     std::lock_guard<std::mutex> lock(writers_);
     ++written_;
-    slot_.store(Setpoint{rpy, stamp, written_});
+    slot_.store(Setpoint{rpy, stamp, written_, ttl});
   }
 
   // How many setpoints were written so far (the sequence of the newest): writers only.

@@ -10,7 +10,7 @@ bytewrist_module(robstride DEPS base
           position_field.cpp scaling.cpp turn_tracker.cpp)
 bytewrist_module(control DEPS base kinematics robstride
   SOURCES controller.cpp daemon_state.cpp fault_policy.cpp following_error.cpp gain_bounds.cpp
-          shaping.cpp supervisor.cpp
+          setpoint_expiry.cpp shaping.cpp supervisor.cpp
   trajectory.cpp trajectory_queue.cpp velocity_scale.cpp)
 bytewrist_module(emu DEPS base kinematics robstride
   SOURCES drive_modes.cpp emulated_motor.cpp emulator.cpp fault_injection.cpp loaded_motion.cpp

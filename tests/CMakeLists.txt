@@ -11,7 +11,7 @@ bytewrist_test(robstride SOURCES addressing_test.cpp at_packet_test.cpp clamping
   position_field_test.cpp round_trip_test.cpp scaling_test.cpp turn_tracker_test.cpp
   worked_frames_test.cpp)
 bytewrist_test(control SOURCES controller_test.cpp daemon_state_test.cpp fault_policy_test.cpp
-  following_error_test.cpp gain_bounds_test.cpp shaping_test.cpp supervisor_test.cpp trajectory_queue_test.cpp trajectory_test.cpp
+  following_error_test.cpp gain_bounds_test.cpp setpoint_expiry_test.cpp shaping_test.cpp supervisor_test.cpp trajectory_queue_test.cpp trajectory_test.cpp
   velocity_feedforward_test.cpp
   velocity_scale_test.cpp)
 bytewrist_test(emu SOURCES drive_modes_test.cpp emulated_motor_test.cpp emulator_test.cpp

@@ -127,6 +127,7 @@ class ServiceMonitor {
     if (!s.fault_latched) fault_logged_ = false;
     log_stalls(s);
     log_gains(s, ids);
+    log_setpoint_expiry(s);
     if (s.state != last_state_) {
       log(spdlog::level::info, "state {} -> {}", to_string(last_state_), to_string(s.state));
       std::string status = "STATUS=" + std::string(to_string(s.state));
@@ -140,6 +141,18 @@ class ServiceMonitor {
       last_state_ = s.state;
     }
     watchdog(s);
+  }
+
+  // A setpoint stream that stopped within its ttl (a client that froze or lost its link): once
+  // each time the wrist comes to rest for it.
+  void log_setpoint_expiry(const loop::StatusRecord& s) {
+    if (s.setpoint_expired && !expiry_logged_) {
+      log(spdlog::level::warn,
+          "setpoint expired: no newer setpoint within its ttl; the wrist comes to rest at rpy "
+          "[{:.4f}, {:.4f}, {:.4f}] until the next set or trajectory",
+          s.rpy_goal[0], s.rpy_goal[1], s.rpy_goal[2]);
+    }
+    expiry_logged_ = s.setpoint_expired;
   }
 
   // The loop's own stalls, named as such (at most once a second): the motors are not at fault.
@@ -205,6 +218,7 @@ class ServiceMonitor {
   control::DaemonState last_state_ = control::DaemonState::starting;
   bool ready_sent_ = false;
   bool fault_logged_ = false;
+  bool expiry_logged_ = false;
   bool final_poll_ = false;  // the last poll at stop logs what the rate limit held back
   std::uint64_t stalls_logged_ = 0;
   std::int64_t stalls_logged_at_ns_ = 0;

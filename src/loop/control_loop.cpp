@@ -55,7 +55,8 @@ void ControlLoop::cycle(MonotonicTime now) {
   const control::Decision decision = supervisor_.cycle(inputs(now, time));
   const bool start_failed = act_on(decision);
   targets_.update(decision, now, controller_.workspace(),
-                  {controller_.shaped_pose(), controller_.shaped_rate()});
+                  {controller_.shaped_pose(), controller_.shaped_rate()},
+                  controller_.stopping_pose());
   control::SendReport report;
   report.now = now;
   report.drive = decision.drive;
@@ -217,6 +218,7 @@ void ControlLoop::publish(MonotonicTime now, const CycleTime& time,
   s.setpoint_seen = setpoint.sequence != 0;
   const control::TrajectoryQueue& queue = targets_.trajectories();
   s.setpoint_stale = targets_.setpoint_stale() && queue.followed() == nullptr;
+  s.setpoint_expired = targets_.setpoint_expired() && queue.followed() == nullptr;
   const control::Trajectory* shown = queue.followed() ? queue.followed() : queue.first_waiting();
   if (shown) {
     s.trajectory.present = true;

@@ -17,12 +17,21 @@ void TargetSource::restart_at(const Eigen::Vector3d& pose) {
 
 void TargetSource::update(const control::Decision& decision, MonotonicTime now,
                           const kinematics::Workspace& workspace,
-                          const control::TrajectorySample& command) {
+                          const control::TrajectorySample& command, const Eigen::Vector3d& rest) {
   setpoint_ = setpoints_.read_or(setpoint_);
   setpoint_stale_ = setpoint_.sequence == 0 || now - setpoint_.stamp > stale_;
+  setpoint_expired_ = false;
   if (decision.follows_requests && setpoint_.sequence > enable_sequence_) {
-    const Eigen::Vector3d rpy(setpoint_.rpy[0], setpoint_.rpy[1], setpoint_.rpy[2]);
-    if (auto clamped = control::clamp_setpoint(workspace, rpy)) target_ = clamped->rpy;
+    using Verdict = control::SetpointExpiry::Verdict;
+    const Verdict verdict = expiry_.check(setpoint_.sequence, setpoint_.stamp, setpoint_.ttl, now);
+    if (verdict == Verdict::live) {
+      const Eigen::Vector3d rpy(setpoint_.rpy[0], setpoint_.rpy[1], setpoint_.rpy[2]);
+      if (auto clamped = control::clamp_setpoint(workspace, rpy)) target_ = clamped->rpy;
+    } else {
+      // Taken once, when the ttl runs out, and held: the command brakes to rest from there.
+      if (verdict == Verdict::expires_now) target_ = rest;
+      setpoint_expired_ = true;
+    }
   }
   follow_trajectory(decision.follows_requests, now, command);
 }

@@ -67,6 +67,7 @@ TEST(DaemonStatus, HasEveryKeyOfTheSpecWithItsType) {
   }
   EXPECT_TRUE(status.contains("fault"));
   EXPECT_TRUE(status["setpoint_stale"].is_boolean());
+  EXPECT_EQ(status["setpoint_expired"], false);
   EXPECT_TRUE(status.contains("setpoint_age_ms"));
   const json& loop = status["loop"];
   EXPECT_TRUE(loop["rate_hz"].is_number());
@@ -153,8 +154,8 @@ TEST(DaemonStatus, KeepsTheKeysItHadBeforeByteForByte) {
                           .error_frames = 4,
                           .reply_misses = 42};
   json status = to_status(s, false);
-  for (const char* key :
-       {"measured_valid", "rpy_goal", "rpy_setpoint", "setpoint_seen", "trajectory", "version"}) {
+  for (const char* key : {"measured_valid", "rpy_goal", "rpy_setpoint", "setpoint_seen",
+                          "setpoint_expired", "trajectory", "version"}) {
     status.erase(key);
   }
   for (const char* key :

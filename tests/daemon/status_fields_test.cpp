@@ -91,6 +91,7 @@ loop::StatusRecord distinct_record() {
   r.bus.unexpected_frames = count();
   r.bus.foreign_frames = count();
   r.bus.reply_misses = count();
+  r.setpoint_expired = true;
   return r;
 }
 

@@ -102,6 +102,28 @@ TEST(ControlLoop, ReportsAStaleSetpointAndHoldsItsPoseWithoutAFault) {
   EXPECT_NEAR(s.rpy_cmd[0], 0.2, 1e-9);
 }
 
+TEST(ControlLoop, BringsTheCommandToRestShortOfASetpointWhoseTtlRanOutUntilANewerOne) {
+  LoopRig rig;
+  rig.request(control::Request::enable);
+  rig.run(LoopRig::kEnableCycles);
+  rig.channels.setpoints.write({0.0, 0.5, 0.0}, rig.now, std::chrono::milliseconds(20));
+  rig.run(200);  // 0.4 s: from rest, ~22 ms at 60 rad/s^2 and the braking cover ~30 mrad
+  StatusRecord s = rig.snapshot();
+  EXPECT_TRUE(s.setpoint_expired);
+  EXPECT_EQ(s.state, control::DaemonState::enabled);
+  EXPECT_GT(s.rpy_cmd[1], 0.0);
+  EXPECT_LT(s.rpy_cmd[1], 0.05);
+  EXPECT_NEAR(s.rpy_cmd[1], s.rpy_goal[1], 1e-9);  // at rest where it braked to
+  const std::array<double, 3> rest = s.rpy_cmd;
+  rig.run(100);
+  EXPECT_EQ(rig.snapshot().rpy_cmd, rest);
+  rig.channels.setpoints.write({0.0, 0.5, 0.0}, rig.now);  // the same, without a ttl
+  rig.run(200);
+  s = rig.snapshot();
+  EXPECT_FALSE(s.setpoint_expired);
+  EXPECT_NEAR(s.rpy_cmd[1], 0.5, 1e-9);
+}
+
 TEST(ControlLoop, LatchesMotorSilentAndStopsEveryMotor) {
   LoopRig rig;
   rig.request(control::Request::enable);

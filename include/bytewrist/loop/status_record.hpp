@@ -86,6 +86,10 @@ struct StatusRecord {
   LoopTiming loop{};
   BusRecord bus{};
   std::uint64_t gains_applied = 0;  // the newest run-time gains change applied (GainsSlot)
+
+  // The dead-man of a setpoint stream: the newest setpoint's ttl ran out with no newer one, and
+  // the wrist rests where the command braked to (false while a trajectory is followed).
+  bool setpoint_expired = false;
 };
 
 // The motors' CAN ids as the record has them, for FaultReason::describe().
@@ -184,6 +188,8 @@ void visit_fields(const StatusRecord& r, Visitor&& visit) {
   });
   per_motor("kp", [](M m) { return m.kp; });
   per_motor("kd", [](M m) { return m.kd; });
+
+  visit(FieldName{"", "setpoint_expired"}, r.setpoint_expired);
 }
 
 }  // namespace bytewrist::loop

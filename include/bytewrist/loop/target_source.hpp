@@ -1,9 +1,11 @@
 // Where the loop's target comes from each cycle: the pose held since the enable, the newest
 // setpoint (only one that arrived after the enable moves the wrist; a stale one is held, which is
-// not a fault), or the trajectory followed (control::TrajectoryQueue, fed from the exchange and
-// sampled one period ahead: docs/trajectories.md, "The delay model"). It follows what the
-// supervisor's decision allows: setpoints and trajectories only while it says so, every plan
-// handed back to the exchange otherwise.
+// not a fault; one whose ttl ran out with no newer one has the command come to rest where it
+// brakes to from that cycle, control/setpoint_expiry.hpp), or the trajectory followed
+// (control::TrajectoryQueue, fed from the exchange and sampled one period ahead:
+// docs/trajectories.md, "The delay model"). It follows what the supervisor's decision allows:
+// setpoints and trajectories only while it says so, every plan handed back to the exchange
+// otherwise.
 #pragma once
 
 #include <Eigen/Core>
@@ -12,6 +14,7 @@
 #include <optional>
 
 #include "bytewrist/base/time.hpp"
+#include "bytewrist/control/setpoint_expiry.hpp"
 #include "bytewrist/control/supervisor.hpp"
 #include "bytewrist/control/trajectory_queue.hpp"
 #include "bytewrist/kinematics/workspace.hpp"
@@ -34,9 +37,11 @@ class TargetSource {
   void head_for(const Eigen::Vector3d& pose) { target_ = pose; }
 
   // This cycle's target at `now`, as `decision` allows; `command` is where the command is (the
-  // shaped pose and rate), where a trajectory takes over when none was followed.
+  // shaped pose and rate), where a trajectory takes over when none was followed; `rest` where it
+  // comes to rest when braking now, the target once a setpoint's ttl runs out.
   void update(const control::Decision& decision, MonotonicTime now,
-              const kinematics::Workspace& workspace, const control::TrajectorySample& command);
+              const kinematics::Workspace& workspace, const control::TrajectorySample& command,
+              const Eigen::Vector3d& rest);
 
   const Eigen::Vector3d& hold() const noexcept { return hold_; }
   const Eigen::Vector3d& target() const noexcept { return target_; }
@@ -46,6 +51,9 @@ class TargetSource {
   const std::optional<Eigen::Vector3d>& reference_now() const noexcept { return reference_now_; }
   const Setpoint& setpoint() const noexcept { return setpoint_; }
   bool setpoint_stale() const noexcept { return setpoint_stale_; }
+  // The newest setpoint's ttl ran out with no newer one: the wrist rests (while following
+  // requests).
+  bool setpoint_expired() const noexcept { return setpoint_expired_; }
   const control::TrajectoryQueue& trajectories() const noexcept { return queue_; }
 
  private:
@@ -60,6 +68,8 @@ class TargetSource {
   control::TrajectoryQueue queue_;
   Setpoint setpoint_{};
   bool setpoint_stale_ = false;
+  control::SetpointExpiry expiry_;
+  bool setpoint_expired_ = false;
   std::uint64_t enable_sequence_ = 0;  // setpoints up to this one predate the enable: ignored
   Eigen::Vector3d hold_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();

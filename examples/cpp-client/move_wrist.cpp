@@ -1,5 +1,7 @@
 // move-wrist SOCKET ROLL PITCH YAW: enables the wrist behind SOCKET, asks for the pose (rad), waits
 // up to 20 s for the measured pose to come within 0.03 rad of it, prints that pose and disables.
+// The pose is asked for again at each look with a time-to-live: should this program freeze or
+// die on the way, the wrist comes to rest instead of going on.
 // Exit 0 when it got there, 1 when the daemon refused or it did not, 2 on bad arguments.
 #include <array>
 #include <bytewrist/ipc/client.hpp>
@@ -39,10 +41,12 @@ int main(int argc, char** argv) {
   auto client = bytewrist::ipc::Client::connect(argv[1]);
   if (!client) return fail("connect", client.error());
   if (auto enabled = client->enable(); !enabled) return fail("enable", enabled.error());
-  if (auto set = client->set(goal); !set) return fail("set", set.error());
+  constexpr auto kLook = std::chrono::milliseconds(50);
+  constexpr double kTtl_s = 0.25;  // a few looks: one late look does not stop the wrist
 
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   while (std::chrono::steady_clock::now() < deadline) {
+    if (auto set = client->set(goal, kTtl_s); !set) return fail("set", set.error());
     auto status = client->status();
     if (!status) return fail("status", status.error());
     const nlohmann::json& measured = (*status)["rpy_meas"];
@@ -51,7 +55,7 @@ int main(int argc, char** argv) {
       auto disabled = client->disable();
       return disabled ? 0 : fail("disable", disabled.error());
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::this_thread::sleep_for(kLook);
   }
   std::fprintf(stderr, "move-wrist: the wrist did not reach the pose in 20 s\n");
   return 1;

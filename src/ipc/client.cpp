@@ -1,5 +1,6 @@
 #include "bytewrist/ipc/client.hpp"
 
+#include "bytewrist/ipc/request.hpp"
 #include "bytewrist/rt/clock.hpp"
 
 #include <poll.h>
@@ -7,6 +8,7 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -73,6 +75,11 @@ Expected<json, ClientError> checked(json reply) {
 
 double monotonic_seconds() {
   return static_cast<double>(to_ns(rt::now())) * 1e-9;
+}
+
+double stream_ttl(double rate_hz) {
+  constexpr double kPeriods = 3.0, kAtLeast_s = 0.05;
+  return std::clamp(kPeriods / rate_hz, kAtLeast_s, kMaxSetpointTtl);
 }
 
 Expected<Client, ClientError> Client::connect(const std::string& path,
@@ -186,14 +193,23 @@ Expected<json, ClientError> Client::status() {
   return request({{"cmd", "status"}});
 }
 
-Expected<json, ClientError> Client::set(const std::array<double, 3>& rpy) {
+Expected<json, ClientError> Client::set(const std::array<double, 3>& rpy,
+                                        std::optional<double> ttl) {
   for (double value : rpy) {
     // JSON cannot carry NaN or inf; refuse here with the same words the daemon would use.
     if (!std::isfinite(value)) {
       return unexpected(ClientError{ClientError::Kind::refused, "setpoint must be finite"});
     }
   }
-  return request({{"cmd", "set"}, {"rpy", {rpy[0], rpy[1], rpy[2]}}});
+  json set{{"cmd", "set"}, {"rpy", {rpy[0], rpy[1], rpy[2]}}};
+  if (ttl) {
+    if (!(std::isfinite(*ttl) && *ttl > 0.0 && *ttl <= kMaxSetpointTtl)) {
+      return refused_here("set: ttl must be a number of seconds, more than 0 and at most " +
+                          std::to_string(static_cast<int>(kMaxSetpointTtl)));
+    }
+    set["ttl"] = *ttl;
+  }
+  return request(set);
 }
 
 Expected<json, ClientError> Client::trajectory(const std::vector<TimedPose>& points,

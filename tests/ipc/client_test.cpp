@@ -87,6 +87,31 @@ TEST_F(ClientTest, RefusesANonFiniteSetpointWithoutSendingIt) {
   EXPECT_TRUE(daemon_.requests().empty());
 }
 
+TEST_F(ClientTest, SendsASetsTimeToLiveOnlyWhenGiven) {
+  start();
+  Client client = connected();
+  ASSERT_TRUE(client.set({0.0, 0.1, 0.0}));
+  ASSERT_TRUE(client.set({0.0, 0.2, 0.0}, 0.05));
+  const auto requests = daemon_.requests();
+  ASSERT_EQ(requests.size(), 2u);
+  EXPECT_FALSE(requests[0].ttl);
+  ASSERT_TRUE(requests[1].ttl);
+  EXPECT_DOUBLE_EQ(*requests[1].ttl, 0.05);
+}
+
+TEST_F(ClientTest, RefusesATimeToLiveTheDaemonWouldRefuseWithoutSendingIt) {
+  start();
+  Client client = connected();
+  for (double ttl : {0.0, -1.0, 10.5, std::numeric_limits<double>::infinity()}) {
+    const auto reply = client.set({0.0, 0.1, 0.0}, ttl);
+    ASSERT_FALSE(reply) << ttl;
+    EXPECT_EQ(reply.error().kind, ClientError::Kind::refused);
+    EXPECT_EQ(reply.error().message,
+              "set: ttl must be a number of seconds, more than 0 and at most 10");
+  }
+  EXPECT_TRUE(daemon_.requests().empty());
+}
+
 TEST_F(ClientTest, ReadsASubscriptionWithNext) {
   start();
   Client client = connected();

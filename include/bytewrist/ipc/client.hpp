@@ -33,6 +33,10 @@ inline constexpr std::size_t kMaxPointsPerRequest = 2000;
 // CLOCK_MONOTONIC now in seconds: the clock of status "t" and of a trajectory's t0.
 double monotonic_seconds();
 
+// The ttl for a stream of sets at `rate_hz`: three of its periods, so that one late set does not
+// stop the wrist, and at least 50 ms, a loaded host's scheduling hiccups (at most 10 s).
+double stream_ttl(double rate_hz);
+
 class Client {
  public:
   static constexpr std::chrono::milliseconds kDefaultTimeout{2000};
@@ -50,8 +54,11 @@ class Client {
   Expected<nlohmann::json, ClientError> request(const nlohmann::json& request);
 
   Expected<nlohmann::json, ClientError> status();
-  // The reply says whether the daemon clamped the target ("clamped", "rpy").
-  Expected<nlohmann::json, ClientError> set(const std::array<double, 3>& rpy);
+  // The reply says whether the daemon clamped the target ("clamped", "rpy"). `ttl` (s, in
+  // (0, 10]): with no newer set within it the wrist comes to rest (a stream's dead-man: a few
+  // of its periods); none: the setpoint holds until the next.
+  Expected<nlohmann::json, ClientError> set(const std::array<double, 3>& rpy,
+                                            std::optional<double> ttl = std::nullopt);
   // Sends points (t in s relative to t0, strictly increasing, the first >= 0; 1 to
   // kMaxPointsPerRequest of them) as one trajectory request; t0 in monotonic_seconds(), omitted:
   // when the daemon accepts it. The reply has "points", "t0", "t_end" and "clamped". Points the

@@ -17,7 +17,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 cat > "$tmp/fake.py" << 'PY'
 import json, math, os, socket, sys, threading, time
 path = sys.argv[1]
-state = {"target": [0.0, 0.0, 0.0], "sets": 0, "trajectories": [], "current": None, "requests": []}
+state = {"target": [0.0, 0.0, 0.0], "sets": 0, "ttls": [], "trajectories": [], "current": None, "requests": []}
 lock = threading.Lock()
 def trajectory_pose(now):
     # The newest trajectory that has begun takes over; piecewise linear between its points (the
@@ -59,6 +59,7 @@ def reply(request):
         with lock:
             state["target"] = rpy
             state["sets"] += 1
+            state["ttls"].append(request.get("ttl"))
             state["trajectories"], state["current"] = [], None  # set ends any trajectory
         return {"ok": True, "clamped": clamped, "rpy": rpy}
     if cmd == "trajectory":
@@ -80,7 +81,7 @@ def reply(request):
         return {"ok": True, "state": "ready"}
     if cmd == "sets":
         with lock:
-            return {"ok": True, "sets": state["sets"]}
+            return {"ok": True, "sets": state["sets"], "ttls": state["ttls"]}
     return {"ok": False, "error": "unknown cmd"}
 def serve(conn):
     buffer = b""
@@ -198,6 +199,10 @@ assert first["first"]["t"] == 0 and second["first"]["t"] < first["last"]["t"], r
 assert second["last"]["t"] == 2.2 and second["n"] + first["n"] - 2201 >= 1, requests
 PY
 
+expect_exit 0 "$ctl" set --ttl 0.25 --socket "$sock" 0 0.1 0
+python3 -c 'import json,sys; t=json.loads(sys.argv[1])["ttls"]; assert t[-1]==0.25, t' "$(ask sets)" \
+  || fail "set --ttl 0.25 did not send its ttl: $(ask sets)"
+
 sets_before=$(ask sets)
 expect_exit 0 "$ctl" circle --json --mode stream --period 0.5 --cycles 1 --approach 0.1 --rate 100 --socket "$sock"
 python3 - "$tmp/out" "$sets_before" "$(ask sets)" "$(ask requests)" << 'PY' || fail "circle --mode stream: $(cat "$tmp/out")"
@@ -206,6 +211,9 @@ summary = json.load(open(sys.argv[1]))
 sets = json.loads(sys.argv[3])["sets"] - json.loads(sys.argv[2])["sets"]
 assert summary["mode"] == "stream" and "setpoints_clamped" in summary, summary
 assert sets == 61, sets  # t = 0, 0.01, ... 0.6 s
+# A dead-man on each set: 3 periods of 100 Hz, at least 50 ms; the last, the stream's end, is held.
+ttls = json.loads(sys.argv[3])["ttls"][-61:]
+assert ttls == [0.05] * 60 + [None], ttls
 assert json.loads(sys.argv[4])["requests"] == [], "stream mode sent a trajectory"
 PY
 

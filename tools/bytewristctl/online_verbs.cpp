@@ -337,10 +337,17 @@ int run_circle(const CommonOptions& common, const CircleOptions& c) {
   if (streamed) {
     std::size_t clamped = 0;
     const std::int64_t t0 = to_ns(rt::now());
+    const std::vector<TimedPose> points = sample(circle, period_ns);
+    // Every set but the last carries a ttl: should this program stall or die mid-stream, the
+    // wrist comes to rest. The last, the deliberate end, is held.
+    const double ttl = ipc::stream_ttl(c.rate);
     // Absolute deadlines on the monotonic clock: a late wake-up does not shift the later ones.
-    for (const TimedPose& point : sample(circle, period_ns)) {
-      rt::sleep_until(from_ns(t0 + std::llround(point.t * 1e9)));
-      if (or_throw(control.set(point.rpy)).value("clamped", false)) ++clamped;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      rt::sleep_until(from_ns(t0 + std::llround(points[i].t * 1e9)));
+      const bool last = i + 1 == points.size();
+      const json reply =
+          or_throw(control.set(points[i].rpy, last ? std::nullopt : std::optional(ttl)));
+      if (reply.value("clamped", false)) ++clamped;
     }
     // Let the recording see the pose settle on the last point.
     if (recording) std::this_thread::sleep_for(kSettle);
@@ -524,13 +531,16 @@ void add_online_verbs(CLI::App& app, CommonOptions& common, const VerbSink& run)
   set->add_option("ROLL", (*rpy)[0])->required();
   set->add_option("PITCH", (*rpy)[1])->required();
   set->add_option("YAW", (*rpy)[2])->required();
-  set->callback([&common, rpy, run] {
-    run([&common, rpy] {
+  auto set_ttl = std::make_shared<std::optional<double>>();
+  set->add_option("--ttl", *set_ttl,
+                  "seconds (0..10): with no newer set within it the wrist comes to rest");
+  set->callback([&common, rpy, set_ttl, run] {
+    run([&common, rpy, set_ttl] {
       for (double value : *rpy) {
         if (!std::isfinite(value)) throw VerbError(kExitError, "set: angles must be finite");
       }
       ipc::Client client = connect(common);
-      const json reply = or_throw(client.set(*rpy));
+      const json reply = or_throw(client.set(*rpy, *set_ttl));
       if (common.json) {
         std::printf("%s\n", reply.dump().c_str());
       } else {

@@ -118,8 +118,10 @@ class AsyncClient:
     async def status(self) -> Reply:
         return await self.request({"cmd": "status"})
 
-    async def set(self, roll: float, pitch: float, yaw: float) -> Reply:
-        return await self.request(protocol.set_request(roll, pitch, yaw))
+    async def set(self, roll: float, pitch: float, yaw: float,
+                  ttl: Optional[float] = None) -> Reply:
+        """As Client.set: ttl (s) has the wrist come to rest when no newer set comes within it."""
+        return await self.request(protocol.set_request(roll, pitch, yaw, ttl))
 
     async def trajectory(self, points: Sequence[Point], t0: Optional[float] = None) -> Reply:
         """As bytewrist.Client.trajectory; t0 on time.monotonic() (= the event loop's clock)."""

@@ -26,8 +26,9 @@ import time
 from typing import Any, Callable, Iterator, List, Mapping, NamedTuple, Optional, Sequence, Tuple
 
 from . import protocol
-from .protocol import (DEFAULT_SOCKET, MAX_TRAJECTORY_POINTS, Address, BytewristError,
-                       DaemonUnreachable, Point, ProtocolError, Reply, RequestRefused)
+from .protocol import (DEFAULT_SOCKET, MAX_SETPOINT_TTL, MAX_TRAJECTORY_POINTS, Address,
+                       BytewristError, DaemonUnreachable, Point, ProtocolError, Reply,
+                       RequestRefused)
 
 __all__ = [
     "BytewristError",
@@ -41,6 +42,7 @@ __all__ = [
     "SentChunk",
     "DEFAULT_SOCKET",
     "MAX_TRAJECTORY_POINTS",
+    "MAX_SETPOINT_TTL",
 ]
 
 
@@ -147,9 +149,13 @@ class Client:
     def status(self) -> Reply:
         return self.request({"cmd": "status"})
 
-    def set(self, roll: float, pitch: float, yaw: float) -> Reply:
-        """Ask for the pose [roll, pitch, yaw] (rad). The reply says whether the daemon clamped it."""
-        return self.request(protocol.set_request(roll, pitch, yaw))
+    def set(self, roll: float, pitch: float, yaw: float, ttl: Optional[float] = None) -> Reply:
+        """Ask for the pose [roll, pitch, yaw] (rad). The reply says whether the daemon clamped it.
+
+        ttl (s, more than 0, at most MAX_SETPOINT_TTL): when no newer set comes within it, the
+        wrist comes to rest and status says setpoint_expired; a stream of sets gives each a few
+        of its periods (e.g. max(3 / rate, 0.05)). None: the pose is held until the next set."""
+        return self.request(protocol.set_request(roll, pitch, yaw, ttl))
 
     def trajectory(self, points: Sequence[Point], t0: Optional[float] = None) -> Reply:
         """Send one trajectory: the daemon tracks a smooth interpolation of the points, holding the

@@ -21,6 +21,7 @@ __all__ = [
     "Point",
     "DEFAULT_SOCKET",
     "MAX_TRAJECTORY_POINTS",
+    "MAX_SETPOINT_TTL",
     "wrist_socket",
 ]
 
@@ -30,6 +31,9 @@ RUN_DIRECTORY = "/run/bytewrist"
 
 # The most points a client puts in one trajectory request (the daemon takes at least this many).
 MAX_TRAJECTORY_POINTS = 2000
+
+# A set's longest time-to-live (s): one longer is no dead-man, the daemon refuses it.
+MAX_SETPOINT_TTL = 10.0
 
 # A reply longer than this is not something the daemon sends: treat it as a protocol error rather
 # than buffering without bound.
@@ -154,11 +158,19 @@ def checked(request: Mapping[str, Any], reply: Reply) -> Reply:
     return reply
 
 
-def set_request(roll: float, pitch: float, yaw: float) -> Dict[str, Any]:
+def set_request(roll: float, pitch: float, yaw: float,
+                ttl: Optional[float] = None) -> Dict[str, Any]:
     rpy = [float(roll), float(pitch), float(yaw)]
     if not all(math.isfinite(v) for v in rpy):
         raise ValueError("setpoint must be finite, got %r" % (rpy,))
-    return {"cmd": "set", "rpy": rpy}
+    request: Dict[str, Any] = {"cmd": "set", "rpy": rpy}
+    if ttl is not None:
+        if not (isinstance(ttl, (int, float)) and math.isfinite(ttl)
+                and 0 < ttl <= MAX_SETPOINT_TTL):
+            raise ValueError("ttl must be a number of seconds, more than 0 and at most %g, got %r"
+                             % (MAX_SETPOINT_TTL, ttl))
+        request["ttl"] = float(ttl)
+    return request
 
 
 def trajectory_request(points: Iterable[Point], t0: Optional[float] = None) -> Dict[str, Any]:

@@ -107,6 +107,23 @@ class ClientAgainstFakeDaemon(unittest.TestCase):
             wrist.set(-0.2, 0.5, 1)
         self.assertEqual(fake.requests, [{"cmd": "set", "rpy": [-0.2, 0.5, 1.0]}])
 
+    def test_set_sends_a_ttl_only_when_given(self):
+        fake = self.daemon(line({"ok": True}), line({"ok": True}))
+        with bw.connect(fake.path) as wrist:
+            wrist.set(0.0, 0.1, 0.0, ttl=0.05)
+            wrist.set(0.0, 0.2, 0.0)
+        self.assertEqual(fake.requests, [{"cmd": "set", "rpy": [0.0, 0.1, 0.0], "ttl": 0.05},
+                                         {"cmd": "set", "rpy": [0.0, 0.2, 0.0]}])
+
+    def test_a_ttl_the_daemon_would_refuse_raises_value_error_before_anything_is_sent(self):
+        fake = self.daemon(line({"ok": True}))
+        with bw.connect(fake.path) as wrist:
+            for ttl in (0, -0.1, bw.MAX_SETPOINT_TTL + 1, float("nan"), float("inf"), "0.1"):
+                with self.assertRaises(ValueError):
+                    wrist.set(0.0, 0.1, 0.0, ttl=ttl)
+            wrist.status()
+        self.assertEqual(fake.requests, [{"cmd": "status"}])
+
     def test_enable_disable_and_clear_fault_send_their_commands_in_order(self):
         fake = self.daemon(line({"ok": True}), line({"ok": True}), line({"ok": True}))
         with bw.connect(fake.path) as wrist:
@@ -327,6 +344,16 @@ class AsyncClientAgainstFakeDaemon(unittest.TestCase):
         self.assertEqual((reply["clamped"], state), (False, "ready"))
         self.assertEqual(fake.requests[:2], [{"cmd": "enable"},
                                              {"cmd": "set", "rpy": [0.1, 0.2, 0.3]}])
+
+    def test_set_sends_a_ttl_only_when_given(self):
+        fake = self.daemon(line({"ok": True}), line({"ok": True}))
+
+        async def body(wrist):
+            await wrist.set(0.0, 0.1, 0.0, ttl=0.05)
+            await wrist.set(0.0, 0.2, 0.0)
+        self.run_async(fake, body)
+        self.assertEqual(fake.requests, [{"cmd": "set", "rpy": [0.0, 0.1, 0.0], "ttl": 0.05},
+                                         {"cmd": "set", "rpy": [0.0, 0.2, 0.0]}])
 
     def test_a_refusal_and_a_hang_up_raise_the_same_errors_as_the_blocking_client(self):
         fake = self.daemon(line({"ok": False, "error": "not enabled"}), None)

@@ -12,6 +12,14 @@ using Verdict = SetpointExpiry::Verdict;
 
 const MonotonicTime kSent = from_ns(1'000'000'000);
 
+// An expiry whose first setpoint (sent at kSent with a ttl of 50 ms) has run out.
+SetpointExpiry expired_first() {
+  SetpointExpiry expiry;
+  EXPECT_EQ(expiry.check(1, kSent, milliseconds(50), kSent + milliseconds(60)),
+            Verdict::expires_now);
+  return expiry;
+}
+
 TEST(SetpointExpiry, KeepsASetpointWithoutTimeToLiveForever) {
   SetpointExpiry expiry;
   EXPECT_EQ(expiry.check(1, kSent, nanoseconds{0}, kSent + std::chrono::hours(24)), Verdict::live);
@@ -39,9 +47,7 @@ TEST(SetpointExpiry, SaysSoAtTheFirstCheckAfterAStallLongerThanTheTimeToLive) {
 }
 
 TEST(SetpointExpiry, ANewerSetpointLivesAgainForItsOwnTimeToLive) {
-  SetpointExpiry expiry;
-  ASSERT_EQ(expiry.check(1, kSent, milliseconds(50), kSent + milliseconds(60)),
-            Verdict::expires_now);
+  SetpointExpiry expiry = expired_first();
   const MonotonicTime resent = kSent + milliseconds(100);
   EXPECT_EQ(expiry.check(2, resent, milliseconds(50), resent + milliseconds(10)), Verdict::live);
   EXPECT_EQ(expiry.check(2, resent, milliseconds(50), resent + milliseconds(51)),
@@ -49,9 +55,7 @@ TEST(SetpointExpiry, ANewerSetpointLivesAgainForItsOwnTimeToLive) {
 }
 
 TEST(SetpointExpiry, ANewerSetpointWithoutTimeToLiveEndsTheExpiryForGood) {
-  SetpointExpiry expiry;
-  ASSERT_EQ(expiry.check(1, kSent, milliseconds(50), kSent + milliseconds(60)),
-            Verdict::expires_now);
+  SetpointExpiry expiry = expired_first();
   EXPECT_EQ(
       expiry.check(2, kSent + milliseconds(70), nanoseconds{0}, kSent + std::chrono::hours(1)),
       Verdict::live);

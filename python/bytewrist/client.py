@@ -154,7 +154,7 @@ class Client:
 
         ttl (s, more than 0, at most MAX_SETPOINT_TTL): when no newer set comes within it, the
         wrist comes to rest and status says setpoint_expired; a stream of sets gives each a few
-        of its periods (e.g. max(3 / rate, 0.05)). None: the pose is held until the next set."""
+        of its periods (e.g. max(3 / rate, 0.2)). None: the pose is held until the next set."""
         return self.request(protocol.set_request(roll, pitch, yaw, ttl))
 
     def trajectory(self, points: Sequence[Point], t0: Optional[float] = None) -> Reply:

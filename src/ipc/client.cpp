@@ -78,7 +78,7 @@ double monotonic_seconds() {
 }
 
 double stream_ttl(double rate_hz) {
-  constexpr double kPeriods = 3.0, kAtLeast_s = 0.05;
+  constexpr double kPeriods = 3.0, kAtLeast_s = 0.2;
   return std::clamp(kPeriods / rate_hz, kAtLeast_s, kMaxSetpointTtl);
 }
 

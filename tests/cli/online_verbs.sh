@@ -213,7 +213,7 @@ assert summary["mode"] == "stream" and "setpoints_clamped" in summary, summary
 assert sets == 61, sets  # t = 0, 0.01, ... 0.6 s
 # A dead-man on each set: 3 periods of 100 Hz, at least 50 ms; the last, the stream's end, is held.
 ttls = json.loads(sys.argv[3])["ttls"][-61:]
-assert ttls == [0.05] * 60 + [None], ttls
+assert ttls == [0.2] * 60 + [None], ttls
 assert json.loads(sys.argv[4])["requests"] == [], "stream mode sent a trajectory"
 PY
 

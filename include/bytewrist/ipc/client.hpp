@@ -34,7 +34,8 @@ inline constexpr std::size_t kMaxPointsPerRequest = 2000;
 double monotonic_seconds();
 
 // The ttl for a stream of sets at `rate_hz`: three of its periods, so that one late set does not
-// stop the wrist, and at least 50 ms, a loaded host's scheduling hiccups (at most 10 s).
+// stop the wrist, and at least 200 ms, longer than a loaded host's stalls of the sender (20-200 ms
+// on a computer that is not real-time; at most 10 s).
 double stream_ttl(double rate_hz);
 
 class Client {

@@ -11,8 +11,8 @@ bytewrist_test(robstride SOURCES addressing_test.cpp at_packet_test.cpp clamping
   position_field_test.cpp round_trip_test.cpp scaling_test.cpp turn_tracker_test.cpp
   worked_frames_test.cpp)
 bytewrist_test(control SOURCES controller_test.cpp daemon_state_test.cpp fault_policy_test.cpp
-  following_error_test.cpp gain_bounds_test.cpp shaping_test.cpp supervisor_test.cpp
-  temperature_watch_test.cpp trajectory_queue_test.cpp trajectory_test.cpp
+  following_error_test.cpp gain_bounds_test.cpp setpoint_expiry_test.cpp shaping_test.cpp
+  supervisor_test.cpp temperature_watch_test.cpp trajectory_queue_test.cpp trajectory_test.cpp
   velocity_feedforward_test.cpp
   velocity_scale_test.cpp)
 bytewrist_test(emu SOURCES drive_modes_test.cpp emulated_motor_test.cpp emulator_test.cpp
@@ -140,6 +140,9 @@ add_executable(stall_witness system/stall_witness.cpp)
 
 add_executable(can_probe system/can_probe.cpp)
 target_link_libraries(can_probe PRIVATE bytewrist_can)
+# Another controller's traffic on a shared bus (senders at a rate, in bursts).
+add_executable(arm_traffic system/arm_traffic.cpp)
+target_link_libraries(arm_traffic PRIVATE bytewrist_can)
 # The system tests' check of the bus traffic against the workspace limit (decodes a candump capture).
 add_executable(bus_limit_check system/bus_limit_check.cpp)
 target_link_libraries(bus_limit_check PRIVATE bytewrist_config bytewrist_control bytewrist_kinematics

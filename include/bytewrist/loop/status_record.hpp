@@ -88,6 +88,11 @@ struct StatusRecord {
   LoopTiming loop{};
   BusRecord bus{};
   std::uint64_t gains_applied = 0;  // the newest run-time gains change applied (GainsSlot)
+
+  // The dead-man of a setpoint stream: the newest setpoint's ttl ran out with no newer one, and
+  // the wrist rests where the command braked to (false while a trajectory is followed).
+  bool setpoint_expired = false;
+
   // limits.temperature_warning and limits.temperature_fault (°C), for a client's marks.
   double temperature_limit_warning = 0, temperature_limit_fault = 0;
 };
@@ -188,6 +193,9 @@ void visit_fields(const StatusRecord& r, Visitor&& visit) {
   });
   per_motor("kp", [](M m) { return m.kp; });
   per_motor("kd", [](M m) { return m.kd; });
+
+  visit(FieldName{"", "setpoint_expired"}, r.setpoint_expired);
+
   // The temperature limits: each motor's warning flag, and the thresholds once.
   per_motor("temperature_warning", [](M m) { return m.temperature_warning; });
   visit(FieldName{"temperature_limits", "warning", "temperature_limit_warning"},

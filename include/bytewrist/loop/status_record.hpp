@@ -36,6 +36,8 @@ struct MotorRecord {
   double velocity_scale = 0;
   bool velocity_scale_off = false;  // persistently away from 1
   double kp = 0, kd = 0;            // the gains the loop commands it with (config or run time)
+  // At or above limits.temperature_warning (control::TemperatureWatch, with its hysteresis).
+  bool temperature_warning = false;
 };
 
 struct LoopTiming {
@@ -90,6 +92,9 @@ struct StatusRecord {
   // The dead-man of a setpoint stream: the newest setpoint's ttl ran out with no newer one, and
   // the wrist rests where the command braked to (false while a trajectory is followed).
   bool setpoint_expired = false;
+
+  // limits.temperature_warning and limits.temperature_fault (°C), for a client's marks.
+  double temperature_limit_warning = 0, temperature_limit_fault = 0;
 };
 
 // The motors' CAN ids as the record has them, for FaultReason::describe().
@@ -190,6 +195,13 @@ void visit_fields(const StatusRecord& r, Visitor&& visit) {
   per_motor("kd", [](M m) { return m.kd; });
 
   visit(FieldName{"", "setpoint_expired"}, r.setpoint_expired);
+
+  // The temperature limits: each motor's warning flag, and the thresholds once.
+  per_motor("temperature_warning", [](M m) { return m.temperature_warning; });
+  visit(FieldName{"temperature_limits", "warning", "temperature_limit_warning"},
+        r.temperature_limit_warning);
+  visit(FieldName{"temperature_limits", "fault", "temperature_limit_fault"},
+        r.temperature_limit_fault);
 }
 
 }  // namespace bytewrist::loop

@@ -382,8 +382,9 @@ int main(int argc, char** argv) {
     spdlog::error("{}", bus.error().message);
     return 1;
   }
-  // The kernel passes only frames that name one of the motors' current IDs (bits 7..0), so that
-  // other nodes' traffic on a shared bus does not wake the drives; refreshed when an ID changes.
+  // The kernel passes only extended frames that name one of the motors' current IDs (bits 7..0),
+  // and standard ones, so that the private-protocol traffic of other nodes on a shared bus does
+  // not wake the drives; refreshed when an ID changes.
   std::vector<int> filtered_ids;
   const auto filter_own_ids = [&] {
     const auto& motors = emulator.motors();
@@ -395,6 +396,7 @@ int main(int argc, char** argv) {
     for (const auto& motor : motors) ids.push_back(motor.id());
     std::vector<bytewrist::can::CanFilter> filters;
     for (const int id : ids) filters.push_back({static_cast<std::uint32_t>(id), 0xFF, true});
+    filters.push_back({0, 0, false});  // every 11-bit frame: a drive in the MIT or CANopen protocol
     if (auto set = bus->set_filters(filters); !set) {
       spdlog::warn("cannot set the receive filters: {}", std::strerror(set.error()));
       return;

@@ -90,7 +90,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const rs::MotorId from = rs::motor_of(*reply);
     FUZZ_CHECK(from >= 1 && from <= 3);
     // A status frame is taken whatever its host (a drive answers type 1 to the last host that
-    // named itself); every other reply must be to this host, a type-0 reply to 0xFE.
+    // named itself); every other reply (a firmware version too) must be to this host, a type-0
+    // reply to 0xFE.
     const auto host = rs::host_of(*reply);
     FUZZ_CHECK(host ? *host == rs::kDefaultHostId || std::holds_alternative<rs::Feedback>(*reply)
                     : std::holds_alternative<rs::DeviceIdReply>(*reply));

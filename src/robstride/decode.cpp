@@ -308,17 +308,22 @@ Result decode_reply(const CanFrame& frame, HostId host, std::span<const BusMotor
   const FrameId id = split_id(frame.id);
   if (is_request_only(id.type)) return fail(DecodeErrorKind::wrong_direction);
   const bool device_id = id.type == static_cast<std::uint8_t>(CommType::get_device_id);
+  const bool to_us = id.dest == (device_id ? kDeviceIdReplyMarker : host);
   // A type-1 command names no host, and a drive addresses its status reply to the last host that
   // named itself: after another host has read one of its parameters, the replies to this host's
-  // commands carry that host's ID. Whatever its host byte, a status frame is the drive's state.
-  const bool status = id.type == static_cast<std::uint8_t>(CommType::feedback);
-  if (!status && id.dest != (device_id ? kDeviceIdReplyMarker : host)) {
+  // commands carry that host's ID. Whatever its host byte, a status frame is the drive's state
+  // (a firmware-version reply, also type 2, answers only the host that asked).
+  if (!to_us && id.type != static_cast<std::uint8_t>(CommType::feedback)) {
     return fail(DecodeErrorKind::not_addressed_to_us);
   }
   const auto motor = std::find_if(motors.begin(), motors.end(),
                                   [&id](const BusMotor& m) { return m.id == id.low(); });
   if (motor == motors.end()) return fail(DecodeErrorKind::unexpected_motor);
-  return decode_checked(frame, Direction::motor_to_host, motor->ranges);
+  auto decoded = decode_checked(frame, Direction::motor_to_host, motor->ranges);
+  if (!to_us && decoded && !std::holds_alternative<Feedback>(*decoded)) {
+    return fail(DecodeErrorKind::not_addressed_to_us);
+  }
+  return decoded;
 }
 
 std::optional<MotorId> commanded_motor(const CanFrame& frame) noexcept {

@@ -79,9 +79,11 @@ TEST(Addressing, ControllerTakesItsMotorsStatusAddressedToAnotherHost) {
   EXPECT_TRUE(std::holds_alternative<Feedback>(*decoded));
 }
 
-TEST(Addressing, ControllerIgnoresAnotherHostsReadRepliesAndFaultReports) {
+TEST(Addressing, ControllerIgnoresAnotherHostsReadFaultAndVersionReplies) {
   const auto motors = wrist_motors();
-  for (const char* text : {"110001AA#0570000000000000", "150001AA#0100000000000000"}) {
+  // A read reply, a fault report, a firmware-version reply (type 2, `00 C4 56 …`).
+  for (const char* text :
+       {"110001AA#0570000000000000", "150001AA#0100000000000000", "028001AA#00C4560001020300"}) {
     const auto decoded = decode_reply(frame(text), 0xFD, motors);
     ASSERT_FALSE(decoded.has_value()) << text;
     EXPECT_EQ(decoded.error().kind, DecodeErrorKind::not_addressed_to_us) << text;
